@@ -1,0 +1,12 @@
+"""premo: PREcision and MObility analysis for microrobot design.
+
+Guaranteed (interval) precision analysis of serial manipulators modelled by the product
+of exponentials, precision design by set inversion, and mobility analysis of laser-driven
+thermal micro-agents.
+"""
+
+from __future__ import annotations
+
+__version__ = "0.1.0"
+
+__all__ = ["__version__"]

@@ -1,0 +1,1 @@
+"""premo's command-line interface (argparse)."""

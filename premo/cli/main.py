@@ -1,0 +1,66 @@
+"""Entry point of the ``premo`` command.
+
+Each command lives in its own module of :mod:`premo.cli` exposing
+``register(subparsers) -> None``; the module adds its parser and sets ``func`` to a
+callable ``(args) -> int``. Bad input raises :class:`premo.errors.PremoError`, which is
+printed on one line to stderr with exit status 2: no traceback reaches the user.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from premo import __version__
+from premo.errors import PremoError
+
+#: command modules of premo.cli, in the order ``premo --help`` lists them
+COMMAND_MODULES: tuple[str, ...] = ("demo",)
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # type: ignore[override]
+        # argparse's usage errors also exit 2; keep them to a usage line and one message
+        self.print_usage(sys.stderr)
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the top-level parser with every command registered."""
+    parser = _Parser(
+        prog="premo",
+        description="PREcision and MObility: guaranteed precision analysis and design of "
+        "microrobots, and mobility analysis of laser-driven micro-agents.",
+    )
+    parser.add_argument("--version", action="version", version=f"premo {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name in COMMAND_MODULES:
+        module = importlib.import_module(f"premo.cli.{name}")
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the premo command line; return the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    func = getattr(args, "func", None)
+    if func is None:
+        parser.print_help()
+        return 0
+    try:
+        return int(func(args) or 0)
+    except PremoError as exc:
+        print(f"premo: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("premo: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
