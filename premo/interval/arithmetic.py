@@ -1,0 +1,240 @@
+"""Interval arithmetic: IEEE 1788 section 9.1 basic operations on :class:`Interval` arrays.
+
+Each function takes intervals or numbers (exact point intervals), broadcasts like numpy and
+returns an :class:`Interval` that contains the exact set image ``{f(x, y) : x in X, y in Y}``
+(the hull of it, for bare intervals). Endpoints are rounded outward by the kernels of
+:mod:`premo.interval.rounding` and nowhere else. Empty inputs give empty outputs.
+"""
+
+from __future__ import annotations
+
+import builtins
+
+import numpy as np
+from numpy.typing import NDArray
+
+from premo.interval import rounding as r
+from premo.interval.array import Interval, IntervalLike, as_interval
+
+Float = NDArray[np.float64]
+
+
+def _empty_mask(*xs: Interval) -> NDArray[np.bool_]:
+    m = np.isnan(xs[0].lo)
+    for x in xs[1:]:
+        m = m | np.isnan(x.lo)
+    return m
+
+
+def _restore_empty(res: Interval, mask: NDArray[np.bool_]) -> Interval:
+    if mask.any():
+        res.lo = np.where(mask, np.nan, res.lo)
+        res.hi = np.where(mask, np.nan, res.hi)
+    return res
+
+
+def neg(x: IntervalLike) -> Interval:
+    """``-x`` (exact)."""
+    xi = as_interval(x)
+    return Interval(-xi.hi, -xi.lo)
+
+
+def pos(x: IntervalLike) -> Interval:
+    """``+x`` (identity)."""
+    return as_interval(x)
+
+
+def add(x: IntervalLike, y: IntervalLike) -> Interval:
+    """``x + y``: ``[x.lo + y.lo, x.hi + y.hi]`` rounded outward."""
+    a, b = as_interval(x), as_interval(y)
+    return Interval(r.add_down(a.lo, b.lo), r.add_up(a.hi, b.hi))
+
+
+def sub(x: IntervalLike, y: IntervalLike) -> Interval:
+    """``x - y``: ``[x.lo - y.hi, x.hi - y.lo]`` rounded outward."""
+    a, b = as_interval(x), as_interval(y)
+    return Interval(r.sub_down(a.lo, b.hi), r.sub_up(a.hi, b.lo))
+
+
+def mul(x: IntervalLike, y: IntervalLike) -> Interval:
+    """``x * y``: the hull of the endpoint products, rounded outward.
+
+    ``0 * inf`` counts as 0, so ``[0, 0] * entire = [0, 0]`` as IEEE 1788 requires.
+    """
+    a, b = as_interval(x), as_interval(y)
+    # The bound is attained at one of four endpoint products; choosing them by sign
+    # cases would need as many selects as the products cost, so all four are rounded.
+    al, ah, bl, bh = a.lo, a.hi, b.lo, b.hi
+    lo = np.minimum(
+        np.minimum(r.mul_down(al, bl), r.mul_down(al, bh)),
+        np.minimum(r.mul_down(ah, bl), r.mul_down(ah, bh)),
+    )
+    hi = np.maximum(
+        np.maximum(r.mul_up(al, bl), r.mul_up(al, bh)),
+        np.maximum(r.mul_up(ah, bl), r.mul_up(ah, bh)),
+    )
+    # an empty factor times [0, 0] would otherwise read as the exact zero product
+    return _restore_empty(Interval(lo, hi), _empty_mask(a, b))
+
+
+def _div_nonzero(a: Interval, b: Interval) -> tuple[Float, Float]:
+    """Endpoint quotients for divisors not containing zero (``inf/inf`` dropped)."""
+    with np.errstate(invalid="ignore"):
+        qs_lo = [r.div_down(p, q) for p in (a.lo, a.hi) for q in (b.lo, b.hi)]
+        qs_hi = [r.div_up(p, q) for p in (a.lo, a.hi) for q in (b.lo, b.hi)]
+    # inf/inf is NaN; the other quotients already bound that corner of the set image
+    lo = np.fmin(np.fmin(qs_lo[0], qs_lo[1]), np.fmin(qs_lo[2], qs_lo[3]))
+    hi = np.fmax(np.fmax(qs_hi[0], qs_hi[1]), np.fmax(qs_hi[2], qs_hi[3]))
+    return lo, hi
+
+
+def div(x: IntervalLike, y: IntervalLike) -> Interval:
+    """``x / y``: the hull of ``{a / b : a in x, b in y, b != 0}``.
+
+    Division by an interval containing zero gives a half-line or the whole line, and by
+    ``[0, 0]`` the empty set (IEEE 1788, set-based flavour).
+    """
+    a, b = as_interval(x), as_interval(y)
+    a, b = (
+        v
+        if v.shape == np.broadcast_shapes(a.shape, b.shape)
+        else v.broadcast_to(np.broadcast_shapes(a.shape, b.shape))
+        for v in (a, b)
+    )
+    empty = _empty_mask(a, b)
+    lo, hi = _div_nonzero(a, b)
+    bz = (b.lo <= 0) & (b.hi >= 0)
+    if bz.any():
+        inf = np.inf
+        a_pos = a.lo > 0
+        a_neg = a.hi < 0
+        a_zero = (a.lo == 0) & (a.hi == 0)
+        b_zero = (b.lo == 0) & (b.hi == 0)
+        b_lo0 = (b.lo == 0) & (b.hi > 0)
+        b_hi0 = (b.lo < 0) & (b.hi == 0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            z_lo = np.select(
+                [b_zero, a_zero, a_pos & b_lo0, a_neg & b_hi0, a_neg & b_lo0, a_pos & b_hi0],
+                [np.nan, 0.0, r.div_down(a.lo, b.hi), r.div_down(a.hi, b.lo), -inf, -inf],
+                -inf,
+            )
+            z_hi = np.select(
+                [b_zero, a_zero, a_pos & b_lo0, a_neg & b_hi0, a_neg & b_lo0, a_pos & b_hi0],
+                [np.nan, 0.0, inf, inf, r.div_up(a.hi, b.hi), r.div_up(a.lo, b.lo)],
+                inf,
+            )
+        lo = np.where(bz, z_lo, lo)
+        hi = np.where(bz, z_hi, hi)
+    return _restore_empty(Interval(lo, hi), empty)
+
+
+def recip(x: IntervalLike) -> Interval:
+    """``1 / x``."""
+    return div(1.0, x)
+
+
+def sqr(x: IntervalLike) -> Interval:
+    """``x**2``, tight: ``sqr([-1, 2]) = [0, 4]`` (not the product ``[-2, 4]``)."""
+    a = as_interval(x)
+    lo_m = mig(a)
+    hi_m = mag(a)
+    return Interval(r.mul_down(lo_m, lo_m), r.mul_up(hi_m, hi_m))
+
+
+def sqrt(x: IntervalLike) -> Interval:
+    """``sqrt(x)`` on ``x ∩ [0, inf]`` (empty where that is empty)."""
+    a = as_interval(x)
+    lo = np.maximum(a.lo, 0.0)
+    ok = a.hi >= 0
+    res = Interval(r.sqrt_down(lo), r.sqrt_up(a.hi))
+    return _restore_empty(res, ~ok | np.isnan(a.lo))
+
+
+def _pow_pos(v: Float, n: int, up: bool) -> Float:
+    """Directed ``v**n`` for ``v >= 0`` (binary powering, every product rounded)."""
+    result = np.ones_like(v)
+    base = v
+    k = n
+    f = r.mul_up if up else r.mul_down
+    while k:
+        if k & 1:
+            result = f(result, base)
+        k >>= 1
+        if k:
+            base = f(base, base)
+    return result
+
+
+def pown(x: IntervalLike, n: int) -> Interval:
+    """``x**n`` for an integer ``n``: tight even and odd powers, ``x**0 = [1, 1]``.
+
+    Negative ``n`` gives ``1 / x**|n|`` (IEEE 1788 ``pown``; ``pown([0, 0], -1)`` is empty).
+    """
+    a = as_interval(x)
+    n = int(n)
+    empty = np.isnan(a.lo)
+    if n == 0:
+        return _restore_empty(Interval(np.ones(a.shape), np.ones(a.shape)), empty)
+    if n < 0:
+        return recip(pown(a, -n))
+    if n == 1:
+        return a
+    if n % 2 == 0:
+        lo_m, hi_m = mig(a), mag(a)
+        return _restore_empty(Interval(_pow_pos(lo_m, n, False), _pow_pos(hi_m, n, True)), empty)
+    # odd: monotone increasing; powers of |endpoint| with the sign put back
+    lo_abs = np.abs(a.lo)
+    hi_abs = np.abs(a.hi)
+    lo = np.where(a.lo >= 0, _pow_pos(lo_abs, n, False), -_pow_pos(lo_abs, n, True))
+    hi = np.where(a.hi >= 0, _pow_pos(hi_abs, n, True), -_pow_pos(hi_abs, n, False))
+    return _restore_empty(Interval(lo, hi), empty)
+
+
+def mag(x: IntervalLike) -> Float:
+    """Magnitude ``max |x|`` (exact; NaN for empty)."""
+    a = as_interval(x)
+    return np.maximum(np.abs(a.lo), np.abs(a.hi))
+
+
+def mig(x: IntervalLike) -> Float:
+    """Mignitude ``min |x|`` (exact; 0 when ``x`` contains zero; NaN for empty)."""
+    a = as_interval(x)
+    m = np.minimum(np.abs(a.lo), np.abs(a.hi))
+    return np.where((a.lo <= 0) & (a.hi >= 0), 0.0, m)
+
+
+def abs(x: IntervalLike) -> Interval:
+    """``|x|`` (exact)."""
+    a = as_interval(x)
+    return Interval(mig(a), mag(a))
+
+
+def min(x: IntervalLike, y: IntervalLike) -> Interval:
+    """Elementwise ``min(x, y)`` (exact)."""
+    a, b = as_interval(x), as_interval(y)
+    return Interval(np.minimum(a.lo, b.lo), np.minimum(a.hi, b.hi))
+
+
+def max(x: IntervalLike, y: IntervalLike) -> Interval:
+    """Elementwise ``max(x, y)`` (exact)."""
+    a, b = as_interval(x), as_interval(y)
+    return Interval(np.maximum(a.lo, b.lo), np.maximum(a.hi, b.hi))
+
+
+def fma(x: IntervalLike, y: IntervalLike, z: IntervalLike) -> Interval:
+    """``x * y + z`` (two roundings; an enclosure, not the tightest)."""
+    return add(mul(x, y), z)
+
+
+def sum(x: IntervalLike, axis: int = -1) -> Interval:
+    """Sum along ``axis``, every partial sum rounded outward."""
+    a = as_interval(x)
+    lo = np.moveaxis(a.lo, axis, 0)
+    hi = np.moveaxis(a.hi, axis, 0)
+    if lo.shape[0] == 0:
+        return Interval(np.zeros(lo.shape[1:]), np.zeros(lo.shape[1:]))
+    s_lo, s_hi = lo[0], hi[0]
+    for i in builtins.range(1, lo.shape[0]):
+        s_lo = r.add_down(s_lo, lo[i])
+        s_hi = r.add_up(s_hi, hi[i])
+    return Interval(s_lo, s_hi)

@@ -1,0 +1,276 @@
+"""The interval array type: closed real intervals held as two float64 endpoint arrays.
+
+An :class:`Interval` of shape ``S`` is a box of ``prod(S)`` closed real intervals
+``[lo, hi]``; it broadcasts, indexes, slices and reshapes like a numpy array, and a scalar
+interval is a 0-d array. Semantics follow IEEE Std 1788-2015, set-based flavour, bare
+intervals: an entry is either a nonempty closed interval of reals with endpoints in
+``[-inf, +inf]`` (``lo <= hi``, ``lo < +inf``, ``hi > -inf``) or the empty set, stored as
+``lo = hi = NaN``. NaN never denotes anything else: every operation maps nonempty inputs to
+non-NaN outputs.
+
+Floats and float arrays mixed with intervals are taken as exact point intervals (the binary64
+number itself: write ``interval("0.1")``-style decimal input through
+:func:`premo.interval.interval` with an explicit enclosure if the decimal matters).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from typing import Any, SupportsIndex, Union
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+Float = NDArray[np.float64]
+IntervalLike = Union["Interval", ArrayLike]
+
+
+class Interval:
+    """An array of closed real intervals (IEEE 1788 bare intervals).
+
+    Parameters
+    ----------
+    lo, hi : array_like
+        Endpoints, broadcast to a common shape. No validation is done here: use
+        :func:`premo.interval.interval` for user input (it rejects ``lo > hi`` and NaN).
+
+    Attributes
+    ----------
+    lo, hi : ndarray of float64, shape S
+        Lower and upper endpoints (NaN, NaN for an empty entry).
+    """
+
+    __slots__ = ("hi", "lo")
+    # make numpy defer to Interval's reflected operators (ndarray + Interval -> Interval)
+    __array_ufunc__ = None
+
+    lo: Float
+    hi: Float
+
+    def __init__(self, lo: ArrayLike, hi: ArrayLike) -> None:
+        lo_a = np.asarray(lo, dtype=np.float64)
+        hi_a = np.asarray(hi, dtype=np.float64)
+        if lo_a.shape != hi_a.shape:
+            lo_a, hi_a = np.broadcast_arrays(lo_a, hi_a)
+            lo_a, hi_a = lo_a.copy(), hi_a.copy()
+        self.lo = lo_a
+        self.hi = hi_a
+
+    # ---------------------------------------------------------------- array protocol
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Shape of the array of intervals."""
+        return self.lo.shape
+
+    @property
+    def ndim(self) -> int:
+        """Number of array dimensions."""
+        return self.lo.ndim
+
+    @property
+    def size(self) -> int:
+        """Number of intervals."""
+        return self.lo.size
+
+    @property
+    def T(self) -> Interval:
+        """Transpose (reversed axes)."""
+        return Interval(self.lo.T, self.hi.T)
+
+    def __len__(self) -> int:
+        return len(self.lo)
+
+    def __iter__(self) -> Iterator[Interval]:
+        for i in range(len(self)):
+            yield self[i]
+
+    def __getitem__(self, key: Any) -> Interval:
+        return Interval(self.lo[key], self.hi[key])
+
+    def __setitem__(self, key: Any, value: IntervalLike) -> None:
+        v = as_interval(value)
+        self.lo[key] = v.lo
+        self.hi[key] = v.hi
+
+    def reshape(self, *shape: SupportsIndex | Sequence[SupportsIndex]) -> Interval:
+        """Return the same intervals with a new shape (numpy's rules)."""
+        return Interval(self.lo.reshape(*shape), self.hi.reshape(*shape))  # type: ignore[call-overload]
+
+    def transpose(self, *axes: int) -> Interval:
+        """Permute the axes (numpy's rules)."""
+        return Interval(self.lo.transpose(*axes), self.hi.transpose(*axes))
+
+    def swapaxes(self, a: int, b: int) -> Interval:
+        """Interchange two axes."""
+        return Interval(self.lo.swapaxes(a, b), self.hi.swapaxes(a, b))
+
+    def ravel(self) -> Interval:
+        """Flattened copy."""
+        return Interval(self.lo.ravel(), self.hi.ravel())
+
+    def squeeze(self, axis: int | tuple[int, ...] | None = None) -> Interval:
+        """Remove axes of length one."""
+        return Interval(self.lo.squeeze(axis), self.hi.squeeze(axis))
+
+    def copy(self) -> Interval:
+        """A copy with its own endpoint arrays."""
+        return Interval(self.lo.copy(), self.hi.copy())
+
+    def broadcast_to(self, shape: tuple[int, ...]) -> Interval:
+        """Broadcast to ``shape`` (a copy, writable)."""
+        return Interval(
+            np.broadcast_to(self.lo, shape).copy(), np.broadcast_to(self.hi, shape).copy()
+        )
+
+    def __repr__(self) -> str:
+        if self.ndim == 0:
+            return f"Interval({float(self.lo)!r}, {float(self.hi)!r})"
+        return f"Interval(lo={np.array2string(self.lo)}, hi={np.array2string(self.hi)})"
+
+    # equality of intervals as sets is premo.interval.equal; == would be ambiguous
+    __hash__ = None  # type: ignore[assignment]
+
+    # ---------------------------------------------------------------- operators
+    def __neg__(self) -> Interval:
+        return Interval(-self.hi, -self.lo)
+
+    def __pos__(self) -> Interval:
+        return self
+
+    def __add__(self, other: IntervalLike) -> Interval:
+        from premo.interval.arithmetic import add
+
+        return add(self, other)
+
+    def __radd__(self, other: IntervalLike) -> Interval:
+        from premo.interval.arithmetic import add
+
+        return add(other, self)
+
+    def __sub__(self, other: IntervalLike) -> Interval:
+        from premo.interval.arithmetic import sub
+
+        return sub(self, other)
+
+    def __rsub__(self, other: IntervalLike) -> Interval:
+        from premo.interval.arithmetic import sub
+
+        return sub(other, self)
+
+    def __mul__(self, other: IntervalLike) -> Interval:
+        from premo.interval.arithmetic import mul
+
+        return mul(self, other)
+
+    def __rmul__(self, other: IntervalLike) -> Interval:
+        from premo.interval.arithmetic import mul
+
+        return mul(other, self)
+
+    def __truediv__(self, other: IntervalLike) -> Interval:
+        from premo.interval.arithmetic import div
+
+        return div(self, other)
+
+    def __rtruediv__(self, other: IntervalLike) -> Interval:
+        from premo.interval.arithmetic import div
+
+        return div(other, self)
+
+    def __pow__(self, n: int) -> Interval:
+        from premo.interval.arithmetic import pown
+
+        if isinstance(n, (int, np.integer)):
+            return pown(self, int(n))
+        return NotImplemented
+
+    def __abs__(self) -> Interval:
+        from premo.interval.arithmetic import abs as iabs
+
+        return iabs(self)
+
+    def __matmul__(self, other: IntervalLike) -> Interval:
+        from premo.interval.linalg import matmul
+
+        return matmul(self, other)
+
+    def __rmatmul__(self, other: IntervalLike) -> Interval:
+        from premo.interval.linalg import matmul
+
+        return matmul(other, self)
+
+    # ---------------------------------------------------------------- numeric accessors
+    @property
+    def inf(self) -> Float:
+        """Lower endpoints (``+inf`` for empty entries, as IEEE 1788 ``inf``)."""
+        return np.where(np.isnan(self.lo), np.inf, self.lo)
+
+    @property
+    def sup(self) -> Float:
+        """Upper endpoints (``-inf`` for empty entries, as IEEE 1788 ``sup``)."""
+        return np.where(np.isnan(self.hi), -np.inf, self.hi)
+
+    @property
+    def mid(self) -> Float:
+        """Midpoints (see :func:`premo.interval.sets.mid`)."""
+        from premo.interval.sets import mid
+
+        return mid(self)
+
+    @property
+    def rad(self) -> Float:
+        """Radii, rounded up: ``[mid - rad, mid + rad]`` contains the interval."""
+        from premo.interval.sets import rad
+
+        return rad(self)
+
+    @property
+    def wid(self) -> Float:
+        """Widths, rounded up."""
+        from premo.interval.sets import wid
+
+        return wid(self)
+
+
+def as_interval(x: IntervalLike) -> Interval:
+    """Return ``x`` as an :class:`Interval`; numbers become exact point intervals.
+
+    Raises
+    ------
+    ValueError
+        If ``x`` holds NaN (NaN is not a number premo can enclose).
+    """
+    if isinstance(x, Interval):
+        return x
+    a = np.asarray(x, dtype=np.float64)
+    if np.isnan(a).any():
+        raise ValueError("cannot make a point interval of NaN")
+    return Interval(a, a)
+
+
+def stack(arrays: Sequence[IntervalLike], axis: int = 0) -> Interval:
+    """Join intervals (or numbers) along a new axis, like :func:`numpy.stack`."""
+    ivs = [as_interval(a) for a in arrays]
+    return Interval(np.stack([v.lo for v in ivs], axis), np.stack([v.hi for v in ivs], axis))
+
+
+def concatenate(arrays: Sequence[IntervalLike], axis: int = 0) -> Interval:
+    """Join intervals (or numbers) along an existing axis, like :func:`numpy.concatenate`."""
+    ivs = [as_interval(a) for a in arrays]
+    return Interval(
+        np.concatenate([v.lo for v in ivs], axis), np.concatenate([v.hi for v in ivs], axis)
+    )
+
+
+def where(cond: ArrayLike, x: IntervalLike, y: IntervalLike) -> Interval:
+    """Elementwise choice ``x if cond else y``, like :func:`numpy.where`."""
+    xi, yi = as_interval(x), as_interval(y)
+    c = np.asarray(cond, dtype=bool)
+    return Interval(np.where(c, xi.lo, yi.lo), np.where(c, xi.hi, yi.hi))
+
+
+def broadcast_arrays(*args: IntervalLike) -> list[Interval]:
+    """Broadcast intervals against each other, like :func:`numpy.broadcast_arrays`."""
+    ivs = [as_interval(a) for a in args]
+    shape = np.broadcast_shapes(*(v.shape for v in ivs))
+    return [v if v.shape == shape else v.broadcast_to(shape) for v in ivs]

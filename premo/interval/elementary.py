@@ -1,0 +1,219 @@
+"""Elementary functions of intervals (IEEE 1788 section 9.1): exp log sin cos tan asin acos
+atan atan2.
+
+Endpoint values come from numpy's libm and are widened by
+:func:`premo.interval.rounding.libm_down` / :func:`~premo.interval.rounding.libm_up`.
+Monotone functions map endpoints; ``sin`` and ``cos`` also find the interior extrema: the
+test "does the interval contain a point ``pi/2 + 2 k pi``" is made with a margin, so an
+extremum is never missed (near an extremum the function is flat, so a false positive costs
+nothing measurable). Trigonometric arguments beyond
+:data:`~premo.interval.rounding.TRIG_MAX_ARG` give the safe enclosure ``[-1, 1]``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from premo.interval import rounding as r
+from premo.interval.array import Interval, IntervalLike, as_interval
+
+Float = NDArray[np.float64]
+Bool = NDArray[np.bool_]
+
+_TWO_PI = 2.0 * np.pi
+_EPS = 2.0**-52
+
+
+def _restore_empty(lo: Float, hi: Float, empty: Bool) -> Interval:
+    if empty.any():
+        lo = np.where(empty, np.nan, lo)
+        hi = np.where(empty, np.nan, hi)
+    return Interval(lo, hi)
+
+
+def _contains_grid_point(a: Float, b: Float, period: float, offset: float) -> Bool:
+    """Whether ``[a, b]`` may contain a point ``offset + k * period`` (k integer).
+
+    Decided on ``u = x / period - offset / period`` with a margin far above the rounding
+    error of that expression, so a contained point is always reported.
+    """
+    shift = offset / period
+    ua = a / period - shift
+    ub = b / period - shift
+    margin_a = 8.0 * _EPS * (np.abs(ua) + 1.0)
+    margin_b = 8.0 * _EPS * (np.abs(ub) + 1.0)
+    return np.floor(ub + margin_b) >= np.ceil(ua - margin_a)
+
+
+def _trig(x: IntervalLike, f: np.ufunc, max_offset: float, min_offset: float) -> Interval:
+    a = as_interval(x)
+    lo_x, hi_x = a.lo, a.hi
+    empty = np.isnan(lo_x)
+    with np.errstate(invalid="ignore"):
+        full = ~((np.abs(lo_x) <= r.TRIG_MAX_ARG) & (np.abs(hi_x) <= r.TRIG_MAX_ARG))
+        full |= (hi_x - lo_x) >= _TWO_PI
+        la = np.where(full | empty, 0.0, lo_x)
+        hb = np.where(full | empty, 0.0, hi_x)
+        ya, yb = f(la), f(hb)
+        lo = np.minimum(r.libm_down(ya), r.libm_down(yb))
+        hi = np.maximum(r.libm_up(ya), r.libm_up(yb))
+        has_max = _contains_grid_point(la, hb, _TWO_PI, max_offset)
+        has_min = _contains_grid_point(la, hb, _TWO_PI, min_offset)
+    hi = np.where(has_max | full, 1.0, np.minimum(hi, 1.0))
+    lo = np.where(has_min | full, -1.0, np.maximum(lo, -1.0))
+    return _restore_empty(lo, hi, empty)
+
+
+def sin(x: IntervalLike) -> Interval:
+    """``sin(x)``, with the maxima at ``pi/2 + 2 k pi`` and minima at ``-pi/2 + 2 k pi``."""
+    return _trig(x, np.sin, 0.5 * np.pi, -0.5 * np.pi)
+
+
+def cos(x: IntervalLike) -> Interval:
+    """``cos(x)``, with the maxima at ``2 k pi`` and minima at ``pi + 2 k pi``."""
+    return _trig(x, np.cos, 0.0, np.pi)
+
+
+def tan(x: IntervalLike) -> Interval:
+    """``tan(x)``; the whole line if ``x`` may contain a pole ``pi/2 + k pi``."""
+    a = as_interval(x)
+    empty = np.isnan(a.lo)
+    with np.errstate(invalid="ignore"):
+        full = ~((np.abs(a.lo) <= r.TRIG_MAX_ARG) & (np.abs(a.hi) <= r.TRIG_MAX_ARG))
+        full |= (a.hi - a.lo) >= np.pi
+        la = np.where(full | empty, 0.0, a.lo)
+        hb = np.where(full | empty, 0.0, a.hi)
+        full |= _contains_grid_point(la, hb, np.pi, 0.5 * np.pi)
+        lo = r.libm_down(np.tan(la))
+        hi = r.libm_up(np.tan(hb))
+    lo = np.where(full, -np.inf, lo)
+    hi = np.where(full, np.inf, hi)
+    return _restore_empty(lo, hi, empty)
+
+
+def exp(x: IntervalLike) -> Interval:
+    """``exp(x)`` (monotone; the lower bound is at least 0)."""
+    a = as_interval(x)
+    with np.errstate(over="ignore", invalid="ignore"):
+        lo = np.maximum(r.libm_down(np.exp(a.lo)), 0.0)
+        hi = r.libm_up(np.exp(a.hi))
+    # exp(+inf) and overflow to inf are exact as an upper bound; exp(-inf) = 0 exactly
+    hi = np.where(a.hi == np.inf, np.inf, hi)
+    return _restore_empty(lo, hi, np.isnan(a.lo))
+
+
+def log(x: IntervalLike) -> Interval:
+    """``log(x)`` on ``x ∩ [0, inf]``; ``log(0) = -inf``; empty where ``x <= 0`` entirely."""
+    a = as_interval(x)
+    empty = np.isnan(a.lo) | (a.hi <= 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lo_x = np.maximum(a.lo, 0.0)
+        lo = r.libm_down(np.log(lo_x))
+        hi = r.libm_up(np.log(np.where(empty, 1.0, a.hi)))
+    lo = np.where(lo_x == 0, -np.inf, lo)
+    hi = np.where(a.hi == np.inf, np.inf, hi)
+    return _restore_empty(lo, hi, empty)
+
+
+def asin(x: IntervalLike) -> Interval:
+    """``asin(x)`` on ``x ∩ [-1, 1]`` (increasing)."""
+    a = as_interval(x)
+    empty = np.isnan(a.lo) | (a.hi < -1) | (a.lo > 1)
+    with np.errstate(invalid="ignore"):
+        lo_x = np.clip(a.lo, -1.0, 1.0)
+        hi_x = np.clip(a.hi, -1.0, 1.0)
+        lo = np.maximum(r.libm_down(np.arcsin(lo_x)), -r.HALF_PI_HI)
+        hi = np.minimum(r.libm_up(np.arcsin(hi_x)), r.HALF_PI_HI)
+    return _restore_empty(lo, hi, empty)
+
+
+def acos(x: IntervalLike) -> Interval:
+    """``acos(x)`` on ``x ∩ [-1, 1]`` (decreasing)."""
+    a = as_interval(x)
+    empty = np.isnan(a.lo) | (a.hi < -1) | (a.lo > 1)
+    with np.errstate(invalid="ignore"):
+        lo_x = np.clip(a.lo, -1.0, 1.0)
+        hi_x = np.clip(a.hi, -1.0, 1.0)
+        lo = np.maximum(r.libm_down(np.arccos(hi_x)), 0.0)
+        hi = np.minimum(r.libm_up(np.arccos(lo_x)), r.PI_HI)
+    lo = np.where(hi_x == 1.0, 0.0, lo)
+    return _restore_empty(lo, hi, empty)
+
+
+def atan(x: IntervalLike) -> Interval:
+    """``atan(x)`` (increasing, within ``(-pi/2, pi/2)``)."""
+    a = as_interval(x)
+    with np.errstate(invalid="ignore"):
+        lo = np.maximum(r.libm_down(np.arctan(a.lo)), -r.HALF_PI_HI)
+        hi = np.minimum(r.libm_up(np.arctan(a.hi)), r.HALF_PI_HI)
+    return _restore_empty(lo, hi, np.isnan(a.lo))
+
+
+def atan2(y: IntervalLike, x: IntervalLike) -> Interval:
+    """``atan2(y, x)``: the hull of the angles of the points of the box ``y x x``.
+
+    Values lie in ``[-pi, pi]``; ``atan2(0, 0)`` is undefined, so ``[0, 0] x [0, 0]`` is
+    empty. A box that meets the negative real axis (the branch cut) gives ``[-pi, pi]``.
+    """
+    yi, xi = as_interval(y), as_interval(x)
+    shape = np.broadcast_shapes(yi.shape, xi.shape)
+    ylo = np.broadcast_to(yi.lo, shape)
+    yhi = np.broadcast_to(yi.hi, shape)
+    xlo = np.broadcast_to(xi.lo, shape)
+    xhi = np.broadcast_to(xi.hi, shape)
+    empty = np.isnan(ylo) | np.isnan(xlo) | ((ylo == 0) & (yhi == 0) & (xlo == 0) & (xhi == 0))
+    with np.errstate(invalid="ignore"):
+        # the angle is monotone on each quadrant: the extreme angles of the box are at
+        # its corners, unless the box meets the branch cut or contains the origin
+        corners = [np.arctan2(yy, xx) for yy in (ylo, yhi) for xx in (xlo, xhi)]
+        c_lo = np.minimum(np.minimum(corners[0], corners[1]), np.minimum(corners[2], corners[3]))
+        c_hi = np.maximum(np.maximum(corners[0], corners[1]), np.maximum(corners[2], corners[3]))
+        lo = np.maximum(r.libm_down(c_lo), -r.PI_HI)
+        hi = np.minimum(r.libm_up(c_hi), r.PI_HI)
+        # y straddles 0 strictly with x reaching negative values: the cut is crossed
+        cut = (ylo < 0) & (yhi >= 0) & (xlo < 0)
+        # box touches y = 0 from above or below on the negative x side: angle pi (or -pi
+        # when y < 0 reaches 0 from below: atan2(-0.0, x<0) is -pi but y = 0 gives pi)
+        touch_top = (ylo == 0) & (yhi > 0) & (xlo < 0)
+        touch_bottom = (yhi == 0) & (ylo < 0) & (xlo < 0)
+        zero_y_neg_x = (ylo == 0) & (yhi == 0) & (xlo < 0)
+        origin = (ylo <= 0) & (yhi >= 0) & (xlo <= 0) & (xhi >= 0)
+    hi = np.where(touch_top | zero_y_neg_x, r.PI_HI, hi)
+    lo = np.where(touch_bottom, -r.PI_HI, lo)
+    hi = np.where(touch_bottom, r.PI_HI, hi)  # the point y = 0, x < 0 itself has angle pi
+    lo = np.where(cut, -r.PI_HI, lo)
+    hi = np.where(cut, r.PI_HI, hi)
+    # a box containing the origin: every angle near it is reached from the quadrants met
+    o_lo, o_hi = _atan2_origin(ylo, yhi, xlo, xhi)
+    lo = np.where(origin & ~cut, o_lo, lo)
+    hi = np.where(origin & ~cut, o_hi, hi)
+    return _restore_empty(lo, hi, empty)
+
+
+def _atan2_origin(ylo: Float, yhi: Float, xlo: Float, xhi: Float) -> tuple[Float, Float]:
+    """Angle hull for boxes containing the origin (but not crossing the branch cut)."""
+    # cases (y >= 0 half-plane or y <= 0), touching the origin
+    upper = ylo >= 0
+    lower = yhi <= 0
+    x_left = xlo < 0
+    x_right = xhi > 0
+    y_up = yhi > 0
+    y_down = ylo < 0
+    pi_lo, pi_hi = -r.PI_HI, r.PI_HI
+    hp_lo, hp_hi = -r.HALF_PI_HI, r.HALF_PI_HI
+    hp_lo_pos = r.HALF_PI_LO  # below pi/2
+    # upper half-plane boxes: angles from 0 (if x > 0 side) or pi/2 up to pi (if x < 0)
+    u_lo = np.where(x_right, 0.0, np.where(y_up, hp_lo_pos, r.PI_LO))
+    u_hi = np.where(x_left, pi_hi, np.where(y_up, hp_hi, 0.0))
+    # lower half-plane: from -pi (if x < 0) or -pi/2 up to 0 (if x > 0) or -pi/2
+    l_lo = np.where(x_left, pi_lo, np.where(y_down, hp_lo, 0.0))
+    l_hi = np.where(x_right, 0.0, np.where(y_down, -hp_lo_pos, pi_hi))
+    both = ~upper & ~lower  # y straddles 0 with x >= 0 only (x < 0 is the cut case)
+    lo = np.where(upper, u_lo, np.where(lower, l_lo, hp_lo))
+    hi = np.where(upper, u_hi, np.where(lower, l_hi, hp_hi))
+    lo = np.where(both & ~x_right, hp_lo, lo)
+    hi = np.where(both & ~x_right, hp_hi, hi)
+    # a lower box [ylo, 0] x [xlo<0, ...]: y = 0 with x < 0 has angle +pi
+    hi = np.where(lower & x_left & (yhi == 0), pi_hi, hi)
+    return lo, hi

@@ -1,0 +1,316 @@
+"""Outward rounding: the only place in premo where interval endpoints are rounded.
+
+Every other module of :mod:`premo.interval` computes endpoints in ordinary IEEE 754
+round-to-nearest arithmetic and passes them through the kernels of this module, each of
+which names its direction (``_down`` gives a float <= the exact real result, ``_up`` a float
+>= it). The FPU rounding mode is never changed: a library that switches it changes every
+other float computation in the process.
+
+Technique
+---------
+*Basic operations* (``+ - * /`` and ``sqrt``). IEEE 754 round-to-nearest is correctly
+rounded, so the exact result lies within one unit in the last place (ulp) of the computed
+one. Two modes are offered (:func:`set_rounding`, :func:`rounding_mode`):
+
+``"fast"`` (default)
+    Step one ulp outward unconditionally, using the predecessor/successor formula of Rump,
+    Zimmermann, Boldo and Melquiond (2009), ``succ(c) ~ c + (phi*|c| + eta)`` with
+    ``phi = 2**-53 * (1 + 2**-52)`` and ``eta = 2**-1074``, which returns the successor (or,
+    near a power of two, the float after it) and costs four flops; ``np.nextafter`` gives
+    the same bound about five times slower (see ``benchmarks/interval_ops.py``). Endpoints
+    are at most two ulps wider than the tightest enclosure.
+``"tight"``
+    Use error-free transformations to decide whether the nearest result was exact and on
+    which side the exact result lies: TwoSum (Knuth) for ``+ -``, the Dekker/Veltkamp
+    product for ``*``, the exact residual ``a - q*b`` for ``/`` and ``x - s*s`` for
+    ``sqrt``. The result is then the correctly rounded directed result (the tightest
+    binary64 enclosure) wherever the transformation is exact: no overflow, and operands
+    away from the subnormal range. Outside that range it falls back to the one-ulp step.
+
+*Elementary functions* (``exp log sin cos ...``). numpy calls a vectorized libm whose error
+is not specified. premo widens its results by :data:`LIBM_ULPS` ulps of the result plus
+:data:`LIBM_ABS` absolutely, on arguments where the test suite has measured the error to be
+well below that (``tests/interval/test_libm_accuracy.py`` re-measures it against Arb on
+the machine it runs on, including hard argument-reduction cases). Trigonometric functions
+of arguments larger than :data:`TRIG_MAX_ARG` in magnitude fall back to the safe enclosure
+``[-1, 1]`` (or the whole line for ``tan``) in :mod:`premo.interval.elementary`.
+
+Assumptions: binary64 numpy arithmetic in round-to-nearest-even (the IEEE default, which
+premo never changes); no flush-to-zero of subnormals; the libm error bound above.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterator
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+Float = NDArray[np.float64]
+Mode = Literal["fast", "tight"]
+
+INF = np.inf
+MAX = np.finfo(np.float64).max
+#: smallest positive subnormal
+ETA = 2.0**-1074
+_PHI = 2.0**-53 * (1.0 + 2.0**-52)
+_SPLIT = 134217729.0  # 2**27 + 1, Veltkamp's splitter for binary64
+# error-free products are exact when no partial product underflows or overflows
+_EFT_MIN = 2.0**-900
+_EFT_MAX = 2.0**990
+
+#: ulps of the result by which libm results are widened
+LIBM_ULPS = 4.0
+#: absolute widening of libm results (covers results in the subnormal range)
+LIBM_ABS = 2.0**-1060
+#: beyond this magnitude trigonometric arguments get the safe enclosure
+TRIG_MAX_ARG = 2.0**20
+
+_mode: Mode = "fast"
+
+
+def get_rounding() -> Mode:
+    """Return the current rounding mode, ``"fast"`` or ``"tight"``."""
+    return _mode
+
+
+def set_rounding(mode: Mode) -> None:
+    """Set the rounding mode for the basic operations (both modes are rigorous).
+
+    Parameters
+    ----------
+    mode : {"fast", "tight"}
+        ``"fast"``: one ulp outward; ``"tight"``: tightest binary64 enclosures.
+    """
+    global _mode
+    if mode not in ("fast", "tight"):
+        raise ValueError(f"rounding mode must be 'fast' or 'tight', not {mode!r}")
+    _mode = mode
+
+
+@contextlib.contextmanager
+def rounding_mode(mode: Mode) -> Iterator[None]:
+    """Context manager running its body in the given rounding mode."""
+    old = _mode
+    set_rounding(mode)
+    try:
+        yield
+    finally:
+        set_rounding(old)
+
+
+# ---------------------------------------------------------------------------------------
+# one-ulp steps
+# ---------------------------------------------------------------------------------------
+def next_down(c: Float) -> Float:
+    """A float <= the predecessor of ``c`` (``-inf`` stays, ``+inf`` becomes MAX)."""
+    c = np.asarray(c, dtype=np.float64)
+    with np.errstate(invalid="ignore", over="ignore"):
+        r = c - (_PHI * np.abs(c) + ETA)
+        inf = c == INF
+        if inf.any():
+            r = np.where(inf, MAX, r)
+    return r
+
+
+def next_up(c: Float) -> Float:
+    """A float >= the successor of ``c`` (``+inf`` stays, ``-inf`` becomes -MAX)."""
+    c = np.asarray(c, dtype=np.float64)
+    with np.errstate(invalid="ignore", over="ignore"):
+        r = c + (_PHI * np.abs(c) + ETA)
+        inf = c == -INF
+        if inf.any():
+            r = np.where(inf, -MAX, r)
+    return r
+
+
+# ---------------------------------------------------------------------------------------
+# error-free transformations
+# ---------------------------------------------------------------------------------------
+def _two_sum_err(a: Float, b: Float, s: Float) -> Float:
+    z = s - a
+    return (a - (s - z)) + (b - z)
+
+
+def _split(a: Float) -> tuple[Float, Float]:
+    c = _SPLIT * a
+    hi = c - (c - a)
+    return hi, a - hi
+
+
+def _two_prod_err(a: Float, b: Float, p: Float) -> Float:
+    ah, al = _split(a)
+    bh, bl = _split(b)
+    return ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+def _eft_ok(p: Float, *ops: Float) -> NDArray[np.bool_]:
+    ap = np.abs(p)
+    ok = (ap >= _EFT_MIN) & (ap <= _EFT_MAX)
+    for x in ops:
+        ax = np.abs(x)
+        ok &= ax <= _EFT_MAX
+    return ok
+
+
+def _directed(r: Float, err: Float, exact_known: NDArray[np.bool_], up: bool) -> Float:
+    """Round ``r`` (the nearest result, exact result = r + err) in one direction.
+
+    Where ``exact_known`` is false the sign of ``err`` is not trusted and a step is taken.
+    """
+    if up:
+        step = (err > 0) | ~exact_known
+        return np.where(step, next_up(r), r)
+    step = (err < 0) | ~exact_known
+    return np.where(step, next_down(r), r)
+
+
+# ---------------------------------------------------------------------------------------
+# directed kernels
+# ---------------------------------------------------------------------------------------
+def add_down(a: Float, b: Float) -> Float:
+    """Lower bound of ``a + b`` (elementwise, broadcasting)."""
+    with np.errstate(invalid="ignore", over="ignore"):
+        s = np.add(a, b)
+        if _mode == "fast":
+            return next_down(s)
+        e = _two_sum_err(a, b, s)
+        return _directed(s, e, np.isfinite(e), up=False)
+
+
+def add_up(a: Float, b: Float) -> Float:
+    """Upper bound of ``a + b``."""
+    with np.errstate(invalid="ignore", over="ignore"):
+        s = np.add(a, b)
+        if _mode == "fast":
+            return next_up(s)
+        e = _two_sum_err(a, b, s)
+        return _directed(s, e, np.isfinite(e), up=True)
+
+
+def sub_down(a: Float, b: Float) -> Float:
+    """Lower bound of ``a - b``."""
+    return add_down(a, np.negative(b))
+
+
+def sub_up(a: Float, b: Float) -> Float:
+    """Upper bound of ``a - b``."""
+    return add_up(a, np.negative(b))
+
+
+def _mul(a: Float, b: Float, up: bool) -> Float:
+    with np.errstate(invalid="ignore", over="ignore", under="ignore"):
+        p = np.multiply(a, b)
+        # the product of a zero with anything finite or infinite is an exact zero in
+        # interval arithmetic (IEEE 1788 takes 0 * inf = 0 for endpoint products)
+        zero = (a == 0) | (b == 0)
+        if zero.any():
+            p = np.where(zero, 0.0, p)
+        if _mode == "fast":
+            r = next_up(p) if up else next_down(p)
+        else:
+            e = _two_prod_err(a, b, p)
+            ok = _eft_ok(p, a, b) & np.isfinite(e)
+            r = _directed(p, e, ok, up)
+        # infinite operands give exact infinities, and zeros are exact
+        exact = zero | np.isinf(p) & (np.isinf(a) | np.isinf(b))
+        if exact.any():
+            r = np.where(exact, p, r)
+        return r
+
+
+def mul_down(a: Float, b: Float) -> Float:
+    """Lower bound of ``a * b``; ``0 * inf`` is taken as 0."""
+    return _mul(a, b, up=False)
+
+
+def mul_up(a: Float, b: Float) -> Float:
+    """Upper bound of ``a * b``; ``0 * inf`` is taken as 0."""
+    return _mul(a, b, up=True)
+
+
+def _div(a: Float, b: Float, up: bool) -> Float:
+    with np.errstate(invalid="ignore", over="ignore", under="ignore", divide="ignore"):
+        q = np.divide(a, b)
+        if _mode == "fast":
+            r = next_up(q) if up else next_down(q)
+        else:
+            ph = np.multiply(q, b)
+            pe = _two_prod_err(q, b, ph)
+            # a - q*b is exact (a and q*b are within a factor two of each other)
+            rem = (a - ph) - pe
+            err = rem * np.sign(b)  # sign of the exact quotient minus q
+            ok = _eft_ok(ph, q, b) & np.isfinite(rem) & (np.abs(a) >= _EFT_MIN)
+            r = _directed(q, err, ok, up)
+        exact = (a == 0) & (b != 0) | np.isinf(a) & np.isfinite(b) | np.isinf(b) & np.isfinite(a)
+        if exact.any():
+            r = np.where(exact, q, r)
+        return r
+
+
+def div_down(a: Float, b: Float) -> Float:
+    """Lower bound of ``a / b`` for ``b != 0`` (callers handle division by zero)."""
+    return _div(a, b, up=False)
+
+
+def div_up(a: Float, b: Float) -> Float:
+    """Upper bound of ``a / b`` for ``b != 0``."""
+    return _div(a, b, up=True)
+
+
+def _sqrt(x: Float, up: bool) -> Float:
+    with np.errstate(invalid="ignore", over="ignore", under="ignore"):
+        s = np.sqrt(x)
+        if _mode == "fast":
+            r = next_up(s) if up else next_down(s)
+        else:
+            p = s * s
+            e = _two_prod_err(s, s, p)
+            rem = (x - p) - e
+            ok = (x >= _EFT_MIN) & (x <= _EFT_MAX) & np.isfinite(rem)
+            r = _directed(s, rem, ok, up)
+        exact = (x == 0) | (x == INF)
+        if exact.any():
+            r = np.where(exact, s, r)
+        if not up:
+            r = np.maximum(r, 0.0)
+        return r
+
+
+def sqrt_down(x: Float) -> Float:
+    """Lower bound of ``sqrt(x)`` for ``x >= 0``."""
+    return _sqrt(x, up=False)
+
+
+def sqrt_up(x: Float) -> Float:
+    """Upper bound of ``sqrt(x)`` for ``x >= 0``."""
+    return _sqrt(x, up=True)
+
+
+def libm_down(y: Float) -> Float:
+    """Lower bound of the exact value of a libm result ``y`` (see module docstring)."""
+    with np.errstate(invalid="ignore", over="ignore"):
+        r = y - (np.abs(y) * (LIBM_ULPS * 2.0**-52) + LIBM_ABS)
+        inf = y == INF
+        if inf.any():
+            r = np.where(inf, MAX, r)
+    return r
+
+
+def libm_up(y: Float) -> Float:
+    """Upper bound of the exact value of a libm result ``y``."""
+    with np.errstate(invalid="ignore", over="ignore"):
+        r = y + (np.abs(y) * (LIBM_ULPS * 2.0**-52) + LIBM_ABS)
+        inf = y == -INF
+        if inf.any():
+            r = np.where(inf, -MAX, r)
+    return r
+
+
+# constants enclosed by two floats
+PI_LO = 3.141592653589793  # float nearest pi is below pi
+PI_HI = float(np.nextafter(PI_LO, INF))
+HALF_PI_LO = PI_LO / 2
+HALF_PI_HI = PI_HI / 2
