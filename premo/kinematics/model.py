@@ -69,9 +69,12 @@ Semantics
 - A fixture contributes the error transform ``Trans([d]) * Rot_z([theta] about center)``
   with ``[d] = ([-d_max, d_max], [-d_max, d_max], 0)``, ``[theta] = [-theta_max, theta_max]``,
   ``d_max = (hole_diameter - screw_diameter)/2 + thread_tol`` and
-  ``theta_max = 2 asin(d_max / span)`` (thesis eqs. 5.1-5.4). It sits at the base (before
-  the first joint), after the named joint (between that joint and the next), or at the tool
-  (after the last joint, before the tool transform).
+  ``theta_max = 2 asin(d_max / span)`` (thesis eqs. 5.1-5.4). The plates are taken to lie
+  in the xy plane: ``d`` and ``center`` are in the space frame at the zero configuration and
+  the play rotates about the z axis through ``center``. The transform sits at the base
+  (before the first joint: it moves the whole machine), after the named joint (between that
+  joint and the next: it moves every later joint and the tool), or at the tool (after the
+  last joint, before the tool transform: it moves the tool only).
 
 Internal units
 --------------

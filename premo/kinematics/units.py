@@ -130,6 +130,11 @@ def parse_quantity(text: str, kind: Kind, length_unit: str, angle_unit: str) -> 
     # pitch: length per angle
     target = LENGTH_UNITS[length_unit]
     wanted = ureg.dimensionless / ureg.radian if target is None else ureg.meter / ureg.radian
+    if target is None and root == ureg.meter / ureg.radian:
+        raise QuantityError(
+            f"a plain number per radian: the model's length unit is 'unit' (dimensionless), "
+            f"so {text!r} cannot be converted"
+        )
     if root != wanted:
         raise QuantityError(
             f"a length per angle such as '0.1 mm/rad' or '1 mm/turn' (got {text!r})"

@@ -226,6 +226,19 @@ def test_pitch_units() -> None:
     assert float(pitch.tol) == pytest.approx(1e-3, rel=1e-9)
 
 
+def test_pitch_in_a_unit_length_model() -> None:
+    spec = mutated(lambda s: s.update(units={"length": "unit", "angle": "deg"}))
+    spec["fixtures"] = []
+    spec["joints"][2].update(pitch="0.01 / rad", pitch_tol="0.002 / turn")
+    pitch = load_model_spec(spec).joints[2].pitch
+    assert float(pitch.nominal) == pytest.approx(0.01)
+    assert float(pitch.tol) == pytest.approx(0.002 / (2 * math.pi))
+    spec["joints"][2]["pitch"] = "0.01 mm/rad"
+    with pytest.raises(ModelError, match=r"joints\[2\]\.pitch: a plain number per radian: the "
+                       r"model's length unit is 'unit'"):
+        load_model_spec(spec)
+
+
 def test_micrometre_model_and_unit_model() -> None:
     spec = mutated(lambda s: s.update(units={"length": "um", "angle": "rad"}))
     spec["tool"]["point"] = ["0.5 mm", 0, 0]
