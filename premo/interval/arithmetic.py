@@ -106,9 +106,10 @@ def div(x: IntervalLike, y: IntervalLike) -> Interval:
     bz = (b.lo <= 0) & (b.hi >= 0)
     if bz.any():
         inf = np.inf
-        a_pos = a.lo > 0
-        a_neg = a.hi < 0
         a_zero = (a.lo == 0) & (a.hi == 0)
+        # a may touch zero: [0, 3] / [0, 2] = [0, inf], not the whole line
+        a_pos = (a.lo >= 0) & ~a_zero
+        a_neg = (a.hi <= 0) & ~a_zero
         b_zero = (b.lo == 0) & (b.hi == 0)
         b_lo0 = (b.lo == 0) & (b.hi > 0)
         b_hi0 = (b.lo < 0) & (b.hi == 0)
@@ -138,7 +139,8 @@ def sqr(x: IntervalLike) -> Interval:
     a = as_interval(x)
     lo_m = mig(a)
     hi_m = mag(a)
-    return Interval(r.mul_down(lo_m, lo_m), r.mul_up(hi_m, hi_m))
+    # a square is never negative, even where mig**2 underflows and is rounded down
+    return Interval(np.maximum(r.mul_down(lo_m, lo_m), 0.0), r.mul_up(hi_m, hi_m))
 
 
 def sqrt(x: IntervalLike) -> Interval:
@@ -181,7 +183,8 @@ def pown(x: IntervalLike, n: int) -> Interval:
         return a
     if n % 2 == 0:
         lo_m, hi_m = mig(a), mag(a)
-        return _restore_empty(Interval(_pow_pos(lo_m, n, False), _pow_pos(hi_m, n, True)), empty)
+        lo = np.maximum(_pow_pos(lo_m, n, False), 0.0)  # an even power is never negative
+        return _restore_empty(Interval(lo, _pow_pos(hi_m, n, True)), empty)
     # odd: monotone increasing; powers of |endpoint| with the sign put back
     lo_abs = np.abs(a.lo)
     hi_abs = np.abs(a.hi)

@@ -202,13 +202,15 @@ class Interval:
     # ---------------------------------------------------------------- numeric accessors
     @property
     def inf(self) -> Float:
-        """Lower endpoints (``+inf`` for empty entries, as IEEE 1788 ``inf``)."""
-        return np.where(np.isnan(self.lo), np.inf, self.lo)
+        """Lower endpoints as IEEE 1788 ``inf``: ``+inf`` if empty, ``-0.0`` for a zero."""
+        lo = self.lo
+        return np.where(np.isnan(lo), np.inf, np.where(lo == 0, -0.0, lo))
 
     @property
     def sup(self) -> Float:
-        """Upper endpoints (``-inf`` for empty entries, as IEEE 1788 ``sup``)."""
-        return np.where(np.isnan(self.hi), -np.inf, self.hi)
+        """Upper endpoints as IEEE 1788 ``sup``: ``-inf`` if empty, ``+0.0`` for a zero."""
+        hi = self.hi
+        return np.where(np.isnan(hi), -np.inf, hi + 0.0)
 
     @property
     def mid(self) -> Float:

@@ -170,34 +170,42 @@ def _directed(r: Float, err: Float, exact_known: NDArray[np.bool_], up: bool) ->
 # ---------------------------------------------------------------------------------------
 # directed kernels
 # ---------------------------------------------------------------------------------------
-def add_down(a: Float, b: Float) -> Float:
-    """Lower bound of ``a + b`` (elementwise, broadcasting)."""
+def _add(a: Float, b: Float, up: bool, tight: bool) -> Float:
     with np.errstate(invalid="ignore", over="ignore"):
         s = np.add(a, b)
-        if _mode == "fast":
-            return next_down(s)
+        if not tight:
+            return next_up(s) if up else next_down(s)
         e = _two_sum_err(a, b, s)
-        return _directed(s, e, np.isfinite(e), up=False)
+        # TwoSum is exact whenever s does not overflow; e is NaN or inf otherwise
+        return _directed(s, e, np.isfinite(e), up)
+
+
+def add_down(a: Float, b: Float) -> Float:
+    """Lower bound of ``a + b`` (elementwise, broadcasting)."""
+    return _add(a, b, False, _mode == "tight")
 
 
 def add_up(a: Float, b: Float) -> Float:
     """Upper bound of ``a + b``."""
-    with np.errstate(invalid="ignore", over="ignore"):
-        s = np.add(a, b)
-        if _mode == "fast":
-            return next_up(s)
-        e = _two_sum_err(a, b, s)
-        return _directed(s, e, np.isfinite(e), up=True)
+    return _add(a, b, True, _mode == "tight")
 
 
 def sub_down(a: Float, b: Float) -> Float:
     """Lower bound of ``a - b``."""
-    return add_down(a, np.negative(b))
+    return _add(a, np.negative(b), False, _mode == "tight")
 
 
 def sub_up(a: Float, b: Float) -> Float:
     """Upper bound of ``a - b``."""
-    return add_up(a, np.negative(b))
+    return _add(a, np.negative(b), True, _mode == "tight")
+
+
+def sub_up_tightest(a: Float, b: Float) -> Float:
+    """``a - b`` rounded up to the nearest float above, in either mode.
+
+    For the numeric functions (``wid``, ``rad``) whose value IEEE 1788 fixes exactly.
+    """
+    return _add(a, np.negative(b), True, True)
 
 
 def _mul(a: Float, b: Float, up: bool) -> Float:

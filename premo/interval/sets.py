@@ -94,32 +94,48 @@ def sup(x: IntervalLike) -> Float:
 
 
 def mid(x: IntervalLike) -> Float:
-    """Midpoints (IEEE 1788: 0 for the whole line, +-MAX for half-lines, NaN if empty)."""
+    """Midpoints, rounded to nearest (IEEE 1788 ``mid``).
+
+    0 for the whole line, ``-MAX`` / ``+MAX`` for half-lines, NaN if empty. For bounded
+    entries the result is the float nearest the exact midpoint and lies in the interval.
+    """
     a = as_interval(x)
+    lo, hi = a.lo, a.hi
     with np.errstate(invalid="ignore", over="ignore"):
-        m = 0.5 * a.lo + 0.5 * a.hi
-    lo_inf = a.lo == -np.inf
-    hi_inf = a.hi == np.inf
-    m = np.where(lo_inf & hi_inf, 0.0, m)
-    m = np.where(lo_inf & ~hi_inf, -r.MAX, m)
-    m = np.where(hi_inf & ~lo_inf, r.MAX, m)
-    # a subnormal midpoint of 0.5*lo + 0.5*hi may round outside; keep it inside
-    return np.minimum(np.maximum(m, a.lo), a.hi)
+        # lo + hi is exact wherever halving could round (subnormal sums are exact), so the
+        # halved sum is the correctly rounded midpoint unless the sum overflows; then the
+        # halves are exact and their sum is correctly rounded
+        m = 0.5 * (lo + hi)
+        big = ~np.isfinite(m)
+        if big.any():
+            m = np.where(big, 0.5 * lo + 0.5 * hi, m)
+            lo_inf = lo == -np.inf
+            hi_inf = hi == np.inf
+            m = np.where(lo_inf & hi_inf, 0.0, m)
+            m = np.where(lo_inf & ~hi_inf, -r.MAX, m)
+            m = np.where(hi_inf & ~lo_inf, r.MAX, m)
+    return m
 
 
 def rad(x: IntervalLike) -> Float:
-    """Radii rounded up: ``[mid(x) - rad(x), mid(x) + rad(x)]`` contains ``x``."""
+    """Radii: the least float ``r`` with ``[mid(x) - r, mid(x) + r]`` containing ``x``.
+
+    Rounded up in both rounding modes (IEEE 1788 ``rad``); NaN if empty.
+    """
     a = as_interval(x)
     m = mid(a)
     with np.errstate(invalid="ignore"):
-        return np.maximum(r.sub_up(m, a.lo), r.sub_up(a.hi, m))
+        return np.maximum(r.sub_up_tightest(m, a.lo), r.sub_up_tightest(a.hi, m))
 
 
 def wid(x: IntervalLike) -> Float:
-    """Widths ``hi - lo`` rounded up (NaN if empty)."""
+    """Widths ``hi - lo`` rounded up to the nearest float above, in both rounding modes.
+
+    IEEE 1788 ``wid``; NaN if empty.
+    """
     a = as_interval(x)
     with np.errstate(invalid="ignore"):
-        return r.sub_up(a.hi, a.lo)
+        return r.sub_up_tightest(a.hi, a.lo)
 
 
 # ------------------------------------------------------------------ set operations
