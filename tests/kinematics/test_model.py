@@ -730,3 +730,15 @@ def test_cli_check_bad_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
     lines = captured.err.strip().splitlines()
     assert len(lines) == 1
     assert "bad.yaml: units.angle: one of rad, deg, mrad, urad (got 'gon')" in lines[0]
+
+
+@pytest.mark.parametrize("case", FORWARD_CASES)
+def test_cli_checks_every_example(case: str, capsys: pytest.CaptureFixture[str]) -> None:
+    path = EXAMPLES / f"{case}.yaml"
+    assert main(["model", "check", str(path), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    model = load_model_spec(str(path))  # a str path works as well as a Path
+    keys = [f"{r['name']}.{r['field']}" for r in report["parameters"]]
+    assert len(keys) == len(set(keys)) == len(model.parameter_table())
+    assert keys == [r.key for r in model.parameter_table()]
+    assert report["units"]["length"] == model.length_unit
