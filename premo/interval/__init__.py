@@ -127,3 +127,30 @@ __all__ = [
     "wid",
     "widest_component",
 ]
+
+# ---- reverse operations (IEEE 1788 10.5.4), for contractors: premo.interval.reverse ----
+from premo.interval.reverse import (  # noqa: E402
+    abs_rev,
+    add_rev,
+    cos_rev,
+    mul_rev,
+    mul_rev_to_pair,
+    neg_rev,
+    sin_rev,
+    sqr_rev,
+    sub_rev1,
+    sub_rev2,
+)
+
+__all__ += [
+    "abs_rev",
+    "add_rev",
+    "cos_rev",
+    "mul_rev",
+    "mul_rev_to_pair",
+    "neg_rev",
+    "sin_rev",
+    "sqr_rev",
+    "sub_rev1",
+    "sub_rev2",
+]
