@@ -129,7 +129,7 @@ __all__ = [
 ]
 
 # ---- reverse operations (IEEE 1788 10.5.4), for contractors: premo.interval.reverse ----
-from premo.interval.reverse import (  # noqa: E402
+from premo.interval.reverse import (
     abs_rev,
     add_rev,
     cos_rev,
