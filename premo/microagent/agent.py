@@ -1,0 +1,478 @@
+"""The whole micro-agent: thermal network, two walkers, pose; simulate, sweep, crossover.
+
+Composition (thesis fig. 7.24): the laser drive heats the lumped sections of the agent
+(:mod:`premo.microagent.optics`, :mod:`premo.microagent.thermal`); the temperature of the
+left and right beam sets drives the left and right chevron actuators
+(:mod:`premo.microagent.chevron`); each actuator walks its own side of the agent by stick-slip
+(:mod:`premo.microagent.walker`).
+
+Planar motion. The two sides are two walkers that share the dimple load equally; the agent
+moves like a differential-drive (nonholonomic) vehicle whose left and right "wheels" are the
+mid-points ``c = (x_dimple + x_foot) / 2`` of the two walkers: forward advance
+``(c_L + c_R) / 2`` and heading ``psi = (c_R - c_L) / track`` (counter-clockwise positive, so
+a faster right side turns the agent left). The drive torque of eq. (7.21),
+``(F_L - F_R) cos(beta) (L_leg + W_shuttle / 2)``, is reported with the forces.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.optimize import brentq, minimize_scalar
+
+from premo.errors import PremoError
+from premo.microagent.agentfile import AgentModel
+from premo.microagent.chevron import Chevron
+from premo.microagent.contact import Contact
+from premo.microagent.optics import absorbed_flux, check_biot
+from premo.microagent.thermal import ThermalNetwork, lin_chiao_shape_factor
+from premo.microagent.walker import (
+    Walker,
+    WalkState,
+    walk_dynamic,
+    walk_quasi_static,
+)
+
+FloatArray = NDArray[np.float64]
+SIDE_NAMES = ("left", "right")
+MODELS = ("quasi-static", "dynamic")
+
+
+class TemperatureLimitWarning(UserWarning):
+    """A section exceeds the agent's maximum allowed temperature."""
+
+
+def section_masses(model: AgentModel) -> FloatArray:
+    """Mass of every section, kg, shape (n,)."""
+    rho, h = model.material.density, model.thickness
+    return np.array([rho * s.count * s.length * s.width * h for s in model.sections])
+
+
+def build_network(model: AgentModel, irradiance: float | None = None) -> ThermalNetwork:
+    """The RC network of the agent under ``irradiance`` (W/m^2; default the file's).
+
+    Capacities ``rho c V``; substrate conductance ``h_scale k_air S A / dz`` with the
+    Lin-Chiao shape factor ``S`` (eqs. 7.6-7.7, 7.9); a link between sections ``a`` and ``b``
+    has the series resistance of half of each, ``(L/2) / (k N W H)`` (eq. 7.8); absorbed powers
+    from eq. (7.2) over the full thickness, with the reflectivity of the gold-coated share of
+    the top face. Warns when a section's Biot number exceeds 0.1.
+    """
+    mat, h = model.material, model.thickness
+    g_irr = model.drive.irradiance if irradiance is None else irradiance
+    n = len(model.sections)
+    caps = np.empty(n)
+    cond = np.zeros((n, n))
+    powers = np.empty(n)
+    for i, s in enumerate(model.sections):
+        area = s.count * s.length * s.width
+        caps[i] = mat.density * mat.specific_heat * area * h
+        shape = lin_chiao_shape_factor(h, s.width, s.air_gap)
+        cond[i, i] = s.h_scale * mat.air_conductivity * shape * area / s.air_gap
+        check_biot(s.air_gap / s.h_scale, h, mat.air_conductivity, mat.conductivity,
+                   where=f"{model.source}: section {s.name}")
+        refl = s.gold_fraction * mat.gold_reflectivity + (1 - s.gold_fraction) * mat.reflectivity
+        powers[i] = area * absorbed_flux(g_irr, refl, mat.absorption, h)
+    for a_name, b_name in model.links:
+        a, b = model.index(a_name), model.index(b_name)
+        sa, sb = model.sections[a], model.sections[b]
+        res = sum(0.5 * s.length / (mat.conductivity * s.count * s.width * h) for s in (sa, sb))
+        cond[a, b] -= 1.0 / res
+        cond[b, a] -= 1.0 / res
+        cond[a, a] += 1.0 / res
+        cond[b, b] += 1.0 / res
+    return ThermalNetwork(caps, cond, powers, tuple(s.name for s in model.sections))
+
+
+def build_walkers(model: AgentModel) -> tuple[Walker, Walker]:
+    """The left and right walkers (fig. 7.29 mass split, halves of the dimple load)."""
+    masses = section_masses(model)
+    out = []
+    for side, beam_name in zip(SIDE_NAMES, (model.actuator_left, model.actuator_right),
+                               strict=True):
+        beam = model.section(beam_name)
+        m1 = m2 = 0.0
+        for s, mass in zip(model.sections, masses, strict=True):
+            share = 1.0 if s.side == side else 0.5 if s.side == "center" else 0.0
+            if s.group == "body":
+                m1 += share * mass
+            elif s.group == "foot":
+                m2 += share * mass
+            elif s.name == beam_name:
+                m1 += 0.5 * mass
+                m2 += 0.5 * mass
+        chevron = Chevron(count=beam.count, length=beam.length, width=beam.width,
+                          thickness=model.thickness, initial_angle=model.initial_angle,
+                          youngs_modulus=model.material.youngs_modulus,
+                          expansion=model.material.thermal_expansion)
+        d, f = model.dimple, model.foot
+        out.append(Walker(
+            chevron=chevron,
+            dimple=Contact(d.static_friction, d.dynamic_friction, 0.5 * d.adhesion),
+            foot=Contact(f.static_friction, f.dynamic_friction, f.adhesion),
+            masses=(m1, m2), tilt_rest=model.tilt_rest, tilt_contracted=model.tilt_contracted))
+    return out[0], out[1]
+
+
+@dataclass
+class Simulation:
+    """Time series of a simulated drive (SI units throughout).
+
+    Attributes
+    ----------
+    times : ndarray, shape (m,), s
+    temperatures : ndarray, shape (m, n), K (absolute)
+    section_names : tuple of str, length n
+    deflections, forces : ndarray, shape (m, 2), m and N (left, right actuator)
+    torque : ndarray, shape (m,), N m (eq. 7.21 drive torque)
+    dimple, foot : ndarray, shape (m, 2), m (left, right walker positions)
+    pose : ndarray, shape (m, 3): x (m), y (m), heading (rad)
+    laser : ndarray, shape (m,), 1 while the laser is on
+    events : list of (float, str, str): time, side, transition
+    """
+
+    times: FloatArray
+    temperatures: FloatArray
+    section_names: tuple[str, ...]
+    deflections: FloatArray
+    forces: FloatArray
+    torque: FloatArray
+    dimple: FloatArray
+    foot: FloatArray
+    pose: FloatArray
+    laser: FloatArray
+    events: list[tuple[float, str, str]] = field(default_factory=list)
+
+
+@dataclass
+class Agent:
+    """A ready-to-simulate agent built from an :class:`AgentModel`."""
+
+    model: AgentModel
+    network: ThermalNetwork = field(init=False)
+    walkers: tuple[Walker, Walker] = field(init=False)
+    beam_indices: tuple[int, int] = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.network = build_network(self.model)
+        self.walkers = build_walkers(self.model)
+        self.beam_indices = (self.model.index(self.model.actuator_left),
+                             self.model.index(self.model.actuator_right))
+
+    @classmethod
+    def from_model(cls, model: AgentModel) -> Agent:
+        """Build an agent (network and walkers) from a validated model."""
+        return cls(model)
+
+    def with_drive(self, irradiance: float | None = None, frequency: float | None = None,
+                   duty: float | None = None) -> Agent:
+        """A copy with other drive values (SI)."""
+        return Agent(self.model.with_drive(irradiance, frequency, duty))
+
+    # ------------------------------------------------------------------ time series
+    def simulate(self, duration: float, model: str = "quasi-static",
+                 start: str = "ambient", samples_per_phase: int = 16) -> Simulation:
+        """Simulate the drive of the model file for ``duration`` seconds.
+
+        Parameters
+        ----------
+        duration : float
+            s, > 0.
+        model : {"quasi-static", "dynamic"}
+            The mechanical model (see :mod:`premo.microagent.walker`).
+        start : {"ambient", "periodic"}
+            Start from the substrate temperature, or from the periodic thermal steady state.
+        samples_per_phase : int
+            Output samples per laser phase (events are located exactly regardless).
+
+        Warns
+        -----
+        TemperatureLimitWarning
+            When a section exceeds ``max_temperature``.
+        """
+        if model not in MODELS:
+            raise PremoError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+        if not duration > 0:
+            raise PremoError(f"duration must be positive, got {duration}")
+        drive = self.model.drive
+        t_on, t_off = drive.duty * drive.period, (1 - drive.duty) * drive.period
+        net = self.network
+        theta = (np.zeros(net.size) if start == "ambient"
+                 else net.periodic_starts(drive.period, drive.duty)[0])
+        states = [WalkState(), WalkState()]
+        times, temps, lasers = [], [], []
+        dimple: list[list[FloatArray]] = [[], []]
+        foot: list[list[FloatArray]] = [[], []]
+        events: list[tuple[float, str, str]] = []
+        t0, phase = 0.0, 0
+        while t0 < duration * (1 - 1e-12):
+            u = 1.0 if phase % 2 == 0 else 0.0
+            length = min(t_on if u else t_off, duration - t0)
+            ts = np.linspace(0.0, length, samples_per_phase, endpoint=False)
+            if t0 + length >= duration * (1 - 1e-12):
+                ts = np.linspace(0.0, length, samples_per_phase + 1)
+            temps.append(self.model.ambient + net.propagate(theta, ts, u))
+            times.append(t0 + ts)
+            lasers.append(np.full(ts.size, u))
+            for k, (walker, state, j) in enumerate(zip(self.walkers, states,
+                                                       self.beam_indices, strict=True)):
+                rise, rate = _beam_functions(net, theta, u, j)
+                if model == "quasi-static":
+                    trace = walk_quasi_static(walker, state, rise, rate, length, t0, ts)
+                else:
+                    trace = walk_dynamic(walker, state, rise, length, t0, ts)
+                dimple[k].append(trace.dimple)
+                foot[k].append(trace.foot)
+                events.extend((t, SIDE_NAMES[k], what) for t, what in trace.events)
+            theta = net.propagate(theta, length, u)
+            t0 += length
+            phase += 1
+        t_all = np.concatenate(times)
+        temp_all = np.concatenate(temps)
+        _check_temperature(self.model, float(temp_all.max()))
+        d_all = np.stack([np.concatenate(d) for d in dimple], axis=1)
+        f_all = np.stack([np.concatenate(f) for f in foot], axis=1)
+        rises = temp_all[:, list(self.beam_indices)] - self.model.ambient
+        defl = np.stack([w.chevron.deflection(rises[:, k])
+                         for k, w in enumerate(self.walkers)], axis=1)
+        forces = np.stack([w.chevron.force(rises[:, k], f_all[:, k] - d_all[:, k])
+                           for k, w in enumerate(self.walkers)], axis=1)
+        beta = np.where(forces.mean(axis=1) > 0, self.model.tilt_contracted,
+                        self.model.tilt_rest)
+        lever = self.model.leg_length + 0.5 * self.model.shuttle_width
+        torque = (forces[:, 0] - forces[:, 1]) * np.cos(beta) * lever
+        events.sort(key=lambda e: e[0])
+        return Simulation(
+            times=t_all, temperatures=temp_all,
+            section_names=tuple(s.name for s in self.model.sections),
+            deflections=defl, forces=forces, torque=torque, dimple=d_all, foot=f_all,
+            pose=pose_from_tracks(0.5 * (d_all + f_all), self.model.track),
+            laser=np.concatenate(lasers), events=events)
+
+    # ------------------------------------------------------------------ steady state
+    def steady_velocity(self, model: str = "quasi-static", cycles: int = 3,
+                        check_temperature: bool = True) -> tuple[float, float]:
+        """Mean forward velocity (m/s) and angular velocity (rad/s) in periodic steady state.
+
+        Starts from the exact periodic thermal state; the mechanical state forgets its
+        initial value after one slip each way, so the last of ``cycles`` periods is returned.
+        """
+        sides = self.side_velocities(model, cycles, check_temperature)
+        return differential_drive(sides[0], sides[1], self.model.track)
+
+    def side_velocities(self, model: str = "quasi-static", cycles: int = 3,
+                        check_temperature: bool = True) -> tuple[float, float]:
+        """Mean advance speed (m/s) of the left and right walkers in periodic steady state."""
+        drive = self.model.drive
+        net = self.network
+        theta0 = net.periodic_starts(drive.period, drive.duty)[0]
+        t_on, t_off = drive.duty * drive.period, (1 - drive.duty) * drive.period
+        if check_temperature:
+            peak = _periodic_peak(net, theta0, t_on)
+            _check_temperature(self.model, self.model.ambient + peak)
+        out = []
+        for walker, j in zip(self.walkers, self.beam_indices, strict=True):
+            state = WalkState()
+            theta = theta0
+            marks = []
+            for _ in range(cycles):
+                marks.append(0.5 * (state.dimple + state.foot))
+                for u, length in ((1.0, t_on), (0.0, t_off)):
+                    rise, rate = _beam_functions(net, theta, u, j)
+                    if model == "quasi-static":
+                        walk_quasi_static(walker, state, rise, rate, length)
+                    else:
+                        walk_dynamic(walker, state, rise, length)
+                    theta = net.propagate(theta, length, u)
+            marks.append(0.5 * (state.dimple + state.foot))
+            out.append((marks[-1] - marks[-2]) / drive.period)
+        return out[0], out[1]
+
+
+def _beam_functions(net: ThermalNetwork, theta0: FloatArray, u: float, j: int
+                    ) -> tuple[Callable[[FloatArray], FloatArray],
+                               Callable[[FloatArray], FloatArray]]:
+    # exact rise and rate of one node within a phase, through the modal solution
+    z0 = net.modal_from_rise(theta0)
+    zeq = net.modal_equilibrium(u)
+    lam = net.rates
+    row = net._modes[j] / math.sqrt(net.capacities[j])
+    amp = row * (z0 - zeq)
+    base = float(row @ zeq)
+
+    def rise(ts: FloatArray) -> FloatArray:
+        return base + np.exp(-np.multiply.outer(np.asarray(ts, dtype=float), lam)) @ amp
+
+    def rate(ts: FloatArray) -> FloatArray:
+        return np.exp(-np.multiply.outer(np.asarray(ts, dtype=float), lam)) @ (-lam * amp)
+
+    return rise, rate
+
+
+def _periodic_peak(net: ThermalNetwork, theta0: FloatArray, t_on: float) -> float:
+    ts = np.linspace(0.0, t_on, 9)
+    return float(net.propagate(theta0, ts, 1.0).max())
+
+
+def _check_temperature(model: AgentModel, peak: float) -> None:
+    if peak > model.max_temperature:
+        warnings.warn(
+            f"{model.source}: peak temperature {peak:.0f} K exceeds max_temperature "
+            f"{model.max_temperature:.0f} K", TemperatureLimitWarning, stacklevel=3)
+
+
+def differential_drive(v_left: float, v_right: float, track: float) -> tuple[float, float]:
+    """Forward (m/s) and angular (rad/s, CCW positive) velocity from the two sides' speeds."""
+    return 0.5 * (v_left + v_right), (v_right - v_left) / track
+
+
+def pose_from_tracks(tracks: ArrayLike, track: float) -> FloatArray:
+    """Planar pose from the cumulative advance of the left and right sides.
+
+    Parameters
+    ----------
+    tracks : array_like, shape (m, 2)
+        Advance (m) of the left and right sides, starting at the pose origin.
+    track : float
+        Distance between the sides, m.
+
+    Returns
+    -------
+    ndarray, shape (m, 3)
+        ``x, y`` (m) and heading (rad); each sample-to-sample step is integrated exactly
+        as a circular arc.
+    """
+    c = np.asarray(tracks, dtype=float)
+    c = c - c[0]
+    heading = (c[:, 1] - c[:, 0]) / track
+    advance = 0.5 * (c[:, 0] + c[:, 1])
+    ds = np.diff(advance)
+    dpsi = np.diff(heading)
+    mid = heading[:-1] + 0.5 * dpsi
+    chord = ds * np.sinc(dpsi / (2 * np.pi))  # np.sinc(x) = sin(pi x)/(pi x)
+    x = np.concatenate([[0.0], np.cumsum(chord * np.cos(mid))])
+    y = np.concatenate([[0.0], np.cumsum(chord * np.sin(mid))])
+    return np.stack([x, y, heading], axis=1)
+
+
+# ---------------------------------------------------------------------- sweeps
+PARAMS = {"frequency": "Hz", "duty": "", "irradiance": "W/m^2"}
+
+
+@dataclass
+class Sweep:
+    """Steady-state velocities over one drive parameter (SI)."""
+
+    param: str
+    values: FloatArray
+    forward_velocity: FloatArray
+    angular_velocity: FloatArray
+    side_velocities: FloatArray  # shape (m, 2)
+
+    @property
+    def unit(self) -> str:
+        """Unit of :attr:`values`."""
+        return PARAMS[self.param]
+
+
+def drive_with(agent: Agent, param: str, value: float) -> Agent:
+    """The agent with one drive parameter set (SI)."""
+    if param not in PARAMS:
+        raise PremoError(f"sweep parameter must be one of {', '.join(PARAMS)}, got {param!r}")
+    return agent.with_drive(**{param: float(value)})
+
+
+def sweep(agent: Agent, param: str, values: Sequence[float] | FloatArray,
+          model: str = "quasi-static",
+          progress: Callable[[int], None] | None = None) -> Sweep:
+    """Periodic-steady-state velocities for each value of ``param``.
+
+    ``progress`` (if given) is called with 1 after each point (for a progress bar). The
+    temperature-limit warning is raised at most once per sweep.
+    """
+    vals = np.asarray(values, dtype=float)
+    sides = np.empty((vals.size, 2))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", TemperatureLimitWarning)
+        for i, val in enumerate(vals):
+            sides[i] = drive_with(agent, param, val).side_velocities(model)
+            if progress is not None:
+                progress(1)
+    hot = [w for w in caught if issubclass(w.category, TemperatureLimitWarning)]
+    for w in caught:
+        if not issubclass(w.category, TemperatureLimitWarning):
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    if hot:
+        warnings.warn(f"{hot[-1].message} (at {len(hot)} of {vals.size} sweep points)",
+                      TemperatureLimitWarning, stacklevel=2)
+    fwd = 0.5 * sides.sum(axis=1)
+    ang = (sides[:, 1] - sides[:, 0]) / agent.model.track
+    return Sweep(param, vals, fwd, ang, sides)
+
+
+def peak_frequency(agent: Agent, low: float = 100.0, high: float = 5000.0,
+                   num: int = 50) -> float:
+    """Frequency (Hz) of the largest forward velocity: a grid bracket refined by Brent."""
+    freqs = np.geomspace(low, high, num)
+    fwd = sweep(agent, "frequency", freqs).forward_velocity
+    i = int(np.argmax(fwd))
+    if i in (0, num - 1):
+        raise PremoError(f"the forward velocity has no interior peak in [{low}, {high}] Hz")
+    res = minimize_scalar(
+        lambda lf: -drive_with(agent, "frequency", math.exp(lf)).steady_velocity()[0],
+        bounds=(math.log(freqs[i - 1]), math.log(freqs[i + 1])), method="bounded",
+        options={"xatol": 1e-5})
+    return float(math.exp(res.x))
+
+
+def crossover_frequency(agent: Agent, low: float = 200.0, high: float = 5000.0,
+                        num: int = 40) -> float:
+    """Frequency (Hz) where the angular velocity changes sign, found with Brent's method.
+
+    A coarse grid brackets the first sign change; :func:`scipy.optimize.brentq` then finds the
+    root of ``omega(f)`` to 1e-6 relative. Raises :class:`PremoError` when there is none.
+    """
+    freqs = np.geomspace(low, high, num)
+    ang = sweep(agent, "frequency", freqs).angular_velocity
+    for i in range(num - 1):
+        if ang[i] == 0.0 and ang[i + 1] == 0.0:
+            continue
+        if ang[i] * ang[i + 1] < 0:
+            return float(brentq(
+                lambda f: drive_with(agent, "frequency", f).steady_velocity()[1],
+                freqs[i], freqs[i + 1], rtol=1e-6))
+    raise PremoError(f"the angular velocity does not change sign in [{low}, {high}] Hz "
+                     "(a symmetric design never turns)")
+
+
+@dataclass
+class Trajectory:
+    """Steady-state planar path at one drive frequency: ``poses`` shape (m, 3) (m, m, rad)."""
+
+    frequency: float
+    forward_velocity: float
+    angular_velocity: float
+    times: FloatArray
+    poses: FloatArray
+
+
+def trajectories(agent: Agent, frequencies: Sequence[float], duration: float,
+                 num: int = 200) -> list[Trajectory]:
+    """Paths on the plane in periodic steady state for each drive frequency (fig. 7.36).
+
+    With constant mean forward and angular velocities ``v, w`` the path is the circular arc
+    ``x = v/w sin(w t), y = v/w (1 - cos(w t))`` (a straight line when ``w = 0``).
+    """
+    out = []
+    ts = np.linspace(0.0, duration, num)
+    for f in frequencies:
+        v, w = drive_with(agent, "frequency", f).steady_velocity()
+        psi = w * ts
+        arc = v * ts * np.sinc(psi / (2 * np.pi))
+        poses = np.stack([arc * np.cos(psi / 2), arc * np.sin(psi / 2), psi], axis=1)
+        out.append(Trajectory(float(f), v, w, ts, poses))
+    return out
