@@ -9,4 +9,6 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
-__all__ = ["__version__"]
+from premo.kinematics.chain import Chain, load_model
+
+__all__ = ["Chain", "__version__", "load_model"]

@@ -1,0 +1,1 @@
+"""Precision analysis: guaranteed bounds, Monte Carlo verification, sensitivity."""

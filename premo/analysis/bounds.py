@@ -1,0 +1,336 @@
+"""Guaranteed bounds on the end-effector pose: natural extension, mean-value form, refinement.
+
+Every method returns enclosures; where two are computed their intersection is returned
+(the intersection of two enclosures of a set is an enclosure of it).
+
+- ``natural``: the chain's code run on the parameter box (thesis eq. 4.34, "method 1": the
+  Rodrigues closed forms).
+- ``mean-value``: the first-order centred form ``f(c) + J(X) (X - c)`` with an interval
+  Jacobian from forward-mode duals (:mod:`premo.analysis.dual`), intersected with the
+  natural extension. Its overestimation shrinks quadratically with the tolerances, where the
+  natural extension's shrinks only linearly.
+- subdivision (thesis eqs. 3.13-3.14): chosen parameters split into ``k`` parts each, all
+  sub-boxes evaluated in one batch, the hull taken.
+- ``adaptive``: mean-value form on sub-boxes, splitting the sub-box parameter that
+  contributes most to the bound width, until the volume stops shrinking or the time budget
+  is spent. ``auto`` is ``adaptive`` with a budget of 10 ms per configuration.
+
+Outputs per configuration: the 4x4 interval transform, the position box (the tighter of the
+tool-to-base point propagation and the transform's translation, intersected), and the
+orientation error, the rotation vector (axis times angle, rad, space frame) of
+``R_actual R_nominal^T``.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from premo.analysis.dual import dual_ctx, seed
+from premo.errors import PremoError
+from premo.interval import Interval, concatenate, sets
+from premo.interval import arithmetic as ar
+from premo.interval import elementary as el
+from premo.interval.ctx import fp, iv
+from premo.kinematics.chain import Chain
+
+METHODS = ("auto", "natural", "rodrigues", "mean-value", "adaptive", "expm")
+N_OUT = 19  # R (9), t (3), p (3), skew of R Rnom^T (3), trace of R Rnom^T (1)
+
+
+@dataclass(frozen=True)
+class Bounds:
+    """Guaranteed bounds for a batch of configurations.
+
+    Attributes
+    ----------
+    method : str
+    configs : ndarray, shape (N, n_joints)
+        Model units.
+    transform : Interval, shape (N, 4, 4)
+        Contains every reachable end-effector transform (model length unit).
+    position : Interval, shape (N, 3)
+        Contains every reachable end-effector point.
+    orientation_error : Interval, shape (N, 3)
+        Contains the rotation vector (rad) of ``R R_nominal^T`` for every reachable ``R``.
+    nominal : ndarray, shape (N, 4, 4)
+        Transforms at the nominal parameters.
+    seconds : float
+        Time spent.
+    """
+
+    method: str
+    configs: npt.NDArray[np.float64]
+    transform: Interval
+    position: Interval
+    orientation_error: Interval
+    nominal: npt.NDArray[np.float64]
+    seconds: float
+
+    @property
+    def volume(self) -> npt.NDArray[np.float64]:
+        """Position-box volume (the thesis's volumetric error), model length unit cubed."""
+        return sets.volume(self.position)
+
+
+# ----------------------------------------------------------------------------- outputs
+def _outputs(
+    chain: Chain, ctx: Any, P: Any, Q: Any, rnom: npt.NDArray[np.float64], method: str = "rodrigues"
+) -> list[Any]:
+    """The 19 output entries of the chain for parameters P and configs Q."""
+    rot, t = chain.pose(ctx, P, Q, method=method)
+    p = chain.position(ctx, P, Q)
+    # D = R Rnom^T; its skew part is sin(angle) * axis, its trace 1 + 2 cos(angle)
+    d = [
+        [
+            rot[i][0] * rnom[..., j, 0] + rot[i][1] * rnom[..., j, 1] + rot[i][2] * rnom[..., j, 2]
+            for j in range(3)
+        ]
+        for i in range(3)
+    ]
+    skew = [(d[2][1] - d[1][2]) * 0.5, (d[0][2] - d[2][0]) * 0.5, (d[1][0] - d[0][1]) * 0.5]
+    trace = d[0][0] + d[1][1] + d[2][2]
+    return [*(rot[i][j] for i in range(3) for j in range(3)), *t, *p, *skew, trace]
+
+
+def _as_iv(x: Any, shape: tuple[int, ...]) -> Interval:
+    v = x if isinstance(x, Interval) else Interval(np.asarray(x, float), np.asarray(x, float))
+    return v if v.shape == shape else v.broadcast_to(shape)
+
+
+def _natural(
+    chain: Chain, P: Interval, Q: Any, rnom: Any, shape: tuple[int, ...], method: str = "rodrigues"
+) -> list[Interval]:
+    return [_as_iv(o, shape) for o in _outputs(chain, iv, P, Q, rnom, method)]
+
+
+def _mean_value(
+    chain: Chain, P: Interval, Q: Any, rnom: Any, shape: tuple[int, ...]
+) -> tuple[list[Interval], list[Interval | None]]:
+    """Mean-value form of every output; also the Jacobian enclosures (m, ...) per output."""
+    free = [i for i in range(chain.n_parameters) if np.any(P.hi[..., i] > P.lo[..., i])]
+    c = sets.mid(P)
+    centre = Interval(c, c.copy())
+    fc = [_as_iv(o, shape) for o in _outputs(chain, iv, centre, Q, rnom)]
+    if not free:
+        return fc, [None] * len(fc)
+    # the gradient axis leads, so every dual must carry the full batch shape for numpy's
+    # trailing-axis broadcasting to line the batch axes up
+    full = P.broadcast_to((*shape, P.shape[-1]))
+    duals = _outputs(chain, dual_ctx, seed(full, free), Q, rnom)
+    delta = ar.sub(P[..., free], centre[..., free])  # (..., m)
+    delta_m = delta.transpose(*([delta.ndim - 1] + list(range(delta.ndim - 1))))  # (m, ...)
+    out: list[Interval] = []
+    jac: list[Interval | None] = []
+    m = len(free)
+    for f0, d in zip(fc, duals, strict=True):
+        dx = getattr(d, "dx", None)
+        if dx is None:
+            out.append(f0)
+            jac.append(None)
+            continue
+        dx = dx.broadcast_to((m, *shape)) if dx.shape != (m, *shape) else dx
+        dm = delta_m.reshape(delta_m.shape + (1,) * (dx.ndim - delta_m.ndim))
+        term = ar.sum(ar.mul(dx, dm), axis=0)
+        out.append(ar.add(f0, term))
+        jac.append(dx)
+    return out, jac
+
+
+def _intersect(a: list[Interval], b: list[Interval]) -> list[Interval]:
+    return [sets.intersection(x, y) for x, y in zip(a, b, strict=True)]
+
+
+# ----------------------------------------------------------------------------- assembly
+def _rotation_vector(skew: Interval, trace: Interval) -> Interval:
+    """Enclosure of the rotation vector from enclosures of ``sin(a) u`` and ``1 + 2 cos a``.
+
+    Valid where ``trace > 1`` (angle below pi/2): then ``a = asin(|s|)`` and the rotation
+    vector is ``s * asin(|s|)/|s|``, a factor in ``[1, asin(n)/n]`` for ``|s| <= n``.
+    Elsewhere the safe enclosure ``[-pi, pi]`` is returned.
+    """
+    n2 = ar.sum(ar.sqr(skew), axis=-1)
+    n_up = ar.sqrt(n2).hi
+    ok = (trace.lo > 1.0) & (n_up < 1.0)
+    safe_n = np.where(ok & (n_up > 0), n_up, 0.5)
+    factor = ar.div(el.asin(Interval(safe_n, safe_n)), Interval(safe_n, safe_n)).hi
+    factor = np.where(ok & (n_up > 0), factor, 1.0)
+    rv = ar.mul(skew, Interval(np.ones_like(factor)[..., None], factor[..., None]))
+    lo = np.where(ok[..., None], rv.lo, -np.pi * 1.0000001)
+    hi = np.where(ok[..., None], rv.hi, np.pi * 1.0000001)
+    return Interval(lo, hi)
+
+
+def _assemble(outs: list[Interval]) -> tuple[Interval, Interval, Interval]:
+    rot = [outs[3 * i : 3 * i + 3] for i in range(3)]
+    t, p, skew, trace = outs[9:12], outs[12:15], outs[15:18], outs[18]
+    shape = outs[0].shape
+    zero = Interval(np.zeros(shape), np.zeros(shape))
+    one = Interval(np.ones(shape), np.ones(shape))
+    rows = [iv.stack([*rot[i], t[i]], axis=-1) for i in range(3)]
+    rows.append(iv.stack([zero, zero, zero, one], axis=-1))
+    transform = iv.stack(rows, axis=-2)
+    position = sets.intersection(iv.stack(p, axis=-1), iv.stack(t, axis=-1))
+    orient = _rotation_vector(iv.stack(skew, axis=-1), trace)
+    return transform, position, orient
+
+
+def _hull_axis(outs: list[Interval], axis: int) -> list[Interval]:
+    return [sets.hull(o, axis=axis) for o in outs]
+
+
+# ----------------------------------------------------------------------------- front end
+def subdivided_box(chain: Chain, box: Interval, splits: Mapping[int, int]) -> Interval:
+    """All sub-boxes of ``box`` (n,) with parameter ``i`` split in ``splits[i]`` parts.
+
+    Returns an Interval of shape (K, n), K the product of the part counts.
+    """
+    parts_lo, parts_hi = [], []
+    idx = sorted(splits)
+    for i in idx:
+        k = splits[i]
+        pts = np.linspace(box.lo[i], box.hi[i], k + 1)
+        pts[0], pts[-1] = box.lo[i], box.hi[i]
+        parts_lo.append(pts[:-1])
+        parts_hi.append(pts[1:])
+    combos = list(itertools.product(*[range(splits[i]) for i in idx]))
+    lo = np.repeat(box.lo[None, :], len(combos), axis=0)
+    hi = np.repeat(box.hi[None, :], len(combos), axis=0)
+    for row, combo in enumerate(combos):
+        for col, (i, c) in enumerate(zip(idx, combo, strict=True)):
+            lo[row, i] = parts_lo[col][c]
+            hi[row, i] = parts_hi[col][c]
+    return Interval(lo, hi)
+
+
+def _resolve_splits(chain: Chain, subdivide: Mapping[str, int] | None) -> dict[int, int]:
+    splits: dict[int, int] = {}
+    for name, k in (subdivide or {}).items():
+        if int(k) < 1:
+            raise PremoError(f"subdivision of {name!r} needs k >= 1 parts, got {k}")
+        for i in chain.select([name]):
+            if chain.hi[i] > chain.lo[i]:
+                splits[i] = int(k)
+    return splits
+
+
+def _nominal_rotations(chain: Chain, Q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    rot, _ = chain.pose(fp, chain.nominal_parameters, Q)
+    return np.stack([np.stack(np.broadcast_arrays(*row), axis=-1) for row in rot], axis=-2)
+
+
+def evaluate(
+    chain: Chain, boxes: Interval, Q: npt.NDArray[np.float64], method: str
+) -> list[Interval]:
+    """Output enclosures for parameter boxes (K, n) at configurations Q (N, nj): (N, K)."""
+    rnom = _nominal_rotations(chain, Q)[:, None]  # (N, 1, 3, 3)
+    Qb = Q[:, None, :]
+    shape = (Q.shape[0], boxes.shape[0])
+    if method in ("natural", "rodrigues"):
+        return _natural(chain, boxes, Qb, rnom, shape)
+    if method == "expm":
+        return _natural(chain, boxes, Qb, rnom, shape, method="expm")
+    if method == "mean-value":
+        nat = _natural(chain, boxes, Qb, rnom, shape)
+        mv, _ = _mean_value(chain, boxes, Qb, rnom, shape)
+        return _intersect(nat, mv)
+    raise PremoError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+
+
+def _widths(outs: list[Interval]) -> npt.NDArray[np.float64]:
+    """Per-configuration size of a result: position and orientation widths, (N, 6)."""
+    w = np.stack([sets.wid(o) for o in outs[12:18]], axis=-1)
+    return np.where(np.isfinite(w), w, 0.0)
+
+
+def adaptive(
+    chain: Chain, Q: npt.NDArray[np.float64], box: Interval, budget: float, max_boxes: int = 256
+) -> list[Interval]:
+    """Adaptive refinement of the mean-value form for configurations Q (N, nj).
+
+    Every round evaluates all sub-boxes for all configurations in one batch, then bisects
+    every sub-box along the parameter whose Jacobian term ``|J_j| w_j`` contributes most
+    to the position and orientation widths (summed over configurations). It stops when a
+    round shrinks the total width by less than 1 %, when ``budget`` seconds have passed, or
+    at ``max_boxes`` sub-boxes. Returns the 19 hull outputs, shape (N,).
+    """
+    t0 = time.perf_counter()
+    boxes = box.reshape(1, -1)
+    rnom = _nominal_rotations(chain, Q)[:, None]
+    Qb = Q[:, None, :]
+    best: list[Interval] | None = None
+    best_size = np.inf
+    while True:
+        shape = (Q.shape[0], boxes.shape[0])
+        nat = _natural(chain, boxes, Qb, rnom, shape)
+        mv, jac = _mean_value(chain, boxes, Qb, rnom, shape)
+        outs = _hull_axis(_intersect(nat, mv), axis=1)
+        outs = outs if best is None else _intersect(outs, best)
+        w = _widths(outs)
+        ref = w if best is None else ref  # noqa: F821 - set on the first round
+        size = float(np.sum(w / np.where(ref > 0, ref, 1.0)))
+        improved = size < best_size * 0.99
+        best, best_size = outs, min(size, best_size)
+        if not improved or time.perf_counter() - t0 > budget or 2 * boxes.shape[0] > max_boxes:
+            return best
+        free = [i for i in range(chain.n_parameters) if np.any(boxes.hi[:, i] > boxes.lo[:, i])]
+        if not free:
+            return best
+        widths = sets.wid(boxes[:, free])  # (K, m)
+        score = np.zeros((boxes.shape[0], len(free)))
+        scale = np.where(ref > 0, ref, 1.0)  # (N, 6)
+        for col, dx in enumerate(jac[12:18]):
+            if dx is not None:
+                # dx: (m, N, K) -> contribution per sub-box and parameter, summed over N
+                contrib = np.sum(ar.mag(dx) / scale[None, :, col, None], axis=1)  # (m, K)
+                score += contrib.T * widths
+        pick = np.asarray(free)[np.argmax(score, axis=1)]
+        left, right = sets.bisect(boxes, pick)
+        boxes = concatenate([left, right], axis=0)
+
+
+def bounds(
+    chain: Chain,
+    configs: npt.ArrayLike | None = None,
+    method: str = "auto",
+    subdivide: Mapping[str, int] | None = None,
+    budget: float = 0.01,
+) -> Bounds:
+    """Guaranteed pose bounds (see the module docstring).
+
+    Parameters
+    ----------
+    chain : Chain
+    configs : array_like, shape (N, n_joints), optional
+        Model units; the model's listed configurations by default.
+    method : {"auto", "natural", "rodrigues", "mean-value", "adaptive", "expm"}
+        ``natural`` and ``rodrigues`` are the same (thesis method 1); ``expm`` uses the
+        interval matrix exponential for revolute and helical joints (thesis method 2).
+    subdivide : mapping of parameter name (or prefix) to part count, optional
+        Uniform subdivision, applied before the method (thesis eq. 3.13).
+    budget : float
+        Seconds per configuration for ``auto`` / ``adaptive``.
+    """
+    if method not in METHODS:
+        raise PremoError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    t0 = time.perf_counter()
+    Q = chain.configs_internal(configs)
+    cfg_model = chain.model.config_from_internal(Q)
+    splits = _resolve_splits(chain, subdivide)
+    box = chain.parameter_box()
+    boxes = subdivided_box(chain, box, splits) if splits else box.reshape(1, -1)
+    if method in ("auto", "adaptive") and boxes.shape[0] == 1:
+        outs = adaptive(chain, Q, box, budget * Q.shape[0])
+    elif method in ("auto", "adaptive"):
+        outs = _hull_axis(evaluate(chain, boxes, Q, "mean-value"), axis=1)
+    else:
+        outs = _hull_axis(evaluate(chain, boxes, Q, method), axis=1)
+    transform, position, orient = _assemble(outs)
+    nominal = chain.forward(cfg_model)
+    return Bounds(method, cfg_model, transform, position, orient, nominal, time.perf_counter() - t0)

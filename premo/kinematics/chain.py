@@ -1,0 +1,322 @@
+"""The kinematic chain: forward kinematics on floats and guaranteed bounds on intervals.
+
+A :class:`Chain` flattens every uncertain quantity of a :class:`~premo.kinematics.model.Model`
+into one parameter vector ``P`` (joint axes, axis points, pitches, joint-value deviations,
+tool point, fixture plays), internal units: model length unit, rad, and dimensionless
+direction components. The product of exponentials (thesis eq. 4.33)
+
+    g = F_base * T_1(P, q_1) * F_after1 * ... * T_n(P, q_n) * F_tool * g0(P)
+
+is written once (:meth:`Chain.pose`, :meth:`Chain.position`) against an arithmetic context;
+with floats it gives nominal poses and Monte Carlo samples, with intervals (thesis eq. 4.34)
+an enclosure of every pose reachable for ``P`` in its box.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from premo.interval import Interval
+from premo.interval.ctx import fp, iv
+from premo.kinematics import joints as J
+from premo.kinematics.model import Model
+
+Mat = J.Mat
+Vec = J.Vec
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One scalar uncertain parameter of a chain.
+
+    Attributes
+    ----------
+    name : str
+        ``"<element>.<field>[.<component>]"``, e.g. ``"theta.axis.x"``, ``"x.value"``.
+    element : str
+        The joint, ``"tool"`` or the fixture it belongs to.
+    kind : str
+        ``"direction"``, ``"length"``, ``"angle"`` or ``"pitch"`` (length per rad).
+    lo, hi : float
+        The box, internal units (rad for angles; joint values are deviations from the
+        commanded configuration).
+    """
+
+    name: str
+    element: str
+    kind: str
+    lo: float
+    hi: float
+
+    @property
+    def nominal(self) -> float:
+        """Midpoint."""
+        return 0.5 * self.lo + 0.5 * self.hi
+
+
+class Chain:
+    """A serial chain of uncertain joints (see the module docstring).
+
+    Parameters
+    ----------
+    model : Model
+        A validated model (:func:`premo.load_model`).
+    """
+
+    def __init__(self, model: Model) -> None:
+        self.model = model
+        params: list[Parameter] = []
+        self._joint_index: list[dict[str, Any]] = []
+
+        def add_vec(element: str, field: str, kind: str, lo: Any, hi: Any) -> list[int]:
+            out = []
+            for i, c in enumerate("xyz"):
+                out.append(len(params))
+                params.append(
+                    Parameter(f"{element}.{field}.{c}", element, kind, float(lo[i]), float(hi[i]))
+                )
+            return out
+
+        def add_scalar(element: str, field: str, kind: str, lo: float, hi: float) -> int:
+            params.append(Parameter(f"{element}.{field}", element, kind, float(lo), float(hi)))
+            return len(params) - 1
+
+        for j in model.joints:
+            entry: dict[str, Any] = {"spec": j}
+            entry["axis"] = add_vec(j.name, "axis", "direction", j.axis.lo, j.axis.hi)
+            if j.type != "prismatic":
+                entry["point"] = add_vec(j.name, "point", "length", j.point.lo, j.point.hi)
+            if j.type == "helical":
+                entry["pitch"] = add_scalar(j.name, "pitch", "pitch", j.pitch.lo, j.pitch.hi)
+            kind = "angle" if j.type != "prismatic" else "length"
+            entry["value"] = add_scalar(
+                j.name, "value", kind, j.value_offset - j.value_tol, j.value_offset + j.value_tol
+            )
+            self._joint_index.append(entry)
+        self._tool = add_vec("tool", "point", "length", model.tool.point.lo, model.tool.point.hi)
+        self._fixtures: list[dict[str, Any]] = []
+        for f in model.fixtures:
+            self._fixtures.append(
+                {
+                    "spec": f,
+                    "dx": add_scalar(f.name, "d.x", "length", -f.d_max, f.d_max),
+                    "dy": add_scalar(f.name, "d.y", "length", -f.d_max, f.d_max),
+                    "phi": add_scalar(f.name, "theta", "angle", -f.theta_max, f.theta_max),
+                }
+            )
+        self.parameters: tuple[Parameter, ...] = tuple(params)
+        self.lo = np.array([p.lo for p in params])
+        self.hi = np.array([p.hi for p in params])
+        self.names: tuple[str, ...] = tuple(p.name for p in params)
+
+    # ------------------------------------------------------------------ basics
+    @property
+    def n_joints(self) -> int:
+        """Number of joints."""
+        return self.model.n_joints
+
+    @property
+    def n_parameters(self) -> int:
+        """Length of the parameter vector."""
+        return len(self.parameters)
+
+    @property
+    def nominal_parameters(self) -> npt.NDArray[np.float64]:
+        """Midpoints of the parameter box, shape (n_parameters,)."""
+        return 0.5 * self.lo + 0.5 * self.hi
+
+    def parameter_box(self) -> Interval:
+        """The parameter box as an interval vector, shape (n_parameters,)."""
+        return Interval(self.lo.copy(), self.hi.copy())
+
+    def select(self, patterns: Sequence[str]) -> list[int]:
+        """Indices of the parameters named by ``patterns``.
+
+        A pattern matches a parameter name exactly or as a dotted prefix
+        (``"theta"`` selects every parameter of joint ``theta``; ``"theta.axis"`` its axis).
+
+        Raises
+        ------
+        premo.errors.PremoError
+            If a pattern matches no parameter.
+        """
+        from premo.errors import PremoError
+
+        out: list[int] = []
+        for pat in patterns:
+            hits = [i for i, n in enumerate(self.names) if n == pat or n.startswith(pat + ".")]
+            if not hits:
+                raise PremoError(
+                    f"unknown parameter {pat!r}; parameters are: {', '.join(self.names)}"
+                )
+            out.extend(h for h in hits if h not in out)
+        return out
+
+    def configs_internal(self, configs: npt.ArrayLike | None) -> npt.NDArray[np.float64]:
+        """Configurations (model units, (N, n_joints)) to internal units; the model's own
+        ``configs`` (or the zero configuration) when ``None``."""
+        if configs is None:
+            configs = self.model.configs if len(self.model.configs) else np.zeros(self.n_joints)
+        return self.model.config_to_internal(configs)
+
+    # ------------------------------------------------------------------ the chain, once
+    def _elements(self, ctx: Any, P: Any, Q: Any) -> list[tuple[str, Any]]:
+        """The chain's transforms in order, base to tool, as closures on ``ctx``."""
+        fixtures_at: dict[str, list[dict[str, Any]]] = {}
+        for f in self._fixtures:
+            fixtures_at.setdefault(f["spec"].at, []).append(f)
+        seq: list[tuple[str, Any]] = [("fixture", f) for f in fixtures_at.get("base", [])]
+        for k, entry in enumerate(self._joint_index):
+            seq.append(("joint", (k, entry)))
+            name = entry["spec"].name
+            seq.extend(("fixture", f) for f in fixtures_at.get(f"after:{name}", []))
+        seq.extend(("fixture", f) for f in fixtures_at.get("tool", []))
+        return seq
+
+    @staticmethod
+    def _vec(P: Any, idx: list[int]) -> Vec:
+        return [P[..., i] for i in idx]
+
+    def _joint_parts(
+        self, ctx: Any, P: Any, Q: Any, k: int, entry: dict[str, Any]
+    ) -> tuple[str, Vec, Vec | None, Any, Any]:
+        spec = entry["spec"]
+        w = ctx.normalize(ctx.stack(self._vec(P, entry["axis"]), axis=-1))
+        wv = [w[..., 0], w[..., 1], w[..., 2]]
+        theta = Q[..., k] + P[..., entry["value"]]
+        q = self._vec(P, entry["point"]) if "point" in entry else None
+        pitch = P[..., entry["pitch"]] if "pitch" in entry else None
+        return spec.type, wv, q, theta, pitch
+
+    def _element_transform(
+        self, ctx: Any, P: Any, Q: Any, kind: str, item: Any, method: str = "rodrigues"
+    ) -> tuple[Mat, Vec]:
+        if kind == "fixture":
+            c = [float(x) for x in item["spec"].center]
+            return J.fixture(ctx, P[..., item["dx"]], P[..., item["dy"]], P[..., item["phi"]], c)
+        k, entry = item
+        jtype, w, q, theta, pitch = self._joint_parts(ctx, P, Q, k, entry)
+        if jtype == "prismatic":
+            return J.prismatic(w, theta)
+        assert q is not None
+        if method == "expm":
+            return J.screw_expm(ctx, w, q, theta, pitch)
+        return J.revolute(ctx, w, q, theta, pitch)
+
+    def pose(self, ctx: Any, P: Any, Q: Any, method: str = "rodrigues") -> tuple[Mat, Vec]:
+        """End-effector pose ``(R, t)`` as entries, for parameters ``P`` and configs ``Q``.
+
+        Parameters
+        ----------
+        ctx : :data:`premo.interval.ctx.fp` or :data:`~premo.interval.ctx.iv`
+        P : array or Interval, shape (..., n_parameters)
+        Q : array or Interval, shape (..., n_joints)
+            Internal units; ``P`` and ``Q`` broadcast against each other.
+        method : {"rodrigues", "expm"}
+            Revolute and helical joints by the closed form (thesis eq. 4.23, method 1) or by
+            the matrix exponential of the twist (eq. 4.31, method 2).
+        """
+        g: tuple[Mat, Vec] | None = None
+        for kind, item in self._elements(ctx, P, Q):
+            t = self._element_transform(ctx, P, Q, kind, item, method)
+            g = t if g is None else J.compose(g, t)
+        tool_rot = [[float(x) for x in row] for row in self.model.tool.rotation]
+        g0 = (tool_rot, self._vec(P, self._tool))
+        return g0 if g is None else J.compose(g, g0)
+
+    def position(self, ctx: Any, P: Any, Q: Any) -> Vec:
+        """End-effector point, propagated tool to base (tighter on intervals than
+        ``pose``'s translation; the same map)."""
+        p = self._vec(P, self._tool)
+        for kind, item in reversed(self._elements(ctx, P, Q)):
+            if kind == "fixture":
+                p = J.apply(self._element_transform(ctx, P, Q, kind, item), p)
+                continue
+            k, entry = item
+            jtype, w, q, theta, pitch = self._joint_parts(ctx, P, Q, k, entry)
+            if jtype == "prismatic":
+                p = [p[i] + theta * w[i] for i in range(3)]
+            else:
+                assert q is not None
+                p = J.revolute_apply(ctx, w, q, theta, p, pitch)
+        return p
+
+    # ------------------------------------------------------------------ float front end
+    def forward(
+        self, configs: npt.ArrayLike | None = None, parameters: npt.ArrayLike | None = None
+    ) -> npt.NDArray[np.float64]:
+        """Nominal (or given-parameter) end-effector transforms.
+
+        Parameters
+        ----------
+        configs : array_like, shape (N, n_joints) or (n_joints,)
+            Model units (the model's angle unit for revolute/helical joints).
+        parameters : array_like, shape (..., n_parameters), optional
+            Parameter vectors (internal units); the box midpoints by default.
+
+        Returns
+        -------
+        ndarray, shape (N, ..., 4, 4)
+            Homogeneous transforms, model length unit.
+        """
+        Q = self.configs_internal(configs)
+        P = self.nominal_parameters if parameters is None else np.asarray(parameters, float)
+        Qb = Q.reshape(Q.shape[:1] + (1,) * (P.ndim - 1) + Q.shape[1:])
+        rot, t = self.pose(fp, P, Qb)
+        return homogeneous(fp, rot, t)
+
+    def interval_pose(self, P: Interval, Q: Any) -> tuple[Mat, Vec]:
+        """Interval pose entries for a parameter box batch (thesis eq. 4.34)."""
+        return self.pose(iv, P, Q)
+
+    # ------------------------------------------------------------------ analysis front end
+    # (imported on call: kinematics must not import analysis at load time)
+    def bounds(
+        self,
+        configs: npt.ArrayLike | None = None,
+        method: str = "auto",
+        subdivide: Any = None,
+        budget: float = 0.01,
+    ) -> Any:
+        """Guaranteed pose bounds: see :func:`premo.analysis.bounds.bounds`."""
+        from premo.analysis.bounds import bounds
+
+        return bounds(self, configs, method=method, subdivide=subdivide, budget=budget)
+
+    def monte_carlo(
+        self, configs: npt.ArrayLike | None = None, samples: int = 1000, rng: Any = 0
+    ) -> Any:
+        """Sampled poses: see :func:`premo.analysis.montecarlo.monte_carlo`."""
+        from premo.analysis.montecarlo import monte_carlo
+
+        return monte_carlo(self, configs, samples=samples, rng=rng)
+
+
+def homogeneous(ctx: Any, rot: Mat, t: Vec) -> Any:
+    """Stack entries into (..., 4, 4) homogeneous transforms (floats or intervals)."""
+    rows = []
+    for i in range(3):
+        rows.append(ctx.stack([rot[i][0], rot[i][1], rot[i][2], t[i]], axis=-1))
+    ref = ctx.stack([rot[0][0]], axis=-1)
+    zero = ref * 0.0
+    one = zero + 1.0
+    rows.append(ctx.stack([zero[..., 0], zero[..., 0], zero[..., 0], one[..., 0]], axis=-1))
+    return ctx.stack(rows, axis=-2)
+
+
+def load_model(source: Any) -> Chain:
+    """Load and validate a model file (or mapping) and build its :class:`Chain`.
+
+    Raises
+    ------
+    premo.errors.ModelError
+        Naming the file, the field and what was expected.
+    """
+    from premo.kinematics.model import load_model_spec
+
+    return Chain(load_model_spec(source))

@@ -1,0 +1,177 @@
+"""Rigid transforms of the chain's elements, written once for floats and intervals.
+
+Every function takes an arithmetic context (:data:`premo.interval.ctx.fp` or
+:data:`~premo.interval.ctx.iv`) and works entry by entry: a rotation is a 3x3 nested list of
+entries and a vector a list of three, each entry an array (or interval array) of the batch
+shape. Keeping the entries apart lets a shared subexpression (``vers * wx * wy``) be computed
+once and lets the interval version skip the structural zeros of a 4x4 matrix.
+
+Conventions (space frame, zero configuration; Murray, Li and Sastry's product of
+exponentials as in thesis chapter 4): a revolute joint rotates by its joint value about the
+unit axis ``w`` through ``q``; a prismatic joint translates by its joint value along ``w``;
+a helical joint does both, advancing ``pitch * angle`` along ``w``. A fixture error is
+``Trans(d) Rot_z(phi about c)`` (thesis eqs. 5.1-5.4).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+Entry = Any  # an ndarray or an Interval of the batch shape
+Vec = list[Entry]
+Mat = list[list[Entry]]
+
+
+def rotation_from_axis_angle(ctx: Any, w: Vec, theta: Entry) -> tuple[Mat, Mat]:
+    """Rodrigues' formula for a unit axis: ``R = I + sin(t) W + (1 - cos(t)) W^2``.
+
+    Parameters
+    ----------
+    ctx : context
+    w : list of 3 entries
+        Unit axis (for intervals: an enclosure of the unit axes).
+    theta : entry
+        Rotation angle, rad.
+
+    Returns
+    -------
+    R : 3x3 entries
+        The rotation (thesis eqs. 4.6 and 4.13, written with ``W^2 = w w^T - I``, valid for
+        unit ``w``, so that the diagonal is ``1 - vers * (1 - w_i^2)`` with no cancellation).
+    I_minus_R : 3x3 entries
+        ``I - R``, computed directly (it multiplies the axis point).
+    """
+    s = ctx.sin(theta)
+    v = ctx.vers(theta)
+    wx, wy, wz = w
+    sx, sy, sz = ctx.sqr(wx), ctx.sqr(wy), ctx.sqr(wz)
+    d0 = v * (sy + sz)
+    d1 = v * (sx + sz)
+    d2 = v * (sx + sy)
+    vxy = v * (wx * wy)
+    vxz = v * (wx * wz)
+    vyz = v * (wy * wz)
+    swx, swy, swz = s * wx, s * wy, s * wz
+    rot = [
+        [1.0 - d0, vxy - swz, vxz + swy],
+        [vxy + swz, 1.0 - d1, vyz - swx],
+        [vxz - swy, vyz + swx, 1.0 - d2],
+    ]
+    i_minus_r = [
+        [d0, swz - vxy, -vxz - swy],
+        [-vxy - swz, d1, swx - vyz],
+        [swy - vxz, -vyz - swx, d2],
+    ]
+    return rot, i_minus_r
+
+
+def matvec(m: Mat, x: Vec) -> Vec:
+    """``m @ x`` for 3x3 entries and a 3-vector."""
+    return [m[i][0] * x[0] + m[i][1] * x[1] + m[i][2] * x[2] for i in range(3)]
+
+
+def matmul(a: Mat, b: Mat) -> Mat:
+    """``a @ b`` for 3x3 entries."""
+    return [
+        [a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j] for j in range(3)]
+        for i in range(3)
+    ]
+
+
+def identity() -> Mat:
+    """The 3x3 identity as entries (exact floats)."""
+    return [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+
+
+def revolute(ctx: Any, w: Vec, q: Vec, theta: Entry, pitch: Entry | None = None) -> tuple[Mat, Vec]:
+    """Screw motion about axis ``w`` through ``q`` by ``theta`` (thesis eqs. 4.16, 4.23).
+
+    Returns ``(R, t)`` with ``t = (I - R) q + pitch * theta * w``.
+    """
+    rot, imr = rotation_from_axis_angle(ctx, w, theta)
+    t = matvec(imr, q)
+    if pitch is not None:
+        ht = pitch * theta
+        t = [t[i] + ht * w[i] for i in range(3)]
+    return rot, t
+
+
+def revolute_apply(
+    ctx: Any, w: Vec, q: Vec, theta: Entry, p: Vec, pitch: Entry | None = None
+) -> Vec:
+    """Move the point ``p`` by the screw motion: ``R (p - q) + q (+ pitch theta w)``.
+
+    The same map as :func:`revolute`, arranged so that ``q`` enters once per component
+    (tighter in interval arithmetic than ``R p + (I - R) q``).
+    """
+    rot, _ = rotation_from_axis_angle(ctx, w, theta)
+    rel = [p[i] - q[i] for i in range(3)]
+    out = matvec(rot, rel)
+    out = [out[i] + q[i] for i in range(3)]
+    if pitch is not None:
+        ht = pitch * theta
+        out = [out[i] + ht * w[i] for i in range(3)]
+    return out
+
+
+def prismatic(w: Vec, d: Entry) -> tuple[Mat, Vec]:
+    """Translation by ``d`` along the unit axis ``w`` (thesis eq. 4.20)."""
+    return identity(), [d * w[0], d * w[1], d * w[2]]
+
+
+def fixture(ctx: Any, dx: Entry, dy: Entry, phi: Entry, c: Vec) -> tuple[Mat, Vec]:
+    """Fixture error ``Trans(d) Rot_z(phi about c)``: ``x -> Rz (x - c) + c + d``."""
+    s = ctx.sin(phi)
+    v = ctx.vers(phi)
+    cz = 1.0 - v
+    rot = [[cz, -s, 0.0], [s, cz, 0.0], [0.0, 0.0, 1.0]]
+    # t = (I - Rz) c + d
+    t = [v * c[0] + s * c[1] + dx, v * c[1] - s * c[0] + dy, 0.0]
+    return rot, t
+
+
+def compose(a: tuple[Mat, Vec], b: tuple[Mat, Vec]) -> tuple[Mat, Vec]:
+    """``a * b`` for rigid transforms given as ``(R, t)``."""
+    ra, ta = a
+    rb, tb = b
+    rt = matvec(ra, tb)
+    return matmul(ra, rb), [rt[i] + ta[i] for i in range(3)]
+
+
+def apply(transform: tuple[Mat, Vec], p: Vec) -> Vec:
+    """``R p + t``."""
+    rot, t = transform
+    rp = matvec(rot, p)
+    return [rp[i] + t[i] for i in range(3)]
+
+
+def screw_expm(
+    ctx: Any, w: Vec, q: Vec, theta: Entry, pitch: Entry | None = None, order: int = 5
+) -> tuple[Mat, Vec]:
+    """Screw motion as the matrix exponential of the twist (thesis eq. 4.31, method 2).
+
+    The twist is ``S = [[hat(w) theta, v theta], [0, 0]]`` with ``v = -w x q + pitch w``;
+    on intervals its exponential is enclosed by :func:`premo.interval.expm.expm` (Taylor
+    order ``order``, remainder bound, scaling and squaring), on floats by scipy.
+    """
+    wx, wy, wz = w
+    v = [wz * q[1] - wy * q[2], wx * q[2] - wz * q[0], wy * q[0] - wx * q[1]]  # -w x q
+    if pitch is not None:
+        v = [v[i] + pitch * w[i] for i in range(3)]
+    zero = 0.0 * theta
+    rows = [
+        [zero, -wz * theta, wy * theta, v[0] * theta],
+        [wz * theta, zero, -wx * theta, v[1] * theta],
+        [-wy * theta, wx * theta, zero, v[2] * theta],
+        [zero, zero, zero, zero],
+    ]
+    mat = ctx.stack([ctx.stack(r, axis=-1) for r in rows], axis=-2)
+    if ctx.name == "iv":
+        from premo.interval.expm import expm as iexpm
+
+        e = iexpm(mat, order=order)
+    else:
+        from scipy.linalg import expm as sexpm
+
+        e = sexpm(mat)
+    return [[e[..., i, j] for j in range(3)] for i in range(3)], [e[..., i, 3] for i in range(3)]
