@@ -1,0 +1,385 @@
+"""``premo agent ...``: simulate laser-driven thermal micro-agents (thesis sections 7.4-7.5).
+
+Sub-commands (AGENT is an agent YAML file; without it the bundled default agent is used):
+
+* ``simulate [AGENT] --frequency F --duty D --irradiance G --duration T``: time series;
+* ``sweep [AGENT] --param frequency|duty|irradiance --from A --to B --num N``: steady-state
+  forward and angular velocity over a drive parameter, with a progress bar;
+* ``crossover [AGENT]``: the frequency where the angular velocity changes sign;
+* ``trajectory [AGENT] --frequency F [F ...]``: steady-state paths on the plane;
+* ``fit-tau DATA.csv``: first-order time constant from deflection vs laser on-time.
+
+Values take units (``"1.1 kHz"``, ``"0.4 W/mm^2"``, ``"20 ms"``); a bare number is read in the
+unit that ``--help`` states. Every command has ``--json`` and ``--plot FILE``; warnings
+(temperature limit, Biot number) go to stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import warnings
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from premo.errors import PremoError
+
+_CLI_UNITS = {"frequency": "Hz", "duty": "", "irradiance": "W/mm^2", "time": "s"}
+
+
+def _si(text: str, kind: str, option: str) -> float:
+    """Parse a command-line value with pint into SI; a bare number is in the CLI unit."""
+    from premo.microagent.units import registry
+
+    ureg = registry()
+    unit = _CLI_UNITS[kind]
+    expected = f"a number or a quantity in units of {unit}" if unit else "a fraction"
+    try:
+        number = float(text)
+    except ValueError:
+        number = None
+    if number is not None:
+        return float(ureg.Quantity(number, unit).to_base_units().magnitude) if unit else number
+    try:
+        q: Any = ureg.Quantity(text)
+        target = ureg.Quantity(1.0, unit or "dimensionless")
+        if q.dimensionality != target.dimensionality:
+            raise ValueError
+        return float(q.to_base_units().magnitude)
+    except Exception:
+        raise PremoError(f"{option}: expected {expected}, got {text!r}") from None
+
+
+def _add_common(p: argparse.ArgumentParser, agent: bool = True, drive: bool = True) -> None:
+    if agent:
+        p.add_argument("agent", nargs="?", metavar="AGENT",
+                       help="agent YAML file (default: the bundled default agent)")
+        p.add_argument("--symmetric", action="store_true",
+                       help="use the symmetric design: equal air gaps, no gold, h_scale 1")
+    if drive:
+        p.add_argument("--frequency", metavar="F", help="pulse frequency (Hz if bare)")
+        p.add_argument("--duty", metavar="D", help="duty cycle, a fraction in (0, 1)")
+        p.add_argument("--irradiance", metavar="G", help="laser irradiance (W/mm^2 if bare)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--plot", metavar="FILE", help="write a figure (PNG, PDF, SVG)")
+
+
+def register(subparsers: Any) -> None:
+    """Add the ``agent`` command and its sub-commands."""
+    parser = subparsers.add_parser(
+        "agent", help="laser-driven micro-agents: simulate, sweep, crossover, trajectory",
+        description="Mobility analysis of laser-driven thermal micro-agents (thesis 7.4-7.5).")
+    sub = parser.add_subparsers(dest="agent_command", metavar="SUBCOMMAND", required=True)
+
+    sim = sub.add_parser("simulate", help="time series of temperatures, forces and pose",
+                         description="Simulate the agent under a pulsed laser.")
+    _add_common(sim)
+    sim.add_argument("--duration", metavar="T", default="10 ms",
+                     help="simulated time (s if bare; default 10 ms)")
+    sim.add_argument("--model", choices=("quasi-static", "dynamic"), default="quasi-static",
+                     help="mechanical model (default quasi-static)")
+    sim.add_argument("--start", choices=("ambient", "periodic"), default="ambient",
+                     help="initial temperatures (default: substrate temperature)")
+    sim.set_defaults(func=run_simulate)
+
+    sw = sub.add_parser("sweep", help="steady-state velocities over a drive parameter",
+                        description="Sweep frequency, duty or irradiance.")
+    _add_common(sw)
+    sw.add_argument("--param", choices=("frequency", "duty", "irradiance"),
+                    default="frequency", help="parameter to sweep (default frequency)")
+    sw.add_argument("--from", dest="start", metavar="A", help="first value")
+    sw.add_argument("--to", dest="stop", metavar="B", help="last value")
+    sw.add_argument("--num", type=int, default=50, metavar="N", help="points (default 50)")
+    sw.add_argument("--log", action="store_true", help="geometric spacing")
+    sw.set_defaults(func=run_sweep)
+
+    cr = sub.add_parser("crossover", help="frequency where the turning direction changes",
+                        description="Root of the angular velocity versus pulse frequency.")
+    _add_common(cr)
+    cr.add_argument("--from", dest="start", default="200", metavar="A",
+                    help="lower end of the search (Hz if bare; default 200)")
+    cr.add_argument("--to", dest="stop", default="5000", metavar="B",
+                    help="upper end of the search (Hz if bare; default 5000)")
+    cr.set_defaults(func=run_crossover)
+
+    tr = sub.add_parser("trajectory", help="steady-state paths on the plane",
+                        description="Paths of the agent for several pulse frequencies.")
+    _add_common(tr, drive=False)
+    tr.add_argument("--frequency", metavar="F", nargs="+", required=True,
+                    help="one or more pulse frequencies (Hz if bare)")
+    tr.add_argument("--duty", metavar="D", help="duty cycle, a fraction in (0, 1)")
+    tr.add_argument("--irradiance", metavar="G", help="laser irradiance (W/mm^2 if bare)")
+    tr.add_argument("--duration", metavar="T", default="300 s",
+                    help="time along each path (s if bare; default 300 s)")
+    tr.set_defaults(func=run_trajectory)
+
+    ft = sub.add_parser("fit-tau", help="thermal time constant from deflection vs on-time",
+                        description="Fit a first-order time constant to peak tip deflection "
+                        "measured at several laser on-times (CSV with columns "
+                        "'on_time [unit]' and 'deflection [unit]').")
+    ft.add_argument("data", metavar="DATA.csv", help="CSV file")
+    ft.add_argument("--period", metavar="P", default=None,
+                    help="pulse period (s if bare; default: full cooling between pulses)")
+    ft.add_argument("--level", type=float, default=0.95, help="confidence level (0.95)")
+    _add_common(ft, agent=False, drive=False)
+    ft.set_defaults(func=run_fit_tau)
+
+
+# ------------------------------------------------------------------------------ helpers
+def _agent(args: argparse.Namespace) -> Any:
+    from premo.microagent.agent import Agent
+    from premo.microagent.agentfile import load_agent
+
+    model = load_agent(args.agent)
+    if args.symmetric:
+        model = model.symmetric()
+    drive = {}
+    if getattr(args, "frequency", None) is not None and not isinstance(args.frequency, list):
+        drive["frequency"] = _si(args.frequency, "frequency", "--frequency")
+    if getattr(args, "duty", None) is not None:
+        drive["duty"] = _si(args.duty, "duty", "--duty")
+    if getattr(args, "irradiance", None) is not None:
+        drive["irradiance"] = _si(args.irradiance, "irradiance", "--irradiance")
+    if "frequency" in drive and not drive["frequency"] > 0:
+        raise PremoError(f"--frequency: expected a positive frequency, got {args.frequency!r}")
+    if "duty" in drive and not 0 < drive["duty"] < 1:
+        raise PremoError(f"--duty: expected a fraction in (0, 1), got {args.duty!r}")
+    if "irradiance" in drive and not drive["irradiance"] > 0:
+        raise PremoError(f"--irradiance: expected a positive irradiance, "
+                         f"got {args.irradiance!r}")
+    return Agent(model.with_drive(**drive))
+
+
+def _run_with_warnings(work: Callable[[], int]) -> int:
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        status = work()
+    seen = set()
+    for w in caught:
+        text = str(w.message)
+        if text not in seen:
+            seen.add(text)
+            print(f"premo: warning: {text}", file=sys.stderr)
+    return status
+
+
+def _emit(args: argparse.Namespace, payload: dict[str, Any], lines: list[str]) -> None:
+    if args.json:
+        print(json.dumps(payload))
+    else:
+        print("\n".join(lines))
+
+
+def _plot(args: argparse.Namespace, name: str, *data: Any) -> None:
+    if args.plot:
+        from premo.viz import agent as viz
+
+        getattr(viz, name)(*data, path=args.plot)
+        if not args.json:
+            print(f"figure written to {args.plot}")
+
+
+def _drive_line(agent: Any) -> str:
+    d = agent.model.drive
+    return (f"drive: {d.frequency:.6g} Hz, duty {d.duty:.3g}, "
+            f"{d.irradiance * 1e-6:.6g} W/mm^2 ({agent.model.name})")
+
+
+# ------------------------------------------------------------------------------ commands
+def run_simulate(args: argparse.Namespace) -> int:
+    """``premo agent simulate``."""
+    def work() -> int:
+        agent = _agent(args)
+        duration = _si(args.duration, "time", "--duration")
+        if not duration > 0:
+            raise PremoError(f"--duration: expected a positive time, got {args.duration!r}")
+        periods = duration * agent.model.drive.frequency
+        if periods > 20_000:
+            raise PremoError(f"--duration: {periods:.0f} laser periods is too many for a time "
+                             "series (at most 20000); use 'premo agent sweep' for steady state")
+        sim = agent.simulate(duration, model=args.model, start=args.start)
+        beams = [sim.section_names.index(n) for n in (agent.model.actuator_left,
+                                                      agent.model.actuator_right)]
+        x, y, psi = sim.pose[-1]
+        v_mean = float(0.5 * (sim.dimple[-1] + sim.foot[-1]).mean() / sim.times[-1])
+        payload = {
+            "agent": agent.model.name, "model": args.model,
+            "frequency": agent.model.drive.frequency, "duty": agent.model.drive.duty,
+            "irradiance": agent.model.drive.irradiance, "irradiance_unit": "W/m^2",
+            "duration": float(sim.times[-1]), "time_unit": "s",
+            "mean_forward_velocity": v_mean, "velocity_unit": "m/s",
+            "final_pose": {"x": float(x), "y": float(y), "heading": float(psi),
+                           "length_unit": "m", "angle_unit": "rad"},
+            "peak_temperature": float(sim.temperatures.max()), "temperature_unit": "K",
+            "events": len(sim.events),
+            "series": {
+                "time": sim.times.tolist(),
+                "laser": sim.laser.tolist(),
+                "beam_temperature_left": sim.temperatures[:, beams[0]].tolist(),
+                "beam_temperature_right": sim.temperatures[:, beams[1]].tolist(),
+                "deflection_left": sim.deflections[:, 0].tolist(),
+                "deflection_right": sim.deflections[:, 1].tolist(),
+                "force_left": sim.forces[:, 0].tolist(),
+                "force_right": sim.forces[:, 1].tolist(),
+                "torque": sim.torque.tolist(),
+                "x": sim.pose[:, 0].tolist(), "y": sim.pose[:, 1].tolist(),
+                "heading": sim.pose[:, 2].tolist(),
+                "units": {"time": "s", "temperature": "K", "deflection": "m", "force": "N",
+                          "torque": "N m", "x": "m", "y": "m", "heading": "rad"},
+            },
+        }
+        lines = [
+            _drive_line(agent),
+            f"simulated {sim.times[-1] * 1e3:.4g} ms ({args.model}, start {args.start}), "
+            f"{len(sim.events)} stick-slip events",
+            f"peak temperature      {sim.temperatures.max():10.4f} K",
+            f"mean forward velocity {v_mean * 1e6:10.4f} um/s",
+            f"final pose            x {x * 1e9:.4f} nm, y {y * 1e9:.4f} nm, "
+            f"heading {psi:.4g} rad",
+        ]
+        _emit(args, payload, lines)
+        _plot(args, "plot_simulation", sim, agent.model)
+        return 0
+    return _run_with_warnings(work)
+
+
+_SWEEP_DEFAULTS = {"frequency": ("100", "3000"), "duty": ("0.05", "0.95"),
+                   "irradiance": ("0.05", "2")}
+_SWEEP_UNITS = {"frequency": "Hz", "duty": "", "irradiance": "W/m^2"}
+
+
+def run_sweep(args: argparse.Namespace) -> int:
+    """``premo agent sweep``."""
+    from rich.progress import Progress
+
+    from premo.microagent.agent import sweep
+
+    def work() -> int:
+        agent = _agent(args)
+        kind = args.param
+        lo_text = args.start if args.start is not None else _SWEEP_DEFAULTS[kind][0]
+        hi_text = args.stop if args.stop is not None else _SWEEP_DEFAULTS[kind][1]
+        lo, hi = _si(lo_text, kind, "--from"), _si(hi_text, kind, "--to")
+        if args.num < 2:
+            raise PremoError(f"--num: expected at least 2 points, got {args.num}")
+        if kind == "duty" and not (0 < lo < 1 and 0 < hi < 1):
+            raise PremoError("--from/--to: duty cycles must lie in (0, 1)")
+        if not (lo > 0 and hi > lo):
+            raise PremoError(f"--from/--to: expected 0 < A < B, got {lo_text!r} and {hi_text!r}")
+        values = np.geomspace(lo, hi, args.num) if args.log else np.linspace(lo, hi, args.num)
+        with Progress(transient=True, disable=not sys.stderr.isatty()) as bar:
+            task = bar.add_task(f"sweeping {kind}", total=args.num)
+            result = sweep(agent, kind, values, progress=lambda k: bar.advance(task, k))
+        unit = _SWEEP_UNITS[kind]
+        payload = {
+            "param": kind, "unit": unit, "values": result.values.tolist(),
+            "forward_velocity": result.forward_velocity.tolist(),
+            "angular_velocity": result.angular_velocity.tolist(),
+            "velocity_unit": "m/s", "angular_velocity_unit": "rad/s",
+        }
+        i = int(np.argmax(result.forward_velocity))
+        label = f"{kind} [{unit}]" if unit else kind
+        lines = [_drive_line(agent),
+                 f"{label:>18} {'forward [um/s]':>15} {'angular [mrad/s]':>17}"]
+        for val, v, w in zip(result.values, result.forward_velocity,
+                             result.angular_velocity, strict=True):
+            lines.append(f"{val:18.6g} {v * 1e6:15.5f} {w * 1e3:17.5f}")
+        lines.append(f"largest forward velocity {result.forward_velocity[i] * 1e6:.5f} um/s "
+                     f"at {kind} {result.values[i]:.6g} {unit}".rstrip())
+        _emit(args, payload, lines)
+        _plot(args, "plot_sweep", result)
+        return 0
+    return _run_with_warnings(work)
+
+
+def run_crossover(args: argparse.Namespace) -> int:
+    """``premo agent crossover``."""
+    from premo.microagent.agent import crossover_frequency, sweep
+
+    def work() -> int:
+        agent = _agent(args)
+        lo = _si(args.start, "frequency", "--from")
+        hi = _si(args.stop, "frequency", "--to")
+        if not 0 < lo < hi:
+            raise PremoError(f"--from/--to: expected 0 < A < B, got {args.start!r} and "
+                             f"{args.stop!r}")
+        fc = crossover_frequency(agent, lo, hi)
+        _emit(args, {"crossover_frequency": fc, "unit": "Hz"},
+              [_drive_line(agent), f"crossover frequency {fc:.6g} Hz "
+               "(angular velocity changes sign)"])
+        if args.plot:
+            curve = sweep(agent, "frequency", np.geomspace(lo, hi, 80))
+            _plot(args, "plot_angular_velocity", curve, fc)
+        return 0
+    return _run_with_warnings(work)
+
+
+def run_trajectory(args: argparse.Namespace) -> int:
+    """``premo agent trajectory``."""
+    from premo.microagent.agent import trajectories
+
+    def work() -> int:
+        agent = _agent(args)
+        freqs = [_si(f, "frequency", "--frequency") for f in args.frequency]
+        if any(not f > 0 for f in freqs):
+            raise PremoError("--frequency: expected positive frequencies")
+        duration = _si(args.duration, "time", "--duration")
+        if not duration > 0:
+            raise PremoError(f"--duration: expected a positive time, got {args.duration!r}")
+        paths = trajectories(agent, freqs, duration)
+        payload = {"duration": duration, "time_unit": "s", "length_unit": "m",
+                   "angle_unit": "rad", "velocity_unit": "m/s",
+                   "angular_velocity_unit": "rad/s", "trajectories": [
+                       {"frequency": p.frequency, "frequency_unit": "Hz",
+                        "forward_velocity": p.forward_velocity,
+                        "angular_velocity": p.angular_velocity,
+                        "x": p.poses[:, 0].tolist(), "y": p.poses[:, 1].tolist(),
+                        "heading": p.poses[:, 2].tolist()} for p in paths]}
+        lines = [_drive_line(agent),
+                 f"{'frequency [Hz]':>15} {'forward [um/s]':>15} {'angular [mrad/s]':>17} "
+                 f"{'end x [um]':>11} {'end y [um]':>11}"]
+        for p in paths:
+            lines.append(f"{p.frequency:15.6g} {p.forward_velocity * 1e6:15.5f} "
+                         f"{p.angular_velocity * 1e3:17.5f} {p.poses[-1, 0] * 1e6:11.3f} "
+                         f"{p.poses[-1, 1] * 1e6:11.3f}")
+        _emit(args, payload, lines)
+        _plot(args, "plot_trajectories", paths)
+        return 0
+    return _run_with_warnings(work)
+
+
+def run_fit_tau(args: argparse.Namespace) -> int:
+    """``premo agent fit-tau``."""
+    from premo.microagent.fit import fit_time_constant, read_deflection_csv
+
+    def work() -> int:
+        on_times, deflections = read_deflection_csv(args.data)
+        period = math.inf if args.period is None else _si(args.period, "time", "--period")
+        if not period > 0:
+            raise PremoError(f"--period: expected a positive time, got {args.period!r}")
+        fit = fit_time_constant(on_times, deflections, period, args.level)
+        payload = {"tau": fit.tau, "tau_interval": list(fit.tau_interval), "time_unit": "s",
+                   "max_deflection": fit.max_deflection,
+                   "max_deflection_interval": list(fit.max_deflection_interval),
+                   "length_unit": "m", "level": fit.level,
+                   "settling_time": fit.settling_time, "residual_rms": fit.residual_rms,
+                   "points": int(on_times.size)}
+        pct = f"{fit.level * 100:g} %"
+        lines = [
+            f"{args.data}: {on_times.size} points",
+            f"time constant tau   {fit.tau * 1e3:.4g} ms  ({pct} CI "
+            f"{fit.tau_interval[0] * 1e3:.4g} .. {fit.tau_interval[1] * 1e3:.4g} ms)",
+            f"saturated deflection {fit.max_deflection * 1e6:.4g} um  ({pct} CI "
+            f"{fit.max_deflection_interval[0] * 1e6:.4g} .. "
+            f"{fit.max_deflection_interval[1] * 1e6:.4g} um)",
+            f"99 % of saturation after {fit.settling_time * 1e3:.4g} ms on-time; "
+            f"residual rms {fit.residual_rms * 1e6:.3g} um",
+        ]
+        _emit(args, payload, lines)
+        _plot(args, "plot_fit", on_times, deflections, fit, period)
+        return 0
+    return _run_with_warnings(work)
