@@ -13,6 +13,14 @@ and its apex moves by the free deflection
 Holding the apex back by ``dx`` from its free position takes the force
 ``F = k dx`` with ``k = 2 N A_B E sin(theta)^2 / L_B`` (eq. 7.18, ``N`` beams of section
 ``A_B``). Units: m, K, Pa, N.
+
+Numerics: ``arccos`` loses about half the digits near the small pre-bend angles of chevrons,
+so the same relations are evaluated in the equivalent, well-conditioned form (``e = alpha dT``)
+
+    L_B tan(theta) = L sqrt(sin(theta0)^2 + e (2 + e)),
+    d = L e (2 + e) / (sqrt(sin(theta0)^2 + e (2 + e)) + sin(theta0)),
+
+which is exactly 0 at ``dT = 0`` and never negative for a heated beam.
 """
 
 from __future__ import annotations
@@ -41,9 +49,13 @@ def bending_angle(rises: ArrayLike, initial_angle: float, expansion: float) -> F
     -------
     ndarray, shape (...): theta in rad; increasing in the rise, equal to theta0 at 0.
     """
-    stretch = 1.0 + expansion * np.asarray(rises, dtype=float)
-    cos_theta = np.clip(np.cos(initial_angle) / stretch, -1.0, 1.0)
-    return np.arccos(cos_theta)
+    return np.arctan2(_rise_term(rises, initial_angle, expansion), np.cos(initial_angle))
+
+
+def _rise_term(rises: ArrayLike, initial_angle: float, expansion: float) -> FloatArray:
+    # sqrt(sin(theta0)^2 + e (2 + e)) = (1 + e) sin(theta), e = alpha dT
+    e = expansion * np.asarray(rises, dtype=float)
+    return np.sqrt(np.maximum(np.sin(initial_angle) ** 2 + e * (2.0 + e), 0.0))
 
 
 @dataclass(frozen=True)
@@ -92,14 +104,16 @@ class Chevron:
 
     def deflection(self, rises: ArrayLike) -> FloatArray:
         """Free apex deflection ``d(dT)``, m (eq. 7.19); 0 at 0 K, increasing."""
-        lb = self.projected_length
-        return lb * (np.tan(self.angle(rises)) - np.tan(self.initial_angle))
+        e = self.expansion * np.asarray(rises, dtype=float)
+        root = _rise_term(rises, self.initial_angle, self.expansion)
+        return self.length * e * (2.0 + e) / (root + np.sin(self.initial_angle))
 
     def stiffness(self, rises: ArrayLike) -> FloatArray:
         """Axial stiffness ``k = 2 N A_B E sin^2(theta) / L_B``, N/m (eq. 7.18)."""
-        theta = self.angle(rises)
+        stretch = 1.0 + self.expansion * np.asarray(rises, dtype=float)
+        sin2 = (_rise_term(rises, self.initial_angle, self.expansion) / stretch) ** 2
         return (2.0 * self.count * self.section_area * self.youngs_modulus
-                * np.sin(theta) ** 2 / self.projected_length)
+                * sin2 / self.projected_length)
 
     def force(self, rises: ArrayLike, contractions: ArrayLike) -> FloatArray:
         """Actuator tension ``F = k (d - s)``, N (eq. 7.18).
