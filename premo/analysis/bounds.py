@@ -125,7 +125,7 @@ def _mean_value(
     full = P.broadcast_to((*shape, P.shape[-1]))
     duals = _outputs(chain, dual_ctx, seed(full, free), Q, rnom)
     delta = ar.sub(P[..., free], centre[..., free])  # (..., m)
-    delta_m = delta.transpose(*([delta.ndim - 1] + list(range(delta.ndim - 1))))  # (m, ...)
+    delta_m = delta.transpose(delta.ndim - 1, *range(delta.ndim - 1))  # (m, ...)
     out: list[Interval] = []
     jac: list[Interval | None] = []
     m = len(free)
@@ -136,7 +136,10 @@ def _mean_value(
             jac.append(None)
             continue
         dx = dx.broadcast_to((m, *shape)) if dx.shape != (m, *shape) else dx
-        dm = delta_m.reshape(delta_m.shape + (1,) * (dx.ndim - delta_m.ndim))
+        # delta's batch axes are the trailing ones of dx's (sub-boxes after configurations)
+        dm = delta_m.reshape(
+            delta_m.shape[:1] + (1,) * (dx.ndim - delta_m.ndim) + delta_m.shape[1:]
+        )
         term = ar.sum(ar.mul(dx, dm), axis=0)
         out.append(ar.add(f0, term))
         jac.append(dx)
@@ -250,15 +253,22 @@ def _widths(outs: list[Interval]) -> npt.NDArray[np.float64]:
 
 
 def adaptive(
-    chain: Chain, Q: npt.NDArray[np.float64], box: Interval, budget: float, max_boxes: int = 256
+    chain: Chain,
+    Q: npt.NDArray[np.float64],
+    box: Interval,
+    budget: float,
+    max_boxes: int = 256,
+    patience: int = 2,
 ) -> list[Interval]:
     """Adaptive refinement of the mean-value form for configurations Q (N, nj).
 
     Every round evaluates all sub-boxes for all configurations in one batch, then bisects
     every sub-box along the parameter whose Jacobian term ``|J_j| w_j`` contributes most
-    to the position and orientation widths (summed over configurations). It stops when a
-    round shrinks the total width by less than 1 %, when ``budget`` seconds have passed, or
-    at ``max_boxes`` sub-boxes. Returns the 19 hull outputs, shape (N,).
+    to the position and orientation widths (summed over configurations). It stops when
+    ``patience`` rounds in a row each shrink the total width by less than 1 % (one bisection
+    often cannot help: a dependency between two parameters needs both split), when
+    ``budget`` seconds have passed, or at ``max_boxes`` sub-boxes. Returns the 19 hull
+    outputs, shape (N,).
     """
     t0 = time.perf_counter()
     boxes = box.reshape(1, -1)
@@ -266,6 +276,8 @@ def adaptive(
     Qb = Q[:, None, :]
     best: list[Interval] | None = None
     best_size = np.inf
+    stalled = 0
+    ref: npt.NDArray[np.float64] | None = None
     while True:
         shape = (Q.shape[0], boxes.shape[0])
         nat = _natural(chain, boxes, Qb, rnom, shape)
@@ -273,11 +285,16 @@ def adaptive(
         outs = _hull_axis(_intersect(nat, mv), axis=1)
         outs = outs if best is None else _intersect(outs, best)
         w = _widths(outs)
-        ref = w if best is None else ref  # noqa: F821 - set on the first round
+        if ref is None:
+            ref = w  # the first round's widths scale the later rounds
         size = float(np.sum(w / np.where(ref > 0, ref, 1.0)))
-        improved = size < best_size * 0.99
+        stalled = 0 if size < best_size * 0.99 else stalled + 1
         best, best_size = outs, min(size, best_size)
-        if not improved or time.perf_counter() - t0 > budget or 2 * boxes.shape[0] > max_boxes:
+        if (
+            stalled >= patience
+            or time.perf_counter() - t0 > budget
+            or 2 * boxes.shape[0] > max_boxes
+        ):
             return best
         free = [i for i in range(chain.n_parameters) if np.any(boxes.hi[:, i] > boxes.lo[:, i])]
         if not free:

@@ -17,9 +17,56 @@ from __future__ import annotations
 
 from typing import Any
 
-Entry = Any  # an ndarray or an Interval of the batch shape
+from premo.interval import Interval, sets
+
+Entry = Any  # an ndarray or an Interval of the batch shape, or an exact Python float
 Vec = list[Entry]
 Mat = list[list[Entry]]
+
+
+# Structural constants. A Python float 0.0 or 1.0 in a matrix or vector (identity rotations
+# of prismatic joints, the z row of a fixture, exactly known axis components) is exact; the
+# helpers below skip products and sums with them, which costs nothing on floats and saves
+# most of the work (and a rounding step each) on intervals. They only ever return an
+# operand or an exact zero, so they cannot loosen or invalidate an enclosure.
+def _is(x: Entry, c: float) -> bool:
+    return type(x) is float and x == c
+
+
+def mul(a: Entry, b: Entry) -> Entry:
+    """``a * b``, exact and free when either factor is the float 0.0 or 1.0."""
+    if _is(a, 0.0) or _is(b, 0.0):
+        return 0.0
+    if _is(a, 1.0):
+        return b
+    if _is(b, 1.0):
+        return a
+    return a * b
+
+
+def add(a: Entry, b: Entry) -> Entry:
+    """``a + b``, exact and free when either term is the float 0.0."""
+    if _is(a, 0.0):
+        return b
+    if _is(b, 0.0):
+        return a
+    return a + b
+
+
+def sub(a: Entry, b: Entry) -> Entry:
+    """``a - b``, exact and free when ``b`` is the float 0.0 (or ``a`` is, as ``-b``)."""
+    if _is(b, 0.0):
+        return a
+    if _is(a, 0.0):
+        return -b
+    return a - b
+
+
+def sqr(ctx: Any, x: Entry) -> Entry:
+    """``x**2`` by the context; exact for the floats 0.0 and 1.0."""
+    if _is(x, 0.0) or _is(x, 1.0):
+        return x
+    return ctx.sqr(x)
 
 
 def rotation_from_axis_angle(ctx: Any, w: Vec, theta: Entry) -> tuple[Mat, Mat]:
@@ -44,36 +91,52 @@ def rotation_from_axis_angle(ctx: Any, w: Vec, theta: Entry) -> tuple[Mat, Mat]:
     s = ctx.sin(theta)
     v = ctx.vers(theta)
     wx, wy, wz = w
-    sx, sy, sz = ctx.sqr(wx), ctx.sqr(wy), ctx.sqr(wz)
-    d0 = v * (sy + sz)
-    d1 = v * (sx + sz)
-    d2 = v * (sx + sy)
-    vxy = v * (wx * wy)
-    vxz = v * (wx * wz)
-    vyz = v * (wy * wz)
-    swx, swy, swz = s * wx, s * wy, s * wz
+    sx, sy, sz = sqr(ctx, wx), sqr(ctx, wy), sqr(ctx, wz)
+    d0 = mul(v, _unit_complement(ctx, sy, sz, sx))
+    d1 = mul(v, _unit_complement(ctx, sx, sz, sy))
+    d2 = mul(v, _unit_complement(ctx, sx, sy, sz))
+    vxy = mul(v, mul(wx, wy))
+    vxz = mul(v, mul(wx, wz))
+    vyz = mul(v, mul(wy, wz))
+    swx, swy, swz = mul(s, wx), mul(s, wy), mul(s, wz)
     rot = [
-        [1.0 - d0, vxy - swz, vxz + swy],
-        [vxy + swz, 1.0 - d1, vyz - swx],
-        [vxz - swy, vyz + swx, 1.0 - d2],
+        [sub(1.0, d0), sub(vxy, swz), add(vxz, swy)],
+        [add(vxy, swz), sub(1.0, d1), sub(vyz, swx)],
+        [sub(vxz, swy), add(vyz, swx), sub(1.0, d2)],
     ]
     i_minus_r = [
-        [d0, swz - vxy, -vxz - swy],
-        [-vxy - swz, d1, swx - vyz],
-        [swy - vxz, -vyz - swx, d2],
+        [d0, sub(swz, vxy), sub(-vxz, swy)],
+        [sub(-vxy, swz), d1, sub(swx, vyz)],
+        [sub(swy, vxz), sub(-vyz, swx), d2],
     ]
     return rot, i_minus_r
 
 
+def _unit_complement(ctx: Any, sj: Entry, sk: Entry, si: Entry) -> Entry:
+    """``w_j^2 + w_k^2``, which equals ``1 - w_i^2`` for a unit ``w``.
+
+    On intervals both forms enclose the same number for every unit axis of the box, so
+    their intersection does too; it is much tighter than either where the axis direction
+    is uncertain (the sum forgets that the components lie on the sphere).
+    """
+    total = add(sj, sk)
+    if ctx.name != "iv" or not isinstance(total, Interval):
+        return total
+    return sets.intersection(total, sub(1.0, si))
+
+
 def matvec(m: Mat, x: Vec) -> Vec:
     """``m @ x`` for 3x3 entries and a 3-vector."""
-    return [m[i][0] * x[0] + m[i][1] * x[1] + m[i][2] * x[2] for i in range(3)]
+    return [add(add(mul(m[i][0], x[0]), mul(m[i][1], x[1])), mul(m[i][2], x[2])) for i in range(3)]
 
 
 def matmul(a: Mat, b: Mat) -> Mat:
     """``a @ b`` for 3x3 entries."""
     return [
-        [a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j] for j in range(3)]
+        [
+            add(add(mul(a[i][0], b[0][j]), mul(a[i][1], b[1][j])), mul(a[i][2], b[2][j]))
+            for j in range(3)
+        ]
         for i in range(3)
     ]
 
@@ -92,7 +155,7 @@ def revolute(ctx: Any, w: Vec, q: Vec, theta: Entry, pitch: Entry | None = None)
     t = matvec(imr, q)
     if pitch is not None:
         ht = pitch * theta
-        t = [t[i] + ht * w[i] for i in range(3)]
+        t = [add(t[i], mul(ht, w[i])) for i in range(3)]
     return rot, t
 
 
@@ -105,18 +168,18 @@ def revolute_apply(
     (tighter in interval arithmetic than ``R p + (I - R) q``).
     """
     rot, _ = rotation_from_axis_angle(ctx, w, theta)
-    rel = [p[i] - q[i] for i in range(3)]
+    rel = [sub(p[i], q[i]) for i in range(3)]
     out = matvec(rot, rel)
-    out = [out[i] + q[i] for i in range(3)]
+    out = [add(out[i], q[i]) for i in range(3)]
     if pitch is not None:
         ht = pitch * theta
-        out = [out[i] + ht * w[i] for i in range(3)]
+        out = [add(out[i], mul(ht, w[i])) for i in range(3)]
     return out
 
 
 def prismatic(w: Vec, d: Entry) -> tuple[Mat, Vec]:
     """Translation by ``d`` along the unit axis ``w`` (thesis eq. 4.20)."""
-    return identity(), [d * w[0], d * w[1], d * w[2]]
+    return identity(), [mul(d, w[0]), mul(d, w[1]), mul(d, w[2])]
 
 
 def fixture(ctx: Any, dx: Entry, dy: Entry, phi: Entry, c: Vec) -> tuple[Mat, Vec]:
@@ -126,7 +189,11 @@ def fixture(ctx: Any, dx: Entry, dy: Entry, phi: Entry, c: Vec) -> tuple[Mat, Ve
     cz = 1.0 - v
     rot = [[cz, -s, 0.0], [s, cz, 0.0], [0.0, 0.0, 1.0]]
     # t = (I - Rz) c + d
-    t = [v * c[0] + s * c[1] + dx, v * c[1] - s * c[0] + dy, 0.0]
+    t = [
+        add(add(mul(v, c[0]), mul(s, c[1])), dx),
+        add(sub(mul(v, c[1]), mul(s, c[0])), dy),
+        0.0,
+    ]
     return rot, t
 
 
@@ -135,14 +202,14 @@ def compose(a: tuple[Mat, Vec], b: tuple[Mat, Vec]) -> tuple[Mat, Vec]:
     ra, ta = a
     rb, tb = b
     rt = matvec(ra, tb)
-    return matmul(ra, rb), [rt[i] + ta[i] for i in range(3)]
+    return matmul(ra, rb), [add(rt[i], ta[i]) for i in range(3)]
 
 
 def apply(transform: tuple[Mat, Vec], p: Vec) -> Vec:
     """``R p + t``."""
     rot, t = transform
     rp = matvec(rot, p)
-    return [rp[i] + t[i] for i in range(3)]
+    return [add(rp[i], t[i]) for i in range(3)]
 
 
 def screw_expm(
