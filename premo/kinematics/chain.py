@@ -188,7 +188,8 @@ class Chain:
         spec = entry["spec"]
         w = ctx.normalize(ctx.stack(self._vec(P, entry["axis"]), axis=-1))
         wv = [w[..., 0], w[..., 1], w[..., 2]]
-        theta = Q[..., k] + P[..., entry["value"]]
+        # parameter first: a Dual parameter must drive the sum when Q is an Interval
+        theta = P[..., entry["value"]] + Q[..., k]
         q = self._vec(P, entry["point"]) if "point" in entry else None
         pitch = P[..., entry["pitch"]] if "pitch" in entry else None
         return spec.type, wv, q, theta, pitch

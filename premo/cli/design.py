@@ -1,0 +1,185 @@
+"""``premo design ...``: precision design (thesis chapter 6).
+
+``premo design resolution MODEL --accuracy "100 um" [--config V1,V2,...]... [--joints a,b]
+[--weights a=1,b=2] [--config-box "a=LO:HI,..."] [--json] [--plot FILE]``: the coarsest joint
+sensors that guarantee the accuracy at each configuration (or over a box of them).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+import numpy as np
+
+from premo.errors import PremoError
+
+
+def register(subparsers: Any) -> None:
+    """Add the ``design`` command and its sub-commands."""
+    parser = subparsers.add_parser(
+        "design",
+        help="precision design: encoder resolutions, tolerances, inverse pavings",
+        description="Precision design by guaranteed (interval) verification.",
+    )
+    sub = parser.add_subparsers(dest="design_command", metavar="SUBCOMMAND", required=True)
+    res = sub.add_parser(
+        "resolution",
+        help="coarsest joint sensors that guarantee an end-effector accuracy",
+        description="Largest guaranteed joint-value tolerance (and encoder counts) for an "
+        "end-effector position accuracy on every axis, per configuration or over a box.",
+    )
+    res.add_argument("model", metavar="MODEL", help="model file (YAML)")
+    res.add_argument(
+        "--accuracy",
+        required=True,
+        help='allowed position error per axis, e.g. "100 um" (model length unit '
+        "if no unit is given)",
+    )
+    res.add_argument(
+        "--config",
+        action="append",
+        default=[],
+        metavar="V1,V2,...",
+        help="a configuration in model units (repeatable); the model's own "
+        "configurations by default",
+    )
+    res.add_argument(
+        "--config-box",
+        metavar="a=LO:HI,...",
+        help="verify over a box of configurations; joints not named stay at 0",
+    )
+    res.add_argument("--joints", metavar="a,b,c", help="joints to synthesize (default: all)")
+    res.add_argument("--weights", metavar="a=1,b=2", help="relative tolerances per joint")
+    res.add_argument("--json", action="store_true", help="print a JSON object")
+    res.add_argument("--plot", metavar="FILE", help="bar chart of the tolerances (PNG, PDF...)")
+    res.set_defaults(func=run_resolution)
+
+
+def _floats(text: str, what: str) -> list[float]:
+    try:
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise PremoError(f"{what}: expected comma-separated numbers, got {text!r}") from None
+
+
+def _pairs(text: str, what: str) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for item in text.split(","):
+        if not item.strip():
+            continue
+        if "=" not in item:
+            raise PremoError(f"{what}: expected NAME=VALUE items, got {item!r}")
+        k, v = item.split("=", 1)
+        out[k.strip()] = v.strip()
+    return out
+
+
+def run_resolution(args: argparse.Namespace) -> int:
+    """Run ``premo design resolution``."""
+    from premo.design.resolution import synthesize_resolution
+    from premo.interval import Interval
+    from premo.kinematics.chain import load_model
+    from premo.kinematics.units import QuantityError, parse_quantity
+
+    chain = load_model(args.model)
+    model = chain.model
+    try:
+        accuracy = parse_quantity(args.accuracy, "length", model.length_unit, model.angle_unit)
+    except QuantityError as exc:
+        raise PremoError(f"--accuracy: expected {exc}") from None
+    configs: Any = None
+    if args.config and args.config_box:
+        raise PremoError("give either --config or --config-box, not both")
+    if args.config:
+        rows = [_floats(c, "--config") for c in args.config]
+        if any(len(r) != model.n_joints for r in rows):
+            raise PremoError(
+                f"--config: expected {model.n_joints} values ({', '.join(model.joint_names)})"
+            )
+        configs = np.array(rows)
+    if args.config_box:
+        lo = np.zeros(model.n_joints)
+        hi = np.zeros(model.n_joints)
+        for name, rng in _pairs(args.config_box, "--config-box").items():
+            if name not in model.joint_names:
+                raise PremoError(
+                    f"--config-box: unknown joint {name!r}; joints are: "
+                    f"{', '.join(model.joint_names)}"
+                )
+            parts = rng.split(":")
+            if len(parts) != 2:
+                raise PremoError(f"--config-box: expected {name}=LO:HI, got {name}={rng}")
+            a, b = _floats(",".join(parts), "--config-box")
+            if a > b:
+                raise PremoError(f"--config-box: {name}: LO {a} exceeds HI {b}")
+            k = model.joint_names.index(name)
+            lo[k], hi[k] = a, b
+        configs = Interval(lo[None, :], hi[None, :])
+    joints = [j.strip() for j in args.joints.split(",")] if args.joints else None
+    weights = None
+    if args.weights:
+        weights = {k: float(v) for k, v in _pairs(args.weights, "--weights").items()}
+    result = synthesize_resolution(chain, accuracy, configs, joints, weights)
+    tol = result.tolerance()
+    up = result.sampled_tolerance()
+    counts = result.counts_per_revolution()
+    cfgs = (
+        np.stack([result.configs.lo, result.configs.hi], axis=-1)
+        if isinstance(result.configs, Interval)
+        else result.configs
+    )
+    report = {
+        "model": model.name,
+        "units": model.units,
+        "accuracy": accuracy,
+        "results": [
+            {
+                "config": np.asarray(cfgs[k]).tolist(),
+                "tolerance": {j: float(tol[k, i]) for i, j in enumerate(result.joints)},
+                "unit": result.unit,
+                "counts_per_revolution": {
+                    j: (None if np.isnan(counts[k, i]) else int(counts[k, i]))
+                    for i, j in enumerate(result.joints)
+                },
+                "sampled_upper_bound": {
+                    j: (None if not np.isfinite(up[k, i]) else float(up[k, i]))
+                    for i, j in enumerate(result.joints)
+                },
+            }
+            for k in range(len(tol))
+        ],
+    }
+    if args.plot:
+        from premo.viz.design import plot_resolution
+
+        plot_resolution(result, args.plot)
+    if args.json:
+        json.dump(report, sys.stdout)
+        sys.stdout.write("\n")
+        return 0
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(
+        title=f"{model.name}: guaranteed joint tolerances for +/- {accuracy:g} "
+        f"{model.length_unit} on each axis"
+    )
+    table.add_column("config")
+    for j in result.joints:
+        table.add_column(f"{j} tol [{result.unit}]", justify="right")
+        table.add_column(f"{j} counts/rev", justify="right")
+    table.add_column("guaranteed / sampled", justify="right")
+    for k, row in enumerate(report["results"]):
+        cells = [", ".join(f"{v:g}" for v in np.ravel(row["config"]))]
+        for i, j in enumerate(result.joints):
+            cells.append(f"{tol[k, i]:.5g}")
+            c = row["counts_per_revolution"][j]
+            cells.append("-" if c is None else str(c))
+        ratio = result.scale[k] / result.sampled_upper[k]
+        cells.append(f"{ratio:.4f}" if np.isfinite(ratio) else "-")
+        table.add_row(*cells)
+    Console().print(table)
+    return 0
