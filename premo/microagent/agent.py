@@ -156,10 +156,15 @@ class Agent:
     network: ThermalNetwork = field(init=False)
     walkers: tuple[Walker, Walker] = field(init=False)
     beam_indices: tuple[int, int] = field(init=False)
+    mirror_symmetric: bool = field(init=False)
 
     def __post_init__(self) -> None:
         self.network = build_network(self.model)
         self.walkers = build_walkers(self.model)
+        # a mirror-symmetric agent's right side is its left side: computing it once makes the
+        # turning rate exactly zero instead of zero up to the rounding of the modal solution
+        self.mirror_symmetric = (self.model.mirror_pairs() is not None
+                                 and self.walkers[0] == self.walkers[1])
         self.beam_indices = (self.model.index(self.model.actuator_left),
                              self.model.index(self.model.actuator_right))
 
@@ -220,6 +225,12 @@ class Agent:
             lasers.append(np.full(ts.size, u))
             for k, (walker, state, j) in enumerate(zip(self.walkers, states,
                                                        self.beam_indices, strict=True)):
+                if k == 1 and self.mirror_symmetric:
+                    dimple[1].append(dimple[0][-1])
+                    foot[1].append(foot[0][-1])
+                    events.extend((t, "right", what) for t, side, what in list(events)
+                                  if side == "left" and t >= t0)
+                    continue
                 rise, rate = _beam_functions(net, theta, u, j)
                 if model == "quasi-static":
                     trace = walk_quasi_static(walker, state, rise, rate, length, t0, ts)
@@ -233,6 +244,12 @@ class Agent:
             phase += 1
         t_all = np.concatenate(times)
         temp_all = np.concatenate(temps)
+        if self.mirror_symmetric:
+            pairs = self.model.mirror_pairs() or {}
+            for s in self.model.sections:
+                if s.side == "right":
+                    temp_all[:, self.model.index(s.name)] = temp_all[
+                        :, self.model.index(pairs[s.name])]
         _check_temperature(self.model, float(temp_all.max()))
         d_all = np.stack([np.concatenate(d) for d in dimple], axis=1)
         f_all = np.stack([np.concatenate(f) for f in foot], axis=1)
@@ -274,8 +291,11 @@ class Agent:
         if check_temperature:
             peak = _periodic_peak(net, theta0, t_on)
             _check_temperature(self.model, self.model.ambient + peak)
-        out = []
+        out: list[float] = []
         for walker, j in zip(self.walkers, self.beam_indices, strict=True):
+            if out and self.mirror_symmetric:
+                out.append(out[0])
+                break
             state = WalkState()
             theta = theta0
             marks = []

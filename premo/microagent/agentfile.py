@@ -137,6 +137,37 @@ class AgentModel:
         """Position of section ``name`` in :attr:`sections`."""
         return [s.name for s in self.sections].index(name)
 
+    def mirror_pairs(self) -> dict[str, str] | None:
+        """The left-right mirror map of section names, or ``None`` if the agent is not symmetric.
+
+        Mirror-symmetric means: every left section has a right twin of the same group (paired
+        by group, or by the ``_L``/``_R`` name when a group has several) with identical
+        dimensions, air gap, ``h_scale`` and gold, the links map onto themselves, and the
+        actuators swap.
+        """
+        lefts = [s for s in self.sections if s.side == "left"]
+        rights = [s for s in self.sections if s.side == "right"]
+        if len(lefts) != len(rights):
+            return None
+        pairs: dict[str, str] = {s.name: s.name for s in self.sections if s.side == "center"}
+        for s in lefts:
+            twins = [r for r in rights if r.group == s.group]
+            if len(twins) > 1:
+                twins = [r for r in twins if r.name == s.name[:-1] + "R" and
+                         s.name.endswith("L")]
+            if len(twins) != 1:
+                return None
+            twin = twins[0]
+            if replace(twin, name=s.name, side=s.side) != s:
+                return None
+            pairs[s.name], pairs[twin.name] = twin.name, s.name
+        links = {frozenset(link) for link in self.links}
+        if {frozenset(pairs[a] for a in link) for link in links} != links:
+            return None
+        if pairs.get(self.actuator_left) != self.actuator_right:
+            return None
+        return pairs
+
     def symmetric(self) -> AgentModel:
         """The symmetric design: unit ``h_scale``, no gold, right air gaps equal to the left.
 

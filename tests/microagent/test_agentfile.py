@@ -1,0 +1,114 @@
+"""Agent files: the bundled default, its example copy, validation errors naming the field."""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import pytest
+import yaml
+
+from premo.errors import ModelError
+from premo.microagent.agentfile import agent_from_dict, load_agent
+
+REPO = Path(__file__).resolve().parents[2]
+EXAMPLE = REPO / "examples" / "agents" / "default.yaml"
+BUNDLED = REPO / "premo" / "data" / "agents" / "default.yaml"
+
+
+def _raw() -> dict[str, Any]:
+    return dict(yaml.safe_load(BUNDLED.read_text()))
+
+
+def test_example_copy_loads_identically() -> None:
+    bundled = load_agent()
+    example = load_agent(EXAMPLE)
+    assert replace(example, source=bundled.source) == bundled
+
+
+def test_default_uses_thesis_constants(thesis_cases: dict) -> None:
+    c = {k: float(v) for k, v in thesis_cases["constants"].items() if k != "note"}
+    m = load_agent()
+    assert m.thickness == pytest.approx(c["thickness_m"])
+    assert m.ambient == pytest.approx(c["ambient_K"])
+    assert m.material.youngs_modulus == pytest.approx(c["youngs_modulus_polysi_Pa"])
+    assert m.material.specific_heat == pytest.approx(c["si_specific_heat_J_per_kgK"])
+    assert m.material.air_conductivity == pytest.approx(c["air_conductivity_W_per_mK"])
+    assert m.material.conductivity == pytest.approx(c["si_conductivity_W_per_mK"])
+    assert m.material.reflectivity == pytest.approx(c["si_reflectivity"])
+    assert m.material.absorption == pytest.approx(c["si_absorption_per_m"])
+    assert m.material.thermal_expansion == pytest.approx(c["si_thermal_expansion_per_K"])
+    assert m.material.density == pytest.approx(c["si_density_kg_per_m3"])
+    assert m.tilt_rest == pytest.approx(c["surface_inclination_rad"])
+    assert m.initial_angle == pytest.approx(c["initial_bending_angle_rad"])
+    assert m.section(m.actuator_left).length == pytest.approx(c["beam_length_m"])
+    drive = thesis_cases["reported_behaviour"]["base_drive"]
+    assert m.drive.period == pytest.approx(float(drive["period_ms"]) * 1e-3)
+    assert m.drive.duty == pytest.approx(float(drive["duty"]))
+    assert m.drive.irradiance == pytest.approx(float(drive["irradiance_W_per_mm2"]) * 1e6)
+
+
+def test_default_is_the_thesis_asymmetric_design() -> None:
+    m = load_agent()
+    assert m.section("beams_R").h_scale == pytest.approx(0.9)
+    assert m.section("frame_R").gold_fraction > 0
+    sym = m.symmetric()
+    assert all(s.h_scale == 1.0 and s.gold_fraction == 0.0 for s in sym.sections)
+    for group in ("body", "beams", "foot"):
+        gaps = {s.air_gap for s in sym.sections if s.group == group and s.side != "center"}
+        assert len(gaps) == 1
+
+
+def _mutated(path: tuple[Any, ...], value: Any, delete: bool = False) -> dict[str, Any]:
+    data = copy.deepcopy(_raw())
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    if delete:
+        del node[path[-1]]
+    else:
+        node[path[-1]] = value
+    return data
+
+
+@pytest.mark.parametrize(("path", "value", "delete", "message"), [
+    (("thickness",), None, True, r"f\.yaml: thickness: missing required field"),
+    (("thickness",), 1.5, False, r"thickness: expected a quantity with units of \[length\] "
+                                 r"stated explicitly, e.g. '1 m'; got the bare number 1.5"),
+    (("laser", "period"), "2 kg", False, r"laser\.period: expected a quantity with units of "
+                                         r"\[time\]"),
+    (("laser", "duty"), 1.5, False, r"laser\.duty: expected a value in \[1e-06, 0.999999\]"),
+    (("laser", "frequency"), "500 Hz", False, r"laser: expected exactly one of 'frequency' "
+                                              r"and 'period'"),
+    (("sections", 2, "air_gap"), "-1 um", False, r"sections\[2\]\.air_gap: expected a "
+                                                 r"positive value"),
+    (("sections", 0, "group"), "wing", False, r"sections\[0\]\.group: expected one of body, "
+                                              r"beams, foot, got 'wing'"),
+    (("sections", 1, "count"), 0, False, r"sections\[1\]\.count: expected a positive integer"),
+    (("links", 0), ["frame_L", "nowhere"], False, r"links\[0\]: unknown section 'nowhere'"),
+    (("actuators", "left"), "frame_L", False, r"actuators\.left: section 'frame_L' must be "
+                                              r"in group 'beams'"),
+    (("contacts", "foot", "dynamic_friction"), 0.5, False,
+     r"contacts\.foot\.dynamic_friction: expected a value in \[0.0, 0.31\]"),
+    (("material", "reflectivity"), "0.3 m", False, r"material\.reflectivity: expected a "
+                                                   r"dimensionless number, e.g. 0.5; got .0.3 m."),
+])
+def test_validation_errors(path: tuple[Any, ...], value: Any, delete: bool,
+                           message: str) -> None:
+    with pytest.raises(ModelError, match=message):
+        agent_from_dict(_mutated(path, value, delete), "f.yaml")
+
+
+def test_unreadable_and_malformed_files(tmp_path: Path) -> None:
+    with pytest.raises(ModelError, match=r"nope\.yaml: \(file\): a readable agent file"):
+        load_agent(tmp_path / "nope.yaml")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: [unclosed\n")
+    with pytest.raises(ModelError, match=r"bad\.yaml: \(file\): valid YAML"):
+        load_agent(bad)
+    top = tmp_path / "list.yaml"
+    top.write_text("- 1\n")
+    with pytest.raises(ModelError, match=r"\(top level\): expected a mapping"):
+        load_agent(top)
