@@ -162,8 +162,12 @@ def _blocked(core: Callable[[Interval, Interval], Interval], a: Interval, b: Int
 # ------------------------------------------------------------------ products
 # The cores below take and return the batch-last layout: a is (n, k, ...), b is (k, m, ...)
 # and the result (n, m, ...), batch axes broadcasting.
+def _bl_shape(sa: tuple[int, ...], sb: tuple[int, ...]) -> tuple[int, ...]:
+    return np.broadcast_shapes((sa[0], 1, *sa[2:]), (1, sb[1], *sb[2:]))
+
+
 def _out_shape(a: Interval, b: Interval) -> tuple[int, ...]:
-    return np.broadcast_shapes(a.lo[:, :1].shape, b.lo[:1].shape)
+    return _bl_shape(a.shape, b.shape)
 
 
 def _matmul_careful(a: Interval, b: Interval) -> Interval:
@@ -188,7 +192,7 @@ def _float_matmul(x: Float, y: Float) -> Float:
         return np.moveaxis(np.matmul(xs, ys), (-2, -1), (0, 1))
     # numpy's matmul handles a batch of tiny matrices slowly; broadcasting along the
     # (contiguous) batch and looping over the tiny inner axis is several times faster
-    shape = np.broadcast_shapes(x[:, :1].shape, y[:1].shape)
+    shape = _bl_shape(x.shape, y.shape)
     out = np.zeros(shape)
     t = np.empty(shape)
     for j in range(x.shape[1]):
