@@ -94,7 +94,7 @@ class Interval:
 
     def reshape(self, *shape: SupportsIndex | Sequence[SupportsIndex]) -> Interval:
         """Return the same intervals with a new shape (numpy's rules)."""
-        return Interval(self.lo.reshape(*shape), self.hi.reshape(*shape))  # type: ignore[call-overload]
+        return Interval(self.lo.reshape(*shape), self.hi.reshape(*shape))
 
     def transpose(self, *axes: int) -> Interval:
         """Permute the axes (numpy's rules)."""

@@ -166,11 +166,15 @@ def atan2(y: IntervalLike, x: IntervalLike) -> Interval:
     with np.errstate(invalid="ignore"):
         # the angle is monotone on each quadrant: the extreme angles of the box are at
         # its corners, unless the box meets the branch cut or contains the origin
-        corners = [np.arctan2(yy, xx) for yy in (ylo, yhi) for xx in (xlo, xhi)]
-        c_lo = np.minimum(np.minimum(corners[0], corners[1]), np.minimum(corners[2], corners[3]))
-        c_hi = np.maximum(np.maximum(corners[0], corners[1]), np.maximum(corners[2], corners[3]))
-        lo = np.maximum(r.libm_down(c_lo), -r.PI_HI)
-        hi = np.minimum(r.libm_up(c_hi), r.PI_HI)
+        corners = [_corner_angle(yy, xx) for yy in (ylo, yhi) for xx in (xlo, xhi)]
+        c_lo = np.minimum(
+            np.minimum(corners[0][0], corners[1][0]), np.minimum(corners[2][0], corners[3][0])
+        )
+        c_hi = np.maximum(
+            np.maximum(corners[0][1], corners[1][1]), np.maximum(corners[2][1], corners[3][1])
+        )
+        lo = np.maximum(c_lo, -r.PI_HI)
+        hi = np.minimum(c_hi, r.PI_HI)
         # y straddles 0 strictly with x reaching negative values: the cut is crossed
         cut = (ylo < 0) & (yhi >= 0) & (xlo < 0)
         # box touches y = 0 from above or below on the negative x side: angle pi (or -pi
@@ -188,7 +192,37 @@ def atan2(y: IntervalLike, x: IntervalLike) -> Interval:
     o_lo, o_hi = _atan2_origin(ylo, yhi, xlo, xhi)
     lo = np.where(origin & ~cut, o_lo, lo)
     hi = np.where(origin & ~cut, o_hi, hi)
+    # the quadrants met bound the angles; intersecting with them keeps widened libm values
+    # from poking past pi/2 or 0 (which also keeps the result isotone)
+    right, upper = xlo >= 0, ylo >= 0
+    lo = np.where(right, np.maximum(lo, -r.HALF_PI_HI), lo)
+    hi = np.where(right, np.minimum(hi, r.HALF_PI_HI), hi)
+    lo = np.where(upper, np.maximum(lo, 0.0), lo)
+    lo = np.where((xhi <= 0) & (ylo > 0), np.maximum(lo, r.HALF_PI_LO), lo)
+    hi = np.where((xhi <= 0) & (yhi < 0), np.minimum(hi, -r.HALF_PI_LO), hi)
+    hi = np.where((yhi < 0) | (yhi <= 0) & right, np.minimum(hi, 0.0), hi)
     return _restore_empty(lo, hi, empty)
+
+
+def _corner_angle(yy: Float, xx: Float) -> tuple[Float, Float]:
+    """Enclosure of the angle of the point ``(xx, yy)``; a zero ``yy`` of either sign is 0.
+
+    Points on the axes have the exact angles 0, pi/2, pi, -pi/2: they get the tightest
+    enclosures of those constants (libm's value widened would be looser, and
+    ``arctan2(-0.0, x < 0) = -pi`` is the angle of no point of an interval box).
+    """
+    c = np.arctan2(yy, xx)
+    lo, hi = r.libm_down(c), r.libm_up(c)
+    on_x = yy == 0
+    on_y = (xx == 0) & ~on_x
+    if on_x.any() or on_y.any():
+        left = xx < 0
+        lo = np.where(on_x, np.where(left, r.PI_LO, 0.0), lo)
+        hi = np.where(on_x, np.where(left, r.PI_HI, 0.0), hi)
+        up = yy > 0
+        lo = np.where(on_y, np.where(up, r.HALF_PI_LO, -r.HALF_PI_HI), lo)
+        hi = np.where(on_y, np.where(up, r.HALF_PI_HI, -r.HALF_PI_LO), hi)
+    return lo, hi
 
 
 def _atan2_origin(ylo: Float, yhi: Float, xlo: Float, xhi: Float) -> tuple[Float, Float]:

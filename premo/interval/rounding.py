@@ -226,7 +226,21 @@ def _mul(a: Float, b: Float, up: bool) -> Float:
         exact = zero | np.isinf(p) & (np.isinf(a) | np.isinf(b))
         if exact.any():
             r = np.where(exact, p, r)
+        return _underflow_to_zero(r, p == 0, zero, (a < 0) != (b < 0), up)
+
+
+def _underflow_to_zero(
+    r: Float, p_zero: NDArray[np.bool_], exact: NDArray[np.bool_], neg: NDArray[np.bool_], up: bool
+) -> Float:
+    """Where a nonzero exact result underflowed to zero, 0 bounds it on one side.
+
+    The sign of the exact result is known (``neg``), so an upper bound of a negative
+    result (or a lower bound of a positive one) is 0, not the smallest subnormal.
+    """
+    if not p_zero.any():
         return r
+    fix = p_zero & ~exact & (neg if up else ~neg)
+    return np.where(fix, 0.0, r)
 
 
 def mul_down(a: Float, b: Float) -> Float:
@@ -250,12 +264,13 @@ def _div(a: Float, b: Float, up: bool) -> Float:
             # a - q*b is exact (a and q*b are within a factor two of each other)
             rem = (a - ph) - pe
             err = rem * np.sign(b)  # sign of the exact quotient minus q
-            ok = _eft_ok(ph, q, b) & np.isfinite(rem) & (np.abs(a) >= _EFT_MIN)
+            ok = _eft_ok(ph, q, b) & np.isfinite(rem)
+            ok &= (np.abs(a) >= _EFT_MIN) & (np.abs(q) >= _EFT_MIN)
             r = _directed(q, err, ok, up)
         exact = (a == 0) & (b != 0) | np.isinf(a) & np.isfinite(b) | np.isinf(b) & np.isfinite(a)
         if exact.any():
             r = np.where(exact, q, r)
-        return r
+        return _underflow_to_zero(r, q == 0, exact, (a < 0) != (b < 0), up)
 
 
 def div_down(a: Float, b: Float) -> Float:
