@@ -172,7 +172,8 @@ def run_resolution(args: argparse.Namespace) -> int:
         table.add_column(f"{j} tol [{result.unit}]", justify="right")
         table.add_column(f"{j} counts/rev", justify="right")
     table.add_column("guaranteed / sampled", justify="right")
-    for k, row in enumerate(report["results"]):
+    rows: list[dict[str, Any]] = report["results"]  # type: ignore[assignment]
+    for k, row in enumerate(rows):
         cells = [", ".join(f"{v:g}" for v in np.ravel(row["config"]))]
         for i, j in enumerate(result.joints):
             cells.append(f"{tol[k, i]:.5g}")

@@ -233,8 +233,9 @@ def synthesize_resolution(
     angular = np.array([chain.model.joints[i].is_angular for i in idx])
     if isinstance(configs, Interval):
         cols = np.array([scale if j.is_angular else 1.0 for j in chain.model.joints])
-        Q: npt.NDArray[np.float64] | Interval = Interval(configs.lo * cols, configs.hi * cols)
-        Qmid = np.asarray(Q.mid)
+        Qiv = Interval(configs.lo * cols, configs.hi * cols)
+        Q: npt.NDArray[np.float64] | Interval = Qiv
+        Qmid = np.asarray(Qiv.mid)
         cfg_out: npt.NDArray[np.float64] | Interval = configs
     else:
         Qf = chain.configs_internal(configs)

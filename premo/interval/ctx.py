@@ -21,6 +21,9 @@ from premo.interval.array import Interval, as_interval
 from premo.interval.array import stack as istack
 
 
+_HALF = np.array(0.5)
+
+
 class FloatContext:
     """Float64 evaluation (numpy)."""
 
@@ -76,7 +79,7 @@ class IntervalContext:
     def vers(x: Any) -> Interval:
         """``1 - cos(x) = 2 sin^2(x/2)``: tight near 0, where ``1 - cos`` would cancel."""
         xi = as_interval(x)
-        half = Interval(rnd.mul_down(xi.lo, 0.5), rnd.mul_up(xi.hi, 0.5))
+        half = Interval(rnd.mul_down(xi.lo, _HALF), rnd.mul_up(xi.hi, _HALF))
         s = ar.sqr(el.sin(half))
         # doubling a number in [0, 1] is exact
         return Interval(s.lo * 2.0, s.hi * 2.0)

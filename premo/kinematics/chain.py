@@ -92,7 +92,9 @@ class Chain:
             if j.type != "prismatic":
                 entry["point"] = add_vec(j.name, "point", "length", j.point.lo, j.point.hi)
             if j.type == "helical":
-                entry["pitch"] = add_scalar(j.name, "pitch", "pitch", j.pitch.lo, j.pitch.hi)
+                entry["pitch"] = add_scalar(
+                    j.name, "pitch", "pitch", float(j.pitch.lo), float(j.pitch.hi)
+                )
             kind = "angle" if j.type != "prismatic" else "length"
             entry["value"] = add_scalar(
                 j.name, "value", kind, j.value_offset - j.value_tol, j.value_offset + j.value_tol
