@@ -131,7 +131,7 @@ def run_resolution(args: argparse.Namespace) -> int:
         if isinstance(result.configs, Interval)
         else result.configs
     )
-    report = {
+    report: dict[str, Any] = {
         "model": model.name,
         "units": model.units,
         "accuracy": accuracy,
@@ -172,8 +172,8 @@ def run_resolution(args: argparse.Namespace) -> int:
         table.add_column(f"{j} tol [{result.unit}]", justify="right")
         table.add_column(f"{j} counts/rev", justify="right")
     table.add_column("guaranteed / sampled", justify="right")
-    rows: list[dict[str, Any]] = report["results"]  # type: ignore[assignment]
-    for k, row in enumerate(rows):
+    result_rows: list[dict[str, Any]] = report["results"]
+    for k, row in enumerate(result_rows):
         cells = [", ".join(f"{v:g}" for v in np.ravel(row["config"]))]
         for i, j in enumerate(result.joints):
             cells.append(f"{tol[k, i]:.5g}")
