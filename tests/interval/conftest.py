@@ -53,4 +53,4 @@ def pytest_terminal_summary(terminalreporter: Any, config: pytest.Config) -> Non
     if t["libm"]:
         tr.section("libm error measured against Arb (ulps of the result)")
         for name, text in t["libm"].items():
-            tr.write_line(f"{name:<24}{text}")
+            tr.write_line(f"{name:<34}{text}")
