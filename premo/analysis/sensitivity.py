@@ -35,6 +35,8 @@ from premo.kinematics.chain import Chain
 
 #: most sub-boxes one source may be split into (k ** parameters of the source)
 MAX_SUBBOXES = 4096
+#: bound widths below this fraction of the position magnitude count as flat
+NOISE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -90,7 +92,8 @@ class Sensitivity:
     base_size : ndarray, shape (N,)
         Size of the unsplit natural bound.
     sources : tuple of Source
-        Ranked: largest mean split reduction first, ties by first-order contribution.
+        Ranked by dominance: largest mean first-order contribution first (the share of the
+        bound the source causes); by split reduction when ``first_order`` is off.
     """
 
     k: int
@@ -183,7 +186,10 @@ def sensitivity(
     base = evaluate(chain, box.reshape(1, -1), Q, "natural")
     base_pos = _position(base)
     widths = sets.wid(base_pos)
-    axes = tuple(int(a) for a in np.flatnonzero(np.any(widths > 0, axis=0)))
+    # widths at rounding-noise level (a planar chain's z, ~1e-320) would make the volume
+    # a ratio of noise: such axes are left out of the size
+    scale = np.maximum(1.0, ar.mag(base_pos).max(axis=-1, keepdims=True))
+    axes = tuple(int(a) for a in np.flatnonzero(np.any(widths > NOISE * scale, axis=0)))
     base_size = _size(base_pos, axes)
     groups = source_groups(chain, by)
 
@@ -212,7 +218,10 @@ def sensitivity(
         sources.append(
             Source(name, tuple(chain.names[i] for i in idx), size, np.clip(red, 0.0, 1.0), fo)
         )
-    sources.sort(key=lambda s: (-s.mean_reduction, -np.nan_to_num(s.mean_first_order)))
+    if first_order:
+        sources.sort(key=lambda s: (-s.mean_first_order, -s.mean_reduction))
+    else:
+        sources.sort(key=lambda s: -s.mean_reduction)
     return Sensitivity(k, chain.model.config_from_internal(Q), axes, base_size, tuple(sources))
 
 

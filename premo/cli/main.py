@@ -17,7 +17,7 @@ from premo import __version__
 from premo.errors import PremoError
 
 #: command modules of premo.cli, in the order ``premo --help`` lists them
-COMMAND_MODULES: tuple[str, ...] = ("model", "agent", "design")
+COMMAND_MODULES: tuple[str, ...] = ("model", "analyze", "agent", "design")
 
 
 class _Parser(argparse.ArgumentParser):

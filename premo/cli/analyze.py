@@ -1,0 +1,418 @@
+"""``premo analyze``: guaranteed pose bounds, their Monte Carlo check and the error ranking.
+
+::
+
+    premo analyze [MODEL] [--config V1,V2,...]... [--method METHOD] [--subdivide NAME=K]...
+                  [--mc N] [--split K] [--json] [--plot FILE]
+
+Without MODEL the bundled XY-theta stage with its fixture stack-up (thesis section 5.5) is
+analysed. Configurations are in the model's units (``--config 10,10,90`` or with units,
+``--config "10 mm,1 cm,pi/2 rad"``); without ``--config`` the model's own configurations.
+The human output prints the bounds with their units, the Monte Carlo check (``--mc``) and
+the sensitivity ranking; ``--json`` prints one JSON object (the contract in the README) and
+nothing else on stdout. Bad input raises :class:`premo.errors.PremoError` (one line on
+stderr, exit status 2).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+import numpy.typing as npt
+
+from premo.errors import PremoError
+
+#: parameter vectors per Monte Carlo batch (bounds memory: configs x batch x 16 floats)
+MC_CHUNK = 20_000
+#: Monte Carlo points kept per configuration for the plot
+PLOT_POINTS = 4000
+#: a sample-hull width below this fraction of the position's magnitude is rounding noise
+HULL_NOISE = 1e-9
+
+
+def register(subparsers: Any) -> None:
+    """Add the ``analyze`` command."""
+    from premo.analysis.bounds import METHODS
+
+    parser = subparsers.add_parser(
+        "analyze",
+        help="guaranteed end-effector pose bounds of a model, with Monte Carlo check",
+        description="Guaranteed (interval) bounds on the end-effector pose of a manipulator "
+        "whose parameters are known to within tolerances, a Monte Carlo check of the bounds "
+        "and a ranking of the error sources. Without MODEL, the bundled XY-theta stage with "
+        "its fixture stack-up is analysed.",
+    )
+    parser.add_argument("model", nargs="?", metavar="MODEL", help="model file (YAML)")
+    parser.add_argument(
+        "--config",
+        action="append",
+        default=None,
+        metavar="V1,V2,...",
+        help="a configuration, one value per joint in the model's units (quantities with "
+        "units such as '90 deg' allowed); repeat for several; default: the model's own",
+    )
+    parser.add_argument(
+        "--method",
+        default="auto",
+        metavar="METHOD",
+        help=f"bounding method: {', '.join(METHODS)} (default auto)",
+    )
+    parser.add_argument(
+        "--subdivide",
+        action="append",
+        default=None,
+        metavar="NAME=K",
+        help="split parameter NAME (or every parameter under a prefix such as 'theta.axis') "
+        "into K parts before bounding; repeatable",
+    )
+    parser.add_argument(
+        "--mc",
+        default=None,
+        metavar="N",
+        help="check the bounds with N uniform Monte Carlo samples plus the box corners",
+    )
+    parser.add_argument(
+        "--split",
+        default="3",
+        metavar="K",
+        help="parts per parameter for the sensitivity ranking (default 3; 0 skips it)",
+    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--plot", default=None, metavar="FILE", help="write a figure (PNG, ...)")
+    parser.set_defaults(func=run_analyze)
+
+
+# ----------------------------------------------------------------------------- parsing
+def parse_configs(chain: Any, texts: list[str] | None) -> npt.NDArray[np.float64] | None:
+    """``--config`` strings to an (N, n_joints) array in model units (``None``: none given)."""
+    if not texts:
+        return None
+    from premo.kinematics.units import QuantityError, parse_quantity
+
+    model = chain.model
+    rows = []
+    for text in texts:
+        parts = [p.strip() for p in text.split(",")]
+        if len(parts) != model.n_joints or any(p == "" for p in parts):
+            raise PremoError(
+                f"--config {text!r}: model {model.name!r} needs {model.n_joints} comma-separated "
+                f"joint values ({', '.join(model.joint_names)}), got {len(parts)}"
+            )
+        row = []
+        for part, joint in zip(parts, model.joints, strict=True):
+            kind: Literal["angle", "length"] = "angle" if joint.is_angular else "length"
+            try:
+                row.append(parse_quantity(part, kind, model.length_unit, model.angle_unit))
+            except QuantityError as exc:
+                raise PremoError(f"--config {text!r}: joint {joint.name!r}: {exc}") from None
+        rows.append(row)
+    return np.array(rows, dtype=np.float64)
+
+
+def parse_subdivide(texts: list[str] | None) -> dict[str, int] | None:
+    """``--subdivide NAME=K`` strings to a mapping (names are checked by the chain)."""
+    if not texts:
+        return None
+    out: dict[str, int] = {}
+    for text in texts:
+        name, sep, k = text.partition("=")
+        if not sep or not name.strip():
+            raise PremoError(f"--subdivide {text!r}: expected NAME=K, e.g. theta.value=3")
+        out[name.strip()] = _positive_int(k, f"--subdivide {text!r}: K")
+    return out
+
+
+def _positive_int(text: str, what: str, allow_zero: bool = False) -> int:
+    try:
+        value = int(str(text).strip())
+    except ValueError:
+        raise PremoError(f"{what} must be a whole number, got {text!r}") from None
+    if value < (0 if allow_zero else 1):
+        raise PremoError(f"{what} must be {'>= 0' if allow_zero else '>= 1'}, got {value}")
+    return value
+
+
+# ----------------------------------------------------------------------------- Monte Carlo
+@dataclass
+class MonteCarloCheck:
+    """Streaming Monte Carlo check of one bound, in batches.
+
+    Attributes
+    ----------
+    samples : int
+        Parameter vectors per configuration (uniform draws plus box corners).
+    outside : ndarray, shape (N,)
+        Samples outside the position, orientation or transform bound.
+    hull : Interval, shape (N, 3)
+        Sample hull of the positions.
+    points : ndarray, shape (N, S', 3)
+        The first positions (at most :data:`PLOT_POINTS`), for plots.
+    """
+
+    samples: int
+    outside: npt.NDArray[np.intp]
+    hull_lo: npt.NDArray[np.float64]
+    hull_hi: npt.NDArray[np.float64]
+    points: npt.NDArray[np.float64]
+
+    def overestimation(self, position: Any) -> list[list[float | None]]:
+        """``bound width / hull width`` per configuration and axis; ``None`` where the
+        hull is flat (width zero or at rounding-noise level)."""
+        hw = self.hull_hi - self.hull_lo
+        bw = position.hi - position.lo
+        scale = np.maximum(1.0, np.max(np.abs(self.hull_hi), axis=-1, keepdims=True))
+        ok = hw > HULL_NOISE * scale
+        ratio = np.where(ok, bw / np.where(ok, hw, 1.0), np.nan)
+        return [[None if not math.isfinite(v) else float(v) for v in row] for row in ratio]
+
+
+def monte_carlo_check(
+    chain: Any, configs: npt.NDArray[np.float64], samples: int, bounds: Any, progress: Any
+) -> MonteCarloCheck:
+    """Push ``samples`` uniform parameter vectors (and the box corners, in the first batch)
+    through the point kinematics in batches, counting samples outside ``bounds``."""
+    from premo.analysis.montecarlo import MonteCarlo, rotation_vectors, sample_parameters
+    from premo.interval.ctx import fp
+
+    Q = chain.configs_internal(configs)
+    gen = np.random.default_rng(0)
+    rnom, _ = chain.pose(fp, chain.nominal_parameters, Q)
+    Rn = np.stack([np.stack(np.broadcast_arrays(*row), axis=-1) for row in rnom], axis=-2)
+    n = Q.shape[0]
+    outside = np.zeros(n, dtype=np.intp)
+    lo = np.full((n, 3), np.inf)
+    hi = np.full((n, 3), -np.inf)
+    kept: list[npt.NDArray[np.float64]] = []
+    total = 0
+    done = 0
+    first = True
+    while done < samples:
+        batch = min(MC_CHUNK, samples - done)
+        P = sample_parameters(chain, batch, gen, corners=first)
+        rot, t = chain.pose(fp, P[None, :, :], Q[:, None, :])
+        shape = (n, P.shape[0])
+        R = np.stack([np.stack([np.broadcast_to(e, shape) for e in row], -1) for row in rot], -2)
+        tv = np.stack([np.broadcast_to(e, shape) for e in t], axis=-1)
+        T = np.zeros((*shape, 4, 4))
+        T[..., :3, :3] = R
+        T[..., :3, 3] = tv
+        T[..., 3, 3] = 1.0
+        err = rotation_vectors(R @ np.swapaxes(Rn, -1, -2)[:, None])
+        mc = MonteCarlo(positions=tv, orientation_errors=err, transforms=T)
+        outside += mc.outside(bounds.position, bounds.orientation_error, bounds.transform)
+        lo = np.minimum(lo, tv.min(axis=1))
+        hi = np.maximum(hi, tv.max(axis=1))
+        have = sum(k.shape[1] for k in kept)
+        if have < PLOT_POINTS:
+            kept.append(tv[:, : PLOT_POINTS - have])
+        total += P.shape[0]
+        done += batch
+        first = False
+        if progress is not None:
+            progress(batch)
+    return MonteCarloCheck(total, outside, lo, hi, np.concatenate(kept, axis=1))
+
+
+# ----------------------------------------------------------------------------- the command
+def run_analyze(args: argparse.Namespace) -> int:
+    """Bound, check and rank; print a report or JSON; optionally plot."""
+    import premo
+    from premo.analysis.bounds import METHODS
+    from premo.kinematics.model import bundled_model_path
+
+    if args.method not in METHODS:
+        raise PremoError(f"unknown method {args.method!r}; choose one of {', '.join(METHODS)}")
+    mc_samples = _positive_int(args.mc, "--mc N") if args.mc is not None else None
+    split = _positive_int(args.split, "--split K", allow_zero=True)
+    path = args.model if args.model is not None else str(bundled_model_path())
+    chain = premo.load_model(path)
+    configs = parse_configs(chain, args.config)
+    subdivide = parse_subdivide(args.subdivide)
+    if subdivide:
+        chain.select(list(subdivide))  # unknown names: a PremoError naming the parameters
+    b = chain.bounds(configs, method=args.method, subdivide=subdivide)
+    mc = None
+    if mc_samples is not None:
+        mc = _run_monte_carlo(chain, b, mc_samples, quiet=False)
+    sens = None
+    if split > 0 and (not args.json or args.plot):
+        from premo.analysis.sensitivity import sensitivity
+
+        sens = sensitivity(chain, b.configs, k=split)
+    if args.plot:
+        from premo.viz.forward import plot_analysis
+
+        plot_analysis(
+            b,
+            None if mc is None else mc.points,
+            sens,
+            args.plot,
+            units=chain.model.units,
+            title=chain.model.name,
+        )
+    if args.json:
+        json.dump(analysis_report(chain, b, mc), sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        _print_report(chain, path, b, mc, sens, args.plot)
+    return 0
+
+
+def _run_monte_carlo(chain: Any, b: Any, samples: int, quiet: bool) -> MonteCarloCheck:
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+
+    console = Console(file=sys.stderr)
+    with Progress(
+        "[progress.description]{task.description}",
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        console=console,
+        transient=True,
+        disable=quiet or samples <= MC_CHUNK,
+    ) as bar:
+        task = bar.add_task("Monte Carlo", total=samples)
+        return monte_carlo_check(chain, b.configs, samples, b, lambda k: bar.advance(task, k))
+
+
+def _nested(a: npt.NDArray[np.float64]) -> Any:
+    return np.asarray(a, dtype=float).tolist()
+
+
+def analysis_report(chain: Any, b: Any, mc: MonteCarloCheck | None) -> dict[str, Any]:
+    """The ``--json`` object: ``{"model", "units", "results": [...]}`` (see the README).
+
+    Lengths in the model's length unit; orientation errors in rad; ``volume`` in length
+    unit cubed; ``overestimation`` entries ``null`` where the sample hull is flat.
+    """
+    over = mc.overestimation(b.position) if mc is not None else None
+    results = []
+    for i in range(b.configs.shape[0]):
+        entry: dict[str, Any] = {
+            "config": _nested(b.configs[i]),
+            "method": b.method,
+            "nominal": {"transform": _nested(b.nominal[i])},
+            "bounds": {
+                "transform": {
+                    "lo": _nested(b.transform.lo[i]),
+                    "hi": _nested(b.transform.hi[i]),
+                },
+                "position": {"lo": _nested(b.position.lo[i]), "hi": _nested(b.position.hi[i])},
+                "orientation_error": {
+                    "lo": _nested(b.orientation_error.lo[i]),
+                    "hi": _nested(b.orientation_error.hi[i]),
+                    "unit": "rad",
+                },
+                "volume": float(b.volume[i]),
+            },
+            "monte_carlo": None,
+        }
+        if mc is not None and over is not None:
+            entry["monte_carlo"] = {
+                "samples": int(mc.samples),
+                "outside": int(mc.outside[i]),
+                "hull": {"lo": _nested(mc.hull_lo[i]), "hi": _nested(mc.hull_hi[i])},
+                "overestimation": over[i],
+            }
+        results.append(entry)
+    return {"model": chain.model.name, "units": dict(chain.model.units), "results": results}
+
+
+# ----------------------------------------------------------------------------- human output
+def _g(x: float) -> str:
+    return f"{x:.6g}"
+
+
+def _iv(lo: float, hi: float) -> str:
+    return f"[{_g(lo)}, {_g(hi)}]"
+
+
+def _print_report(
+    chain: Any, path: str, b: Any, mc: MonteCarloCheck | None, sens: Any, plot: str | None
+) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    model = chain.model
+    length, angle = model.length_unit, model.angle_unit
+    console = Console(file=sys.stdout, width=max(110, Console(file=sys.stdout).width))
+    console.print(
+        f"[bold]{model.name}[/bold] ({path}): method {b.method}, {b.configs.shape[0]} "
+        f"configuration(s), {chain.n_parameters} parameters, {b.seconds * 1e3:.1f} ms"
+    )
+    cfg_head = f"config ({', '.join(model.joint_names)})"
+    joint_units = [angle if j.is_angular else length for j in model.joints]
+    console.print(f"configurations in {', '.join(joint_units)}")
+
+    def cfg(i: int) -> str:
+        return ", ".join(_g(v) for v in b.configs[i])
+
+    pos = Table(title=f"Guaranteed position bounds ({length})")
+    pos.add_column(cfg_head)
+    for c in ("x", "y", "z"):
+        pos.add_column(c, justify="right")
+    pos.add_column(f"volume ({length}^3)", justify="right")
+    for i in range(b.configs.shape[0]):
+        p = b.position
+        pos.add_row(
+            cfg(i), *(_iv(p.lo[i, k], p.hi[i, k]) for k in range(3)), _g(float(b.volume[i]))
+        )
+    console.print(pos)
+
+    ori = Table(title="Guaranteed orientation error bounds (rad, rotation vector of R R_nom^T)")
+    ori.add_column(cfg_head)
+    for c in ("about x", "about y", "about z"):
+        ori.add_column(c, justify="right")
+    for i in range(b.configs.shape[0]):
+        o = b.orientation_error
+        ori.add_row(cfg(i), *(_iv(o.lo[i, k], o.hi[i, k]) for k in range(3)))
+    console.print(ori)
+
+    if mc is not None:
+        over = mc.overestimation(b.position)
+        check = Table(
+            title=f"Monte Carlo check ({mc.samples} samples per configuration, incl. corners)",
+            caption="overestimation = bound width / sample-hull width (an upper estimate); "
+            "- where the sample hull is flat",
+        )
+        check.add_column(cfg_head)
+        check.add_column("outside", justify="right")
+        for c in ("x", "y", "z"):
+            check.add_column(f"over. {c}", justify="right")
+        for i in range(b.configs.shape[0]):
+            ok = "0" if mc.outside[i] == 0 else f"[bold red]{int(mc.outside[i])}[/bold red]"
+            check.add_row(cfg(i), ok, *("-" if v is None else f"{v:.4f}" for v in over[i]))
+        console.print(check)
+        if np.any(mc.outside > 0):
+            console.print("[bold red]samples outside the bound: please report this[/bold red]")
+
+    if sens is not None and sens.sources:
+        st = Table(
+            title=f"Error sources, ranked (each split alone into {sens.k} parts, natural "
+            "extension)",
+            caption=f"reduction of the position-bound {sens.size_label}, mean over "
+            f"configurations; first order = sum |J_j| w_j over x, y, z ({length})",
+        )
+        st.add_column("rank", justify="right")
+        st.add_column("source")
+        st.add_column("parameters", justify="right")
+        st.add_column("reduction", justify="right")
+        st.add_column(f"first order ({length})", justify="right")
+        for r, s in enumerate(sens.sources, start=1):
+            st.add_row(
+                str(r),
+                s.name,
+                str(len(s.parameters)),
+                f"{100 * s.mean_reduction:.1f} %",
+                _g(s.mean_first_order),
+            )
+        console.print(st)
+    if plot:
+        console.print(f"figure written to {plot}")
