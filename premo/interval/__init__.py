@@ -154,3 +154,19 @@ __all__ += [
     "sub_rev1",
     "sub_rev2",
 ]
+
+# ---- interval linear algebra and the matrix exponential: premo.interval.linalg, .expm ----
+from premo.interval.expm import expm  # noqa: E402
+from premo.interval.linalg import cross, dot, eye, hat, matmul, matmul_midrad, norm2, vee  # noqa: E402
+
+__all__ += [
+    "cross",
+    "dot",
+    "expm",
+    "eye",
+    "hat",
+    "matmul",
+    "matmul_midrad",
+    "norm2",
+    "vee",
+]
