@@ -32,9 +32,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from premo.interval import rounding as r
-from premo.interval.arithmetic import add, div, mul
 from premo.interval.array import Interval, IntervalLike, as_interval
-from premo.interval.linalg import eye, matmul, norm_inf_upper
+from premo.interval.linalg import matmul, norm_inf_upper
 
 Float = NDArray[np.float64]
 
@@ -76,6 +75,25 @@ def remainder_bound(norm: Float | float, order: int) -> Float:
     with np.errstate(divide="ignore", invalid="ignore"):
         rho = np.where(den > 0, r.div_up(num, np.where(den > 0, den, 1.0)), np.inf)
     return np.asarray(rho, dtype=np.float64)
+
+
+def _div_pos(x: Interval, j: int) -> Interval:
+    """``x / j`` for a positive integer ``j`` (monotone: endpoint by endpoint)."""
+    if j == 1:
+        return x
+    d = _c(float(j))
+    return Interval(r.div_down(x.lo, d), r.div_up(x.hi, d))
+
+
+def _add_identity(x: Interval) -> Interval:
+    """``x + I``: only the diagonal changes (adding the exact zeros elsewhere is a no-op)."""
+    n = x.shape[-1]
+    d = np.arange(n)
+    lo, hi = x.lo.copy(), x.hi.copy()
+    one = _c(1.0)
+    lo[..., d, d] = r.add_down(lo[..., d, d], one)
+    hi[..., d, d] = r.add_up(hi[..., d, d], one)
+    return Interval(lo, hi)
 
 
 def _auto_squarings(norm: float, order: int) -> int:
@@ -122,7 +140,6 @@ def expm(a: IntervalLike, order: int = DEFAULT_ORDER, squarings: int | None = No
     if squarings is not None and (int(squarings) != squarings or squarings < 0):
         raise ValueError(f"expm: squarings must be an integer >= 0 or None, got {squarings!r}")
     order = int(order)
-    n = ai.shape[-1]
     norm = norm_inf_upper(ai)
     empty = np.isnan(norm)
     if np.isinf(norm).any():
@@ -149,12 +166,12 @@ def expm(a: IntervalLike, order: int = DEFAULT_ORDER, squarings: int | None = No
             f"k={order}, ||S||_inf <= {float(s_norm[idx])!r} after {alpha} squarings "
             f"(batch index {idx}); raise order or squarings, or pass squarings=None"
         )
-    s = mul(ai, scale)
-    ident = eye(n, ai.shape[:-2])
+    # scale > 0, so endpoint by endpoint (exact unless the result underflows)
+    s = ai if alpha == 0 else Interval(r.mul_down(ai.lo, scale), r.mul_up(ai.hi, scale))
     # Horner: H = I + S/k, then H = I + (S/j) H for j = k-1, ..., 1 (eq. 4.29)
-    h = add(ident, div(s, float(order)))
+    h = _add_identity(_div_pos(s, order))
     for j in range(order - 1, 0, -1):
-        h = add(ident, matmul(div(s, float(j)), h))
+        h = _add_identity(matmul(_div_pos(s, j), h))
     rho = remainder_bound(s_norm, order)[..., None, None]
     x = Interval(r.sub_down(h.lo, rho), r.add_up(h.hi, rho))
     for _ in range(alpha):
