@@ -86,6 +86,17 @@ class Dual:
 
     __rmul__ = __mul__
 
+    def reciprocal(self) -> Dual:
+        """``1 / self``: derivative ``-dx / x^2``."""
+        inv = ar.div(1.0, self.x)
+        return self.chain(inv, ar.neg(ar.sqr(inv)))
+
+    def __truediv__(self, o: Any) -> Dual:
+        return self * self._coerce(o).reciprocal()
+
+    def __rtruediv__(self, o: Any) -> Dual:
+        return self._coerce(o) * self.reciprocal()
+
     def chain(self, fx: Interval, dfx: Interval) -> Dual:
         """The dual of ``f(self)`` given ``f(x)`` and ``f'(x)`` enclosures."""
         return Dual(fx, None if self.dx is None else ar.mul(self.dx, dfx))

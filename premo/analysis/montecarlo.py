@@ -75,12 +75,16 @@ class MonteCarlo:
 
     def overestimation(self, position: Interval) -> npt.NDArray[np.float64]:
         """``bound width / sample-hull width`` per axis, shape (N, 3); NaN where the hull
-        has zero width."""
+        has zero width (up to rounding)."""
         h = self.hull()
         hw = h.hi - h.lo
         bw = position.hi - position.lo
+        # a hull width at rounding level (an axis the samples do not move along) says
+        # nothing about tightness
+        scale = np.max(np.maximum(np.abs(h.lo), np.abs(h.hi)), axis=-1, keepdims=True)
+        real = hw > 1e-12 * np.maximum(scale, 1e-300)
         with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(hw > 0, bw / np.where(hw > 0, hw, 1.0), np.nan)
+            return np.where(real, bw / np.where(real, hw, 1.0), np.nan)
 
 
 def sample_parameters(

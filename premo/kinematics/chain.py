@@ -31,6 +31,15 @@ Vec = J.Vec
 
 
 @dataclass(frozen=True)
+class Field:
+    """Where a model field lives in the parameter vector: one index per component, and per
+    component an optional expression over the named parameters added to it."""
+
+    index: tuple[int, ...]
+    exprs: tuple[Any, ...]
+
+
+@dataclass(frozen=True)
 class Parameter:
     """One scalar uncertain parameter of a chain.
 
@@ -73,14 +82,24 @@ class Chain:
         params: list[Parameter] = []
         self._joint_index: list[dict[str, Any]] = []
 
-        def add_vec(element: str, field: str, kind: str, lo: Any, hi: Any) -> list[int]:
+        # shared named parameters first; a field component written as an expression over
+        # them is evaluated from P, plus its own tolerance parameter
+        self._named: dict[str, int] = {}
+        for npar in model.parameters:
+            self._named[npar.name] = len(params)
+            params.append(Parameter(npar.name, "parameters", npar.kind, npar.lo, npar.hi))
+
+        def add_vec(element: str, field: str, kind: str, box: Any) -> Field:
             out = []
             for i, c in enumerate("xyz"):
                 out.append(len(params))
                 params.append(
-                    Parameter(f"{element}.{field}.{c}", element, kind, float(lo[i]), float(hi[i]))
+                    Parameter(
+                        f"{element}.{field}.{c}", element, kind, float(box.lo[i]), float(box.hi[i])
+                    )
                 )
-            return out
+            exprs = tuple(box.exprs) if box.exprs else (None, None, None)
+            return Field(tuple(out), exprs)
 
         def add_scalar(element: str, field: str, kind: str, lo: float, hi: float) -> int:
             params.append(Parameter(f"{element}.{field}", element, kind, float(lo), float(hi)))
@@ -88,19 +107,18 @@ class Chain:
 
         for j in model.joints:
             entry: dict[str, Any] = {"spec": j}
-            entry["axis"] = add_vec(j.name, "axis", "direction", j.axis.lo, j.axis.hi)
+            entry["axis"] = add_vec(j.name, "axis", "direction", j.axis)
             if j.type != "prismatic":
-                entry["point"] = add_vec(j.name, "point", "length", j.point.lo, j.point.hi)
+                entry["point"] = add_vec(j.name, "point", "length", j.point)
             if j.type == "helical":
-                entry["pitch"] = add_scalar(
-                    j.name, "pitch", "pitch", float(j.pitch.lo), float(j.pitch.hi)
-                )
+                k_pitch = add_scalar(j.name, "pitch", "pitch", float(j.pitch.lo), float(j.pitch.hi))
+                entry["pitch"] = Field((k_pitch,), tuple(j.pitch.exprs) or (None,))
             kind = "angle" if j.type != "prismatic" else "length"
             entry["value"] = add_scalar(
                 j.name, "value", kind, j.value_offset - j.value_tol, j.value_offset + j.value_tol
             )
             self._joint_index.append(entry)
-        self._tool = add_vec("tool", "point", "length", model.tool.point.lo, model.tool.point.hi)
+        self._tool = add_vec("tool", "point", "length", model.tool.point)
         self._fixtures: list[dict[str, Any]] = []
         for f in model.fixtures:
             self._fixtures.append(
@@ -180,20 +198,30 @@ class Chain:
         seq.extend(("fixture", f) for f in fixtures_at.get("tool", []))
         return seq
 
-    @staticmethod
-    def _vec(P: Any, idx: list[int]) -> Vec:
-        return [P[..., i] for i in idx]
+    def _vec(self, ctx: Any, P: Any, field: Field) -> Vec:
+        """Components of a field: own parameter, plus its expression where it has one."""
+        out = []
+        env: dict[str, Any] | None = None
+        for i, e in zip(field.index, field.exprs, strict=True):
+            c = P[..., i]
+            if e is not None:
+                if env is None:
+                    env = {name: P[..., k] for name, k in self._named.items()}
+                # the expression value first, so that a Dual drives the sum
+                c = e.evaluate(ctx, env) + c
+            out.append(c)
+        return out
 
     def _joint_parts(
         self, ctx: Any, P: Any, Q: Any, k: int, entry: dict[str, Any]
     ) -> tuple[str, Vec, Vec | None, Any, Any]:
         spec = entry["spec"]
-        w = ctx.normalize(ctx.stack(self._vec(P, entry["axis"]), axis=-1))
+        w = ctx.normalize(ctx.stack(self._vec(ctx, P, entry["axis"]), axis=-1))
         wv = [w[..., 0], w[..., 1], w[..., 2]]
         # parameter first: a Dual parameter must drive the sum when Q is an Interval
         theta = P[..., entry["value"]] + Q[..., k]
-        q = self._vec(P, entry["point"]) if "point" in entry else None
-        pitch = P[..., entry["pitch"]] if "pitch" in entry else None
+        q = self._vec(ctx, P, entry["point"]) if "point" in entry else None
+        pitch = self._vec(ctx, P, entry["pitch"])[0] if "pitch" in entry else None
         return spec.type, wv, q, theta, pitch
 
     def _element_transform(
@@ -229,13 +257,13 @@ class Chain:
             t = self._element_transform(ctx, P, Q, kind, item, method)
             g = t if g is None else J.compose(g, t)
         tool_rot = [[float(x) for x in row] for row in self.model.tool.rotation]
-        g0 = (tool_rot, self._vec(P, self._tool))
+        g0 = (tool_rot, self._vec(ctx, P, self._tool))
         return g0 if g is None else J.compose(g, g0)
 
     def position(self, ctx: Any, P: Any, Q: Any) -> Vec:
         """End-effector point, propagated tool to base (tighter on intervals than
         ``pose``'s translation; the same map)."""
-        p = self._vec(P, self._tool)
+        p = self._vec(ctx, P, self._tool)
         for kind, item in reversed(self._elements(ctx, P, Q)):
             if kind == "fixture":
                 p = J.apply(self._element_transform(ctx, P, Q, kind, item), p)

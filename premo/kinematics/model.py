@@ -106,6 +106,7 @@ import numpy.typing as npt
 import yaml
 
 from premo.errors import ModelError, PremoError
+from premo.kinematics.expr import Expr, ExpressionError, parse
 from premo.kinematics.units import (
     ANGLE_SCALES,
     ANGLE_UNITS,
@@ -182,6 +183,10 @@ class Box(_ArrayFields):
 
     lo: np.ndarray
     hi: np.ndarray
+    #: per component, an expression over the model's named parameters (or None); where one
+    #: is given the component is ``expression + [lo, hi]`` (``[lo, hi]`` is then its
+    #: tolerance box around 0)
+    exprs: tuple[Expr | None, ...] = ()
 
     def __post_init__(self) -> None:
         lo, hi = _readonly(self.lo), _readonly(self.hi)
@@ -338,6 +343,26 @@ class ParameterRow:
 
 
 @dataclass(frozen=True, eq=False)
+class NamedParameter(_ArrayFields):
+    """A shared uncertain scalar of the ``parameters:`` section.
+
+    Attributes
+    ----------
+    name : str
+    lo, hi : float
+        Internal units: model length unit for lengths, rad for angles, plain numbers
+        otherwise.
+    kind : str
+        ``"length"``, ``"angle"`` or ``"number"`` (from the units it was written with).
+    """
+
+    name: str
+    lo: float
+    hi: float
+    kind: str = "number"
+
+
+@dataclass(frozen=True, eq=False)
 class Model(_ArrayFields):
     """A validated manipulator model (see the module docstring for the file format).
 
@@ -371,6 +396,7 @@ class Model(_ArrayFields):
         default_factory=lambda: _readonly(np.zeros((0, 0)))
     )
     description: str = ""
+    parameters: tuple[NamedParameter, ...] = ()
 
     @property
     def n_joints(self) -> int:
@@ -458,12 +484,23 @@ class Model(_ArrayFields):
                     (f"{field}.{axis}", float(box.lo[i]), float(box.hi[i]))
                     for i, axis in enumerate("xyz")
                 ]
-            for label, lo, hi in comps:
+            exprs = box.exprs or (None,) * len(comps)
+            for (label, lo, hi), expr in zip(comps, exprs, strict=True):
+                if expr is not None:
+                    label = f"{label} = {expr.text} +"
                 lo, hi = lo / div, hi / div
                 rows.append(
                     ParameterRow(name, kind, label, 0.5 * (lo + hi), lo, hi, 0.5 * (hi - lo), unit)
                 )
 
+        for p in self.parameters:
+            div_p = scale if p.kind == "angle" else 1.0
+            unit_p = {"length": length, "angle": angle}.get(p.kind, "1")
+            lo_p, hi_p = p.lo / div_p, p.hi / div_p
+            rows.append(
+                ParameterRow(p.name, "parameter", "value", 0.5 * (lo_p + hi_p), lo_p, hi_p,
+                             0.5 * (hi_p - lo_p), unit_p)
+            )
         for j in self.joints:
             add_box(j.name, j.type, "axis", j.axis, "1")
             if j.type != "prismatic":
@@ -598,6 +635,7 @@ class _Reader:
         self.source = source
         self.length_unit = "unit"
         self.angle_unit = "rad"
+        self.params: dict[str, NamedParameter] = {}
 
     def fail(self, path: str, expected: str) -> ModelError:
         return ModelError(self.source, path, expected)
@@ -652,6 +690,36 @@ class _Reader:
                 raise self.fail(path, str(exc)) from None
         raise self.fail(path, f"a number or a quantity string (got {_describe(obj)})")
 
+    def expression(self, obj: Any, path: str) -> Expr | None:
+        """An expression over the named parameters, or None if ``obj`` is not one."""
+        if not isinstance(obj, str) or not self.params:
+            return None
+        try:
+            expr = parse(obj)
+        except ExpressionError:
+            return None
+        if not expr.names:
+            return None
+        unknown = sorted(expr.names - set(self.params))
+        if unknown:
+            if expr.names & set(self.params):
+                raise self.fail(
+                    path, f"an expression over the parameters {', '.join(self.params)} "
+                    f"(unknown name {unknown[0]!r} in {obj!r})"
+                )
+            return None
+        return expr
+
+    def expr_interval(self, expr: Expr) -> tuple[float, float]:
+        """Enclosure of an expression's values over the parameter boxes."""
+        from premo.interval import Interval
+        from premo.interval.ctx import iv
+
+        env = {k: Interval(p.lo, p.hi) for k, p in self.params.items()}
+        v = expr.evaluate(iv, env)
+        v = v if isinstance(v, Interval) else Interval(v, v)
+        return float(v.lo), float(v.hi)
+
     def interval(self, obj: Any, path: str, kind: Kind) -> tuple[float, float]:
         """A number, a quantity string or a [lo, hi] pair of them, in model units."""
         if isinstance(obj, list | tuple):
@@ -676,11 +744,23 @@ class _Reader:
         return value
 
     def vector(self, obj: Any, path: str, kind: Kind) -> tuple[np.ndarray, np.ndarray]:
+        lo, hi, _ = self.vector_exprs(obj, path, kind)
+        return lo, hi
+
+    def vector_exprs(
+        self, obj: Any, path: str, kind: Kind
+    ) -> tuple[np.ndarray, np.ndarray, tuple[Expr | None, ...]]:
+        """3 components; a component may be an expression (its box is then [0, 0])."""
         items = self.sequence(obj, path, "a list of 3 components")
         if len(items) != 3:
             raise self.fail(path, f"a list of 3 components (got {len(items)})")
-        pairs = [self.interval(item, f"{path}[{i}]", kind) for i, item in enumerate(items)]
-        return np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs])
+        lo, hi, exprs = np.zeros(3), np.zeros(3), []
+        for i, item in enumerate(items):
+            expr = self.expression(item, f"{path}[{i}]")
+            exprs.append(expr)
+            if expr is None:
+                lo[i], hi[i] = self.interval(item, f"{path}[{i}]", kind)
+        return lo, hi, tuple(exprs)
 
     def vector_tolerance(self, obj: Any, path: str, kind: Kind) -> np.ndarray:
         if isinstance(obj, list | tuple):
@@ -692,15 +772,18 @@ class _Reader:
     def box(self, spec: Mapping[str, Any], key: str, path: str, kind: Kind, vector: bool) -> Box:
         """Entry `key` of `spec` widened by ``<key>_tol``, converted to internal units."""
         where = f"{path}.{key}"
+        exprs: tuple[Expr | None, ...] = ()
         if vector:
-            lo, hi = self.vector(spec[key], where, kind)
+            lo, hi, exprs = self.vector_exprs(spec[key], where, kind)
             tol = (
                 self.vector_tolerance(spec[f"{key}_tol"], f"{where}_tol", kind)
                 if f"{key}_tol" in spec
                 else np.zeros(3)
             )
         else:
-            lo0, hi0 = self.interval(spec[key], where, kind)
+            expr = self.expression(spec[key], where)
+            exprs = (expr,)
+            lo0, hi0 = (0.0, 0.0) if expr is not None else self.interval(spec[key], where, kind)
             lo, hi = np.array(lo0), np.array(hi0)
             tol = (
                 np.array(self.tolerance(spec[f"{key}_tol"], f"{where}_tol", kind))
@@ -708,7 +791,65 @@ class _Reader:
                 else np.zeros(())
             )
         lo, hi = _widen(lo - tol, hi + tol)
-        return Box(lo, hi)
+        if all(e is None for e in exprs):
+            exprs = ()
+        return Box(lo, hi, exprs)
+
+    def enclosure(self, box: Box) -> tuple[np.ndarray, np.ndarray]:
+        """Range of a box's components with their expressions evaluated over the params."""
+        lo = np.array(box.lo, dtype=float).reshape(-1)
+        hi = np.array(box.hi, dtype=float).reshape(-1)
+        for i, e in enumerate(box.exprs):
+            if e is not None:
+                a, b = self.expr_interval(e)
+                lo[i] += a
+                hi[i] += b
+        return lo, hi
+
+    def parameters(self, obj: Any) -> None:
+        """The ``parameters:`` section: named shared uncertain scalars."""
+        if not isinstance(obj, Mapping):
+            raise self.fail("parameters", f"a mapping of names to values (got {_describe(obj)})")
+        for name, value in obj.items():
+            path = f"parameters.{name}"
+            if not isinstance(name, str) or not name.isidentifier() or name in (
+                "sin", "cos", "sqrt", "pi"
+            ):
+                raise self.fail(path, "a parameter name that is an identifier other than "
+                                "sin, cos, sqrt, pi")
+            kind = self._param_kind(value)
+            if isinstance(value, Mapping):
+                spec = self.mapping(value, path, ("nominal",), ("tol",))
+                nom = self.number(spec["nominal"], f"{path}.nominal", kind)
+                tol = self.tolerance(spec["tol"], f"{path}.tol", kind) if "tol" in spec else 0.0
+                lo, hi = nom - tol, nom + tol
+            else:
+                lo, hi = self.interval(value, path, kind)
+            if kind == "angle":
+                scale = ANGLE_SCALES[self.angle_unit]
+                lo, hi = lo * scale, hi * scale
+            wl, wh = _widen(np.array(lo), np.array(hi))
+            self.params[name] = NamedParameter(name, float(wl), float(wh), kind)
+
+    def _param_kind(self, value: Any) -> Kind:
+        """Length if written with a length unit, angle with an angle unit, else a number."""
+        texts: list[Any] = []
+        if isinstance(value, Mapping):
+            texts = list(value.values())
+        elif isinstance(value, list | tuple):
+            texts = list(value)
+        else:
+            texts = [value]
+        for t in texts:
+            if isinstance(t, str):
+                for kind in ("length", "angle"):
+                    try:
+                        parse_quantity(t, cast(Kind, kind), self.length_unit, "rad")
+                    except QuantityError:
+                        continue
+                    if any(ch.isalpha() for ch in t.replace("e", "").replace("pi", "")):
+                        return cast(Kind, kind)
+        return "number"
 
     # -- parts --------------------------------------------------------------------------
 
@@ -748,7 +889,8 @@ class _Reader:
         spec = self.mapping(obj, path, required, optional)
         name = self.string(spec["name"], f"{path}.name")
         axis = self.box(spec, "axis", path, "number", vector=True)
-        if np.all((axis.lo <= 0.0) & (axis.hi >= 0.0)):
+        axis_lo, axis_hi = self.enclosure(axis)
+        if np.all((axis_lo <= 0.0) & (axis_hi >= 0.0)):
             raise self.fail(
                 f"{path}.axis",
                 "a direction box that excludes the zero vector (this one contains it, so it "
@@ -877,13 +1019,18 @@ class _Reader:
 
     def model(self, obj: Any) -> Model:
         spec = self.mapping(
-            obj, "", ("name", "units", "joints", "tool"), ("description", "fixtures", "configs")
+            obj,
+            "",
+            ("name", "units", "joints", "tool"),
+            ("description", "fixtures", "configs", "parameters"),
         )
         name = self.string(spec["name"], "name")
         description = (
             self.string(spec["description"], "description") if "description" in spec else ""
         )
         self.units(spec["units"])
+        if "parameters" in spec:
+            self.parameters(spec["parameters"])
         items = self.sequence(spec["joints"], "joints", "a list of joints")
         if not items:
             raise self.fail("joints", "at least one joint")
@@ -917,6 +1064,7 @@ class _Reader:
             fixtures=tuple(fixtures),
             configs=configs,
             description=description,
+            parameters=tuple(self.params.values()),
         )
 
     def unique(self, name: str, path: str, names: dict[str, str]) -> None:
