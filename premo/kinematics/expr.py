@@ -127,7 +127,7 @@ def _eval(node: ast.AST, ctx: Any, env: dict[str, Any]) -> Any:
         a = _eval(node.left, ctx, env)
         if isinstance(node.op, ast.Pow):
             r: Any = node.right  # checked by _check: an int constant, maybe negated
-            n = -r.operand.value if isinstance(r, ast.UnaryOp) else r.value
+            n = -cast(Any, r.operand).value if isinstance(r, ast.UnaryOp) else r.value
             return _int_power(ctx, a, int(n))
         b = _eval(node.right, ctx, env)
         if isinstance(node.op, ast.Add):
