@@ -224,8 +224,13 @@ def _resolve_splits(chain: Chain, subdivide: Mapping[str, int] | None) -> dict[i
 
 
 def _nominal_rotations(chain: Chain, Q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """Nominal rotations, shape (N, 3, 3) (entries that are exact constants, as in an
+    all-prismatic chain, are broadcast to the configurations)."""
     rot, _ = chain.pose(fp, chain.nominal_parameters, Q)
-    return np.stack([np.stack(np.broadcast_arrays(*row), axis=-1) for row in rot], axis=-2)
+    n = Q.shape[0]
+    return np.stack(
+        [np.stack([np.broadcast_to(e, (n,)) for e in row], axis=-1) for row in rot], axis=-2
+    )
 
 
 def evaluate(

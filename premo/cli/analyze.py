@@ -182,9 +182,9 @@ def monte_carlo_check(
 
     Q = chain.configs_internal(configs)
     gen = np.random.default_rng(0)
-    rnom, _ = chain.pose(fp, chain.nominal_parameters, Q)
-    Rn = np.stack([np.stack(np.broadcast_arrays(*row), axis=-1) for row in rnom], axis=-2)
     n = Q.shape[0]
+    rnom, _ = chain.pose(fp, chain.nominal_parameters, Q)
+    Rn = np.stack([np.stack([np.broadcast_to(e, (n,)) for e in row], -1) for row in rnom], -2)
     outside = np.zeros(n, dtype=np.intp)
     lo = np.full((n, 3), np.inf)
     hi = np.full((n, 3), -np.inf)
