@@ -55,7 +55,7 @@ from premo.interval import rounding as r
 from premo.interval.arithmetic import add, mul, sqr, sqrt, sub
 from premo.interval.arithmetic import sum as isum
 from premo.interval.array import Interval, IntervalLike, as_interval, stack
-from premo.interval.sets import mid, rad
+from premo.interval.sets import mid
 
 Float = NDArray[np.float64]
 
@@ -83,15 +83,6 @@ def gamma(k: int) -> float:
     if not ku < 0.5:
         raise ValueError(f"inner dimension k={k} too large for a rounding error bound")
     return float(r.div_up(ku, r.sub_down(_c(1.0), ku)))
-
-
-def _nonneg_product_bound(p: Float, k: int) -> Float:
-    """Upper bound of the exact product of nonnegative matrices whose float product is ``p``.
-
-    ``|fl(XY) - XY| <= gamma_k XY + k eta`` gives ``XY <= (p + k eta) / (1 - gamma_k)``.
-    """
-    c = r.div_up(_c(1.0), r.sub_down(_c(1.0), _c(gamma(k))))
-    return r.mul_up(c, r.add_up(p, _c(k * r.ETA)))
 
 
 # ------------------------------------------------------------------ shapes and blocking
@@ -280,26 +271,31 @@ def matmul(a: IntervalLike, b: IntervalLike) -> Interval:
     return _demote(_blocked(_matmul_fast, ai, bi), va, vb)
 
 
+def _mid_rad(x: Interval) -> tuple[Float, Float]:
+    """Midpoints and radii rounded up: ``[m - r, m + r]`` contains ``x`` (finite ``x``)."""
+    m = mid(x)
+    return m, np.maximum(r.sub_up(x.hi, m), r.sub_up(m, x.lo))
+
+
 def _midrad_core(a: Interval, b: Interval) -> Interval:
     if not _all_finite(a.lo, a.hi, b.lo, b.hi):
         return _matmul_careful(a, b)
     k = a.shape[1]
     with np.errstate(invalid="ignore", over="ignore", under="ignore"):
-        ma, ra = mid(a), rad(a)
-        mb, rb = mid(b), rad(b)
+        ma, ra = _mid_rad(a)
+        mb, rb = _mid_rad(b)
         abs_mb = np.abs(mb)
         g = _c(gamma(k))
         # |M - mA mB| <= gamma_k |mA||mB| + k eta is folded into the first product
         w1 = r.add_up(r.mul_up(g, abs_mb), rb)
         w2 = r.add_up(abs_mb, rb)
         m = _float_matmul(ma, mb)
-        rad_c = r.add_up(
-            r.add_up(
-                _nonneg_product_bound(_float_matmul(np.abs(ma), w1), k),
-                _nonneg_product_bound(_float_matmul(ra, w2), k),
-            ),
-            _c(k * r.ETA),
-        )
+        p = _float_matmul(np.abs(ma), w1)
+        q = _float_matmul(ra, w2)
+        # exact |mA| w1 + rA w2 + k eta <= (P + Q + 2 k eta) / (1 - gamma_k) + k eta
+        c = r.div_up(_c(1.0), r.sub_down(_c(1.0), g))
+        const = r.mul_up(r.add_up(r.mul_up(_c(2.0), c), _c(1.0)), _c(k * r.ETA))
+        rad_c = r.add_up(r.mul_up(c, r.add_up(p, q)), const)
         lo = r.sub_down(m, rad_c)
         hi = r.add_up(m, rad_c)
     if not _all_finite(lo, hi):
