@@ -91,8 +91,11 @@ def register(subparsers: Any) -> None:
     _add_common(sw)
     sw.add_argument("--param", choices=("frequency", "duty", "irradiance"),
                     default="frequency", help="parameter to sweep (default frequency)")
-    sw.add_argument("--from", dest="start", metavar="A", help="first value")
-    sw.add_argument("--to", dest="stop", metavar="B", help="last value")
+    sw.add_argument("--from", dest="start", metavar="A",
+                    help="first value (bare: Hz, a fraction or W/mm^2 as --param; defaults "
+                    "100 Hz, 0.05, 0.05 W/mm^2)")
+    sw.add_argument("--to", dest="stop", metavar="B",
+                    help="last value (defaults 3000 Hz, 0.95, 2 W/mm^2)")
     sw.add_argument("--num", type=int, default=50, metavar="N", help="points (default 50)")
     sw.add_argument("--log", action="store_true", help="geometric spacing")
     sw.set_defaults(func=run_sweep)
@@ -215,7 +218,7 @@ def run_simulate(args: argparse.Namespace) -> int:
             "final_pose": {"x": float(x), "y": float(y), "heading": float(psi),
                            "length_unit": "m", "angle_unit": "rad"},
             "peak_temperature": float(sim.temperatures.max()), "temperature_unit": "K",
-            "events": len(sim.events),
+            "events": [[t, side, what] for t, side, what in sim.events],
             "series": {
                 "time": sim.times.tolist(),
                 "laser": sim.laser.tolist(),

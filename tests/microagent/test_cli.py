@@ -59,7 +59,9 @@ def test_simulate(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
                          "--irradiance", "0.4", "--duration", "2 ms", "--json"])
     assert out["frequency"] == pytest.approx(1000.0) and out["irradiance"] == pytest.approx(4e5)
     assert out["duration"] == pytest.approx(2e-3) and out["velocity_unit"] == "m/s"
-    assert out["mean_forward_velocity"] > 0 and out["events"] > 0
+    assert out["mean_forward_velocity"] > 0
+    assert {e[1] for e in out["events"]} == {"left", "right"}
+    assert any(e[2] == "foot slips" for e in out["events"])
     series = out["series"]
     assert len(series["time"]) == len(series["x"]) == len(series["force_left"])
     assert series["units"]["temperature"] == "K"
