@@ -57,6 +57,39 @@ def register(subparsers: Any) -> None:
     res.add_argument("--plot", metavar="FILE", help="bar chart of the tolerances (PNG, PDF...)")
     res.set_defaults(func=run_resolution)
 
+    tol = sub.add_parser(
+        "tolerances",
+        help="largest guaranteed mechanical tolerances for a target deviation",
+        description="Allocate tolerances to model parameters (named parameters or field "
+        "components such as theta.point.x) so that the end-effector position is guaranteed "
+        "within +/- TARGET of nominal on every axis; the box shape minimises sum c_i/t_i "
+        "(--cost) or follows --weights.",
+    )
+    tol.add_argument("model", metavar="MODEL", help="model file (YAML)")
+    tol.add_argument("--target", required=True, help='allowed deviation per axis, e.g. "30 um"')
+    tol.add_argument(
+        "--parameters",
+        required=True,
+        metavar="p,q,r",
+        help="parameters to allocate (names or prefixes, see premo model check)",
+    )
+    tol.add_argument(
+        "--config",
+        action="append",
+        default=[],
+        metavar="V1,V2,...",
+        help="a configuration in model units (repeatable); the model's own by default",
+    )
+    tol.add_argument("--cost", metavar="p=1,q=2", help="cost weights c_i (default 1 each)")
+    tol.add_argument(
+        "--weights",
+        metavar="p=1e-6,q=2e-3",
+        help="fixed tolerance shape t_i = w_i * s instead of the cost model",
+    )
+    tol.add_argument("--json", action="store_true", help="print a JSON object")
+    tol.add_argument("--plot", metavar="FILE", help="bar chart of the allocated tolerances")
+    tol.set_defaults(func=run_tolerances)
+
 
 def _floats(text: str, what: str) -> list[float]:
     try:
@@ -82,14 +115,10 @@ def run_resolution(args: argparse.Namespace) -> int:
     from premo.design.resolution import synthesize_resolution
     from premo.interval import Interval
     from premo.kinematics.chain import load_model
-    from premo.kinematics.units import QuantityError, parse_quantity
 
     chain = load_model(args.model)
     model = chain.model
-    try:
-        accuracy = parse_quantity(args.accuracy, "length", model.length_unit, model.angle_unit)
-    except QuantityError as exc:
-        raise PremoError(f"--accuracy: expected {exc}") from None
+    accuracy = _length(args.accuracy, model, "--accuracy")
     configs: Any = None
     if args.config and args.config_box:
         raise PremoError("give either --config or --config-box, not both")
@@ -121,8 +150,97 @@ def run_resolution(args: argparse.Namespace) -> int:
     joints = [j.strip() for j in args.joints.split(",")] if args.joints else None
     weights = None
     if args.weights:
-        weights = {k: float(v) for k, v in _pairs(args.weights, "--weights").items()}
+        weights = {k: _float(v, "--weights") for k, v in _pairs(args.weights, "--weights").items()}
     result = synthesize_resolution(chain, accuracy, configs, joints, weights)
+    return _print_resolution(args, model, accuracy, result)
+
+
+def _configs(args: argparse.Namespace, model: Any) -> Any:
+    if not args.config:
+        return None
+    rows = [_floats(c, "--config") for c in args.config]
+    if any(len(r) != model.n_joints for r in rows):
+        raise PremoError(
+            f"--config: expected {model.n_joints} values ({', '.join(model.joint_names)})"
+        )
+    return np.array(rows)
+
+
+def _length(text: str, model: Any, option: str) -> float:
+    from premo.kinematics.units import QuantityError, parse_quantity
+
+    try:
+        return parse_quantity(text, "length", model.length_unit, model.angle_unit)
+    except QuantityError as exc:
+        raise PremoError(f"{option}: expected {exc}") from None
+
+
+def run_tolerances(args: argparse.Namespace) -> int:
+    """Run ``premo design tolerances``."""
+    from premo.design.tolerances import allocate_tolerances
+    from premo.kinematics.chain import load_model
+
+    chain = load_model(args.model)
+    model = chain.model
+    target = _length(args.target, model, "--target")
+    params = [p.strip() for p in args.parameters.split(",") if p.strip()]
+    cost = (
+        {k: _float(v, "--cost") for k, v in _pairs(args.cost, "--cost").items()}
+        if args.cost
+        else None
+    )
+    weights = (
+        {k: _float(v, "--weights") for k, v in _pairs(args.weights, "--weights").items()}
+        if args.weights
+        else None
+    )
+    alloc = allocate_tolerances(chain, target, params, _configs(args, model), cost, weights)
+    report = {
+        "tolerances": {n: float(t) for n, t in zip(alloc.names, alloc.tolerances, strict=True)},
+        "unit": dict(zip(alloc.names, alloc.units, strict=True)),
+        "cost": alloc.cost,
+        "verified": alloc.verified,
+    }
+    if args.plot:
+        from premo.viz.design import plot_tolerances
+
+        plot_tolerances(alloc, args.plot)
+    if args.json:
+        json.dump(report, sys.stdout)
+        sys.stdout.write("\n")
+        return 0
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(
+        title=f"{model.name}: guaranteed tolerances for +/- {target:g} "
+        f"{model.length_unit} on each axis"
+    )
+    table.add_column("parameter")
+    table.add_column("tolerance (+/-)", justify="right")
+    table.add_column("unit")
+    for n, t, u in zip(alloc.names, alloc.tolerances, alloc.units, strict=True):
+        table.add_row(n, f"{t:.5g}", u)
+    console = Console()
+    console.print(table)
+    console.print(
+        f"cost sum c_i/t_i = {alloc.cost:.6g}; verified in interval arithmetic; "
+        f"sampling first breaks the target at {alloc.sampled_violation_scale:.4f} "
+        "times this box"
+    )
+    return 0
+
+
+def _float(text: str, option: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise PremoError(f"{option}: expected a number, got {text!r}") from None
+
+
+def _print_resolution(args: argparse.Namespace, model: Any, accuracy: float, result: Any) -> int:
+    from premo.interval import Interval
+
     tol = result.tolerance()
     up = result.sampled_tolerance()
     counts = result.counts_per_revolution()

@@ -7,10 +7,9 @@ within ``+/- accuracy`` on every axis, for every admissible value of every other
 parameter of the model (held as intervals: nuisance parameters).
 
 The verification of one ``s`` is one batched interval evaluation of the error
-``f(q + d, p) - f(q, p0)`` by the mean-value form ``sum_j J_j([q], [d], [p]) ([x_j] - c_j)``
-(its constant term cancels exactly), intersected, at point configurations, with the natural
-extension ``f([x]) - f([c])``. Because the Jacobian is enclosed over the configuration too,
-a configuration *box* ("anywhere in this workspace") is verified the same way. ``s`` is then
+(:func:`premo.design.guarantee.within`). Because the Jacobian is enclosed over the
+configuration too, a configuration *box* ("anywhere in this workspace") is verified the same
+way. ``s`` is then
 found by bisection. A sampled upper bound, the smallest ``s`` at which corner and random
 samples of the joint errors violate the accuracy, shows how close the guarantee is to the
 truth.
@@ -25,12 +24,10 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from premo.analysis.bounds import _natural, _nominal_rotations, _outputs
-from premo.analysis.dual import dual_ctx, seed
+from premo.design.guarantee import within
 from premo.errors import PremoError
-from premo.interval import Interval, sets
-from premo.interval import arithmetic as ar
-from premo.interval.ctx import fp, iv
+from premo.interval import Interval
+from premo.interval.ctx import fp
 from premo.kinematics.chain import Chain
 
 
@@ -105,31 +102,6 @@ def _value_param(chain: Chain, joint: int) -> int:
     return chain.names.index(f"{chain.model.joint_names[joint]}.value")
 
 
-def _jacobian_error(chain: Chain, box: Interval, Q: npt.NDArray[np.float64] | Interval) -> Interval:
-    """``sum_j J_j (X_j - c_j)``: the error enclosure without the constant term."""
-    n = Q.shape[0]
-    free = [i for i in range(chain.n_parameters) if np.any(box.hi[..., i] > box.lo[..., i])]
-    if not free:
-        z = np.zeros((n, 3))
-        return Interval(z, z.copy())
-    qmid = Q if not isinstance(Q, Interval) else Q.mid
-    rnom = _nominal_rotations(chain, np.asarray(qmid))
-    full = box.broadcast_to((n, box.shape[-1]))
-    duals = _outputs(chain, dual_ctx, seed(full, free), Q, rnom)
-    c = sets.mid(full)
-    delta = ar.sub(full[..., free], Interval(c[..., free], c[..., free].copy()))  # (n, m)
-    delta_m = delta.T  # (m, n)
-    comps = []
-    for d in duals[12:15]:
-        dx = getattr(d, "dx", None)
-        if dx is None:
-            comps.append(Interval(np.zeros(n), np.zeros(n)))
-            continue
-        dx = dx.broadcast_to((len(free), n))
-        comps.append(ar.sum(ar.mul(dx, delta_m), axis=0))
-    return iv.stack(comps, axis=-1)
-
-
 def verify(
     chain: Chain,
     Q: npt.NDArray[np.float64] | Interval,
@@ -147,17 +119,7 @@ def verify(
         off = chain.nominal_parameters[k]
         lo[:, k] = off - w * s
         hi[:, k] = off + w * s
-    box = Interval(lo, hi)
-    err = _jacobian_error(chain, box, Q)
-    if not isinstance(Q, Interval):
-        # natural extension too, f([x]) - f([c]), intersected: both enclose the error
-        rnom = _nominal_rotations(chain, Q)
-        c = sets.mid(box)
-        nat = _natural(chain, box, Q, rnom, (n,))[12:15]
-        fc = _natural(chain, Interval(c, c.copy()), Q, rnom, (n,))[12:15]
-        err_nat = iv.stack([ar.sub(a, b) for a, b in zip(nat, fc, strict=True)], axis=-1)
-        err = sets.intersection(err, err_nat)
-    return np.all((err.lo >= -accuracy) & (err.hi <= accuracy), axis=-1)
+    return within(chain, Interval(lo, hi), Q, accuracy)
 
 
 def _violated_by_sampling(
@@ -255,7 +217,7 @@ def synthesize_resolution(
         s_hi = np.where(found, s_hi, s_hi * 2.0)
     # sampled upper bound: bisect between the last clean and the first violating s
     up_lo, up_hi = np.where(found, s_hi / 2, s_hi), s_hi.copy()
-    for _ in range(int(math.ceil(math.log2(1 / rel_tol))) + 1):
+    for _ in range(math.ceil(math.log2(1 / rel_tol)) + 1):
         mid = 0.5 * (up_lo + up_hi)
         bad = _violated_by_sampling(chain, Qmid, idx, w, mid, accuracy, samples, gen)
         up_hi = np.where(found & bad, mid, up_hi)

@@ -30,3 +30,21 @@ def plot_resolution(result: Any, path: str) -> None:
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+def plot_tolerances(alloc: Any, path: str) -> None:
+    """Bar chart of allocated tolerances (log scale: their units differ)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.0, 4.0))
+    labels = [f"{n} [{u}]" for n, u in zip(alloc.names, alloc.units, strict=True)]
+    ax.bar(labels, alloc.tolerances)
+    ax.set_yscale("log")
+    ax.set_ylabel("guaranteed tolerance (+/-)")
+    ax.set_title("allocated tolerances")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)

@@ -1,0 +1,75 @@
+"""The guarantee test shared by the design problems: is the position error within bounds?
+
+For parameter boxes ``X`` (nominal values ``c`` at the box centres) and configurations ``q``
+(points or boxes), the error ``f(q, x) - f(q, c)`` over ``x in X`` is enclosed by the
+mean-value form ``sum_j J_j([q], X) (X_j - c_j)`` (its constant term cancels exactly) and,
+at point configurations, also by the natural extension ``f([q], X) - f([q], c)``; the
+intersection of both is used. One batched interval evaluation per call.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from premo.analysis.bounds import _natural, _nominal_rotations, _outputs
+from premo.analysis.dual import dual_ctx, seed
+from premo.interval import Interval, sets
+from premo.interval import arithmetic as ar
+from premo.interval.ctx import iv
+from premo.kinematics.chain import Chain
+
+Configs = npt.NDArray[np.float64] | Interval
+
+
+def position_error(chain: Chain, box: Interval, Q: Configs) -> Interval:
+    """Enclosure of the position error for parameter boxes (N, n) at configs Q (N, nj).
+
+    Parameters
+    ----------
+    chain : Chain
+    box : Interval, shape (N, n_parameters)
+        Internal units; the error is taken relative to the box centres.
+    Q : ndarray or Interval, shape (N, n_joints)
+        Internal units.
+
+    Returns
+    -------
+    Interval, shape (N, 3)
+        Contains ``f(q, x) - f(q, mid(box))`` for every ``q`` in ``Q`` and ``x`` in ``box``.
+    """
+    n = Q.shape[0]
+    qmid = np.asarray(Q.mid) if isinstance(Q, Interval) else Q
+    rnom = _nominal_rotations(chain, qmid)
+    full = box.broadcast_to((n, box.shape[-1])) if box.shape[0] != n else box
+    free = [i for i in range(chain.n_parameters) if np.any(full.hi[:, i] > full.lo[:, i])]
+    if not free:
+        z = np.zeros((n, 3))
+        return Interval(z, z.copy())
+    duals = _outputs(chain, dual_ctx, seed(full, free), Q, rnom)
+    c = sets.mid(full)
+    delta = ar.sub(full[:, free], Interval(c[:, free], c[:, free].copy())).T  # (m, n)
+    comps = []
+    for d in duals[12:15]:
+        dx = getattr(d, "dx", None)
+        if dx is None:
+            comps.append(Interval(np.zeros(n), np.zeros(n)))
+            continue
+        comps.append(ar.sum(ar.mul(dx.broadcast_to((len(free), n)), delta), axis=0))
+    err = iv.stack(comps, axis=-1)
+    if not isinstance(Q, Interval):
+        nat = _natural(chain, full, Q, rnom, (n,))[12:15]
+        fc = _natural(chain, Interval(c, c.copy()), Q, rnom, (n,))[12:15]
+        err_nat = iv.stack([ar.sub(a, b) for a, b in zip(nat, fc, strict=True)], axis=-1)
+        err = sets.intersection(err, err_nat)
+    return err
+
+
+def within(
+    chain: Chain, box: Interval, Q: Configs, accuracy: float | npt.ArrayLike
+) -> npt.NDArray[np.bool_]:
+    """Whether the position error is guaranteed within ``+/- accuracy`` on every axis,
+    per configuration, shape (N,). ``accuracy`` may be per axis, shape (3,)."""
+    err = position_error(chain, box, Q)
+    a = np.asarray(accuracy, dtype=float)
+    return np.all((err.lo >= -a) & (err.hi <= a), axis=-1)

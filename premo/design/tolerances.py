@@ -1,0 +1,265 @@
+"""Mechanical tolerance allocation (thesis 6.3.2): the largest guaranteed tolerances.
+
+The user names parameters (shared named parameters of the model, or field components such as
+``theta.point.x``) and a target deviation; premo returns half-widths ``t_i`` such that, with
+every named parameter anywhere in ``nominal_i +/- t_i`` (and every other parameter anywhere
+in its model box), the end-effector position stays within ``+/- target`` of its nominal
+position on every axis at every given configuration: a guarantee, verified in interval
+arithmetic (:func:`premo.design.guarantee.within`).
+
+The shape of the tolerance box comes from a cost model ``cost = sum_i c_i / t_i`` (tighter
+tolerances cost more): minimised, with scipy, against the first-order worst-case error
+``sum_i |J_ai| t_i <= target`` per axis ``a`` and configuration, ``J`` enclosed over a small
+box around the nominal parameters; or from user weights ``t_i = w_i s``. Its size is then the
+largest scale verified by bisection, so the allocated box is guaranteed whatever the
+linearisation missed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from premo.design.guarantee import within
+from premo.errors import PremoError
+from premo.interval import Interval
+from premo.interval import arithmetic as ar
+from premo.kinematics.chain import Chain
+
+
+@dataclass(frozen=True)
+class Allocation:
+    """Allocated tolerances.
+
+    Attributes
+    ----------
+    names : tuple of str
+        The parameters, as named by the chain.
+    tolerances : ndarray, shape (P,)
+        Guaranteed half-widths, internal units (model length unit, rad, plain numbers).
+    units : tuple of str
+    cost : float
+        ``sum c_i / t_i`` for the cost weights used.
+    verified : bool
+        Whether the final box passed the interval verification (always True on return).
+    sampled_violation_scale : float
+        Smallest factor by which the allocated box must grow before sampling finds a
+        violation (``inf`` if none up to 2**10): how close the guarantee is to the truth.
+    """
+
+    names: tuple[str, ...]
+    tolerances: npt.NDArray[np.float64]
+    units: tuple[str, ...]
+    cost: float
+    verified: bool
+    sampled_violation_scale: float
+
+
+def _unit(chain: Chain, kind: str) -> str:
+    m = chain.model
+    return {"length": m.length_unit, "angle": "rad", "pitch": f"{m.length_unit}/rad"}.get(kind, "1")
+
+
+def _box(chain: Chain, idx: Sequence[int], tol: npt.NDArray[np.float64], n: int) -> Interval:
+    lo = np.repeat(chain.lo[None, :], n, axis=0)
+    hi = np.repeat(chain.hi[None, :], n, axis=0)
+    nom = chain.nominal_parameters
+    for k, t in zip(idx, tol, strict=True):
+        lo[:, k] = nom[k] - t
+        hi[:, k] = nom[k] + t
+    return Interval(lo, hi)
+
+
+def _sensitivities(
+    chain: Chain, idx: Sequence[int], Q: npt.NDArray[np.float64], target: float
+) -> npt.NDArray[np.float64]:
+    """``|J_ai|`` enclosed over a small box, shape (N*3, P): error per unit tolerance."""
+    from premo.analysis.bounds import _nominal_rotations, _outputs
+    from premo.analysis.dual import dual_ctx, seed
+
+    n = Q.shape[0]
+    probe = np.full(len(idx), target * 1e-3)
+    box = _box(chain, idx, probe, n)
+    rnom = _nominal_rotations(chain, Q)
+    duals = _outputs(chain, dual_ctx, seed(box, list(idx)), Q, rnom)
+    rows = []
+    for d in duals[12:15]:
+        dx = getattr(d, "dx", None)
+        rows.append(
+            np.zeros((len(idx), n)) if dx is None else ar.mag(dx.broadcast_to((len(idx), n)))
+        )
+    return np.concatenate([r.T for r in rows], axis=0)
+
+
+def _shape_from_cost(
+    g: npt.NDArray[np.float64], cost: npt.NDArray[np.float64], target: float
+) -> npt.NDArray[np.float64]:
+    """Minimise sum c_i / t_i subject to g @ t <= target (rows: axis x configuration)."""
+    from scipy.optimize import minimize
+
+    g = g[np.any(g > 0, axis=1)]
+    if g.size == 0:
+        raise PremoError("the chosen parameters do not move the end effector")
+    # single-constraint optimum as the start: t_i ~ sqrt(c_i / g_i)
+    gmax = np.maximum(g.max(axis=0), 1e-300)
+    t0 = np.sqrt(cost / gmax)
+    t0 *= target / np.max(g @ t0)
+    x0 = np.log(t0)
+
+    def obj(x: npt.NDArray[np.float64]) -> float:
+        return float(np.sum(cost * np.exp(-x)))
+
+    def jac(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        return -cost * np.exp(-x)
+
+    cons = {
+        "type": "ineq",
+        "fun": lambda x: 1.0 - (g @ np.exp(x)) / target,
+        "jac": lambda x: -(g * np.exp(x)[None, :]) / target,
+    }
+    res = minimize(
+        obj,
+        x0,
+        jac=jac,
+        constraints=[cons],
+        bounds=[(v - 30.0, v + 30.0) for v in x0],
+        method="SLSQP",
+        options={"maxiter": 200, "ftol": 1e-12},
+    )
+    x = res.x if res.success else x0
+    return np.exp(x)
+
+
+def allocate_tolerances(
+    chain: Chain,
+    target: float,
+    parameters: Sequence[str],
+    configs: npt.ArrayLike | None = None,
+    cost: Mapping[str, float] | None = None,
+    weights: Mapping[str, float] | None = None,
+    rel_tol: float = 1e-3,
+    samples: int = 512,
+    rng: int = 0,
+) -> Allocation:
+    """Largest guaranteed tolerances of ``parameters`` for a position ``target`` deviation.
+
+    Parameters
+    ----------
+    chain : Chain
+    target : float
+        Allowed deviation per axis, model length unit.
+    parameters : sequence of str
+        Chain parameter names or prefixes (:meth:`Chain.select`).
+    configs : array_like, shape (N, n_joints), optional
+        Model units; the model's configurations by default.
+    cost : mapping of name to c_i, optional
+        Cost weights (default 1 each) of the cost model ``sum c_i / t_i``.
+    weights : mapping of name to w_i, optional
+        Fixed shape ``t_i = w_i s`` instead of the cost model (internal units).
+    """
+    if not target > 0:
+        raise PremoError(f"target deviation must be positive, got {target}")
+    if not parameters:
+        raise PremoError("name at least one parameter to allocate")
+    idx = chain.select(parameters)
+    names = tuple(chain.names[i] for i in idx)
+
+    def per_name(m: Mapping[str, float] | None, what: str) -> npt.NDArray[np.float64]:
+        out = np.ones(len(idx))
+        for key, v in (m or {}).items():
+            hit = [
+                k
+                for k, i in enumerate(idx)
+                if chain.names[i] == key or chain.names[i].startswith(key + ".")
+            ]
+            if not hit:
+                raise PremoError(
+                    f"{what} for {key!r}, which is not among the allocated "
+                    f"parameters {', '.join(names)}"
+                )
+            if not v > 0:
+                raise PremoError(f"{what} for {key!r} must be positive, got {v}")
+            out[hit] = float(v)
+        return out
+
+    c = per_name(cost, "cost")
+    Q = chain.configs_internal(configs)
+    n = Q.shape[0]
+    if weights:
+        shape = per_name(weights, "weight")
+    else:
+        shape = _shape_from_cost(_sensitivities(chain, idx, Q, target), c, target)
+
+    def ok(s: float) -> bool:
+        return bool(np.all(within(chain, _box(chain, idx, shape * s, n), Q, target)))
+
+    # bracket: the linearised optimum is near s = 1; grow or shrink until it flips
+    lo_s, hi_s = 0.0, 1.0
+    while ok(hi_s):
+        lo_s, hi_s = hi_s, hi_s * 2.0
+        if hi_s > 2.0**40:
+            raise PremoError("the chosen parameters do not limit the precision (no bound found)")
+    for _ in range(200):
+        if hi_s - lo_s <= rel_tol * hi_s:
+            break
+        mid = 0.5 * (lo_s + hi_s)
+        if ok(mid):
+            lo_s = mid
+        else:
+            hi_s = mid
+    if lo_s == 0.0:
+        raise PremoError("no tolerance box could be verified for this target")
+    tol = shape * lo_s
+    return Allocation(
+        names,
+        tol,
+        tuple(_unit(chain, chain.parameters[i].kind) for i in idx),
+        float(np.sum(c / tol)),
+        True,
+        _sampled_scale(chain, idx, tol, Q, target, samples, rng),
+    )
+
+
+def _sampled_scale(
+    chain: Chain,
+    idx: Sequence[int],
+    tol: npt.NDArray[np.float64],
+    Q: npt.NDArray[np.float64],
+    target: float,
+    samples: int,
+    rng: int,
+) -> float:
+    """Smallest growth factor of the box at which corners/samples break the target."""
+    from premo.interval.ctx import fp
+
+    gen = np.random.default_rng(rng)
+    m = len(idx)
+    corners = (
+        np.array(np.meshgrid(*[[-1.0, 1.0]] * m)).reshape(m, -1).T
+        if m <= 12
+        else gen.choice([-1.0, 1.0], (4096, m))
+    )
+    unit = np.concatenate([corners, gen.uniform(-1, 1, (samples, m))])
+    p0 = np.stack(np.broadcast_arrays(*chain.position(fp, chain.nominal_parameters, Q)), -1)
+
+    def bad(f: float) -> bool:
+        P = np.repeat(chain.nominal_parameters[None, :], len(unit), axis=0)
+        P[:, idx] += unit * tol * f
+        p = np.stack(np.broadcast_arrays(*chain.position(fp, P[None], Q[:, None])), -1)
+        return bool(np.any(np.abs(p - p0[:, None]) > target))
+
+    lo_f, hi_f = 1.0, 2.0
+    while not bad(hi_f):
+        lo_f, hi_f = hi_f, hi_f * 2
+        if hi_f > 2.0**10:
+            return float("inf")
+    for _ in range(30):
+        mid = 0.5 * (lo_f + hi_f)
+        if bad(mid):
+            hi_f = mid
+        else:
+            lo_f = mid
+    return hi_f
