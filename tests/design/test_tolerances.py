@@ -76,7 +76,7 @@ def test_errors(ppr: premo.Chain) -> None:
         allocate_tolerances(ppr, TARGET, ["foo"])
     with pytest.raises(PremoError, match="target deviation must be positive"):
         allocate_tolerances(ppr, -1.0, ["dq"])
-    with pytest.raises(PremoError, match="cost for 'x.value'"):
+    with pytest.raises(PremoError, match=r"cost for 'x\.value'"):
         allocate_tolerances(ppr, TARGET, ["dq"], cost={"x.value": 2.0})
 
 
