@@ -234,6 +234,12 @@ def mul_rev(b: IntervalLike, c: IntervalLike, x: IntervalLike | None = None) -> 
 
     Tighter than ``x ∩ c / b`` when ``b`` straddles zero and ``x`` lies on one side.
     """
+    bi = as_interval(b)
+    if not ((bi.lo <= 0) & (bi.hi >= 0)).any():
+        # no divisor contains zero: the set is the ordinary quotient (the common case of
+        # a contractor's products with a nonzero factor)
+        q = div(c, bi)
+        return q if x is None else intersection(q, x)
     p1, p2 = mul_rev_to_pair(b, c)
     xi = _domain(x, p1.shape)
     return convex_hull(intersection(p1, xi), intersection(p2, xi))
