@@ -45,6 +45,7 @@ multiply-add; not Strassen-like), which the ``gamma_k`` bound covers.
 from __future__ import annotations
 
 import builtins
+import functools
 import math
 from collections.abc import Callable
 
@@ -71,6 +72,7 @@ _LOOP_MAX_K = 16
 
 
 # ------------------------------------------------------------------ rounding error bounds
+@functools.lru_cache(maxsize=256)
 def gamma(k: int) -> float:
     """Upper bound of ``gamma_k = k u / (1 - k u)``, ``u = 2**-53`` (Higham's constant).
 
@@ -126,21 +128,25 @@ _BLOCK = 1 << 15
 
 def _batch_last(x: Float) -> Float:
     """(..., n, k) -> contiguous (n, k, ...): inner loops then run along the batch."""
+    if x.ndim == 2:
+        return x
     return np.ascontiguousarray(np.moveaxis(x, (-2, -1), (0, 1)))
 
 
 def _blocked(core: Callable[[Interval, Interval], Interval], a: Interval, b: Interval) -> Interval:
     """Apply ``core`` (batch-last layout) to blocks of the leading batch axis."""
     batch = np.broadcast_shapes(a.shape[:-2], b.shape[:-2])
+    if not batch:
+        return core(a, b)
     n, m = a.shape[-2], b.shape[-1]
     lo = np.empty((*batch, n, m))
     hi = np.empty((*batch, n, m))
     per_row = n * m * math.prod(batch[1:])
     rows = builtins.max(1, _BLOCK // builtins.max(per_row, 1))
-    blocks = [slice(s, s + rows) for s in range(0, batch[0], rows)] if batch else [slice(None)]
-    for sl in blocks:
-        ab = a if not batch or a.shape[0] == 1 else a[sl]
-        bb = b if not batch or b.shape[0] == 1 else b[sl]
+    for start in range(0, batch[0], rows):
+        sl = slice(start, start + rows)
+        ab = a if a.shape[0] == 1 else a[sl]
+        bb = b if b.shape[0] == 1 else b[sl]
         c = core(
             Interval(_batch_last(ab.lo), _batch_last(ab.hi)),
             Interval(_batch_last(bb.lo), _batch_last(bb.hi)),
@@ -236,12 +242,26 @@ def _sum_error_bound(mag_sum: Float, k: int) -> Float:
     ``gamma_k * (|A||B|)_exact + k eta`` with ``(|A||B|)_exact <= (P + k eta) / (1 - gamma_k)``
     for the float product ``P``; the constants are combined (rounded up) once.
     """
+    c, const, _, _ = _bound_constants(k)
+    return r.add_up(r.mul_up(_c(c), mag_sum), _c(const))
+
+
+@functools.lru_cache(maxsize=256)
+def _bound_constants(k: int) -> tuple[float, float, float, float]:
+    """Rounded-up constants of the error bounds for inner dimension ``k`` (cached).
+
+    ``(gamma_k / (1 - gamma_k), (c + 1) k eta)`` for :func:`_sum_error_bound` and
+    ``(1 / (1 - gamma_k), (2 c' + 1) k eta)`` for the midpoint-radius radius.
+    """
     g = _c(gamma(k))
-    c = r.div_up(g, r.sub_down(_c(1.0), g))
     keta = _c(k * r.ETA)
+    den = r.sub_down(_c(1.0), g)
+    c = r.div_up(g, den)
     # c * (P + k eta) + k eta <= c * P + (c + 1) k eta; the constant term is tiny
     const = r.mul_up(r.add_up(c, _c(1.0)), keta)
-    return r.add_up(r.mul_up(c, mag_sum), const)
+    c_mr = r.div_up(_c(1.0), den)
+    const_mr = r.mul_up(r.add_up(r.mul_up(_c(2.0), c_mr), _c(1.0)), keta)
+    return float(c), float(const), float(c_mr), float(const_mr)
 
 
 def matmul(a: IntervalLike, b: IntervalLike) -> Interval:
@@ -293,9 +313,8 @@ def _midrad_core(a: Interval, b: Interval) -> Interval:
         p = _float_matmul(np.abs(ma), w1)
         q = _float_matmul(ra, w2)
         # exact |mA| w1 + rA w2 + k eta <= (P + Q + 2 k eta) / (1 - gamma_k) + k eta
-        c = r.div_up(_c(1.0), r.sub_down(_c(1.0), g))
-        const = r.mul_up(r.add_up(r.mul_up(_c(2.0), c), _c(1.0)), _c(k * r.ETA))
-        rad_c = r.add_up(r.mul_up(c, r.add_up(p, q)), const)
+        _, _, c, const = _bound_constants(k)
+        rad_c = r.add_up(r.mul_up(_c(c), r.add_up(p, q)), _c(const))
         lo = r.sub_down(m, rad_c)
         hi = r.add_up(m, rad_c)
     if not _all_finite(lo, hi):
