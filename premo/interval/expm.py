@@ -24,6 +24,16 @@ given explicitly and the condition violated, :func:`expm` raises ``ValueError``;
 ``squarings=None`` (the default) it picks the number of squarings itself, the smallest
 ``alpha`` for which the scaled norm satisfies the condition and ``rho`` is below
 ``2**-53`` (so that the truncation error is at the level of float rounding).
+
+Width. Each squaring roughly doubles the radius accumulated so far, and for interval
+matrices adds the dependency (wrapping) effect of a product of an interval matrix with
+itself, so fewer squarings with a higher order are tighter. For point matrices with
+entries in [-3, 3] the automatic choice gives enclosures 600 ulps (median) to 3300 ulps
+(worst of 300 samples) wide, measured relative to the largest entry. A fixed small
+``(k, alpha)`` such as the thesis's ``(5, 5)`` is sound but can be much wider when
+``||A||`` is large. ``scipy.linalg.expm`` is itself off by up to about ``1e-12``
+relative on some matrices (``[[2, 2], [2, 2]]``), which is why the tests compare point
+matrices with 200-bit mpmath and use scipy at the corners of matrices with real radii.
 """
 
 from __future__ import annotations

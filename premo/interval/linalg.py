@@ -33,9 +33,18 @@ Two matrix products are offered; both enclose ``{A B : A in [A], B in [B]}``.
     same ``gamma_k`` argument. It costs three float products and is the fast choice for
     large matrices. Its radius overestimates the exact range's radius by at most a factor
     1.5 (S. M. Rump, "Fast and parallel interval arithmetic", BIT 39(3), 1999, for exact
-    arithmetic; the rounding error terms come on top). It does not see sign structure, so
-    for point times interval matrices both products agree, and for thin intervals around
-    zero it is up to 1.5x wider. Operands with infinite endpoints go to :func:`matmul`.
+    arithmetic; the rounding error terms come on top). For a point matrix times an
+    interval matrix both products have the same radius; the factor 1.5 is reached when
+    both factors are as wide as they are far from zero, e.g. ``[0, 2] * [0, 2]``: range
+    ``[0, 4]``, midpoint-radius ``<1, 1> * <1, 1> = <1, 3>``. Blocks with infinite or
+    empty entries go to the endpoint product.
+
+Speed: both products loop over the inner dimension ``k`` only. The batch is cut into
+cache-sized blocks (``2**15`` result entries) that are transposed to a batch-last layout, so
+that every numpy inner loop runs along the batch, not along a length-3 or 4 matrix axis.
+For batches of tiny matrices the endpoint product is the faster of the two (the
+midpoint-radius product does more rounding passes); for large unbatched matrices the
+midpoint-radius product, which calls BLAS, is the faster.
 
 Assumption (besides those of :mod:`premo.interval.rounding`): numpy's float matrix product
 is a classical inner-product algorithm (any summation order, with or without fused
