@@ -25,11 +25,12 @@ given explicitly and the condition violated, :func:`expm` raises ``ValueError``;
 ``alpha`` for which the scaled norm satisfies the condition and ``rho`` is below
 ``2**-53`` (so that the truncation error is at the level of float rounding).
 
-Width. Each squaring roughly doubles the radius accumulated so far, and for interval
-matrices adds the dependency (wrapping) effect of a product of an interval matrix with
-itself, so fewer squarings with a higher order are tighter. For point matrices with
-entries in [-3, 3] the automatic choice gives enclosures 600 ulps (median) to 3300 ulps
-(worst of 300 samples) wide, measured relative to the largest entry. A fixed small
+Width. Each squaring roughly doubles the radius accumulated so far, and the Horner
+evaluation of an interval matrix overestimates more the higher its order (dependency
+effect). Measured with the automatic scaling: for point 4x4 matrices with entries in
+[-3, 3] the median width is 7500, 900, 220 ulps of the largest entry for k = 6, 10, 16
+(worst of 300 samples at k = 10: 3300 ulps); for 3x3 twists ``hat(w)`` with radii 1e-3,
+k = 10 gives the narrowest result of k = 6, 10, 16, 24, hence the default. A fixed small
 ``(k, alpha)`` such as the thesis's ``(5, 5)`` is sound but can be much wider when
 ``||A||`` is large. ``scipy.linalg.expm`` is itself off by up to about ``1e-12``
 relative on some matrices (``[[2, 2], [2, 2]]``), which is why the tests compare point
