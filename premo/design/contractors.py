@@ -230,6 +230,27 @@ class Function:
         vals = self._sweep(boxes)
         return iv.stack([vals[i] for i in self._out], axis=-1)
 
+    def evaluate_columns(self, columns: Sequence[Interval]) -> list[Interval]:
+        """Natural extension on variables given as ``k`` broadcastable interval arrays.
+
+        The same as :meth:`evaluate` without assembling boxes: a variable fixed for the
+        whole batch (a nuisance parameter) can be a 0-d interval. Returns the ``m`` outputs,
+        broadcast to the common shape.
+        """
+        vals: list[Interval] = []
+        for n in self.nodes:
+            if n.op == "var":
+                assert n.index is not None
+                vals.append(columns[n.index])
+            elif n.op == "const":
+                assert n.value is not None
+                vals.append(n.value)
+            else:
+                vals.append(_forward_op(n.op, [vals[self._pos[id(a)]] for a in n.args]))
+        outs = [vals[i] for i in self._out]
+        shape = np.broadcast_shapes(*(c.shape for c in columns))
+        return [o if o.shape == shape else o.broadcast_to(shape) for o in outs]
+
     def evaluate_points(self, points: ArrayLike) -> Float:
         """Float evaluation at points (..., k) (for sampling; not rounded outward)."""
         p = np.asarray(points, dtype=np.float64)
@@ -462,7 +483,10 @@ class InverseProblem:
 
     def inclusion(self, boxes: Interval) -> Interval:
         """Natural enclosure of ``{f(x, p) : x in box, p in nuisance}``: (B, m)."""
-        return self.function.evaluate(self._full(boxes))
+        cols = [Interval(boxes.lo[:, j], boxes.hi[:, j]) for j in range(self.n)]
+        cols += [self.nuisance[j] for j in range(self.nuisance.shape[-1])]
+        outs = self.function.evaluate_columns(cols)
+        return Interval(np.stack([o.lo for o in outs], -1), np.stack([o.hi for o in outs], -1))
 
     def centered(self, boxes: Interval) -> Interval:
         """Mean-value enclosure over unknowns and nuisance: (B, m)."""

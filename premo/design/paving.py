@@ -320,7 +320,7 @@ def pave(
     centered: InclusionFunction | None = None,
     max_boxes: int | None = None,
     progress: bool = True,
-    chunk: int = 1 << 16,
+    chunk: int = 1 << 15,
 ) -> Paving:
     """Pave ``search_box`` into inner and boundary boxes for ``f(x) in target``.
 
@@ -404,9 +404,13 @@ def pave(
         if mode == "centered":
             assert centered is not None
             ys = iv.intersection(ys, centered(boxes))
-        empty_y = np.isnan(ys.lo).any(axis=-1)
-        is_in = iv.subset(ys, y).all(axis=-1) & ~empty_y
-        is_out = iv.disjoint(ys, y).any(axis=-1) | empty_y
+        # column by column: reductions over a short last axis are slow in numpy
+        is_in = np.ones(boxes.shape[0], dtype=bool)
+        is_out = np.zeros(boxes.shape[0], dtype=bool)
+        for j in range(y.shape[0]):
+            lo_j, hi_j = ys.lo[:, j], ys.hi[:, j]
+            is_in &= (lo_j >= y.lo[j]) & (hi_j <= y.hi[j])  # False where empty (NaN)
+            is_out |= (hi_j < y.lo[j]) | (lo_j > y.hi[j]) | np.isnan(lo_j)
         und = ~(is_in | is_out)
         return boxes[is_in], boxes[und], int(is_out.sum())
 
