@@ -6,6 +6,7 @@ Sub-commands (AGENT is an agent YAML file; without it the bundled default agent 
 * ``sweep [AGENT] --param frequency|duty|irradiance --from A --to B --num N``: steady-state
   forward and angular velocity over a drive parameter, with a progress bar;
 * ``crossover [AGENT]``: the frequency where the angular velocity changes sign;
+* ``peak [AGENT]``: the frequency of the largest forward velocity;
 * ``trajectory [AGENT] --frequency F [F ...]``: steady-state paths on the plane;
 * ``fit-tau DATA.csv``: first-order time constant from deflection vs laser on-time.
 
@@ -108,6 +109,16 @@ def register(subparsers: Any) -> None:
     cr.add_argument("--to", dest="stop", default="5000", metavar="B",
                     help="upper end of the search (Hz if bare; default 5000)")
     cr.set_defaults(func=run_crossover)
+
+    pk = sub.add_parser("peak", help="pulse frequency of the largest forward velocity",
+                        description="Frequency of the forward-velocity peak (grid bracket "
+                        "refined by Brent's method).")
+    _add_common(pk)
+    pk.add_argument("--from", dest="start", default="100", metavar="A",
+                    help="lower end of the search (Hz if bare; default 100)")
+    pk.add_argument("--to", dest="stop", default="5000", metavar="B",
+                    help="upper end of the search (Hz if bare; default 5000)")
+    pk.set_defaults(func=run_peak)
 
     tr = sub.add_parser("trajectory", help="steady-state paths on the plane",
                         description="Paths of the agent for several pulse frequencies.")
@@ -317,6 +328,30 @@ def run_crossover(args: argparse.Namespace) -> int:
         if args.plot:
             curve = sweep(agent, "frequency", np.geomspace(lo, hi, 80))
             _plot(args, "plot_angular_velocity", curve, fc)
+        return 0
+    return _run_with_warnings(work)
+
+
+def run_peak(args: argparse.Namespace) -> int:
+    """``premo agent peak``."""
+    from premo.microagent.agent import peak_frequency, sweep
+
+    def work() -> int:
+        agent = _agent(args)
+        lo = _si(args.start, "frequency", "--from")
+        hi = _si(args.stop, "frequency", "--to")
+        if not 0 < lo < hi:
+            raise PremoError(f"--from/--to: expected 0 < A < B, got {args.start!r} and "
+                             f"{args.stop!r}")
+        fp = peak_frequency(agent, lo, hi)
+        v, w = agent.with_drive(frequency=fp).steady_velocity()
+        _emit(args, {"peak_frequency": fp, "unit": "Hz", "forward_velocity": v,
+                     "angular_velocity": w, "velocity_unit": "m/s",
+                     "angular_velocity_unit": "rad/s"},
+              [_drive_line(agent), f"peak frequency {fp:.6g} Hz: forward velocity "
+               f"{v * 1e6:.5g} um/s, angular velocity {w * 1e3:.5g} mrad/s"])
+        if args.plot:
+            _plot(args, "plot_sweep", sweep(agent, "frequency", np.geomspace(lo, hi, 80)))
         return 0
     return _run_with_warnings(work)
 

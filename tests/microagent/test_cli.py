@@ -47,6 +47,12 @@ def test_crossover_json(capsys: pytest.CaptureFixture[str]) -> None:
     assert 1100 < out["crossover_frequency"] < 1300
 
 
+def test_peak_json(capsys: pytest.CaptureFixture[str]) -> None:
+    out = _json(capsys, ["agent", "peak", "--json"])
+    assert out["unit"] == "Hz" and 1000 <= out["peak_frequency"] <= 1250
+    assert out["forward_velocity"] > 0 and out["velocity_unit"] == "m/s"
+
+
 def test_crossover_symmetric_fails_cleanly(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["agent", "crossover", "--symmetric", "--from", "300", "--to", "3000"]) == 2
     err = capsys.readouterr().err

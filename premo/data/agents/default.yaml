@@ -6,6 +6,13 @@
 # and the angular velocity of this asymmetric design changes sign near 1.2 kHz (thesis
 # section 7.5.5). `premo agent ... --symmetric` uses the same agent with equal air gaps,
 # unit heat-transfer scales and no gold.
+#
+# The asymmetry follows thesis 7.5.5: the right beams have their heat-transfer coefficient
+# reduced by 10 % (h_scale 0.9), and the frame section that feeds those slower beams is partly
+# gold-coated so that the two sides' temperature swings balance ("the side with smaller h").
+# The thesis names that frame section Frame-L; here it is frame_R, the frame on the side of
+# the reduced-h beams (coating the opposite side gives no crossover in this network).
+# gold_fraction sets the crossover frequency, the adhesion forces the velocity peak.
 name: thesis-3dof
 thickness: 1.5 um            # polysilicon structural layer H (table 7.5)
 ambient: 300 K               # substrate temperature T_inf
