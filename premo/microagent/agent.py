@@ -132,6 +132,9 @@ class Simulation:
     dimple, foot : ndarray, shape (m, 2), m (left, right walker positions)
     pose : ndarray, shape (m, 3): x (m), y (m), heading (rad)
     laser : ndarray, shape (m,), 1 while the laser is on
+    contacts : ndarray of int, shape (m, 2)
+        Contact state of the left and right walker: 0 both stuck, 1 foot slipping, 2 dimple
+        slipping, 3 both (see :class:`premo.microagent.walker.WalkTrace`)
     events : list of (float, str, str): time, side, transition
     """
 
@@ -145,6 +148,7 @@ class Simulation:
     foot: FloatArray
     pose: FloatArray
     laser: FloatArray
+    contacts: NDArray[np.int_] = field(default_factory=lambda: np.zeros((0, 2), dtype=int))
     events: list[tuple[float, str, str]] = field(default_factory=list)
 
 
@@ -212,6 +216,7 @@ class Agent:
         times, temps, lasers = [], [], []
         dimple: list[list[FloatArray]] = [[], []]
         foot: list[list[FloatArray]] = [[], []]
+        contacts: list[list[NDArray[np.int_]]] = [[], []]
         events: list[tuple[float, str, str]] = []
         t0, phase = 0.0, 0
         while t0 < duration * (1 - 1e-12):
@@ -228,6 +233,7 @@ class Agent:
                 if k == 1 and self.mirror_symmetric:
                     dimple[1].append(dimple[0][-1])
                     foot[1].append(foot[0][-1])
+                    contacts[1].append(contacts[0][-1])
                     events.extend((t, "right", what) for t, side, what in list(events)
                                   if side == "left" and t >= t0)
                     continue
@@ -238,6 +244,7 @@ class Agent:
                     trace = walk_dynamic(walker, state, rise, length, t0, ts)
                 dimple[k].append(trace.dimple)
                 foot[k].append(trace.foot)
+                contacts[k].append(trace.contacts)
                 events.extend((t, SIDE_NAMES[k], what) for t, what in trace.events)
             theta = net.propagate(theta, length, u)
             t0 += length
@@ -268,7 +275,8 @@ class Agent:
             section_names=tuple(s.name for s in self.model.sections),
             deflections=defl, forces=forces, torque=torque, dimple=d_all, foot=f_all,
             pose=pose_from_tracks(0.5 * (d_all + f_all), self.model.track),
-            laser=np.concatenate(lasers), events=events)
+            laser=np.concatenate(lasers),
+            contacts=np.stack([np.concatenate(c) for c in contacts], axis=1), events=events)
 
     # ------------------------------------------------------------------ steady state
     def steady_velocity(self, model: str = "quasi-static", cycles: int = 3,

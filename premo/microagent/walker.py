@@ -143,12 +143,16 @@ class WalkTrace:
     dimple, foot : ndarray, shape (m,), m
     events : list of (float, str)
         Stick-slip transitions, e.g. ``(t, "foot slips")``, ``(t, "stick")``.
+    contacts : ndarray of int, shape (m,)
+        Contact state at each sample: bit 0 set while the foot slips, bit 1 while the dimple
+        slips (0 both stuck, 1 foot, 2 dimple, 3 both: the last only in the dynamic model).
     """
 
     times: FloatArray
     dimple: FloatArray
     foot: FloatArray
     events: list[tuple[float, str]]
+    contacts: NDArray[np.int_] = field(default_factory=lambda: np.zeros(0, dtype=int))
 
 
 def monotone_pieces(rise: RiseFunction, rate: RiseFunction, duration: float,
@@ -201,6 +205,7 @@ def walk_quasi_static(walker: Walker, state: WalkState, rise: RiseFunction,
     samples = np.zeros(0) if sample_times is None else np.asarray(sample_times, dtype=float)
     out_d = np.empty(samples.size)
     out_f = np.empty(samples.size)
+    out_c = np.zeros(samples.size, dtype=int)
     events: list[tuple[float, str]] = []
     body_name = ("dimple", "foot")
 
@@ -247,9 +252,13 @@ def walk_quasi_static(walker: Walker, state: WalkState, rise: RiseFunction,
             sel = (samples >= ta) & (samples <= tb)
             if np.any(sel):
                 out_d[sel], out_f[sel] = positions(samples[sel])
+                # a sample at a piece end belongs to the piece that starts there
+                slides = sel & (samples >= t_slip) & (samples < tb)
+                out_c[slides] = 1 if body == 1 else 2
         end_d, end_f = positions(np.array([tb]))
         state.dimple, state.foot = float(end_d[0]), float(end_f[0])
-    return WalkTrace(times=t_offset + samples, dimple=out_d, foot=out_f, events=events)
+    return WalkTrace(times=t_offset + samples, dimple=out_d, foot=out_f, events=events,
+                     contacts=out_c)
 
 
 def walk_dynamic(walker: Walker, state: WalkState, rise: RiseFunction, duration: float,
@@ -291,5 +300,7 @@ def walk_dynamic(walker: Walker, state: WalkState, rise: RiseFunction, duration:
     events = [(t_offset + t, f"{names[i]} {'sticks' if mode == 0 else 'slips'}")
               for t, i, mode in res.transitions]
     keep = slice(0, samples.size)
+    modes = res.modes[keep]
+    contacts = (modes[:, 1] != 0).astype(int) + 2 * (modes[:, 0] != 0).astype(int)
     return WalkTrace(times=t_offset + samples, dimple=res.positions[keep, 0],
-                     foot=res.positions[keep, 1], events=events)
+                     foot=res.positions[keep, 1], events=events, contacts=contacts)

@@ -57,6 +57,16 @@ def test_simulation_series(default_agent: Agent, symmetric_agent: Agent) -> None
     # positions never decrease (no backward motion); laser flag alternates
     assert np.all(np.diff(sim.dimple, axis=0) >= -1e-18)
     assert set(np.unique(sim.laser)) == {0.0, 1.0}
+    # contact states: the foot slips while heating, the dimple while cooling (fig. 7.29)
+    assert sim.contacts.shape == (m, 2)
+    heating = (sim.laser == 1.0) & (sim.contacts[:, 0] != 0)
+    cooling = (sim.laser == 0.0) & (sim.contacts[:, 0] != 0)
+    assert set(np.unique(sim.contacts[heating, 0])) == {1}
+    assert set(np.unique(sim.contacts[cooling, 0])) == {2}
+    # the positions move only while a contact slips
+    still = sim.contacts[1:, 0] == 0
+    moved = np.abs(np.diff(sim.dimple[:, 0] + sim.foot[:, 0]))
+    assert np.all(moved[still & (sim.contacts[:-1, 0] == 0)] == 0.0)
     sym = symmetric_agent.with_drive(frequency=1000.0).simulate(2e-3)
     assert np.all(sym.pose[:, 2] == 0.0) and np.all(sym.pose[:, 1] == 0.0)
     assert np.all(sym.torque == 0.0)
