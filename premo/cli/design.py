@@ -90,6 +90,52 @@ def register(subparsers: Any) -> None:
     tol.add_argument("--plot", metavar="FILE", help="bar chart of the allocated tolerances")
     tol.set_defaults(func=run_tolerances)
 
+    inv = sub.add_parser(
+        "inverse",
+        help="set-valued inverse kinematics: pave the unknowns for a target box",
+        description="Pave the unknowns (joint values and/or model parameters) into inner "
+        "boxes (every point reaches the target for every admissible nuisance value), "
+        "boundary boxes and discarded ones (SIVIA, thesis 6.2).",
+    )
+    inv.add_argument("model", metavar="MODEL", help="model file (YAML)")
+    inv.add_argument(
+        "--unknowns",
+        required=True,
+        metavar="a=LO:HI,b=LO:HI",
+        help="search ranges, model units (or quantities: theta1=0 deg:90 deg)",
+    )
+    inv.add_argument(
+        "--target",
+        required=True,
+        metavar="x=LO:HI,y=LO:HI[,z=LO:HI]",
+        help="target position box, model length unit (or quantities)",
+    )
+    inv.add_argument(
+        "--eps",
+        required=True,
+        help='smallest box width, one quantity for all unknowns ("0.1 deg") or '
+        'per unknown ("theta1=0.1 deg,l1=1 um")',
+    )
+    inv.add_argument(
+        "--mode",
+        choices=("plain", "contract", "centered"),
+        default="plain",
+        help="inclusion test: natural form, forward-backward contractor, or mean-value form",
+    )
+    inv.add_argument("--max-boxes", type=int, metavar="N", help="budget of evaluated boxes")
+    inv.add_argument(
+        "--config",
+        metavar="V1,V2,...",
+        help="values of the joints that are not unknowns (model units)",
+    )
+    inv.add_argument("--json", action="store_true", help="print a JSON object")
+    inv.add_argument(
+        "--plot",
+        metavar="FILE",
+        help="2-D paving of the first two unknowns with Monte Carlo solutions",
+    )
+    inv.set_defaults(func=run_inverse)
+
 
 def _floats(text: str, what: str) -> list[float]:
     try:
@@ -301,4 +347,111 @@ def _print_resolution(args: argparse.Namespace, model: Any, accuracy: float, res
         cells.append(f"{ratio:.4f}" if np.isfinite(ratio) else "-")
         table.add_row(*cells)
     Console().print(table)
+    return 0
+
+
+def _quantity(text: str, kind: str, model: Any, option: str) -> float:
+    from premo.kinematics.units import QuantityError, parse_quantity
+
+    try:
+        return parse_quantity(text, kind, model.length_unit, model.angle_unit)  # type: ignore[arg-type]
+    except QuantityError as exc:
+        raise PremoError(f"{option}: expected {exc}") from None
+
+
+def _ranges(text: str, option: str, kind_of: Any, model: Any) -> dict[str, tuple[float, float]]:
+    out: dict[str, tuple[float, float]] = {}
+    for name, rng in _pairs(text, option).items():
+        parts = rng.split(":")
+        if len(parts) != 2:
+            raise PremoError(f"{option}: expected {name}=LO:HI, got {name}={rng}")
+        kind = kind_of(name)
+        lo, hi = (_quantity(p.strip(), kind, model, f"{option} {name}") for p in parts)
+        if lo > hi:
+            raise PremoError(f"{option}: {name}: LO {lo:g} exceeds HI {hi:g}")
+        out[name] = (lo, hi)
+    return out
+
+
+def run_inverse(args: argparse.Namespace) -> int:
+    """Run ``premo design inverse``."""
+    from premo.design.inverse import solve_inverse
+    from premo.kinematics.chain import load_model
+
+    chain = load_model(args.model)
+    model = chain.model
+
+    def kind_of(name: str) -> str:
+        if name in model.joint_names:
+            return "angle" if model.joints[model.joint_names.index(name)].is_angular else "length"
+        if name in chain.names:
+            k = chain.parameters[chain.names.index(name)].kind
+            return k if k in ("length", "angle") else "number"
+        raise PremoError(
+            f"--unknowns: unknown {name!r}: not a joint "
+            f"({', '.join(model.joint_names)}) nor a parameter of the model"
+        )
+
+    unknowns = _ranges(args.unknowns, "--unknowns", kind_of, model)
+    target = _ranges(args.target, "--target", lambda _n: "length", model)
+    names = list(unknowns)
+    if "=" in args.eps:
+        per = _pairs(args.eps, "--eps")
+        missing = [n for n in names if n not in per]
+        if missing or set(per) - set(names):
+            raise PremoError(f"--eps: give one value per unknown ({', '.join(names)})")
+        eps = [_quantity(per[n], kind_of(n), model, f"--eps {n}") for n in names]
+    else:
+        kinds = {kind_of(n) for n in names}
+        if len(kinds) > 1:
+            raise PremoError(
+                "--eps: unknowns of different kinds need one value each "
+                f"({', '.join(f'{n}=...' for n in names)})"
+            )
+        eps = [_quantity(args.eps, kinds.pop(), model, "--eps")] * len(names)
+    config = _floats(args.config, "--config") if args.config else None
+    if config is not None and len(config) != model.n_joints:
+        raise PremoError(
+            f"--config: expected {model.n_joints} values ({', '.join(model.joint_names)})"
+        )
+    paving = solve_inverse(
+        chain,
+        unknowns,
+        target,
+        eps,
+        mode=args.mode,
+        max_boxes=args.max_boxes,
+        config=config,
+        progress=not args.json,
+    )
+    if args.plot:
+        from premo.viz.design import plot_paving
+
+        plot_paving(paving, names, args.plot)
+    report = paving.to_dict()
+    if args.json:
+        json.dump(report, sys.stdout)
+        sys.stdout.write("\n")
+        return 0
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"{model.name}: paving of {', '.join(names)} ({args.mode})")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    table.add_row("boxes evaluated", str(paving.evaluated))
+    table.add_row(
+        "inner / boundary / outer", f"{paving.n_inner} / {paving.n_boundary} / {paving.outer}"
+    )
+    table.add_row("inner volume", f"{paving.inner_volume:.6g}")
+    table.add_row("boundary volume", f"{paving.boundary_volume:.6g}")
+    big = paving.largest_inner_box()
+    if big is not None:
+        for i, n in enumerate(names):
+            table.add_row(f"largest inner box: {n}", f"[{big.lo[i]:.6g}, {big.hi[i]:.6g}]")
+            table.add_row(f"  resolution rule side/4: {n}", f"{(big.hi[i] - big.lo[i]) / 4:.4g}")
+    table.add_row("seconds", f"{paving.seconds:.3f}")
+    Console().print(table)
+    if paving.interrupted or paving.budget_exhausted:
+        Console(stderr=True).print("stopped early: unprocessed boxes are kept as boundary")
     return 0

@@ -48,3 +48,60 @@ def plot_tolerances(alloc: Any, path: str) -> None:
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+def plot_paving(paving: Any, names: Any, path: str) -> None:
+    """Inner (green) and boundary (yellow) boxes of the first two unknowns (thesis figs
+    6.2-6.4)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Rectangle
+
+    fig, ax = plt.subplots(figsize=(6.0, 5.0))
+    i, j = 0, 1 if len(names) > 1 else 0
+    for boxes, color, label in (
+        (paving.boundary, "gold", "boundary"),
+        (paving.inner, "seagreen", "inner"),
+    ):
+        rects = [
+            Rectangle((lo[i], lo[j]), hi[i] - lo[i], max(hi[j] - lo[j], 1e-12))
+            for lo, hi in zip(boxes.lo, boxes.hi, strict=True)
+        ]
+        ax.add_collection(
+            PatchCollection(rects, facecolor=color, edgecolor="k", linewidth=0.1, label=label)
+        )
+    big = paving.largest_inner_box()
+    if big is not None:
+        ax.add_patch(
+            Rectangle(
+                (big.lo[i], big.lo[j]),
+                big.hi[i] - big.lo[i],
+                big.hi[j] - big.lo[j],
+                fill=False,
+                edgecolor="red",
+                linewidth=1.0,
+                label="largest inner box",
+            )
+        )
+    sb = paving.search_box
+    ax.set_xlim(sb.lo[i], sb.hi[i])
+    ax.set_ylim(sb.lo[j], sb.hi[j])
+    both = (
+        np.concatenate([paving.inner.lo, paving.boundary.lo])
+        if (paving.n_inner + paving.n_boundary)
+        else None
+    )
+    if both is not None and len(both):
+        allhi = np.concatenate([paving.inner.hi, paving.boundary.hi])
+        ax.set_xlim(both[:, i].min(), allhi[:, i].max())
+        ax.set_ylim(both[:, j].min(), allhi[:, j].max())
+    ax.set_xlabel(names[i])
+    ax.set_ylabel(names[j])
+    ax.set_title(f"paving ({paving.mode}): {paving.n_inner} inner, {paving.n_boundary} boundary")
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)

@@ -1,0 +1,298 @@
+"""Set-valued inverse kinematics of a model (thesis 6.3.1): pave the unknowns' space.
+
+Unknowns are joint values and/or chain parameters (shared named parameters such as link
+lengths); every other parameter is a nuisance parameter held as its model interval, and a
+joint's encoder tolerance stays on top of its unknown value. The chain's code, written once
+against an arithmetic context, is traced here into the expression graph of
+:mod:`premo.design.contractors` (a context whose operations build graph nodes), so that the
+paving engine gets the natural form, the mean-value form and the forward-backward
+contractor of the very same kinematics. Tracing needs exact joint axes (the graph has no
+square root for the normalisation); a model with uncertain axes is paved with the chain's
+own interval and mean-value evaluations instead (plain and centered modes).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from premo.design import contractors as dag
+from premo.design.paving import Paving, pave
+from premo.errors import PremoError
+from premo.interval import Interval
+from premo.kinematics.chain import Chain
+
+AXES = ("x", "y", "z")
+
+
+class _NotTraceable(Exception):
+    pass
+
+
+class _DagVector:
+    """A list of graph nodes indexed like ``P[..., i]``."""
+
+    def __init__(self, items: Sequence[Any]) -> None:
+        self.items = list(items)
+
+    def __getitem__(self, key: Any) -> Any:
+        i = key[-1] if isinstance(key, tuple) else key
+        return self.items[i]
+
+
+class DagContext:
+    """Arithmetic context whose operations build :mod:`premo.design.contractors` nodes."""
+
+    name = "dag"
+
+    @staticmethod
+    def sin(x: Any) -> Any:
+        return dag.sin(dag._wrap(x))
+
+    @staticmethod
+    def cos(x: Any) -> Any:
+        return dag.cos(dag._wrap(x))
+
+    @staticmethod
+    def sqr(x: Any) -> Any:
+        return dag.sqr(dag._wrap(x))
+
+    @staticmethod
+    def vers(x: Any) -> Any:
+        # 1 - cos x = 2 sin^2(x/2): no cancellation near 0
+        return 2.0 * dag.sqr(dag.sin(0.5 * dag._wrap(x)))
+
+    @staticmethod
+    def sqrt(x: Any) -> Any:
+        raise _NotTraceable("sqrt")
+
+    @staticmethod
+    def stack(xs: Sequence[Any], axis: int = -1) -> _DagVector:
+        return _DagVector(xs)
+
+    @staticmethod
+    def normalize(v: _DagVector) -> _DagVector:
+        comps = v.items
+        if not all(
+            isinstance(c, dag.Expr)
+            and c.op == "const"
+            and c.value is not None
+            and float(c.value.lo) == float(c.value.hi)
+            for c in comps
+        ):
+            raise _NotTraceable("uncertain joint axis")
+        from premo.interval.ctx import iv
+
+        w = np.array([float(c.value.lo) for c in comps])  # type: ignore[union-attr]
+        e = iv.normalize(Interval(w, w.copy()))
+        return _DagVector([dag.constant(e[i]) for i in range(3)])
+
+
+dag_ctx = DagContext()
+
+
+@dataclass(frozen=True)
+class InverseSetup:
+    """An inverse problem on a chain: unknown columns, search box, target, functions."""
+
+    names: tuple[str, ...]
+    units: tuple[str, ...]
+    search_box: Interval
+    target: Interval
+    axes: tuple[int, ...]
+    inclusion: Any
+    centered: Any
+    separate: Any | None
+
+
+def _unknown_columns(chain: Chain, names: Sequence[str]) -> list[tuple[str, int, float, str]]:
+    """(kind, parameter column, scale model->internal, unit) per unknown."""
+    model = chain.model
+    out = []
+    for name in names:
+        if name in model.joint_names:
+            j = model.joints[model.joint_names.index(name)]
+            col = chain.names.index(f"{name}.value")
+            scale = model.angle_scale() if j.is_angular else 1.0
+            unit = model.angle_unit if j.is_angular else model.length_unit
+            out.append(("joint", col, scale, unit))
+        elif name in chain.names:
+            col = chain.names.index(name)
+            kind = chain.parameters[col].kind
+            unit = {"length": model.length_unit, "angle": "rad"}.get(kind, "1")
+            out.append(("parameter", col, 1.0, unit))
+        else:
+            raise PremoError(
+                f"unknown {name!r}: not a joint ({', '.join(model.joint_names)}) nor a "
+                f"parameter of the model"
+            )
+    return out
+
+
+def setup_inverse(
+    chain: Chain,
+    unknowns: Mapping[str, tuple[float, float]],
+    target: Mapping[str, tuple[float, float]],
+    config: npt.ArrayLike | None = None,
+) -> InverseSetup:
+    """Build the inclusion functions of an inverse problem.
+
+    Parameters
+    ----------
+    unknowns : mapping of joint or parameter name to (lo, hi)
+        Search ranges, model units (the model's angle unit for angular joints).
+    target : mapping of "x" / "y" / "z" to (lo, hi)
+        Target position box, model length unit.
+    config : array_like, shape (n_joints,), optional
+        Values of the joints that are not unknowns (model units); zeros by default.
+    """
+    if not unknowns:
+        raise PremoError("name at least one unknown")
+    if not target:
+        raise PremoError("give a target range for at least one of x, y, z")
+    for a in target:
+        if a not in AXES:
+            raise PremoError(f"target axis {a!r}: expected x, y or z")
+    names = tuple(unknowns)
+    cols = _unknown_columns(chain, names)
+    axes = tuple(AXES.index(a) for a in target)
+    lo = np.array([unknowns[n][0] for n in names], dtype=float)
+    hi = np.array([unknowns[n][1] for n in names], dtype=float)
+    if np.any(lo > hi):
+        bad = names[int(np.argmax(lo > hi))]
+        raise PremoError(f"unknown {bad!r}: LO exceeds HI")
+    t_lo = np.array([target[AXES[a]][0] for a in axes], dtype=float)
+    t_hi = np.array([target[AXES[a]][1] for a in axes], dtype=float)
+    if np.any(t_lo > t_hi):
+        raise PremoError("target: LO exceeds HI")
+    q0 = np.zeros(chain.n_joints) if config is None else np.asarray(config, dtype=float)
+    Q0 = chain.configs_internal(q0)[0]
+    for kind, col, _, _ in cols:
+        if kind == "joint":
+            k = [f"{n}.value" for n in chain.model.joint_names].index(chain.names[col])
+            Q0[k] = 0.0
+    base = chain.parameter_box()
+
+    def full_box(boxes: Interval) -> Interval:
+        b = boxes.shape[0]
+        P = base.broadcast_to((b, chain.n_parameters))
+        plo, phi = P.lo.copy(), P.hi.copy()
+        for u, (kind, col, scale, _) in enumerate(cols):
+            if kind == "joint":
+                plo[:, col] = plo[:, col] + boxes.lo[:, u] * scale
+                phi[:, col] = phi[:, col] + boxes.hi[:, u] * scale
+            else:
+                plo[:, col] = boxes.lo[:, u]
+                phi[:, col] = boxes.hi[:, u]
+        # scaling and adding are rounded: widen by the rounding kernels' one-ulp step
+        from premo.interval import rounding
+
+        return Interval(rounding.next_down(plo), rounding.next_up(phi))
+
+    def inclusion(boxes: Interval) -> Interval:
+        from premo.interval.ctx import iv
+
+        p = chain.position(iv, full_box(boxes), Q0)
+        return iv.stack([p[a] for a in axes], axis=-1)
+
+    def centered(boxes: Interval) -> Interval:
+        from premo.analysis.dual import dual_ctx, seed
+        from premo.interval import arithmetic as ar
+        from premo.interval import sets
+        from premo.interval.ctx import iv
+
+        P = full_box(boxes)
+        free = [i for i in range(chain.n_parameters) if np.any(P.hi[:, i] > P.lo[:, i])]
+        c = sets.mid(P)
+        fc = chain.position(iv, Interval(c, c.copy()), Q0)
+        d = chain.position(dual_ctx, seed(P, free), Q0)
+        delta = ar.sub(P[:, free], Interval(c[:, free], c[:, free].copy())).T
+        outs = []
+        for a in axes:
+            dx = getattr(d[a], "dx", None)
+            f0 = fc[a] if isinstance(fc[a], Interval) else Interval(fc[a], fc[a])
+            if dx is None:
+                outs.append(f0)
+                continue
+            mv = ar.add(
+                f0, ar.sum(ar.mul(dx.broadcast_to((len(free), boxes.shape[0])), delta), axis=0)
+            )
+            outs.append(mv)
+        return sets.intersection(iv.stack(outs, axis=-1), inclusion(boxes))
+
+    separate = _traced_separator(chain, cols, axes, Q0)
+    units = tuple(c[3] for c in cols)
+    return InverseSetup(
+        names, units, Interval(lo, hi), Interval(t_lo, t_hi), axes, inclusion, centered, separate
+    )
+
+
+def _traced_separator(
+    chain: Chain,
+    cols: Sequence[tuple[str, int, float, str]],
+    axes: Sequence[int],
+    Q0: npt.NDArray[np.float64],
+) -> Any | None:
+    """The forward-backward separator of the traced chain, or None if not traceable."""
+    n_u = len(cols)
+    var = dag.variables(n_u + chain.n_parameters)
+    items: list[Any] = []
+    for i in range(chain.n_parameters):
+        lo, hi = chain.lo[i], chain.hi[i]
+        items.append(dag.constant(float(lo)) if lo == hi else var[n_u + i])
+    for u, (kind, col, scale, _) in enumerate(cols):
+        from premo.interval import rounding
+
+        # the unit factor (e.g. pi/180) is enclosed, not rounded
+        factor = Interval(rounding.next_down(np.array(scale)), rounding.next_up(np.array(scale)))
+        unknown = var[u] if scale == 1.0 else dag.constant(factor) * var[u]
+        items[col] = unknown if kind == "parameter" else items[col] + unknown
+    try:
+        p = chain.position(dag_ctx, _DagVector(items), Q0)
+    except _NotTraceable:
+        return None
+    outputs = [dag._wrap(p[a]) for a in axes]
+    fn = dag.Function(outputs, n_u + chain.n_parameters)
+    nuisance = chain.parameter_box()
+    # unknown parameters are replaced by the unknown variables: their nuisance slot is unused
+    problem = dag.InverseProblem(fn, n_u, nuisance)
+    return problem.separate
+
+
+def solve_inverse(
+    chain: Chain,
+    unknowns: Mapping[str, tuple[float, float]],
+    target: Mapping[str, tuple[float, float]],
+    eps: float | npt.ArrayLike,
+    mode: str = "plain",
+    max_boxes: int | None = None,
+    config: npt.ArrayLike | None = None,
+    progress: bool = False,
+) -> Paving:
+    """Pave the unknowns' search box for the target (see :func:`setup_inverse`).
+
+    ``eps`` is per unknown, model units. ``mode``: ``plain`` (natural interval extension of
+    the chain), ``centered`` (mean-value form intersected with it) or ``contract``
+    (forward-backward contractor of the traced chain; exact joint axes needed).
+    """
+    s = setup_inverse(chain, unknowns, target, config)
+    if mode == "contract" and s.separate is None:
+        raise PremoError(
+            "mode 'contract' needs exact joint axes (the traced graph has no "
+            "square root); use --mode plain or centered for this model"
+        )
+    return pave(
+        s.inclusion,
+        s.search_box,
+        s.target,
+        eps,
+        mode=mode,  # type: ignore[arg-type]
+        contractor=s.separate,
+        centered=s.centered,
+        max_boxes=max_boxes,
+        progress=progress,
+    )
