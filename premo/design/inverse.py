@@ -87,7 +87,7 @@ class DagContext:
             raise _NotTraceable("uncertain joint axis")
         from premo.interval.ctx import iv
 
-        w = np.array([float(c.value.lo) for c in comps])  # type: ignore[union-attr]
+        w = np.array([float(c.value.lo) for c in comps])
         e = iv.normalize(Interval(w, w.copy()))
         return _DagVector([dag.constant(e[i]) for i in range(3)])
 
