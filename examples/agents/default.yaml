@@ -52,6 +52,9 @@ links:                       # conduction paths between neighbouring sections (e
   - [shuttle, legs_L]
   - [shuttle, legs_R]
 
+air_links: []                # conduction across in-plane air gaps, e.g.
+#  - {between: [beams_L, frame_L], gap: 2 um, facing_length: 200 um}
+
 actuators:                   # chevron beam sets driving the left and right legs
   left: beams_L
   right: beams_R

@@ -58,7 +58,8 @@ def build_network(model: AgentModel, irradiance: float | None = None) -> Thermal
 
     Capacities ``rho c V``; substrate conductance ``h_scale k_air S A / dz`` with the
     Lin-Chiao shape factor ``S`` (eqs. 7.6-7.7, 7.9); a link between sections ``a`` and ``b``
-    has the series resistance of half of each, ``(L/2) / (k N W H)`` (eq. 7.8); absorbed powers
+    has the series resistance of half of each, ``(L/2) / (k N W H)`` (eq. 7.8), an air link the
+    conductance ``k_air l H / gap`` of the facing length ``l`` across the gap; absorbed powers
     from eq. (7.2) over the full thickness, with the reflectivity of the gold-coated share of
     the top face. Warns when a section's Biot number exceeds 0.1.
     """
@@ -77,14 +78,20 @@ def build_network(model: AgentModel, irradiance: float | None = None) -> Thermal
                    where=f"{model.source}: section {s.name}")
         refl = s.gold_fraction * mat.gold_reflectivity + (1 - s.gold_fraction) * mat.reflectivity
         powers[i] = area * absorbed_flux(g_irr, refl, mat.absorption, h)
+    pairs: list[tuple[str, str, float]] = []
     for a_name, b_name in model.links:
-        a, b = model.index(a_name), model.index(b_name)
-        sa, sb = model.sections[a], model.sections[b]
+        sa, sb = model.section(a_name), model.section(b_name)
         res = sum(0.5 * s.length / (mat.conductivity * s.count * s.width * h) for s in (sa, sb))
-        cond[a, b] -= 1.0 / res
-        cond[b, a] -= 1.0 / res
-        cond[a, a] += 1.0 / res
-        cond[b, b] += 1.0 / res
+        pairs.append((a_name, b_name, 1.0 / res))
+    for link in model.air_links:
+        pairs.append((link.a, link.b,
+                      mat.air_conductivity * link.facing_length * h / link.gap))
+    for a_name, b_name, g in pairs:
+        a, b = model.index(a_name), model.index(b_name)
+        cond[a, b] -= g
+        cond[b, a] -= g
+        cond[a, a] += g
+        cond[b, b] += g
     return ThermalNetwork(caps, cond, powers, tuple(s.name for s in model.sections))
 
 

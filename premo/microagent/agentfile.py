@@ -20,7 +20,9 @@ is accepted only where the value is dimensionless. The format (see
         air_gap: length               # film thickness to the substrate
         h_scale: number               # multiplies the heat-transfer coefficient, default 1
         gold_fraction: number         # gold-coated share of the top face, default 0
-    links: [[a, b], ...]              # conduction between neighbouring sections
+    links: [[a, b], ...]              # conduction through silicon between neighbours
+    air_links:                        # optional: conduction across in-plane air gaps
+      - {between: [a, b], gap: length, facing_length: length}
     actuators: {left: section, right: section, initial_angle: angle}
     contacts:
       dimple: {static_friction, dynamic_friction, adhesion: force}   # the single dimple
@@ -80,6 +82,16 @@ class Section:
 
 
 @dataclass(frozen=True)
+class AirLink:
+    """Conduction across an in-plane air gap between two sections (m)."""
+
+    a: str
+    b: str
+    gap: float
+    facing_length: float
+
+
+@dataclass(frozen=True)
 class ContactSpec:
     """Friction coefficients and adhesion force (N) of a contact."""
 
@@ -114,6 +126,7 @@ class AgentModel:
     material: Material
     sections: tuple[Section, ...]
     links: tuple[tuple[str, str], ...]
+    air_links: tuple[AirLink, ...]
     actuator_left: str
     actuator_right: str
     initial_angle: float
@@ -163,6 +176,9 @@ class AgentModel:
             pairs[s.name], pairs[twin.name] = twin.name, s.name
         links = {frozenset(link) for link in self.links}
         if {frozenset(pairs[a] for a in link) for link in links} != links:
+            return None
+        air = {(frozenset((x.a, x.b)), x.gap, x.facing_length) for x in self.air_links}
+        if {(frozenset(pairs[n] for n in k), g, f) for k, g, f in air} != air:
             return None
         if pairs.get(self.actuator_left) != self.actuator_right:
             return None
@@ -319,6 +335,21 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
             raise r.fail(f"links[{i}]", "a section cannot link to itself")
         links.append((pair[0], pair[1]))
 
+    raw_air = top.get("air_links", [])
+    if not isinstance(raw_air, list):
+        raise r.fail("air_links", "expected a list of {between, gap, facing_length} entries")
+    air_links: list[AirLink] = []
+    for i, raw in enumerate(raw_air):
+        f = f"air_links[{i}]"
+        d = r.mapping(raw, f)
+        pair = r.get(d, "between", f)
+        if (not isinstance(pair, list) or len(pair) != 2
+                or not all(isinstance(p, str) and p in seen for p in pair)
+                or pair[0] == pair[1]):
+            raise r.fail(f"{f}.between", f"expected two different known sections, got {pair!r}")
+        air_links.append(AirLink(pair[0], pair[1], r.quantity(d, "gap", "m", f),
+                                 r.quantity(d, "facing_length", "m", f)))
+
     a = r.mapping(r.get(top, "actuators", ""), "actuators")
     act = {}
     for key in ("left", "right"):
@@ -351,6 +382,7 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
     return AgentModel(
         name=name, source=source, thickness=thickness, ambient=ambient, max_temperature=max_t,
         material=material, sections=tuple(sections), links=tuple(links),
+        air_links=tuple(air_links),
         actuator_left=act["left"], actuator_right=act["right"], initial_angle=angle,
         dimple=dimple, foot=foot, tilt_rest=tilt0, tilt_contracted=tilt1,
         track=r.quantity(b, "track", "m", "body"),

@@ -112,3 +112,28 @@ def test_unreadable_and_malformed_files(tmp_path: Path) -> None:
     top.write_text("- 1\n")
     with pytest.raises(ModelError, match=r"\(top level\): expected a mapping"):
         load_agent(top)
+
+
+def test_air_links() -> None:
+    from premo.microagent.agent import build_network
+
+    data = _raw()
+    base = build_network(agent_from_dict(copy.deepcopy(data), "f.yaml"))
+    data["air_links"] = [{"between": ["beams_L", "frame_L"], "gap": "2 um",
+                          "facing_length": "200 um"}]
+    model = agent_from_dict(copy.deepcopy(data), "f.yaml")
+    added = build_network(model).conductances - base.conductances
+    g = 0.026 * 200e-6 * 1.5e-6 / 2e-6
+    i, j = model.index("beams_L"), model.index("frame_L")
+    assert added[i, j] == pytest.approx(-g) and added[i, i] == pytest.approx(g)
+    assert abs(added).sum() == pytest.approx(4 * g)
+    # a one-sided air link breaks the mirror symmetry, a mirrored pair keeps it
+    assert model.symmetric().mirror_pairs() is None
+    data["air_links"].append({"between": ["beams_R", "frame_R"], "gap": "2 um",
+                              "facing_length": "200 um"})
+    assert agent_from_dict(data, "f.yaml").symmetric().mirror_pairs() is not None
+    data["air_links"] = [{"between": ["beams_L", "wing"], "gap": "2 um",
+                          "facing_length": "1 um"}]
+    with pytest.raises(ModelError, match=r"air_links\[0\]\.between: expected two different "
+                                         r"known sections"):
+        agent_from_dict(data, "f.yaml")

@@ -143,3 +143,15 @@ def test_temperature_warning_on_stderr(capsys: pytest.CaptureFixture[str],
     captured = capsys.readouterr()
     json.loads(captured.out)
     assert "premo: warning: " in captured.err and "exceeds max_temperature 301 K" in captured.err
+
+
+def test_interrupt_is_clean(capsys: pytest.CaptureFixture[str],
+                            monkeypatch: pytest.MonkeyPatch) -> None:
+    import premo.microagent.agent as agent_module
+
+    def interrupted(*args: object, **kwargs: object) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(agent_module.Agent, "side_velocities", interrupted)
+    assert main(["agent", "sweep", "--num", "3"]) == 130
+    assert capsys.readouterr().err.strip() == "premo: interrupted"
