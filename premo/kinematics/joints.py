@@ -17,6 +17,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from premo.interval import Interval, sets
 
 Entry = Any  # an ndarray or an Interval of the batch shape, or an exact Python float
@@ -33,14 +35,37 @@ def _is(x: Entry, c: float) -> bool:
     return type(x) is float and x == c
 
 
+def fold(x: Entry) -> Entry:
+    """An interval entry that is exactly 0, 1 or -1 over the whole batch, as that float.
+
+    The same set, so nothing is lost; it lets the helpers below skip the work (exactly
+    known axis components and axis points are mostly such constants).
+    """
+    if not isinstance(x, Interval) or x.lo.size == 0:
+        return x
+    c = float(x.lo.flat[0])
+    if c in (0.0, 1.0, -1.0) and np.all(x.lo == c) and np.all(x.hi == c):
+        return c
+    return x
+
+
+def fold_vec(v: Vec) -> Vec:
+    """:func:`fold` on each entry."""
+    return [fold(x) for x in v]
+
+
 def mul(a: Entry, b: Entry) -> Entry:
-    """``a * b``, exact and free when either factor is the float 0.0 or 1.0."""
+    """``a * b``, exact and free when either factor is the float 0.0, 1.0 or -1.0."""
     if _is(a, 0.0) or _is(b, 0.0):
         return 0.0
     if _is(a, 1.0):
         return b
     if _is(b, 1.0):
         return a
+    if _is(a, -1.0):
+        return -b
+    if _is(b, -1.0):
+        return -a
     return a * b
 
 
@@ -63,9 +88,11 @@ def sub(a: Entry, b: Entry) -> Entry:
 
 
 def sqr(ctx: Any, x: Entry) -> Entry:
-    """``x**2`` by the context; exact for the floats 0.0 and 1.0."""
+    """``x**2`` by the context; exact for the floats 0.0, 1.0 and -1.0."""
     if _is(x, 0.0) or _is(x, 1.0):
         return x
+    if _is(x, -1.0):
+        return 1.0
     return ctx.sqr(x)
 
 
@@ -151,6 +178,7 @@ def revolute(ctx: Any, w: Vec, q: Vec, theta: Entry, pitch: Entry | None = None)
 
     Returns ``(R, t)`` with ``t = (I - R) q + pitch * theta * w``.
     """
+    w, q = fold_vec(w), fold_vec(q)
     rot, imr = rotation_from_axis_angle(ctx, w, theta)
     t = matvec(imr, q)
     if pitch is not None:
@@ -167,6 +195,7 @@ def revolute_apply(
     The same map as :func:`revolute`, arranged so that ``q`` enters once per component
     (tighter in interval arithmetic than ``R p + (I - R) q``).
     """
+    w, q, p = fold_vec(w), fold_vec(q), fold_vec(p)
     rot, _ = rotation_from_axis_angle(ctx, w, theta)
     rel = [sub(p[i], q[i]) for i in range(3)]
     out = matvec(rot, rel)
@@ -179,6 +208,7 @@ def revolute_apply(
 
 def prismatic(w: Vec, d: Entry) -> tuple[Mat, Vec]:
     """Translation by ``d`` along the unit axis ``w`` (thesis eq. 4.20)."""
+    w = fold_vec(w)
     return identity(), [mul(d, w[0]), mul(d, w[1]), mul(d, w[2])]
 
 
@@ -201,7 +231,7 @@ def compose(a: tuple[Mat, Vec], b: tuple[Mat, Vec]) -> tuple[Mat, Vec]:
     """``a * b`` for rigid transforms given as ``(R, t)``."""
     ra, ta = a
     rb, tb = b
-    rt = matvec(ra, tb)
+    rt = matvec(ra, fold_vec(tb))
     return matmul(ra, rb), [add(rt[i], ta[i]) for i in range(3)]
 
 

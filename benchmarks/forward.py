@@ -1,0 +1,101 @@
+"""Interval forward kinematics: evaluations per second, batched.
+
+One call of the chain's interval pose (:meth:`premo.Chain.pose` with the interval context,
+thesis eq. 4.34) evaluates K parameter sub-boxes at one configuration; one evaluation is one
+sub-box. The table compares it with the point (float) pose of the same batch in the same
+process, with the full bounds pipeline (:func:`premo.analysis.bounds.evaluate`, which adds
+the point propagation and the orientation outputs), and with the thesis's INTLAB figure of
+17.6 ms per interval evaluation (thesis section 5.3).
+
+Run: ``python benchmarks/forward.py [--sizes 1000,10000,100000] [--repeat 3]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import premo
+from premo.analysis.bounds import evaluate
+from premo.interval import Interval
+from premo.interval.ctx import fp, iv
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+#: thesis section 5.3: INTLAB, ms per interval forward-kinematics evaluation
+INTLAB_MS = 17.6
+CHAINS = {
+    "XY-theta (3 joints, microassembly_5dof)": "microassembly_5dof.yaml",
+    "Puma 560 (6 joints)": "puma560.yaml",
+}
+
+
+def best_of(fn: Callable[[], Any], repeat: int) -> float:
+    """Fastest of ``repeat`` timed runs (after one warm-up), seconds."""
+    fn()
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def sub_boxes(chain: premo.Chain, k: int, seed: int = 0) -> tuple[Interval, np.ndarray]:
+    """K random sub-boxes of the parameter box (a tenth of its width each) and their
+    midpoints."""
+    rng = np.random.default_rng(seed)
+    width = chain.hi - chain.lo
+    lo = chain.lo + 0.9 * width * rng.random((k, chain.n_parameters))
+    hi = np.minimum(lo + 0.1 * width, chain.hi)
+    return Interval(lo, hi), 0.5 * (lo + hi)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--sizes", default="1000,10000,100000")
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    sizes = [int(s) for s in args.sizes.split(",")]
+
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title="Interval forward kinematics, one configuration, K sub-boxes per call")
+    for col in (
+        "chain",
+        "K",
+        "interval FK/s",
+        "point FK/s",
+        "interval / point",
+        "bounds outputs/s",
+        "vs INTLAB 17.6 ms",
+    ):
+        table.add_column(col, justify="right" if col != "chain" else "left")
+    for label, file in CHAINS.items():
+        chain = premo.load_model(EXAMPLES / file)
+        Q = chain.configs_internal(None)[:1]
+        for k in sizes:
+            boxes, mids = sub_boxes(chain, k)
+            t_iv = best_of(lambda c=chain, b=boxes, q=Q: c.pose(iv, b, q), args.repeat)
+            t_fp = best_of(lambda c=chain, m=mids, q=Q: c.pose(fp, m, q), args.repeat)
+            t_ev = best_of(lambda c=chain, b=boxes, q=Q: evaluate(c, b, q, "natural"), args.repeat)
+            rate = k / t_iv
+            table.add_row(
+                label,
+                f"{k:,}",
+                f"{rate:,.0f}",
+                f"{k / t_fp:,.0f}",
+                f"{t_iv / t_fp:.0f}x slower",
+                f"{k / t_ev:,.0f}",
+                f"{INTLAB_MS * 1e-3 * rate:,.0f}x faster",
+            )
+    Console(width=150).print(table)
+
+
+if __name__ == "__main__":
+    main()
