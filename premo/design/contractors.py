@@ -274,37 +274,64 @@ class Function:
         encloses the partial derivative over the whole box.
         """
         shape = boxes.shape[:-1]
-        k = self.k
         vals = self._sweep(boxes)
-        grads: list[Interval] = []
+        # sparse gradients: {variable: d node / d variable}; None stands for an exact 1,
+        # so the chain rule multiplies only where a derivative is not 0 or 1
+        grads: list[dict[int, Interval | None]] = []
         for n in self.nodes:
-            if n.op in ("var", "const"):
-                unit = np.zeros((*shape, k))
-                if n.op == "var":
-                    unit[..., n.index] = 1.0
-                grads.append(Interval(unit, unit.copy()))
+            if n.op == "var":
+                assert n.index is not None
+                grads.append({n.index: None})
+                continue
+            if n.op == "const":
+                grads.append({})
                 continue
             ai = [self._pos[id(a)] for a in n.args]
             ga = grads[ai[0]]
-            va = vals[ai[0]][..., None]
-            if n.op == "add":
-                g = ga + grads[ai[1]]
-            elif n.op == "sub":
-                g = ga - grads[ai[1]]
+            va = vals[ai[0]]
+            if n.op in ("add", "sub"):
+                gb = grads[ai[1]]
+                g: dict[int, Interval | None] = {}
+                for v in ga.keys() | gb.keys():
+                    if v not in gb:
+                        g[v] = ga[v]
+                    elif v not in ga:
+                        g[v] = gb[v] if n.op == "add" else -_dense(gb, v, shape)
+                    elif n.op == "add":
+                        g[v] = _dense(ga, v, shape) + _dense(gb, v, shape)
+                    else:
+                        g[v] = _dense(ga, v, shape) - _dense(gb, v, shape)
             elif n.op == "mul":
-                g = ga * vals[ai[1]][..., None] + va * grads[ai[1]]
+                vb = vals[ai[1]]
+                gb = grads[ai[1]]
+                g = {}
+                for v in ga.keys() | gb.keys():
+                    terms = []
+                    if v in ga:
+                        terms.append(_scale(ga[v], vb))
+                    if v in gb:
+                        terms.append(_scale(gb[v], va))
+                    g[v] = terms[0] if len(terms) == 1 else terms[0] + terms[1]
             elif n.op == "neg":
-                g = -ga
-            elif n.op == "sin":
-                g = iv.cos(va) * ga
-            elif n.op == "cos":
-                g = -iv.sin(va) * ga
-            else:  # sqr
-                g = 2.0 * va * ga
+                g = {v: -_dense(ga, v, shape) for v in ga}
+            else:
+                if n.op == "sin":
+                    d = iv.cos(va)
+                elif n.op == "cos":
+                    d = -iv.sin(va)
+                else:  # sqr
+                    d = 2.0 * va
+                g = {v: _scale(ga[v], d) for v in ga}
             grads.append(g)
-        values = iv.stack([vals[j] for j in self._out], axis=-1)
-        jac = iv.stack([grads[j] for j in self._out], axis=-2)
-        return values, jac
+        zero = Interval(np.zeros(shape), np.zeros(shape))
+        rows = [
+            iv.stack(
+                [_dense(grads[o], v, shape) if v in grads[o] else zero for v in range(self.k)], -1
+            )
+            for o in self._out
+        ]
+        values = iv.stack([vals[o] for o in self._out], axis=-1)
+        return values, iv.stack(rows, axis=-2)
 
     def centered(self, boxes: Interval) -> Interval:
         """Mean-value form on boxes (B, k), intersected with the natural form: (B, m).
@@ -439,6 +466,19 @@ class Function:
                 vals[ai[0]] = sqr_rev(z, vals[ai[0]])
 
 
+def _dense(g: dict[int, Interval | None], v: int, shape: tuple[int, ...]) -> Interval:
+    """Entry ``v`` of a sparse gradient as an array (an exact 1 made explicit)."""
+    e = g[v]
+    if e is None:
+        return Interval(np.ones(shape), np.ones(shape))
+    return e
+
+
+def _scale(e: Interval | None, factor: Interval) -> Interval:
+    """``e * factor`` for a sparse gradient entry (``None`` is an exact 1)."""
+    return factor if e is None else e * factor
+
+
 def _kill(boxes: Interval, dead: Bool) -> Interval:
     """Rows marked ``dead`` made empty in every column."""
     if not dead.any():
@@ -506,29 +546,57 @@ class InverseProblem:
             maps into the target for every nuisance value, so is inside the solution set.
         """
         m = self.function.m
-        b = boxes.shape[0]
         full = self._full(boxes)
-        k = full.shape[-1]
+        n = self.n
         tgt = iv.as_interval(target)
-        # one batch: the target, then each closed half-space of its complement
-        cons_lo = np.full((2 * m + 1, m), -np.inf)
-        cons_hi = np.full((2 * m + 1, m), np.inf)
-        cons_lo[0], cons_hi[0] = tgt.lo, tgt.hi
+        nat = self.function.evaluate(full)
+        inside = np.ones(boxes.shape[0], dtype=bool)
+        outside = np.zeros(boxes.shape[0], dtype=bool)
         for j in range(m):
-            cons_hi[1 + 2 * j, j] = tgt.lo[j]
-            cons_lo[2 + 2 * j, j] = tgt.hi[j]
-        reps = 2 * m + 1
-        batch = Interval(
-            np.broadcast_to(full.lo, (reps, b, k)).reshape(reps * b, k),
-            np.broadcast_to(full.hi, (reps, b, k)).reshape(reps * b, k),
-        )
+            inside &= (nat.lo[:, j] >= tgt.lo[j]) & (nat.hi[:, j] <= tgt.hi[j])
+            outside |= (nat.hi[:, j] < tgt.lo[j]) | (nat.lo[:, j] > tgt.hi[j])
+            outside |= np.isnan(nat.lo[:, j])
+        open_ = ~(inside | outside)
+        # only the constraints a box's natural image can meet are contracted, in one batch:
+        # the target for undecided boxes, a half-space of the complement where the image
+        # reaches it (elsewhere that contraction is empty)
+        groups: list[tuple[int, NDArray[np.intp], Float, Float]] = []
+        rows = np.flatnonzero(open_)
+        groups.append((-1, rows, tgt.lo, tgt.hi))
+        for j in range(m):
+            for side in (0, 1):
+                reach = nat.lo[:, j] <= tgt.lo[j] if side == 0 else nat.hi[:, j] >= tgt.hi[j]
+                rows = np.flatnonzero(open_ & reach)
+                lo_c = np.full(m, -np.inf)
+                hi_c = np.full(m, np.inf)
+                if side == 0:
+                    hi_c[j] = tgt.lo[j]
+                else:
+                    lo_c[j] = tgt.hi[j]
+                groups.append((j, rows, lo_c, hi_c))
+        idx = np.concatenate([g[1] for g in groups])
         cons = Interval(
-            np.repeat(cons_lo, b, axis=0), np.repeat(cons_hi, b, axis=0)
-        )  # (reps * b, m)
-        out = self.function.contract(batch, cons).reshape(reps, b, k)
-        outer = out[0, :, : self.n]
-        inner = iv.hull(out[1:, :, : self.n], axis=0)
-        return outer, inner
+            np.concatenate([np.broadcast_to(g[2], (len(g[1]), m)) for g in groups]),
+            np.concatenate([np.broadcast_to(g[3], (len(g[1]), m)) for g in groups]),
+        )
+        out = self.function.contract(full[idx], cons)[:, :n]
+        # outer: the box where inside, empty where outside, contracted where undecided
+        o_lo = np.where(outside[:, None], np.nan, boxes.lo)
+        o_hi = np.where(outside[:, None], np.nan, boxes.hi)
+        # inner: empty where inside (all proven), the box where outside, else the hull
+        i_lo = np.where(outside[:, None], boxes.lo, np.nan)
+        i_hi = np.where(outside[:, None], boxes.hi, np.nan)
+        start = 0
+        for g in groups:
+            rows = g[1]
+            part = out[start : start + len(rows)]
+            start += len(rows)
+            if g[0] < 0:
+                o_lo[rows], o_hi[rows] = part.lo, part.hi
+            else:
+                i_lo[rows] = np.fmin(i_lo[rows], part.lo)
+                i_hi[rows] = np.fmax(i_hi[rows], part.hi)
+        return Interval(o_lo, o_hi), Interval(i_lo, i_hi)
 
     def sample_outputs(self, unknowns: ArrayLike, params: ArrayLike) -> Float:
         """Float outputs (..., m) at unknown points (..., n) and nuisance points (..., p)."""
