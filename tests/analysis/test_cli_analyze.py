@@ -126,3 +126,25 @@ def test_bad_input_exits_2_with_one_line(
     lines = captured.err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("premo: error: ")
     assert re.search(message, lines[0]), lines[0]
+
+
+def test_large_monte_carlo_keeps_stdout_json(capsys: pytest.CaptureFixture[str]) -> None:
+    # more samples than one batch: streamed in batches, the progress bar (if any) on stderr
+    data = run_json(capsys, TILT, "--config", "40", "--mc", "25000")
+    mc = data["results"][0]["monte_carlo"]
+    assert mc["samples"] >= 25000 and mc["outside"] == 0
+
+
+def test_ctrl_c_exits_cleanly(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import premo.cli.analyze as analyze
+
+    def interrupted(*args: Any, **kwargs: Any) -> Any:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(analyze, "monte_carlo_check", interrupted)
+    assert main(["analyze", TILT, "--mc", "10"]) == 130
+    captured = capsys.readouterr()
+    assert captured.err.strip() == "premo: interrupted"
+    assert "Traceback" not in captured.err
