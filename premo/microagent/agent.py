@@ -332,12 +332,8 @@ def _beam_functions(net: ThermalNetwork, theta0: FloatArray, u: float, j: int
                     ) -> tuple[Callable[[FloatArray], FloatArray],
                                Callable[[FloatArray], FloatArray]]:
     # exact rise and rate of one node within a phase, through the modal solution
-    z0 = net.modal_from_rise(theta0)
-    zeq = net.modal_equilibrium(u)
+    base, amp = net.node_phase(theta0, u, j)
     lam = net.rates
-    row = net._modes[j] / math.sqrt(net.capacities[j])
-    amp = row * (z0 - zeq)
-    base = float(row @ zeq)
 
     def rise(ts: FloatArray) -> FloatArray:
         return base + np.exp(-np.multiply.outer(np.asarray(ts, dtype=float), lam)) @ amp

@@ -111,6 +111,16 @@ class ThermalNetwork:
         """Modal coordinates of the steady state under input ``u``, shape (n,)."""
         return u * (self._modes.T @ (self.powers / np.sqrt(self.capacities))) / self._lam
 
+    def node_phase(self, theta0: ArrayLike, u: float, node: int) -> tuple[float, FloatArray]:
+        """One node's exact response within a phase as a sum of exponentials.
+
+        Returns ``(base, amplitudes)`` such that the node's rise at time ``t`` into the phase
+        is ``base + sum_k amplitudes[k] exp(-rates[k] t)`` (K); ``amplitudes`` shape (n,).
+        """
+        row = self._modes[node] / np.sqrt(self.capacities[node])
+        zeq = self.modal_equilibrium(u)
+        return float(row @ zeq), row * (self.modal_from_rise(theta0) - zeq)
+
     # exact phase solution --------------------------------------------------------------
     def propagate(self, theta0: ArrayLike, times: ArrayLike, u: float) -> FloatArray:
         """Exact temperature rise after ``times`` under constant input ``u``.

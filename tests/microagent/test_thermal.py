@@ -117,3 +117,14 @@ def test_network_validation() -> None:
         ThermalNetwork(np.ones(2), np.array([[2.0, -1.0], [0.0, 2.0]]), np.ones(2))
     with pytest.raises(ValueError, match="duty cycle inside"):
         single_node(1.0, 1.0).periodic_start(1.0, 1.0)
+
+
+def test_node_phase_is_the_node_of_propagate(default_agent) -> None:
+    net = default_agent.network
+    theta0 = np.linspace(3.0, 0.5, net.size)
+    t = np.linspace(0.0, 1e-3, 7)
+    for node in (0, net.size - 1):
+        base, amp = net.node_phase(theta0, 0.0, node)
+        series = base + np.exp(-np.multiply.outer(t, net.rates)) @ amp
+        np.testing.assert_allclose(series, net.propagate(theta0, t, 0.0)[:, node], rtol=1e-12,
+                                   atol=1e-14)
