@@ -194,13 +194,16 @@ class Function:
         self.outputs = list(outputs)
         self.k = k
         self.nodes = _topological(self.outputs)
-        self._pos = {id(n): i for i, n in enumerate(self.nodes)}
+        where = {id(n): i for i, n in enumerate(self.nodes)}
         for n in self.nodes:
             if n.op == "var" and not (n.index is not None and 0 <= n.index < k):
                 raise ValueError(f"variable x{n.index} outside the {k} variables of the function")
             if n.op not in ("var", "const", *_UNARY, *_BINARY):
                 raise ValueError(f"unknown expression operation {n.op!r}")
-        self._out = [self._pos[id(o)] for o in self.outputs]
+        self._out = [where[id(o)] for o in self.outputs]
+        # argument positions by index, not by object identity, so a Function survives
+        # pickling (Dask ships it to worker processes)
+        self._args = [[where[id(a)] for a in n.args] for n in self.nodes]
 
     @property
     def m(self) -> int:
@@ -219,7 +222,7 @@ class Function:
                 assert n.value is not None
                 v = n.value.broadcast_to(shape)
             else:
-                v = _forward_op(n.op, [out[self._pos[id(a)]] for a in n.args])
+                v = _forward_op(n.op, [out[q] for q in self._args[i]])
             if values is not None:
                 v = iv.intersection(v, values[i])
             out.append(v)
@@ -238,7 +241,7 @@ class Function:
         broadcast to the common shape.
         """
         vals: list[Interval] = []
-        for n in self.nodes:
+        for i, n in enumerate(self.nodes):
             if n.op == "var":
                 assert n.index is not None
                 vals.append(columns[n.index])
@@ -246,7 +249,7 @@ class Function:
                 assert n.value is not None
                 vals.append(n.value)
             else:
-                vals.append(_forward_op(n.op, [vals[self._pos[id(a)]] for a in n.args]))
+                vals.append(_forward_op(n.op, [vals[q] for q in self._args[i]]))
         outs = [vals[i] for i in self._out]
         shape = np.broadcast_shapes(*(c.shape for c in columns))
         return [o if o.shape == shape else o.broadcast_to(shape) for o in outs]
@@ -255,7 +258,7 @@ class Function:
         """Float evaluation at points (..., k) (for sampling; not rounded outward)."""
         p = np.asarray(points, dtype=np.float64)
         vals: list[Float] = []
-        for n in self.nodes:
+        for i, n in enumerate(self.nodes):
             if n.op == "var":
                 vals.append(p[..., n.index])
                 continue
@@ -263,7 +266,7 @@ class Function:
                 assert n.value is not None
                 vals.append(np.broadcast_to(iv.mid(n.value), p.shape[:-1]))
                 continue
-            vals.append(_point_op(n.op, [vals[self._pos[id(x)]] for x in n.args]))
+            vals.append(_point_op(n.op, [vals[q] for q in self._args[i]]))
         return np.stack([vals[i] for i in self._out], axis=-1)
 
     # ------------------------------------------------------------------ centered form
@@ -278,7 +281,7 @@ class Function:
         # sparse gradients: {variable: d node / d variable}; None stands for an exact 1,
         # so the chain rule multiplies only where a derivative is not 0 or 1
         grads: list[dict[int, Interval | None]] = []
-        for n in self.nodes:
+        for i, n in enumerate(self.nodes):
             if n.op == "var":
                 assert n.index is not None
                 grads.append({n.index: None})
@@ -286,7 +289,7 @@ class Function:
             if n.op == "const":
                 grads.append({})
                 continue
-            ai = [self._pos[id(a)] for a in n.args]
+            ai = self._args[i]
             ga = grads[ai[0]]
             va = vals[ai[0]]
             if n.op in ("add", "sub"):
@@ -443,7 +446,7 @@ class Function:
             if n.op in ("var", "const"):
                 continue
             z = vals[pos]
-            ai = [self._pos[id(a)] for a in n.args]
+            ai = self._args[pos]
             if n.op == "add":
                 a, b = vals[ai[0]], vals[ai[1]]
                 vals[ai[0]] = iv.intersection(a, z - b)
