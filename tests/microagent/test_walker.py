@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import replace
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from premo.microagent.agent import Agent
 from premo.microagent.agentfile import load_agent
@@ -100,3 +103,37 @@ def test_reduction_overestimates_with_a_large_static_excess() -> None:
     qs = agent.side_velocities("quasi-static", cycles=2)[0]
     dyn = agent.side_velocities("dynamic", cycles=2)[0]
     assert dyn < 0.9 * qs
+
+
+def _half_cosine(a: float, b: float, duration: float):
+    w = np.pi / duration
+
+    def rise(t: np.ndarray) -> np.ndarray:
+        return a + (b - a) * 0.5 * (1 - np.cos(w * np.asarray(t)))
+
+    def rate(t: np.ndarray) -> np.ndarray:
+        return (b - a) * 0.5 * w * np.sin(w * np.asarray(t))
+
+    return rise, rate
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.floats(0.0, 20.0), min_size=2, max_size=12))
+def test_play_operator_invariants(default_agent: Agent, levels: list[float]) -> None:
+    # for any temperature history: the force never leaves the static band, and with the
+    # balanced loads of eq. 7.16 and a positive tilt nothing ever moves backwards
+    walker = default_agent.walkers[0]
+    ch = walker.chevron
+    lim = walker.limits()
+    state = WalkState()
+    for a, b in itertools.pairwise([0.0, *levels]):
+        rise, rate = _half_cosine(a, b, 5e-4)
+        ts = np.linspace(0.0, 5e-4, 11)
+        before = (state.dimple, state.foot)
+        trace = walk_quasi_static(walker, state, rise, rate, 5e-4, sample_times=ts)
+        force = ch.force(rise(ts), trace.foot - trace.dimple)
+        assert np.all(force <= lim[1][0] * (1 + 1e-9) + 1e-18)
+        assert np.all(force >= -lim[-1][0] * (1 + 1e-9) - 1e-18)
+        assert np.all(np.diff(np.concatenate([[before[0]], trace.dimple])) >= 0.0)
+        assert np.all(np.diff(np.concatenate([[before[1]], trace.foot])) >= 0.0)
+
