@@ -581,8 +581,13 @@ def test_examples_load(case: str) -> None:
     assert model.config_to_internal(model.configs).shape == model.configs.shape
 
 
-def test_every_example_is_a_forward_case() -> None:
-    assert sorted(p.stem for p in EXAMPLES.glob("*.yaml")) == sorted(FORWARD_CASES)
+# examples of the design cases (thesis chapter 6), pinned by tests/design
+DESIGN_CASES = ("ppr_stage", "two_link_sivia")
+
+
+def test_every_example_is_a_thesis_case() -> None:
+    stems = sorted(p.stem for p in EXAMPLES.glob("*.yaml"))
+    assert stems == sorted((*FORWARD_CASES, *DESIGN_CASES))
 
 
 def test_bundled_default_equals_fixture_stackup_example() -> None:
