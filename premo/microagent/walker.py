@@ -241,7 +241,9 @@ def walk_quasi_static(walker: Walker, state: WalkState, rise: RiseFunction,
         def positions(ts: FloatArray, base_d: float = base_d, base_f: float = base_f,
                       s0: float = s_stuck, t_slip: float = t_slip, sign: int = sign,
                       body: int = body) -> tuple[FloatArray, FloatArray]:
-            s = np.where(ts >= t_slip, sliding_contraction(rise(ts), sign), s0)
+            # sliding only moves s one way; the clamp keeps rounding from stepping backwards
+            slid = sign * np.maximum(sign * sliding_contraction(rise(ts), sign), sign * s0)
+            s = np.where(ts >= t_slip, slid, s0)
             ds = s - s0
             # the slipping body moves; the stuck one stays
             if body == 1:
