@@ -425,9 +425,12 @@ def run_inverse(args: argparse.Namespace) -> int:
         progress=not args.json,
     )
     if args.plot:
+        from premo.design.inverse import setup_inverse
         from premo.viz.design import plot_paving
 
-        plot_paving(paving, names, args.plot)
+        setup = setup_inverse(chain, unknowns, target, config)
+        points = setup.sample(200_000, np.random.default_rng(0))
+        plot_paving(paving, names, args.plot, points)
     report = paving.to_dict()
     if args.json:
         json.dump(report, sys.stdout)

@@ -107,6 +107,7 @@ class InverseSetup:
     inclusion: Any
     centered: Any
     separate: Any | None
+    sample: Any = None
 
 
 def _unknown_columns(chain: Chain, names: Sequence[str]) -> list[tuple[str, int, float, str]]:
@@ -226,8 +227,32 @@ def setup_inverse(
 
     separate = _traced_separator(chain, cols, axes, Q0)
     units = tuple(c[3] for c in cols)
+
+    def sample(n: int, rng: np.random.Generator) -> npt.NDArray[np.float64]:
+        """Unknown points (model units) that reach the target for a sampled nuisance."""
+        from premo.interval.ctx import fp
+
+        u = lo + (hi - lo) * rng.random((n, len(names)))
+        P = chain.lo + (chain.hi - chain.lo) * rng.random((n, chain.n_parameters))
+        for k, (kind, col, scale, _) in enumerate(cols):
+            P[:, col] = P[:, col] + u[:, k] * scale if kind == "joint" else u[:, k]
+        p = chain.position(fp, P, Q0)
+        ok = np.ones(n, dtype=bool)
+        for a, tl, th in zip(axes, t_lo, t_hi, strict=True):
+            v = np.broadcast_to(p[a], (n,))
+            ok &= (v >= tl) & (v <= th)
+        return u[ok]
+
     return InverseSetup(
-        names, units, Interval(lo, hi), Interval(t_lo, t_hi), axes, inclusion, centered, separate
+        names,
+        units,
+        Interval(lo, hi),
+        Interval(t_lo, t_hi),
+        axes,
+        inclusion,
+        centered,
+        separate,
+        sample,
     )
 
 

@@ -50,9 +50,9 @@ def plot_tolerances(alloc: Any, path: str) -> None:
     plt.close(fig)
 
 
-def plot_paving(paving: Any, names: Any, path: str) -> None:
+def plot_paving(paving: Any, names: Any, path: str, points: Any = None) -> None:
     """Inner (green) and boundary (yellow) boxes of the first two unknowns (thesis figs
-    6.2-6.4)."""
+    6.2-6.4), with sampled solutions (black dots) when ``points`` (K, n) are given."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -86,6 +86,8 @@ def plot_paving(paving: Any, names: Any, path: str) -> None:
                 label="largest inner box",
             )
         )
+    if points is not None and len(points):
+        ax.plot(points[:, i], points[:, j], "k.", markersize=1.0, label="sampled solutions")
     sb = paving.search_box
     ax.set_xlim(sb.lo[i], sb.hi[i])
     ax.set_ylim(sb.lo[j], sb.hi[j])
