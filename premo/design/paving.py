@@ -370,6 +370,100 @@ def pave(
     if max_boxes is not None and max_boxes < 1:
         raise PremoError(f"max_boxes must be a positive number of boxes, got {max_boxes}")
 
+    step = ChunkClassifier(f, y, e, mode, contractor, centered)
+    return run_frontier(step, x0, chunk=chunk, max_boxes=max_boxes, progress=progress)
+
+
+ChunkResult = tuple[Float, Float, Float, Float, Float, Float, Float, Float, int]
+Submit = Callable[[list[tuple[Float, Float]]], list[ChunkResult]]
+
+
+@dataclass(frozen=True)
+class ChunkClassifier:
+    """Classify one chunk of boxes and bisect its undecided wide ones (picklable).
+
+    Calling it with endpoint arrays (B, n) returns ``(inner_lo, inner_hi, boundary_lo,
+    boundary_hi, left_lo, left_hi, right_lo, right_hi, n_outer)``.
+    """
+
+    f: InclusionFunction
+    target: Interval
+    eps: Float
+    mode: str = "plain"
+    contractor: Separator | None = None
+    centered: InclusionFunction | None = None
+
+    def __call__(self, lo: Float, hi: Float) -> ChunkResult:
+        ins, und, n_out = self._classify(Interval(lo, hi))
+        w = und.hi - und.lo  # rounding of the widths is irrelevant to the choice
+        small = (w <= self.eps).all(axis=-1)
+        split = ~small
+        left, right = _bisect(und.lo[split], und.hi[split], w[split] / self.eps)
+        return (
+            ins.lo,
+            ins.hi,
+            und.lo[small],
+            und.hi[small],
+            left[0],
+            left[1],
+            right[0],
+            right[1],
+            n_out,
+        )
+
+    def _classify(self, boxes: Interval) -> tuple[Interval, Interval, int]:
+        """(inner boxes, undecided remainders, outer count) for a chunk."""
+        y = self.target
+        if self.mode == "contract":
+            assert self.contractor is not None
+            out_c, in_c = self.contractor(boxes, y)
+            rem = iv.intersection(out_c, in_c)
+            rem_empty = np.asarray(np.isnan(rem.lo).any(axis=-1), dtype=bool)
+            out_empty = np.asarray(np.isnan(out_c.lo).any(axis=-1), dtype=bool)
+            rem = Interval(
+                np.where(rem_empty[:, None], np.nan, rem.lo),
+                np.where(rem_empty[:, None], np.nan, rem.hi),
+            )
+            live = ~out_empty
+            pieces, valid = box_difference(out_c[live], rem[live])
+            return pieces[valid], rem[~rem_empty], int(out_empty.sum())
+        ys = self.f(boxes)
+        if self.mode == "centered":
+            assert self.centered is not None
+            ys = iv.intersection(ys, self.centered(boxes))
+        # column by column: reductions over a short last axis are slow in numpy
+        is_in = np.ones(boxes.shape[0], dtype=bool)
+        is_out = np.zeros(boxes.shape[0], dtype=bool)
+        for j in range(y.shape[0]):
+            lo_j, hi_j = ys.lo[:, j], ys.hi[:, j]
+            is_in &= (lo_j >= y.lo[j]) & (hi_j <= y.hi[j])  # False where empty (NaN)
+            is_out |= (hi_j < y.lo[j]) | (lo_j > y.hi[j]) | np.isnan(lo_j)
+        und = ~(is_in | is_out)
+        return boxes[is_in], boxes[und], int(is_out.sum())
+
+
+def run_frontier(
+    step: ChunkClassifier,
+    x0: Interval,
+    *,
+    chunk: int = 1 << 15,
+    max_boxes: int | None = None,
+    progress: bool = True,
+    submit: Submit | None = None,
+    group: int = 1,
+) -> Paving:
+    """The breadth-first frontier loop shared by :func:`pave` and the Dask runner.
+
+    Each level's frontier is cut into chunks of ``chunk`` boxes; up to ``group`` chunks
+    are handed to ``submit`` at once (sequentially by default) and their results are
+    committed in frontier order, so the paving does not depend on who computed a chunk.
+    """
+    if submit is None:
+
+        def submit(jobs: list[tuple[Float, Float]]) -> list[ChunkResult]:
+            return [step(lo, hi) for lo, hi in jobs]
+
+    n = x0.shape[0]
     t0 = time.perf_counter()
     inner_lo: list[Float] = []
     inner_hi: list[Float] = []
@@ -383,36 +477,6 @@ def pave(
     next_hi: list[Float] = []
     pos = 0
     interrupted = budget = False
-
-    def classify(boxes: Interval) -> tuple[Interval, Interval, int]:
-        """(inner boxes, undecided remainders, outer count) for a chunk."""
-        if mode == "contract":
-            assert contractor is not None
-            out_c, in_c = contractor(boxes, y)
-            rem = iv.intersection(out_c, in_c)
-            rem_empty = np.asarray(np.isnan(rem.lo).any(axis=-1), dtype=bool)
-            out_empty = np.asarray(np.isnan(out_c.lo).any(axis=-1), dtype=bool)
-            rem = Interval(
-                np.where(rem_empty[:, None], np.nan, rem.lo),
-                np.where(rem_empty[:, None], np.nan, rem.hi),
-            )
-            live = ~out_empty
-            pieces, valid = box_difference(out_c[live], rem[live])
-            ins = pieces[valid]
-            return ins, rem[~rem_empty], int(out_empty.sum())
-        ys = f(boxes)
-        if mode == "centered":
-            assert centered is not None
-            ys = iv.intersection(ys, centered(boxes))
-        # column by column: reductions over a short last axis are slow in numpy
-        is_in = np.ones(boxes.shape[0], dtype=bool)
-        is_out = np.zeros(boxes.shape[0], dtype=bool)
-        for j in range(y.shape[0]):
-            lo_j, hi_j = ys.lo[:, j], ys.hi[:, j]
-            is_in &= (lo_j >= y.lo[j]) & (hi_j <= y.hi[j])  # False where empty (NaN)
-            is_out |= (hi_j < y.lo[j]) | (lo_j > y.hi[j]) | np.isnan(lo_j)
-        und = ~(is_in | is_out)
-        return boxes[is_in], boxes[und], int(is_out.sum())
 
     with _Progress(progress) as bar, _sigint_flag() as stop:
         try:
@@ -428,31 +492,37 @@ def pave(
                 if stop[0]:
                     interrupted = True
                     break
-                size = min(chunk, frontier_lo.shape[0] - pos)
-                if max_boxes is not None:
-                    size = min(size, max_boxes - evaluated)
-                    if size <= 0:
-                        budget = True
-                        break
-                boxes = Interval(frontier_lo[pos : pos + size], frontier_hi[pos : pos + size])
-                ins, und, n_out = classify(boxes)
-                w = und.hi - und.lo  # rounding of the widths is irrelevant to the choice
-                small = (w <= e).all(axis=-1)
-                split = ~small
-                left, right = _bisect(und.lo[split], und.hi[split], w[split] / e)
-                # commit the chunk (nothing above changed the state)
-                inner_lo.append(ins.lo)
-                inner_hi.append(ins.hi)
-                n_inner += ins.shape[0]
-                bnd_lo.append(und.lo[small])
-                bnd_hi.append(und.hi[small])
-                n_bnd += int(small.sum())
-                if left[0].shape[0]:
-                    next_lo += [left[0], right[0]]
-                    next_hi += [left[1], right[1]]
-                outer += n_out
-                evaluated += size
-                pos += size
+                jobs: list[tuple[Float, Float]] = []
+                start = pos
+                while len(jobs) < group and start < frontier_lo.shape[0]:
+                    size = min(chunk, frontier_lo.shape[0] - start)
+                    if max_boxes is not None:
+                        size = min(size, max_boxes - evaluated - (start - pos))
+                        if size <= 0:
+                            break
+                    jobs.append(
+                        (frontier_lo[start : start + size], frontier_hi[start : start + size])
+                    )
+                    start += size
+                if not jobs:
+                    budget = True
+                    break
+                results = submit(jobs)
+                # commit in frontier order (nothing above changed the state)
+                for (lo_c, _), res in zip(jobs, results, strict=True):
+                    i_lo, i_hi, b_lo, b_hi, l_lo, l_hi, r_lo, r_hi, n_out = res
+                    inner_lo.append(i_lo)
+                    inner_hi.append(i_hi)
+                    n_inner += i_lo.shape[0]
+                    bnd_lo.append(b_lo)
+                    bnd_hi.append(b_hi)
+                    n_bnd += b_lo.shape[0]
+                    if l_lo.shape[0]:
+                        next_lo += [l_lo, r_lo]
+                        next_hi += [l_hi, r_hi]
+                    outer += n_out
+                    evaluated += lo_c.shape[0]
+                    pos += lo_c.shape[0]
                 dt = time.perf_counter() - t0
                 bar.update(
                     boxes=evaluated,
@@ -477,9 +547,9 @@ def pave(
         inner=inner,
         boundary=boundary,
         search_box=x0,
-        target=y,
-        eps=e,
-        mode=mode,
+        target=step.target,
+        eps=step.eps,
+        mode=step.mode,
         evaluated=evaluated,
         outer=outer,
         unprocessed=unprocessed,

@@ -1,0 +1,197 @@
+"""Benchmark: set inversion of the thesis's two-link arm (section 6.3.1, table 6.1).
+
+Target (1.4 +/- 0.01, 1.2 +/- 0.01), links 1 +/- 0.001 (nuisance intervals), search box
+theta1 in [0, pi/2], theta2 in [-pi/2, pi/2]. For eps = pi/1800, pi/3600, pi/36000 and the
+modes plain | centered | contract, prints evaluated boxes, inner / boundary counts, inner
+area, seconds, microseconds per box and boxes per second, with ratios against premo's plain
+mode (same process) and against codac. codac runs in a subprocess when it is importable
+(importing it switches the whole process to upward rounding), an optional extra that
+premo never depends on; otherwise the codac figures measured for issue 5 on this machine
+are shown, marked as such.
+
+    .venv/bin/python benchmarks/design.py [--quick] [--markdown FILE] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import subprocess
+import sys
+import time
+from typing import Any
+
+import numpy as np
+
+from premo.design import pave, planar_two_link
+from premo.interval import Interval
+
+EPS = {"pi/1800": np.pi / 1800, "pi/3600": np.pi / 3600, "pi/36000": np.pi / 36000}
+X0 = Interval(np.array([0.0, -np.pi / 2]), np.array([np.pi / 2, np.pi / 2]))
+TARGET = Interval(np.array([1.39, 1.19]), np.array([1.41, 1.21]))
+LINK = Interval(0.999, 1.001)
+
+# codac 4 measured for issue 5 (C++ sivia / pave with SepInverse), used when codac is absent
+CODAC_PUBLISHED: dict[tuple[str, str], dict[str, float]] = {
+    ("pi/1800", "sivia"): {"nodes": 2159, "inner_area": 5.816e-4, "seconds": 0.020},
+    ("pi/1800", "SepInverse"): {"nodes": 1169, "inner_area": 7.751e-4, "seconds": 0.056},
+    ("pi/36000", "sivia"): {"nodes": 480_000, "inner_area": float("nan"), "seconds": 5.45},
+}
+
+CODAC_SCRIPT = r"""
+import json, math, sys, time
+from codac import *  # noqa: F403  (optional extra, in its own process)
+
+out = {}
+l = Interval(0.999, 1.001)
+x = VectorVar(2)
+f = AnalyticFunction([x], vec(l * cos(x[0]) + l * cos(x[0] + x[1]),
+                              l * sin(x[0]) + l * sin(x[0] + x[1])))
+X0 = IntervalVector([[0, math.pi / 2], [-math.pi / 2, math.pi / 2]])
+Y = IntervalVector([[1.39, 1.41], [1.19, 1.21]])
+for name in sys.argv[1:]:
+    eps = math.pi / float(name.split("/")[1])
+    for algo in ("sivia", "SepInverse"):
+        try:
+            t = time.perf_counter()
+            p = sivia(X0, f, Y, eps) if algo == "sivia" else pave(X0, SepInverse(f, Y), eps)
+            dt = time.perf_counter() - t
+            rec = {"seconds": dt}
+            try:
+                boxes = p.boxes_inner() if hasattr(p, "boxes_inner") else None
+                if boxes is not None:
+                    rec["inner_area"] = sum(b.volume() for b in boxes)
+                rec["nodes"] = p.tree_size() if hasattr(p, "tree_size") else float("nan")
+            except Exception as exc:  # API differences between codac versions
+                rec["note"] = str(exc)
+            out[name + " " + algo] = rec
+        except Exception as exc:
+            out[name + " " + algo] = {"error": str(exc)}
+print(json.dumps(out))
+"""
+
+
+def run_premo(eps_name: str, mode: str) -> dict[str, Any]:
+    """One paving of the two-link case; timings of the paving itself (no set-up)."""
+    prob = planar_two_link(LINK, LINK)
+    t = time.perf_counter()
+    p = pave(
+        prob.inclusion,
+        X0,
+        TARGET,
+        EPS[eps_name],
+        mode=mode,  # type: ignore[arg-type]
+        contractor=prob.separate,
+        centered=prob.centered,
+        progress=False,
+    )
+    seconds = time.perf_counter() - t
+    big = p.largest_inner_box()
+    return {
+        "eps": eps_name,
+        "mode": mode,
+        "boxes": p.evaluated,
+        "inner": p.n_inner,
+        "boundary": p.n_boundary,
+        "inner_area": p.inner_volume,
+        "boundary_area": p.boundary_volume,
+        "seconds": seconds,
+        "us_per_box": 1e6 * seconds / p.evaluated,
+        "largest_inner_box": None if big is None else (big.hi - big.lo).tolist(),
+    }
+
+
+def run_codac(eps_names: list[str]) -> tuple[dict[str, Any], str]:
+    """codac in a subprocess if importable, else the published figures."""
+    if importlib.util.find_spec("codac") is None:
+        pub = {f"{e} {a}": v for (e, a), v in CODAC_PUBLISHED.items()}
+        return pub, "codac not installed: figures measured for issue 5 (codac 4, C++)"
+    try:
+        done = subprocess.run(
+            [sys.executable, "-c", CODAC_SCRIPT, *eps_names],
+            capture_output=True,
+            text=True,
+            timeout=600,
+            check=True,
+        )
+        return json.loads(done.stdout.strip().splitlines()[-1]), "codac run in a subprocess"
+    except (subprocess.SubprocessError, json.JSONDecodeError, IndexError) as exc:
+        pub = {f"{e} {a}": v for (e, a), v in CODAC_PUBLISHED.items()}
+        return pub, f"codac failed ({exc}); figures measured for issue 5 shown"
+
+
+def _fmt(v: float, spec: str) -> str:
+    return "-" if v is None or (isinstance(v, float) and np.isnan(v)) else format(v, spec)
+
+
+def table(rows: list[dict[str, Any]], codac: dict[str, Any], note: str) -> str:
+    """The results as a markdown table (ratios: premo plain = 1 at the same eps)."""
+    head = (
+        "| eps | solver | boxes | inner | boundary | inner area | seconds | us/box "
+        "| boxes/s | box-count ratio | time/box vs codac sivia |\n"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+    )
+    lines = []
+    for eps_name in EPS:
+        plain = next((r for r in rows if r["eps"] == eps_name and r["mode"] == "plain"), None)
+        c_sivia = codac.get(f"{eps_name} sivia", {})
+        c_us = None
+        if c_sivia.get("nodes") and c_sivia.get("seconds"):
+            c_us = 1e6 * c_sivia["seconds"] / c_sivia["nodes"]
+        for r in (r for r in rows if r["eps"] == eps_name):
+            ratio = r["boxes"] / plain["boxes"] if plain else float("nan")
+            speed = f"{c_us / r['us_per_box']:.1f}x" if c_us else "-"
+            lines.append(
+                f"| {eps_name} | premo {r['mode']} | {r['boxes']:,} | {r['inner']:,} "
+                f"| {r['boundary']:,} | {r['inner_area']:.4e} | {r['seconds']:.3f} "
+                f"| {r['us_per_box']:.2f} | {r['boxes'] / r['seconds']:,.0f} | {ratio:.2f} "
+                f"| {speed} |"
+            )
+        for algo in ("sivia", "SepInverse"):
+            c = codac.get(f"{eps_name} {algo}")
+            if not c or "error" in c:
+                continue
+            nodes, sec = c.get("nodes", float("nan")), c.get("seconds", float("nan"))
+            us = 1e6 * sec / nodes if nodes == nodes and nodes else float("nan")
+            ratio = nodes / plain["boxes"] if plain and nodes == nodes else float("nan")
+            lines.append(
+                f"| {eps_name} | codac {algo} | {_fmt(nodes, ',.0f')} | - | - "
+                f"| {_fmt(c.get('inner_area', float('nan')), '.4e')} | {_fmt(sec, '.3f')} "
+                f"| {_fmt(us, '.2f')} | {_fmt(nodes / sec if sec else float('nan'), ',.0f')} "
+                f"| {_fmt(ratio, '.2f')} | {'1.0x' if algo == 'sivia' else '-'} |"
+            )
+    return head + "\n".join(lines) + f"\n\n{note}.\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="skip the contractor modes at pi/36000")
+    ap.add_argument("--markdown", metavar="FILE", help="also write the table to FILE")
+    ap.add_argument("--json", action="store_true", help="print the rows as JSON")
+    args = ap.parse_args(argv)
+    rows = []
+    for eps_name in EPS:
+        for mode in ("plain", "centered", "contract"):
+            if args.quick and eps_name == "pi/36000" and mode != "plain":
+                continue
+            rows.append(run_premo(eps_name, mode))
+            print(
+                f"{eps_name:>9} {mode:>9}: {rows[-1]['boxes']:>8,} boxes "
+                f"{rows[-1]['seconds']:8.3f} s",
+                file=sys.stderr,
+            )
+    codac, note = run_codac(list(EPS))
+    text = table(rows, codac, note)
+    if args.json:
+        print(json.dumps({"premo": rows, "codac": codac, "codac_note": note}, indent=2))
+    else:
+        print(text)
+    if args.markdown:
+        with open(args.markdown, "w", encoding="utf-8") as fh:
+            fh.write(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

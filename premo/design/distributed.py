@@ -1,0 +1,132 @@
+"""Pavings on Dask: each level's frontier split into chunks computed by worker processes.
+
+Imported only when asked (``import premo.design.distributed``); nothing else of premo
+imports Dask. The frontier loop is :func:`premo.design.paving.run_frontier`, the same as
+the single-process :func:`~premo.design.paving.pave`: chunks of a level are submitted
+together, gathered, and committed in frontier order, so with the same ``chunk`` the paving
+is identical box for box to the single-process run (and equal as a set of boxes for any
+``chunk``). The inclusion function, separator and centered form must be picklable (the
+:class:`~premo.design.contractors.InverseProblem` methods are).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from premo.design.paving import (
+    MODES,
+    ChunkClassifier,
+    ChunkResult,
+    InclusionFunction,
+    Mode,
+    Paving,
+    Separator,
+    check_box,
+    check_eps,
+    run_frontier,
+)
+from premo.errors import PremoError
+from premo.interval import Interval
+
+Float = np.ndarray
+
+
+def _client(scheduler: str | None, workers: int | None) -> tuple[Any, list[Any]]:
+    """A distributed Client (joining ``scheduler`` or on a new LocalCluster) and what to close."""
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError as exc:  # pragma: no cover - the extra is installed in CI
+        raise PremoError(
+            "distributed pavings need the optional 'distributed' package "
+            "(pip install 'premo[distributed]')"
+        ) from exc
+    if scheduler is not None:
+        client = Client(scheduler)
+        return client, [client]
+    cluster = LocalCluster(
+        n_workers=workers or 2, threads_per_worker=1, processes=True, dashboard_address=None
+    )
+    client = Client(cluster)
+    return client, [client, cluster]
+
+
+def pave_distributed(
+    f: InclusionFunction,
+    search_box: Interval | ArrayLike,
+    target: Interval | ArrayLike,
+    eps: float | ArrayLike,
+    *,
+    mode: Mode = "plain",
+    contractor: Separator | None = None,
+    centered: InclusionFunction | None = None,
+    max_boxes: int | None = None,
+    progress: bool = True,
+    chunk: int = 1 << 15,
+    client: Any = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+) -> Paving:
+    """:func:`~premo.design.paving.pave` with the chunks of each level run on Dask workers.
+
+    Parameters are those of :func:`~premo.design.paving.pave`, plus:
+
+    client : distributed.Client, optional
+        Use this client (left open).
+    workers : int, optional
+        Start a ``LocalCluster`` of this many single-threaded worker processes (default
+        2) for this call, closed at the end.
+    scheduler : str, optional
+        Address of a running scheduler to join instead (``tcp://host:8786``).
+
+    Returns
+    -------
+    Paving
+        Equal to the single-process result; a Ctrl-C cancels the chunks in flight and keeps
+        the partial paving (``interrupted``).
+    """
+    x0 = check_box(search_box, "search_box")
+    y = check_box(target, "target")
+    e = check_eps(eps, x0.shape[0])
+    if mode not in MODES:
+        raise PremoError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
+    if mode == "contract" and contractor is None:
+        raise PremoError("mode 'contract' needs a contractor (a separator function)")
+    if mode == "centered" and centered is None:
+        raise PremoError("mode 'centered' needs a centered inclusion function")
+    if max_boxes is not None and max_boxes < 1:
+        raise PremoError(f"max_boxes must be a positive number of boxes, got {max_boxes}")
+    step = ChunkClassifier(f, y, e, mode, contractor, centered)
+    owned: list[Any] = []
+    if client is None:
+        client, owned = _client(scheduler, workers)
+    try:
+        n_workers = max(1, len(client.scheduler_info().get("workers", {})))
+        remote_step = client.scatter(step, broadcast=True)
+
+        def submit(jobs: list[tuple[Float, Float]]) -> list[ChunkResult]:
+            futures = [client.submit(_run, remote_step, lo, hi, pure=False) for lo, hi in jobs]
+            try:
+                return list(client.gather(futures))
+            except KeyboardInterrupt:
+                client.cancel(futures)
+                raise
+
+        return run_frontier(
+            step,
+            x0,
+            chunk=chunk,
+            max_boxes=max_boxes,
+            progress=progress,
+            submit=submit,
+            group=4 * n_workers,
+        )
+    finally:
+        for obj in owned:
+            obj.close()
+
+
+def _run(step: ChunkClassifier, lo: Float, hi: Float) -> ChunkResult:
+    return step(lo, hi)

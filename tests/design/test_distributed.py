@@ -1,0 +1,82 @@
+"""Dask pavings: a real LocalCluster of two worker processes gives the single-process paving."""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+import pytest
+
+from premo.design import pave, planar_two_link
+from premo.interval import Interval
+
+distributed = pytest.importorskip("distributed")
+
+X0 = Interval(np.array([0.0, -np.pi / 2]), np.array([np.pi / 2, np.pi / 2]))
+TARGET = Interval(np.array([1.39, 1.19]), np.array([1.41, 1.21]))
+PROBLEM = planar_two_link(Interval(0.999, 1.001), Interval(0.999, 1.001))
+
+
+def _rows(b: Interval) -> np.ndarray:
+    a = np.concatenate([b.lo, b.hi], axis=1)
+    return a[np.lexsort(a.T[::-1])]
+
+
+@pytest.fixture(scope="module")
+def client():  # type: ignore[no-untyped-def]
+    cluster = distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    )
+    c = distributed.Client(cluster)
+    yield c
+    c.close()
+    cluster.close()
+
+
+@pytest.mark.parametrize("mode", ["plain", "contract"])
+def test_local_cluster_gives_the_single_process_paving(client, mode: str) -> None:  # type: ignore[no-untyped-def]
+    from premo.design.distributed import pave_distributed
+
+    kw = {"mode": mode, "contractor": PROBLEM.separate, "progress": False, "chunk": 64}
+    single = pave(PROBLEM.inclusion, X0, TARGET, np.pi / 900, **kw)  # type: ignore[arg-type]
+    dist = pave_distributed(PROBLEM.inclusion, X0, TARGET, np.pi / 900, client=client, **kw)  # type: ignore[arg-type]
+    assert len(client.scheduler_info()["workers"]) == 2
+    assert dist.evaluated == single.evaluated and dist.levels == single.levels
+    # same chunking: identical box for box; the order is that of the frontier
+    np.testing.assert_array_equal(dist.inner.lo, single.inner.lo)
+    np.testing.assert_array_equal(dist.boundary.hi, single.boundary.hi)
+    # another chunk size: the same set of boxes
+    other = pave(PROBLEM.inclusion, X0, TARGET, np.pi / 900, **{**kw, "chunk": 1000})  # type: ignore[arg-type]
+    np.testing.assert_array_equal(_rows(other.inner), _rows(dist.inner))
+    np.testing.assert_array_equal(_rows(other.boundary), _rows(dist.boundary))
+
+
+def test_budget_is_honoured_on_the_cluster(client) -> None:  # type: ignore[no-untyped-def]
+    from premo.design.distributed import pave_distributed
+
+    single = pave(
+        PROBLEM.inclusion, X0, TARGET, np.pi / 1800, max_boxes=300, progress=False, chunk=50
+    )
+    dist = pave_distributed(
+        PROBLEM.inclusion,
+        X0,
+        TARGET,
+        np.pi / 1800,
+        max_boxes=300,
+        progress=False,
+        chunk=50,
+        client=client,
+    )
+    assert dist.budget_exhausted and dist.evaluated == 300 == single.evaluated
+    np.testing.assert_array_equal(_rows(dist.boundary), _rows(single.boundary))
+
+
+def test_core_does_not_import_dask() -> None:
+    import subprocess
+
+    code = (
+        "import sys, premo.design, premo.design.paving, premo.design.contractors;"
+        "print(any(m.split('.')[0] in ('dask', 'distributed') for m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
