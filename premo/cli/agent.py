@@ -99,6 +99,8 @@ def register(subparsers: Any) -> None:
                     help="last value (defaults 3000 Hz, 0.95, 2 W/mm^2)")
     sw.add_argument("--num", type=int, default=50, metavar="N", help="points (default 50)")
     sw.add_argument("--log", action="store_true", help="geometric spacing")
+    sw.add_argument("--model", choices=("quasi-static", "dynamic"), default="quasi-static",
+                    help="mechanical model (default quasi-static; dynamic is ~1 s per point)")
     sw.set_defaults(func=run_sweep)
 
     cr = sub.add_parser("crossover", help="frequency where the turning direction changes",
@@ -291,7 +293,8 @@ def run_sweep(args: argparse.Namespace) -> int:
         values = np.geomspace(lo, hi, args.num) if args.log else np.linspace(lo, hi, args.num)
         with Progress(transient=True, disable=not sys.stderr.isatty()) as bar:
             task = bar.add_task(f"sweeping {kind}", total=args.num)
-            result = sweep(agent, kind, values, progress=lambda k: bar.advance(task, k))
+            result = sweep(agent, kind, values, model=args.model,
+                           progress=lambda k: bar.advance(task, k))
         unit = _SWEEP_UNITS[kind]
         payload = {
             "param": kind, "unit": unit, "values": result.values.tolist(),

@@ -41,6 +41,14 @@ def test_sweep_duty_and_irradiance_table(capsys: pytest.CaptureFixture[str]) -> 
     assert out["angular_velocity"] == [0.0, 0.0]
 
 
+def test_sweep_dynamic_model(capsys: pytest.CaptureFixture[str]) -> None:
+    qs = _json(capsys, ["agent", "sweep", "--from", "1 kHz", "--to", "1.2 kHz", "--num", "2",
+                        "--json"])
+    dyn = _json(capsys, ["agent", "sweep", "--from", "1 kHz", "--to", "1.2 kHz", "--num", "2",
+                         "--model", "dynamic", "--json"])
+    assert dyn["forward_velocity"] == pytest.approx(qs["forward_velocity"], rel=0.05)
+
+
 def test_crossover_json(capsys: pytest.CaptureFixture[str]) -> None:
     out = _json(capsys, ["agent", "crossover", "--json"])
     assert list(out) == ["crossover_frequency", "unit"] and out["unit"] == "Hz"
