@@ -39,14 +39,30 @@ def fold(x: Entry) -> Entry:
     """An interval entry that is exactly 0, 1 or -1 over the whole batch, as that float.
 
     The same set, so nothing is lost; it lets the helpers below skip the work (exactly
-    known axis components and axis points are mostly such constants).
+    known axis components and axis points are mostly such constants). Dual numbers (any
+    entry with an interval value ``x`` and gradient ``dx``, as in
+    :mod:`premo.analysis.dual`) fold likewise when their gradient is zero.
     """
-    if not isinstance(x, Interval) or x.lo.size == 0:
-        return x
-    c = float(x.lo.flat[0])
-    if c in (0.0, 1.0, -1.0) and np.all(x.lo == c) and np.all(x.hi == c):
-        return c
+    if isinstance(x, Interval):
+        return _constant(x, x)
+    value = getattr(x, "x", None)
+    if isinstance(value, Interval) and hasattr(x, "dx"):
+        grad = x.dx
+        if grad is None:
+            return _constant(value, x)
+        if np.all(grad.lo == 0.0) and np.all(grad.hi == 0.0):
+            # a known zero gradient: drop it, so products with it skip the gradient work
+            return _constant(value, type(x)(value, None))
     return x
+
+
+def _constant(value: Interval, entry: Entry) -> Entry:
+    if value.lo.size == 0:
+        return entry
+    c = float(value.lo.flat[0])
+    if c in (0.0, 1.0, -1.0) and np.all(value.lo == c) and np.all(value.hi == c):
+        return c
+    return entry
 
 
 def fold_vec(v: Vec) -> Vec:
