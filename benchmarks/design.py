@@ -72,21 +72,23 @@ print(json.dumps(out))
 """
 
 
-def run_premo(eps_name: str, mode: str) -> dict[str, Any]:
-    """One paving of the two-link case; timings of the paving itself (no set-up)."""
+def run_premo(eps_name: str, mode: str, repeat: int = 3) -> dict[str, Any]:
+    """Pavings of the two-link case: the best wall time of ``repeat`` runs of the paving."""
     prob = planar_two_link(LINK, LINK)
-    t = time.perf_counter()
-    p = pave(
-        prob.inclusion,
-        X0,
-        TARGET,
-        EPS[eps_name],
-        mode=mode,  # type: ignore[arg-type]
-        contractor=prob.separate,
-        centered=prob.centered,
-        progress=False,
-    )
-    seconds = time.perf_counter() - t
+    seconds = float("inf")
+    for _ in range(repeat):
+        t = time.perf_counter()
+        p = pave(
+            prob.inclusion,
+            X0,
+            TARGET,
+            EPS[eps_name],
+            mode=mode,  # type: ignore[arg-type]
+            contractor=prob.separate,
+            centered=prob.centered,
+            progress=False,
+        )
+        seconds = min(seconds, time.perf_counter() - t)
     big = p.largest_inner_box()
     return {
         "eps": eps_name,
@@ -129,19 +131,22 @@ def table(rows: list[dict[str, Any]], codac: dict[str, Any], note: str) -> str:
     """The results as a markdown table (ratios: premo plain = 1 at the same eps)."""
     head = (
         "| eps | solver | boxes | inner | boundary | inner area | seconds | us/box "
-        "| boxes/s | box-count ratio | time/box vs codac sivia |\n"
+        "| boxes/s | box-count ratio | time/box vs codac |\n"
         "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
     )
     lines = []
     for eps_name in EPS:
         plain = next((r for r in rows if r["eps"] == eps_name and r["mode"] == "plain"), None)
-        c_sivia = codac.get(f"{eps_name} sivia", {})
-        c_us = None
-        if c_sivia.get("nodes") and c_sivia.get("seconds"):
-            c_us = 1e6 * c_sivia["seconds"] / c_sivia["nodes"]
+        c_us = {}
+        for algo in ("sivia", "SepInverse"):
+            c = codac.get(f"{eps_name} {algo}", {})
+            if c.get("nodes") and c.get("seconds"):
+                c_us[algo] = 1e6 * c["seconds"] / c["nodes"]
         for r in (r for r in rows if r["eps"] == eps_name):
             ratio = r["boxes"] / plain["boxes"] if plain else float("nan")
-            speed = f"{c_us / r['us_per_box']:.1f}x" if c_us else "-"
+            # plain and centered against codac's sivia, contract against its SepInverse
+            peer = "SepInverse" if r["mode"] == "contract" else "sivia"
+            speed = f"{c_us[peer] / r['us_per_box']:.1f}x ({peer})" if peer in c_us else "-"
             lines.append(
                 f"| {eps_name} | premo {r['mode']} | {r['boxes']:,} | {r['inner']:,} "
                 f"| {r['boundary']:,} | {r['inner_area']:.4e} | {r['seconds']:.3f} "
@@ -159,7 +164,7 @@ def table(rows: list[dict[str, Any]], codac: dict[str, Any], note: str) -> str:
                 f"| {eps_name} | codac {algo} | {_fmt(nodes, ',.0f')} | - | - "
                 f"| {_fmt(c.get('inner_area', float('nan')), '.4e')} | {_fmt(sec, '.3f')} "
                 f"| {_fmt(us, '.2f')} | {_fmt(nodes / sec if sec else float('nan'), ',.0f')} "
-                f"| {_fmt(ratio, '.2f')} | {'1.0x' if algo == 'sivia' else '-'} |"
+                f"| {_fmt(ratio, '.2f')} | 1.0x |"
             )
     return head + "\n".join(lines) + f"\n\n{note}.\n"
 
@@ -175,7 +180,8 @@ def main(argv: list[str] | None = None) -> int:
         for mode in ("plain", "centered", "contract"):
             if args.quick and eps_name == "pi/36000" and mode != "plain":
                 continue
-            rows.append(run_premo(eps_name, mode))
+            slow = eps_name == "pi/36000" and mode != "plain"
+            rows.append(run_premo(eps_name, mode, repeat=1 if slow else 3))
             print(
                 f"{eps_name:>9} {mode:>9}: {rows[-1]['boxes']:>8,} boxes "
                 f"{rows[-1]['seconds']:8.3f} s",

@@ -64,7 +64,7 @@ def pave_distributed(
     centered: InclusionFunction | None = None,
     max_boxes: int | None = None,
     progress: bool = True,
-    chunk: int = 1 << 15,
+    chunk: int = 1 << 14,
     client: Any = None,
     workers: int | None = None,
     scheduler: str | None = None,

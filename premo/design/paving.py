@@ -299,7 +299,12 @@ def _bisect(lo: Float, hi: Float, ratio: Float) -> tuple[tuple[Float, Float], tu
     The cut is a float between the endpoints, shared by both halves, so they tile the box.
     """
     rows = np.arange(lo.shape[0])
-    comp = np.argmax(ratio, axis=-1)
+    comp = np.zeros(lo.shape[0], dtype=np.intp)
+    best = ratio[:, 0]
+    for j in range(1, ratio.shape[1]):
+        better = ratio[:, j] > best
+        comp[better] = j
+        best = np.where(better, ratio[:, j], best)
     a, b = lo[rows, comp], hi[rows, comp]
     cut = np.minimum(np.maximum(0.5 * a + 0.5 * b, a), b)
     left_hi = hi.copy()
@@ -320,7 +325,7 @@ def pave(
     centered: InclusionFunction | None = None,
     max_boxes: int | None = None,
     progress: bool = True,
-    chunk: int = 1 << 15,
+    chunk: int = 1 << 14,
 ) -> Paving:
     """Pave ``search_box`` into inner and boundary boxes for ``f(x) in target``.
 
@@ -395,15 +400,20 @@ class ChunkClassifier:
 
     def __call__(self, lo: Float, hi: Float) -> ChunkResult:
         ins, und, n_out = self._classify(Interval(lo, hi))
-        w = und.hi - und.lo  # rounding of the widths is irrelevant to the choice
-        small = (w <= self.eps).all(axis=-1)
+        u_lo, u_hi = und.lo, und.hi
+        e = self.eps
+        w = u_hi - u_lo  # rounding of the widths is irrelevant to the choice
+        # column by column: reductions over a short last axis are slow in numpy
+        small = w[:, 0] <= e[0]
+        for j in range(1, e.shape[0]):
+            small &= w[:, j] <= e[j]
         split = ~small
-        left, right = _bisect(und.lo[split], und.hi[split], w[split] / self.eps)
+        left, right = _bisect(u_lo[split], u_hi[split], w[split] / e)
         return (
             ins.lo,
             ins.hi,
-            und.lo[small],
-            und.hi[small],
+            u_lo[small],
+            u_hi[small],
             left[0],
             left[1],
             right[0],
@@ -439,14 +449,19 @@ class ChunkClassifier:
             is_in &= (lo_j >= y.lo[j]) & (hi_j <= y.hi[j])  # False where empty (NaN)
             is_out |= (hi_j < y.lo[j]) | (lo_j > y.hi[j]) | np.isnan(lo_j)
         und = ~(is_in | is_out)
-        return boxes[is_in], boxes[und], int(is_out.sum())
+        lo, hi = boxes.lo, boxes.hi
+        return (
+            Interval(lo[is_in], hi[is_in]),
+            Interval(lo[und], hi[und]),
+            int(np.count_nonzero(is_out)),
+        )
 
 
 def run_frontier(
     step: ChunkClassifier,
     x0: Interval,
     *,
-    chunk: int = 1 << 15,
+    chunk: int = 1 << 14,
     max_boxes: int | None = None,
     progress: bool = True,
     submit: Submit | None = None,
