@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import time
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -81,9 +82,9 @@ def main() -> None:
         Q = chain.configs_internal(None)[:1]
         for k in sizes:
             boxes, mids = sub_boxes(chain, k)
-            t_iv = best_of(lambda c=chain, b=boxes, q=Q: c.pose(iv, b, q), args.repeat)
-            t_fp = best_of(lambda c=chain, m=mids, q=Q: c.pose(fp, m, q), args.repeat)
-            t_ev = best_of(lambda c=chain, b=boxes, q=Q: evaluate(c, b, q, "natural"), args.repeat)
+            t_iv = best_of(partial(chain.pose, iv, boxes, Q), args.repeat)
+            t_fp = best_of(partial(chain.pose, fp, mids, Q), args.repeat)
+            t_ev = best_of(partial(evaluate, chain, boxes, Q, "natural"), args.repeat)
             rate = k / t_iv
             table.add_row(
                 label,
