@@ -3,12 +3,26 @@
 Guaranteed (interval) precision analysis of serial manipulators modelled by the product
 of exponentials, precision design by set inversion, and mobility analysis of laser-driven
 thermal micro-agents.
+
+``premo.load_model`` and ``premo.Chain`` are loaded on first use, so that importing one part
+(``premo.microagent``, say) does not import the others.
 """
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 __version__ = "0.1.0"
 
-from premo.kinematics.chain import Chain, load_model
-
 __all__ = ["Chain", "__version__", "load_model"]
+
+if TYPE_CHECKING:
+    from premo.kinematics.chain import Chain, load_model
+
+
+def __getattr__(name: str) -> Any:
+    if name in ("Chain", "load_model"):
+        from premo.kinematics import chain
+
+        return getattr(chain, name)
+    raise AttributeError(f"module 'premo' has no attribute {name!r}")
