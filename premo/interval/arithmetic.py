@@ -27,7 +27,7 @@ def _empty_mask(*xs: Interval) -> NDArray[np.bool_]:
 
 
 def _restore_empty(res: Interval, mask: NDArray[np.bool_]) -> Interval:
-    if mask.any():
+    if r.any_true(mask):
         res.lo = np.where(mask, np.nan, res.lo)
         res.hi = np.where(mask, np.nan, res.hi)
     return res
@@ -47,23 +47,28 @@ def pos(x: IntervalLike) -> Interval:
 def add(x: IntervalLike, y: IntervalLike) -> Interval:
     """``x + y``: ``[x.lo + y.lo, x.hi + y.hi]`` rounded outward."""
     a, b = as_interval(x), as_interval(y)
+    if r.get_rounding() == "fast":
+        with np.errstate(invalid="ignore", over="ignore"):
+            return Interval(*r.blockwise(_add_fast, a.lo, b.lo, a.hi, b.hi))
     return Interval(r.add_down(a.lo, b.lo), r.add_up(a.hi, b.hi))
+
+
+def _add_fast(al: Float, bl: Float, ah: Float, bh: Float) -> tuple[Float, Float]:
+    return r.step_down(al + bl), r.step_up(ah + bh)
 
 
 def sub(x: IntervalLike, y: IntervalLike) -> Interval:
     """``x - y``: ``[x.lo - y.hi, x.hi - y.lo]`` rounded outward."""
     a, b = as_interval(x), as_interval(y)
+    if r.get_rounding() == "fast":
+        with np.errstate(invalid="ignore", over="ignore"):
+            return Interval(*r.blockwise(_add_fast, a.lo, -b.hi, a.hi, -b.lo))
     return Interval(r.sub_down(a.lo, b.hi), r.sub_up(a.hi, b.lo))
 
 
-def mul(x: IntervalLike, y: IntervalLike) -> Interval:
-    """``x * y``: the hull of the endpoint products, rounded outward.
-
-    ``0 * inf`` counts as 0, so ``[0, 0] * entire = [0, 0]`` as IEEE 1788 requires.
-    """
-    a, b = as_interval(x), as_interval(y)
-    # The bound is attained at one of four endpoint products; choosing them by sign
-    # cases would need as many selects as the products cost, so all four are rounded.
+def _mul_each(a: Interval, b: Interval) -> Interval:
+    """Product with every endpoint product rounded on its own (the tightest, and the
+    reference for the special cases: ``0 * inf``, zeros, underflow, empty factors)."""
     al, ah, bl, bh = a.lo, a.hi, b.lo, b.hi
     lo = np.minimum(
         np.minimum(r.mul_down(al, bl), r.mul_down(al, bh)),
@@ -77,8 +82,59 @@ def mul(x: IntervalLike, y: IntervalLike) -> Interval:
     return _restore_empty(Interval(lo, hi), _empty_mask(a, b))
 
 
+def _mul_fast(al: Float, ah: Float, bl: Float, bh: Float) -> tuple[Float, Float, Float]:
+    p1, p2, p3, p4 = al * bl, al * bh, ah * bl, ah * bh
+    lo = np.fmin(np.fmin(p1, p2), np.fmin(p3, p4))  # fmin: 0 * inf = NaN is ignored
+    hi = np.fmax(np.fmax(p1, p2), np.fmax(p3, p4))
+    regular = np.abs(lo * hi) > 0  # false where a bound is 0 or NaN (or lo*hi underflows)
+    return r.step_down(lo), r.step_up(hi), regular
+
+
+def mul(x: IntervalLike, y: IntervalLike) -> Interval:
+    """``x * y``: the hull of the endpoint products, rounded outward.
+
+    ``0 * inf`` counts as 0, so ``[0, 0] * entire = [0, 0]`` as IEEE 1788 requires.
+
+    In ``"fast"`` mode the four products are formed in round-to-nearest and only their
+    minimum and maximum are rounded: rounding to nearest is monotone, so the computed
+    minimum is the rounded exact minimum, and one step down from it bounds the exact one.
+    Entries where a bound is 0 or NaN (exact zeros, underflow, ``0 * inf``, empty
+    factors) are redone product by product.
+    """
+    a, b = as_interval(x), as_interval(y)
+    if r.get_rounding() != "fast":
+        return _mul_each(a, b)
+    with np.errstate(invalid="ignore", over="ignore", under="ignore"):
+        lo, hi, regular = r.blockwise(_mul_fast, a.lo, a.hi, b.lo, b.hi)
+        if not r.all_true(regular):
+            each = _mul_each(a, b)
+            lo = np.where(regular, lo, each.lo)
+            hi = np.where(regular, hi, each.hi)
+        return Interval(lo, hi)
+
+
 def _div_nonzero(a: Interval, b: Interval) -> tuple[Float, Float]:
-    """Endpoint quotients for divisors not containing zero (``inf/inf`` dropped)."""
+    """Endpoint quotients for divisors not containing zero (``inf/inf`` dropped).
+
+    In ``"fast"`` mode, as in :func:`mul`, the quotients are formed in round-to-nearest and
+    only their hull is rounded; entries with a 0 or NaN bound are redone one by one.
+    """
+    if r.get_rounding() == "fast":
+        with np.errstate(invalid="ignore", over="ignore", under="ignore", divide="ignore"):
+            q1, q2, q3, q4 = a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi
+            lo = np.fmin(np.fmin(q1, q2), np.fmin(q3, q4))
+            hi = np.fmax(np.fmax(q1, q2), np.fmax(q3, q4))
+            special = ~(np.abs(lo * hi) > 0)
+            lo, hi = r.step_down(lo), r.step_up(hi)
+            if not r.any_true(special):
+                return lo, hi
+            each_lo, each_hi = _div_each(a, b)
+            return np.where(special, each_lo, lo), np.where(special, each_hi, hi)
+    return _div_each(a, b)
+
+
+def _div_each(a: Interval, b: Interval) -> tuple[Float, Float]:
+    """Endpoint quotients, each rounded on its own (``inf/inf`` dropped)."""
     with np.errstate(invalid="ignore"):
         qs_lo = [r.div_down(p, q) for p in (a.lo, a.hi) for q in (b.lo, b.hi)]
         qs_hi = [r.div_up(p, q) for p in (a.lo, a.hi) for q in (b.lo, b.hi)]
@@ -95,16 +151,12 @@ def div(x: IntervalLike, y: IntervalLike) -> Interval:
     ``[0, 0]`` the empty set (IEEE 1788, set-based flavour).
     """
     a, b = as_interval(x), as_interval(y)
-    a, b = (
-        v
-        if v.shape == np.broadcast_shapes(a.shape, b.shape)
-        else v.broadcast_to(np.broadcast_shapes(a.shape, b.shape))
-        for v in (a, b)
-    )
-    empty = _empty_mask(a, b)
+    if a.shape != b.shape:
+        shape = np.broadcast_shapes(a.shape, b.shape)
+        a, b = (v if v.shape == shape else v.broadcast_to(shape) for v in (a, b))
     lo, hi = _div_nonzero(a, b)
     bz = (b.lo <= 0) & (b.hi >= 0)
-    if bz.any():
+    if r.any_true(bz):
         inf = np.inf
         a_zero = (a.lo == 0) & (a.hi == 0)
         # a may touch zero: [0, 3] / [0, 2] = [0, inf], not the whole line
@@ -126,7 +178,7 @@ def div(x: IntervalLike, y: IntervalLike) -> Interval:
             )
         lo = np.where(bz, z_lo, lo)
         hi = np.where(bz, z_hi, hi)
-    return _restore_empty(Interval(lo, hi), empty)
+    return _restore_empty(Interval(lo, hi), _empty_mask(a, b))
 
 
 def recip(x: IntervalLike) -> Interval:
@@ -137,10 +189,18 @@ def recip(x: IntervalLike) -> Interval:
 def sqr(x: IntervalLike) -> Interval:
     """``x**2``, tight: ``sqr([-1, 2]) = [0, 4]`` (not the product ``[-2, 4]``)."""
     a = as_interval(x)
-    lo_m = mig(a)
-    hi_m = mag(a)
-    # a square is never negative, even where mig**2 underflows and is rounded down
-    return Interval(np.maximum(r.mul_down(lo_m, lo_m), 0.0), r.mul_up(hi_m, hi_m))
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+        if r.get_rounding() == "fast":
+            return Interval(*r.blockwise(_sqr_fast, a.lo, a.hi))
+        lo_m, hi_m = mig(a), mag(a)
+        return Interval(np.maximum(r.mul_down(lo_m, lo_m), 0.0), r.mul_up(hi_m, hi_m))
+
+
+def _sqr_fast(lo: Float, hi: Float) -> tuple[Float, Float]:
+    lo_m = np.maximum(np.maximum(lo, -hi), 0.0)  # mig
+    hi_m = np.maximum(-lo, hi)  # mag
+    # a square is >= 0: its bounds step without sign tests, and are cut at 0
+    return r.step_down_nonneg(lo_m * lo_m), r.step_up_nonneg(hi_m * hi_m)
 
 
 def sqrt(x: IntervalLike) -> Interval:
@@ -196,14 +256,14 @@ def pown(x: IntervalLike, n: int) -> Interval:
 def mag(x: IntervalLike) -> Float:
     """Magnitude ``max |x|`` (exact; NaN for empty)."""
     a = as_interval(x)
-    return np.maximum(np.abs(a.lo), np.abs(a.hi))
+    return np.maximum(-a.lo, a.hi)  # = max(|lo|, |hi|) since lo <= hi
 
 
 def mig(x: IntervalLike) -> Float:
     """Mignitude ``min |x|`` (exact; 0 when ``x`` contains zero; NaN for empty)."""
     a = as_interval(x)
-    m = np.minimum(np.abs(a.lo), np.abs(a.hi))
-    return np.where((a.lo <= 0) & (a.hi >= 0), 0.0, m)
+    # lo if x >= 0, -hi if x <= 0, else both are negative and the answer is 0
+    return np.maximum(np.maximum(a.lo, -a.hi), 0.0)
 
 
 def abs(x: IntervalLike) -> Interval:

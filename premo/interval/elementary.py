@@ -23,6 +23,7 @@ Bool = NDArray[np.bool_]
 
 _TWO_PI = 2.0 * np.pi
 _EPS = 2.0**-52
+_MARGIN = 8.0 * _EPS
 
 
 def _restore_empty(lo: Float, hi: Float, empty: Bool) -> Interval:
@@ -32,37 +33,65 @@ def _restore_empty(lo: Float, hi: Float, empty: Bool) -> Interval:
     return Interval(lo, hi)
 
 
-def _contains_grid_point(a: Float, b: Float, period: float, offset: float) -> Bool:
-    """Whether ``[a, b]`` may contain a point ``offset + k * period`` (k integer).
+def _grid_coordinates(a: Float, b: Float, period: float) -> tuple[Float, Float, Float, Float]:
+    """``u = a / period``, ``v = b / period`` and margins above their rounding errors."""
+    u = a / period
+    v = b / period
+    margin_u = np.abs(u)
+    margin_u += 1.0
+    margin_u *= _MARGIN
+    margin_v = np.abs(v)
+    margin_v += 1.0
+    margin_v *= _MARGIN
+    return u, v, margin_u, margin_v
 
-    Decided on ``u = x / period - offset / period`` with a margin far above the rounding
-    error of that expression, so a contained point is always reported.
+
+def _has_grid_point(coords: tuple[Float, Float, Float, Float], shift: float) -> NDArray[np.bool_]:
+    """Whether ``[a, b]`` may contain a point ``(k + shift) * period`` (k integer).
+
+    Decided on ``u - shift`` and ``v - shift`` (see :func:`_grid_coordinates`) with a
+    margin of ``8 eps (|u| + 1)``, far above the rounding error of those expressions
+    (``|shift| <= 1/2``), so a contained point is always reported (NaN: never).
     """
-    shift = offset / period
-    ua = a / period - shift
-    ub = b / period - shift
-    margin_a = 8.0 * _EPS * (np.abs(ua) + 1.0)
-    margin_b = 8.0 * _EPS * (np.abs(ub) + 1.0)
-    return np.floor(ub + margin_b) >= np.ceil(ua - margin_a)
+    u, v, mu, mv = coords
+    return np.floor(v - shift + mv) >= np.ceil(u - shift - mu)
+
+
+def _contains_grid_point(a: Float, b: Float, period: float, offset: float) -> Bool:
+    """Whether ``[a, b]`` may contain a point ``offset + k * period`` (k integer)."""
+    return _has_grid_point(_grid_coordinates(a, b, period), offset / period)
 
 
 def _trig(x: IntervalLike, f: np.ufunc, max_offset: float, min_offset: float) -> Interval:
     a = as_interval(x)
-    lo_x, hi_x = a.lo, a.hi
-    empty = np.isnan(lo_x)
-    with np.errstate(invalid="ignore"):
-        full = ~((np.abs(lo_x) <= r.TRIG_MAX_ARG) & (np.abs(hi_x) <= r.TRIG_MAX_ARG))
-        full |= (hi_x - lo_x) >= _TWO_PI
-        la = np.where(full | empty, 0.0, lo_x)
-        hb = np.where(full | empty, 0.0, hi_x)
-        ya, yb = f(la), f(hb)
-        lo = np.minimum(r.libm_down(ya), r.libm_down(yb))
-        hi = np.maximum(r.libm_up(ya), r.libm_up(yb))
-        has_max = _contains_grid_point(la, hb, _TWO_PI, max_offset)
-        has_min = _contains_grid_point(la, hb, _TWO_PI, min_offset)
-    hi = np.where(has_max | full, 1.0, np.minimum(hi, 1.0))
-    lo = np.where(has_min | full, -1.0, np.maximum(lo, -1.0))
-    return _restore_empty(lo, hi, empty)
+    with np.errstate(invalid="ignore", over="ignore", under="ignore"):
+        lo, hi = r.blockwise(
+            lambda lo_x, hi_x: _trig_kernel(lo_x, hi_x, f, max_offset, min_offset), a.lo, a.hi
+        )
+    return Interval(lo, hi)
+
+
+def _trig_kernel(
+    lo_x: Float, hi_x: Float, f: np.ufunc, max_offset: float, min_offset: float
+) -> tuple[Float, Float]:
+    # empty entries (NaN) compare false here and come out as NaN bounds
+    full = (np.abs(lo_x) > r.TRIG_MAX_ARG) | (np.abs(hi_x) > r.TRIG_MAX_ARG)
+    full |= (hi_x - lo_x) >= _TWO_PI
+    some_full = r.any_true(full)
+    if some_full:
+        lo_x = np.where(full, 0.0, lo_x)
+        hi_x = np.where(full, 0.0, hi_x)
+    ya_lo, ya_hi = r.libm_bounds(f(lo_x))
+    yb_lo, yb_hi = r.libm_bounds(f(hi_x))
+    coords = _grid_coordinates(lo_x, hi_x, _TWO_PI)
+    has_max = _has_grid_point(coords, max_offset / _TWO_PI)
+    has_min = _has_grid_point(coords, min_offset / _TWO_PI)
+    hi = np.where(has_max, 1.0, np.minimum(np.maximum(ya_hi, yb_hi), 1.0))
+    lo = np.where(has_min, -1.0, np.maximum(np.minimum(ya_lo, yb_lo), -1.0))
+    if some_full:
+        hi = np.where(full, 1.0, hi)
+        lo = np.where(full, -1.0, lo)
+    return lo, hi
 
 
 def sin(x: IntervalLike) -> Interval:
@@ -198,7 +227,8 @@ def atan2(y: IntervalLike, x: IntervalLike) -> Interval:
     lo = np.where(right, np.maximum(lo, -r.HALF_PI_HI), lo)
     hi = np.where(right, np.minimum(hi, r.HALF_PI_HI), hi)
     lo = np.where(upper, np.maximum(lo, 0.0), lo)
-    lo = np.where((xhi <= 0) & (ylo > 0), np.maximum(lo, r.HALF_PI_LO), lo)
+    left_upper = (xhi <= 0) & (ylo > 0) | (xhi < 0) & (ylo >= 0)
+    lo = np.where(left_upper, np.maximum(lo, r.HALF_PI_LO), lo)
     hi = np.where((xhi <= 0) & (yhi < 0), np.minimum(hi, -r.HALF_PI_LO), hi)
     hi = np.where((yhi < 0) | (yhi <= 0) & right, np.minimum(hi, 0.0), hi)
     return _restore_empty(lo, hi, empty)

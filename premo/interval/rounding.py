@@ -42,8 +42,8 @@ premo never changes); no flush-to-zero of subnormals; the libm error bound above
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Iterator
-from typing import Literal
+from collections.abc import Callable, Iterator
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -102,15 +102,105 @@ def rounding_mode(mode: Mode) -> Iterator[None]:
 
 
 # ---------------------------------------------------------------------------------------
+# running kernels on cache-sized blocks
+# ---------------------------------------------------------------------------------------
+#: elements per block (measured best: its temporaries stay in L1/L2 and in malloc's heap)
+BLOCK = 8192
+
+
+def blockwise(kernel: Callable[..., tuple[Any, ...]], *arrays: Any) -> tuple[Any, ...]:
+    """Run an elementwise ``kernel`` on large same-shape arrays block by block.
+
+    An interval operation is a dozen elementwise passes over its operands; on arrays much
+    larger than the cache each pass streams through main memory and allocates a full-size
+    temporary. Run on blocks of :data:`BLOCK` elements, the passes stay in cache and the
+    temporaries are small. Small or broadcast operands are passed to ``kernel`` whole.
+    ``kernel`` must be elementwise (entry ``i`` of each result depends on entry ``i`` of
+    the operands only), so both ways give the same bits.
+    """
+    a0 = arrays[0]
+    size = a0.size
+    if size < 4 * BLOCK or any(a.shape != a0.shape for a in arrays):
+        return kernel(*arrays)
+    flats = [np.ravel(a) for a in arrays]
+    first = kernel(*(f[:BLOCK] for f in flats))
+    outs = [np.empty(size, dtype=np.asarray(r).dtype) for r in first]
+    for o, r in zip(outs, first, strict=True):
+        o[:BLOCK] = r
+    for i in range(BLOCK, size, BLOCK):
+        res = kernel(*(f[i : i + BLOCK] for f in flats))
+        for o, r in zip(outs, res, strict=True):
+            o[i : i + BLOCK] = r
+    return tuple(o.reshape(a0.shape) for o in outs)
+
+
+# ---------------------------------------------------------------------------------------
 # one-ulp steps
 # ---------------------------------------------------------------------------------------
+def any_true(m: NDArray[np.bool_] | np.bool_) -> bool:
+    """``m.any()``, without the cost numpy's method has on 0-d values."""
+    if isinstance(m, np.ndarray) and m.ndim:
+        return bool(m.any())
+    return bool(m)
+
+
+def all_true(m: NDArray[np.bool_] | np.bool_) -> bool:
+    """``m.all()``, without the cost numpy's method has on 0-d values."""
+    if isinstance(m, np.ndarray) and m.ndim:
+        return bool(m.all())
+    return bool(m)
+
+
+def step_down(c: Float) -> Float:
+    """A float <= the predecessor of ``c``, for lower bounds: Rump's ``c - (phi |c| + eta)``.
+
+    ``-inf`` stays; ``+inf`` (an overflowed lower bound) becomes a float just below MAX;
+    NaN stays. Floating-point warnings are the caller's to silence (this is the inner
+    loop of every operation: it avoids ``np.errstate`` and ``np.where``).
+    """
+    c = np.minimum(c, MAX)
+    t = np.abs(c)
+    t *= _PHI
+    t += ETA
+    return c - t
+
+
+def step_up(c: Float) -> Float:
+    """A float >= the successor of ``c``, for upper bounds (mirror of :func:`step_down`)."""
+    c = np.maximum(c, -MAX)
+    t = np.abs(c)
+    t *= _PHI
+    t += ETA
+    return c + t
+
+
+_ONE_DOWN = 1.0 - 2.0**-52
+_ONE_UP = 1.0 + 2.0**-52
+
+
+def step_down_nonneg(c: Float) -> Float:
+    """Lower bound, clipped at 0, of a quantity known to be >= 0 whose nearest float is ``c``.
+
+    ``c (1 - 2**-52) - eta``: for normal ``c > 0`` the exact product is ``c`` minus at least
+    one ulp of ``c``, so its rounding is at most the predecessor of ``c``; for subnormal
+    ``c`` the product rounds to ``c`` and ``- eta`` is the (exact) step. Three passes
+    instead of :func:`step_down`'s five. ``+inf`` becomes MAX; NaN stays.
+    """
+    return np.clip(c * _ONE_DOWN - ETA, 0.0, MAX)
+
+
+def step_up_nonneg(c: Float) -> Float:
+    """Upper bound for ``c >= 0``: ``c (1 + 2**-52) + eta`` (see :func:`step_down_nonneg`)."""
+    return c * _ONE_UP + ETA
+
+
 def next_down(c: Float) -> Float:
     """A float <= the predecessor of ``c`` (``-inf`` stays, ``+inf`` becomes MAX)."""
     c = np.asarray(c, dtype=np.float64)
     with np.errstate(invalid="ignore", over="ignore"):
         r = c - (_PHI * np.abs(c) + ETA)
         inf = c == INF
-        if inf.any():
+        if any_true(inf):
             r = np.where(inf, MAX, r)
     return r
 
@@ -121,7 +211,7 @@ def next_up(c: Float) -> Float:
     with np.errstate(invalid="ignore", over="ignore"):
         r = c + (_PHI * np.abs(c) + ETA)
         inf = c == -INF
-        if inf.any():
+        if any_true(inf):
             r = np.where(inf, -MAX, r)
     return r
 
@@ -174,7 +264,7 @@ def _add(a: Float, b: Float, up: bool, tight: bool) -> Float:
     with np.errstate(invalid="ignore", over="ignore"):
         s = np.add(a, b)
         if not tight:
-            return next_up(s) if up else next_down(s)
+            return step_up(s) if up else step_down(s)
         e = _two_sum_err(a, b, s)
         # TwoSum is exact whenever s does not overflow; e is NaN or inf otherwise
         return _directed(s, e, np.isfinite(e), up)
@@ -214,7 +304,7 @@ def _mul(a: Float, b: Float, up: bool) -> Float:
         # the product of a zero with anything finite or infinite is an exact zero in
         # interval arithmetic (IEEE 1788 takes 0 * inf = 0 for endpoint products)
         zero = (a == 0) | (b == 0)
-        if zero.any():
+        if any_true(zero):
             p = np.where(zero, 0.0, p)
         if _mode == "fast":
             r = next_up(p) if up else next_down(p)
@@ -224,7 +314,7 @@ def _mul(a: Float, b: Float, up: bool) -> Float:
             r = _directed(p, e, ok, up)
         # infinite operands give exact infinities, and zeros are exact
         exact = zero | np.isinf(p) & (np.isinf(a) | np.isinf(b))
-        if exact.any():
+        if any_true(exact):
             r = np.where(exact, p, r)
         return _underflow_to_zero(r, p == 0, zero, (a < 0) != (b < 0), up)
 
@@ -237,7 +327,7 @@ def _underflow_to_zero(
     The sign of the exact result is known (``neg``), so an upper bound of a negative
     result (or a lower bound of a positive one) is 0, not the smallest subnormal.
     """
-    if not p_zero.any():
+    if not any_true(p_zero):
         return r
     fix = p_zero & ~exact & (neg if up else ~neg)
     return np.where(fix, 0.0, r)
@@ -268,7 +358,7 @@ def _div(a: Float, b: Float, up: bool) -> Float:
             ok &= (np.abs(a) >= _EFT_MIN) & (np.abs(q) >= _EFT_MIN)
             r = _directed(q, err, ok, up)
         exact = (a == 0) & (b != 0) | np.isinf(a) & np.isfinite(b) | np.isinf(b) & np.isfinite(a)
-        if exact.any():
+        if any_true(exact):
             r = np.where(exact, q, r)
         return _underflow_to_zero(r, q == 0, exact, (a < 0) != (b < 0), up)
 
@@ -295,7 +385,7 @@ def _sqrt(x: Float, up: bool) -> Float:
             ok = (x >= _EFT_MIN) & (x <= _EFT_MAX) & np.isfinite(rem)
             r = _directed(s, rem, ok, up)
         exact = (x == 0) | (x == INF)
-        if exact.any():
+        if any_true(exact):
             r = np.where(exact, s, r)
         if not up:
             r = np.maximum(r, 0.0)
@@ -312,24 +402,36 @@ def sqrt_up(x: Float) -> Float:
     return _sqrt(x, up=True)
 
 
+_LIBM_REL = LIBM_ULPS * 2.0**-52
+
+
 def libm_down(y: Float) -> Float:
     """Lower bound of the exact value of a libm result ``y`` (see module docstring)."""
     with np.errstate(invalid="ignore", over="ignore"):
-        r = y - (np.abs(y) * (LIBM_ULPS * 2.0**-52) + LIBM_ABS)
-        inf = y == INF
-        if inf.any():
-            r = np.where(inf, MAX, r)
-    return r
+        return libm_bounds(y)[0]
 
 
 def libm_up(y: Float) -> Float:
     """Upper bound of the exact value of a libm result ``y``."""
     with np.errstate(invalid="ignore", over="ignore"):
-        r = y + (np.abs(y) * (LIBM_ULPS * 2.0**-52) + LIBM_ABS)
-        inf = y == -INF
-        if inf.any():
-            r = np.where(inf, -MAX, r)
-    return r
+        return libm_bounds(y)[1]
+
+
+def libm_bounds(y: Float) -> tuple[Float, Float]:
+    """``(libm_down(y), libm_up(y))`` sharing one widening; warnings are the caller's.
+
+    ``+inf`` as a lower bound becomes MAX, ``-inf`` as an upper bound ``-MAX`` (an overflowed
+    libm value is a huge finite number); NaN stays.
+    """
+    w = np.abs(y)
+    w *= _LIBM_REL
+    w += LIBM_ABS
+    lo = y - w
+    hi = y + w
+    # y = +-inf: w is inf and one of the bounds is NaN; put the right one in
+    if not any_true(np.isinf(w)):
+        return lo, hi
+    return np.where(y == INF, MAX, lo), np.where(y == -INF, -MAX, hi)
 
 
 # constants enclosed by two floats
