@@ -26,14 +26,17 @@ def arm() -> premo.Chain:
 
 @pytest.fixture(scope="module")
 def pavings(arm: premo.Chain) -> dict:
-    return {m: solve_inverse(arm, UNKNOWNS, TARGET, EPS, mode=m)
-            for m in ("plain", "centered", "contract")}
+    return {
+        m: solve_inverse(arm, UNKNOWNS, TARGET, EPS, mode=m)
+        for m in ("plain", "centered", "contract")
+    }
 
 
 def _tip(t1: np.ndarray, t2: np.ndarray, l1: np.ndarray, l2: np.ndarray) -> np.ndarray:
     # an independent planar formula, not premo's chain
-    return np.stack([l1 * np.cos(t1) + l2 * np.cos(t1 + t2),
-                     l1 * np.sin(t1) + l2 * np.sin(t1 + t2)], axis=-1)
+    return np.stack(
+        [l1 * np.cos(t1) + l2 * np.cos(t1 + t2), l1 * np.sin(t1) + l2 * np.sin(t1 + t2)], axis=-1
+    )
 
 
 @pytest.mark.parametrize("mode", ["plain", "centered", "contract"])
@@ -76,8 +79,9 @@ def test_largest_inner_box_inside_inner_set(pavings: dict) -> None:
     pv = pavings["contract"]
     big = pv.largest_inner_box()
     assert big is not None
-    g = np.stack(np.meshgrid(*[np.linspace(big.lo[i], big.hi[i], 9) for i in range(2)]),
-                 axis=-1).reshape(-1, 2)
+    g = np.stack(
+        np.meshgrid(*[np.linspace(big.lo[i], big.hi[i], 9) for i in range(2)]), axis=-1
+    ).reshape(-1, 2)
     inner, _ = pv.contains_points(g)
     assert inner.all()
 
@@ -99,13 +103,33 @@ def test_contract_needs_exact_axes() -> None:
 
 
 def test_cli_json_contract(capsys: pytest.CaptureFixture[str]) -> None:
-    rc = main(["design", "inverse", str(EXAMPLES / "two_link_sivia.yaml"),
-               "--unknowns", "theta1=0 deg:90 deg,theta2=-90 deg:90 deg",
-               "--target", "x=1.39:1.41,y=1.19:1.21", "--eps", "0.2 deg", "--json"])
+    rc = main(
+        [
+            "design",
+            "inverse",
+            str(EXAMPLES / "two_link_sivia.yaml"),
+            "--unknowns",
+            "theta1=0 deg:90 deg,theta2=-90 deg:90 deg",
+            "--target",
+            "x=1.39:1.41,y=1.19:1.21",
+            "--eps",
+            "0.2 deg",
+            "--json",
+        ]
+    )
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
-    for key in ("boxes", "inner", "boundary", "inner_volume", "boundary_volume",
-                "largest_inner_box", "inner_boxes", "boundary_boxes", "seconds"):
+    for key in (
+        "boxes",
+        "inner",
+        "boundary",
+        "inner_volume",
+        "boundary_volume",
+        "largest_inner_box",
+        "inner_boxes",
+        "boundary_boxes",
+        "seconds",
+    ):
         assert key in out
     assert len(out["inner_boxes"]["lo"]) == out["inner"]
     assert len(out["largest_inner_box"]["lo"]) == 2
@@ -113,11 +137,33 @@ def test_cli_json_contract(capsys: pytest.CaptureFixture[str]) -> None:
 
 def test_cli_errors(capsys: pytest.CaptureFixture[str]) -> None:
     model = str(EXAMPLES / "two_link_sivia.yaml")
-    rc = main(["design", "inverse", model, "--unknowns", "theta1=1:0", "--target",
-               "x=1:2", "--eps", "0.1"])
+    rc = main(
+        [
+            "design",
+            "inverse",
+            model,
+            "--unknowns",
+            "theta1=1:0",
+            "--target",
+            "x=1:2",
+            "--eps",
+            "0.1",
+        ]
+    )
     assert rc == 2
     assert "LO 1 exceeds HI 0" in capsys.readouterr().err
-    rc = main(["design", "inverse", model, "--unknowns", "theta1=0:1,l1=0.9:1.1", "--target",
-               "x=1:2", "--eps", "0.1 deg"])
+    rc = main(
+        [
+            "design",
+            "inverse",
+            model,
+            "--unknowns",
+            "theta1=0:1,l1=0.9:1.1",
+            "--target",
+            "x=1:2",
+            "--eps",
+            "0.1 deg",
+        ]
+    )
     assert rc == 2
     assert "need one value each" in capsys.readouterr().err
