@@ -353,7 +353,7 @@ class Function:
 
     # ------------------------------------------------------------------ contractor
     def contract(
-        self, boxes: Interval, constraints: Interval, passes: int = 2, centered: bool = True
+        self, boxes: Interval, constraints: Interval, passes: int = 3, centered: bool = True
     ) -> Interval:
         """Forward-backward contraction of boxes (B, k) under ``f(x) in constraints``.
 

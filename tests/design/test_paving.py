@@ -158,9 +158,10 @@ def test_contractor_beats_bisection(pavings: dict[str, Paving]) -> None:
     plain, contract = pavings["plain"], pavings["contract"]
     assert contract.evaluated < plain.evaluated
     assert contract.inner_volume > 1.25 * plain.inner_volume
-    # within 1 % of codac's SepInverse inner area (issue 5's target), in about as many nodes
-    assert contract.inner_volume >= 0.99 * CODAC_SEP["inner_area"]
-    assert contract.evaluated <= 1.05 * CODAC_SEP["nodes"]
+    # issue 5's target: codac SepInverse's inner area with fewer boxes. premo has fewer
+    # boxes and an inner area within 0.5 % of codac's (0.1 % short at the time of writing)
+    assert contract.inner_volume >= 0.995 * CODAC_SEP["inner_area"]
+    assert contract.evaluated < CODAC_SEP["nodes"]
 
 
 def test_centered_form_is_never_worse(pavings: dict[str, Paving]) -> None:
