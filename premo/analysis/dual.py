@@ -161,6 +161,24 @@ class DualContext:
 dual_ctx = DualContext()
 
 
+class SeedVector(Dual):
+    """The seeded parameter vector: component ``i`` of a free parameter has a unit gradient,
+    any other component is a constant (no gradient work downstream)."""
+
+    __slots__ = ("free",)
+
+    def __init__(self, x: Interval, dx: Interval, free: Sequence[int]) -> None:
+        super().__init__(x, dx)
+        self.free = {int(i): k for k, i in enumerate(free)}
+
+    def __getitem__(self, key: Any) -> Dual:
+        k = key if isinstance(key, tuple) else (key,)
+        col = k[-1]
+        if isinstance(col, (int, np.integer)) and int(col) % self.x.shape[-1] not in self.free:
+            return Dual(self.x[key], None)
+        return super().__getitem__(key)
+
+
 def seed(box: Interval, free: Sequence[int]) -> Dual:
     """Duals for a parameter box (..., n) differentiating along the ``free`` components."""
     n = box.shape[-1]
@@ -169,7 +187,7 @@ def seed(box: Interval, free: Sequence[int]) -> Dual:
     eye[np.arange(m), list(free)] = 1.0
     shape = (m, *box.shape)
     e = np.broadcast_to(eye.reshape((m,) + (1,) * (box.ndim - 1) + (n,)), shape).copy()
-    return Dual(box, Interval(e, e.copy()))
+    return SeedVector(box, Interval(e, e.copy()), free)
 
 
-__all__ = ["Dual", "DualContext", "dual_ctx", "seed"]
+__all__ = ["Dual", "DualContext", "SeedVector", "dual_ctx", "seed"]

@@ -216,8 +216,13 @@ class Chain:
         self, ctx: Any, P: Any, Q: Any, k: int, entry: dict[str, Any]
     ) -> tuple[str, Vec, Vec | None, Any, Any]:
         spec = entry["spec"]
-        w = ctx.normalize(ctx.stack(self._vec(ctx, P, entry["axis"]), axis=-1))
-        wv = [w[..., 0], w[..., 1], w[..., 2]]
+        comps = J.fold_vec(self._vec(ctx, P, entry["axis"]))
+        if all(type(c) is float for c in comps) and sorted(abs(c) for c in comps) == [0, 0, 1]:
+            # an exactly known coordinate axis is its own unit vector: no normalisation
+            wv = comps
+        else:
+            w = ctx.normalize(ctx.stack(comps, axis=-1))
+            wv = [w[..., 0], w[..., 1], w[..., 2]]
         # parameter first: a Dual parameter must drive the sum when Q is an Interval
         theta = P[..., entry["value"]] + Q[..., k]
         q = self._vec(ctx, P, entry["point"]) if "point" in entry else None
