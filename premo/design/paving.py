@@ -496,6 +496,9 @@ def run_frontier(
     with _Progress(progress) as bar, _sigint_flag() as stop:
         try:
             while True:
+                if stop[0]:
+                    interrupted = True
+                    break
                 if pos >= frontier_lo.shape[0]:
                     if not next_lo:
                         break
@@ -504,9 +507,6 @@ def run_frontier(
                     next_lo, next_hi = [], []
                     pos = 0
                     levels += 1
-                if stop[0]:
-                    interrupted = True
-                    break
                 jobs: list[tuple[Float, Float]] = []
                 start = pos
                 while len(jobs) < group and start < frontier_lo.shape[0]:

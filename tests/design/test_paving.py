@@ -261,6 +261,24 @@ def test_keyboard_interrupt_keeps_a_sound_partial_paving() -> None:
     _check_solutions_covered(p, rng)
 
 
+def test_ctrl_c_signal_stops_between_chunks() -> None:
+    import signal
+
+    calls = [0]
+
+    def f(boxes: Interval) -> Interval:
+        calls[0] += 1
+        if calls[0] == 9:
+            signal.raise_signal(signal.SIGINT)  # what a Ctrl-C delivers
+        return PROBLEM.inclusion(boxes)
+
+    p = pave(f, X0, TARGET, EPS, progress=False)
+    # the chunk being computed was finished and kept, then the run stopped
+    assert p.interrupted and p.levels == 8 and calls[0] == 9
+    _check_solutions_covered(p, np.random.default_rng(9))
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
 def test_progress_bar_runs() -> None:
     p = pave(PROBLEM.inclusion, X0, TARGET, EPS * 8, progress=True)
     assert p.evaluated > 0
