@@ -125,21 +125,47 @@ def monte_carlo(
     configs: npt.ArrayLike | None = None,
     samples: int = 1000,
     rng: np.random.Generator | int | None = 0,
+    parameters: npt.ArrayLike | None = None,
 ) -> MonteCarlo:
-    """Sample reachable poses at each configuration (model units, (N, n_joints))."""
+    """Sample reachable poses at each configuration.
+
+    Parameters
+    ----------
+    chain : Chain
+    configs : array_like, shape (N, n_joints), optional
+        Model units; the model's configurations by default.
+    samples : int
+        Uniform draws from the parameter box (corners are added, see
+        :func:`sample_parameters`).
+    rng : Generator or seed
+    parameters : array_like, shape (S, n_parameters), optional
+        Use these parameter vectors instead of drawing (internal units).
+    """
     Q = chain.configs_internal(configs)
-    P = sample_parameters(chain, samples, rng)
+    P = (
+        sample_parameters(chain, samples, rng)
+        if parameters is None
+        else np.asarray(parameters, dtype=np.float64)
+    )
+    n, s = Q.shape[0], P.shape[0]
     rot, t = chain.pose(fp, P[None, :, :], Q[:, None, :])
-    R = np.stack([np.stack(np.broadcast_arrays(*row), axis=-1) for row in rot], axis=-2)
-    tv = np.stack(np.broadcast_arrays(*t), axis=-1)
-    shape = np.broadcast_shapes(R.shape[:-2], tv.shape[:-1])
-    R = np.broadcast_to(R, (*shape, 3, 3))
-    tv = np.broadcast_to(tv, (*shape, 3))
-    rnom, _ = chain.pose(fp, chain.nominal_parameters, Q)
-    Rn = np.stack([np.stack(np.broadcast_arrays(*row), axis=-1) for row in rnom], axis=-2)
+    # entries that are exact constants (identity rotations of prismatic joints) broadcast
+    R = np.stack(
+        [np.stack([np.broadcast_to(e, (n, s)) for e in row], axis=-1) for row in rot], axis=-2
+    )
+    tv = np.stack([np.broadcast_to(e, (n, s)) for e in t], axis=-1)
+    Rn = _nominal_rotations(chain, Q)
     err = rotation_vectors(R @ np.swapaxes(Rn, -1, -2)[:, None])
-    T = np.zeros((*shape, 4, 4))
+    T = np.zeros((n, s, 4, 4))
     T[..., :3, :3] = R
     T[..., :3, 3] = tv
     T[..., 3, 3] = 1.0
     return MonteCarlo(positions=np.array(tv), orientation_errors=err, transforms=T)
+
+
+def _nominal_rotations(chain: Chain, Q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    rot, _ = chain.pose(fp, chain.nominal_parameters, Q)
+    n = Q.shape[0]
+    return np.stack(
+        [np.stack([np.broadcast_to(e, (n,)) for e in row], axis=-1) for row in rot], axis=-2
+    )

@@ -325,12 +325,16 @@ class Chain:
         return bounds(self, configs, method=method, subdivide=subdivide, budget=budget)
 
     def monte_carlo(
-        self, configs: npt.ArrayLike | None = None, samples: int = 1000, rng: Any = 0
+        self,
+        configs: npt.ArrayLike | None = None,
+        samples: int = 1000,
+        rng: Any = 0,
+        parameters: npt.ArrayLike | None = None,
     ) -> Any:
         """Sampled poses: see :func:`premo.analysis.montecarlo.monte_carlo`."""
         from premo.analysis.montecarlo import monte_carlo
 
-        return monte_carlo(self, configs, samples=samples, rng=rng)
+        return monte_carlo(self, configs, samples=samples, rng=rng, parameters=parameters)
 
 
 def homogeneous(ctx: Any, rot: Mat, t: Vec) -> Any:
