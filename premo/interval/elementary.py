@@ -12,6 +12,8 @@ nothing measurable). Trigonometric arguments beyond
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -64,11 +66,34 @@ def _contains_grid_point(a: Float, b: Float, period: float, offset: float) -> Bo
 
 def _trig(x: IntervalLike, f: np.ufunc, max_offset: float, min_offset: float) -> Interval:
     a = as_interval(x)
+    if a.ndim == 0:
+        return Interval(*_trig_scalar(float(a.lo), float(a.hi), f, max_offset, min_offset))
     with np.errstate(invalid="ignore", over="ignore", under="ignore"):
         lo, hi = r.blockwise(
             lambda lo_x, hi_x: _trig_kernel(lo_x, hi_x, f, max_offset, min_offset), a.lo, a.hi
         )
     return Interval(lo, hi)
+
+
+def _trig_scalar(
+    lo_x: float, hi_x: float, f: np.ufunc, max_offset: float, min_offset: float
+) -> tuple[float, float]:
+    """:func:`_trig_kernel` on one interval in Python floats: the same operations in the
+    same order (so the same bits), an order of magnitude less overhead."""
+    if lo_x != lo_x:
+        return math.nan, math.nan
+    if abs(lo_x) > r.TRIG_MAX_ARG or abs(hi_x) > r.TRIG_MAX_ARG or hi_x - lo_x >= _TWO_PI:
+        return -1.0, 1.0
+    ya_lo, ya_hi = r.libm_bounds_scalar(float(f(lo_x)))
+    yb_lo, yb_hi = r.libm_bounds_scalar(float(f(hi_x)))
+    u, v = lo_x / _TWO_PI, hi_x / _TWO_PI
+    mu, mv = (abs(u) + 1.0) * _MARGIN, (abs(v) + 1.0) * _MARGIN
+    s_max, s_min = max_offset / _TWO_PI, min_offset / _TWO_PI
+    has_max = math.floor(v - s_max + mv) >= math.ceil(u - s_max - mu)
+    has_min = math.floor(v - s_min + mv) >= math.ceil(u - s_min - mu)
+    hi = 1.0 if has_max else min(max(ya_hi, yb_hi), 1.0)
+    lo = -1.0 if has_min else max(min(ya_lo, yb_lo), -1.0)
+    return lo, hi
 
 
 def _trig_kernel(

@@ -16,9 +16,16 @@ one. Two modes are offered (:func:`set_rounding`, :func:`rounding_mode`):
     Step one ulp outward unconditionally, using the predecessor/successor formula of Rump,
     Zimmermann, Boldo and Melquiond (2009), ``succ(c) ~ c + (phi*|c| + eta)`` with
     ``phi = 2**-53 * (1 + 2**-52)`` and ``eta = 2**-1074``, which returns the successor (or,
-    near a power of two, the float after it) and costs four flops; ``np.nextafter`` gives
-    the same bound about five times slower (see ``benchmarks/interval_ops.py``). Endpoints
-    are at most two ulps wider than the tightest enclosure.
+    near a power of two, the float after it) in four flops (:func:`step_down`,
+    :func:`step_up`); ``np.nextafter`` gives the same bound two to three times slower on
+    large arrays (``benchmarks/interval_ops.py`` measures both). For quantities known to be
+    >= 0 (squares) :func:`step_down_nonneg` / :func:`step_up_nonneg` use the cheaper
+    ``c (1 -+ 2**-52) -+ eta``. Because rounding to nearest is monotone, the hull of
+    several nearest results is the nearest of the exact hull, so :func:`premo.interval.mul`
+    and ``div`` round only the minimum and maximum of their four endpoint products (entries
+    with a 0 or NaN bound are redone product by product, so ``0 * inf`` and underflow keep
+    their exact treatment). Endpoints are at most two ulps wider than the tightest
+    enclosure. Large arrays are processed in cache-sized blocks (:func:`blockwise`).
 ``"tight"``
     Use error-free transformations to decide whether the nearest result was exact and on
     which side the exact result lies: TwoSum (Knuth) for ``+ -``, the Dekker/Veltkamp
@@ -432,6 +439,12 @@ def libm_bounds(y: Float) -> tuple[Float, Float]:
     if not any_true(np.isinf(w)):
         return lo, hi
     return np.where(y == INF, MAX, lo), np.where(y == -INF, -MAX, hi)
+
+
+def libm_bounds_scalar(y: float) -> tuple[float, float]:
+    """:func:`libm_bounds` of one finite Python float, bit for bit, without numpy overhead."""
+    w = abs(y) * _LIBM_REL + LIBM_ABS
+    return y - w, y + w
 
 
 # constants enclosed by two floats
