@@ -581,9 +581,10 @@ def largest_box_in_union(boxes: Interval, seeds: int = 16, max_cells: int = 20_0
 
     Method: the cut points of all boxes split space into a grid of cells, each either
     covered by some box or not (every box is a union of cells). Starting from each of the
-    ``seeds`` largest boxes, the candidate is grown one grid line at a time, always by the
-    covered slab that adds the most volume (slab coverage is read in O(2^n) from a
-    summed-area table), until no face can move outward; the largest result is returned.
+    ``seeds`` largest boxes, the candidate is grown one grid line at a time by a fully
+    covered slab (coverage is read in O(2^n) from a summed-area table) until no face can
+    move outward, once choosing the slab that adds the most volume and once the slab that
+    grows its side the least relatively; the largest result is returned.
 
     Guarantee: the result lies in the union (only fully covered cells are added). It is
     locally maximal (no face can be pushed out), not necessarily the global maximum. When
@@ -662,34 +663,45 @@ def _grow_on_grid(
             total += sign * int(sat[tuple(idx)])
         return total
 
-    a = [int(np.searchsorted(cuts[d], slo[d])) for d in range(n)]
-    b = [int(np.searchsorted(cuts[d], shi[d])) for d in range(n)]
+    a0 = [int(np.searchsorted(cuts[d], slo[d])) for d in range(n)]
+    b0 = [int(np.searchsorted(cuts[d], shi[d])) for d in range(n)]
     widths = [np.diff(c) for c in cuts]
-    while True:
-        best_gain, best_move = 0.0, None
-        side = [float(np.sum(widths[d][a[d] : b[d]])) for d in range(n)]
-        for d in range(n):
-            cross = float(np.prod([side[j] for j in range(n) if j != d]))
-            ncross = int(np.prod([b[j] - a[j] for j in range(n) if j != d]))
-            for step in (-1, 1):
-                if (step < 0 and a[d] == 0) or (step > 0 and b[d] == shape[d]):
-                    continue
-                sa, sb = list(a), list(b)
-                if step < 0:
-                    sa[d], sb[d] = a[d] - 1, a[d]
-                    w = widths[d][a[d] - 1]
-                else:
-                    sa[d], sb[d] = b[d], b[d] + 1
-                    w = widths[d][b[d]]
-                if count(sa, sb) == ncross and w * cross > best_gain:
-                    best_gain, best_move = float(w * cross), (d, step)
-        if best_move is None:
-            break
-        d, step = best_move
-        if step < 0:
-            a[d] -= 1
-        else:
-            b[d] += 1
+    best: tuple[float, list[int], list[int]] = (-1.0, a0, b0)
+    # two growth rules from the same seed: the slab adding the most volume, and the slab
+    # growing its side the least relatively (which keeps the box from running off along
+    # one long arm of the union); the larger result wins
+    for rule in ("gain", "thin"):
+        a, b = list(a0), list(b0)
+        while True:
+            best_key, best_move = -np.inf, None
+            side = [float(np.sum(widths[d][a[d] : b[d]])) for d in range(n)]
+            for d in range(n):
+                ncross = int(np.prod([b[j] - a[j] for j in range(n) if j != d]))
+                cross = float(np.prod([side[j] for j in range(n) if j != d]))
+                for step in (-1, 1):
+                    if (step < 0 and a[d] == 0) or (step > 0 and b[d] == shape[d]):
+                        continue
+                    sa, sb = list(a), list(b)
+                    if step < 0:
+                        sa[d], sb[d] = a[d] - 1, a[d]
+                        w = float(widths[d][a[d] - 1])
+                    else:
+                        sa[d], sb[d] = b[d], b[d] + 1
+                        w = float(widths[d][b[d]])
+                    key = w * cross if rule == "gain" else -w / max(side[d], 1e-300)
+                    if key > best_key and count(sa, sb) == ncross:
+                        best_key, best_move = key, (d, step)
+            if best_move is None:
+                break
+            d, step = best_move
+            if step < 0:
+                a[d] -= 1
+            else:
+                b[d] += 1
+        vol = float(np.prod([np.sum(widths[d][a[d] : b[d]]) for d in range(n)]))
+        if vol > best[0]:
+            best = (vol, a, b)
+    _, a, b = best
     return (
         np.array([cuts[d][a[d]] for d in range(n)]),
         np.array([cuts[d][b[d]] for d in range(n)]),
