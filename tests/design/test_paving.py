@@ -381,3 +381,28 @@ def test_box_difference_tiles_the_box(seed: int, n: int) -> None:
             if not np.isnan(z.lo[b, 0]):
                 overlap = np.minimum(pieces.hi[b, p], zh[b]) - np.maximum(pieces.lo[b, p], zl[b])
                 assert np.any(overlap <= 0)
+
+
+@pytest.mark.parametrize("mode", ["plain", "centered", "contract"])
+def test_one_dimensional_inverse_of_a_square(mode: str) -> None:
+    # {x in [-3, 3] : x^2 in [1, 4]} = [-2, -1] ∪ [1, 2], known exactly
+    (x,) = variables(1)
+    prob = InverseProblem(Function([sqr(x)], 1), 1)
+    p = pave(
+        prob.inclusion,
+        Interval(np.array([-3.0]), np.array([3.0])),
+        Interval(np.array([1.0]), np.array([4.0])),
+        1e-3,
+        mode=mode,  # type: ignore[arg-type]
+        contractor=prob.separate,
+        centered=prob.centered,
+        progress=False,
+    )
+    assert p.inner_volume <= 2.0 + 1e-12
+    assert p.inner_volume + p.boundary_volume >= 2.0
+    assert p.inner_volume > 2.0 - (0.01 if mode != "contract" else 1e-9)
+    pts = np.linspace(-3, 3, 60001)[:, None]
+    inner, covered = p.contains_points(pts)
+    v = pts[:, 0] ** 2
+    assert np.all((v[inner] >= 1) & (v[inner] <= 4))
+    assert covered[(v >= 1) & (v <= 4)].all()
