@@ -110,14 +110,35 @@ def _natural(
     return [_as_iv(o, shape) for o in _outputs(chain, iv, P, Q, rnom, method)]
 
 
-def _mean_value(
+def _natural_and_centre(
     chain: Chain, P: Interval, Q: Any, rnom: Any, shape: tuple[int, ...]
+) -> tuple[list[Interval], list[Interval]]:
+    """The natural extension on boxes P (K, n) and on their centres, in one batched call
+    (half the per-operation overhead of two calls on small batches)."""
+    c = sets.mid(P)
+    both = Interval(np.concatenate([P.lo, c], axis=-2), np.concatenate([P.hi, c], axis=-2))
+    k = P.shape[-2]
+    outs = _natural(chain, both, Q, rnom, (*shape[:-1], 2 * k))
+    return [o[..., :k] for o in outs], [o[..., k:] for o in outs]
+
+
+def _mean_value(
+    chain: Chain,
+    P: Interval,
+    Q: Any,
+    rnom: Any,
+    shape: tuple[int, ...],
+    fc: list[Interval] | None = None,
 ) -> tuple[list[Interval], list[Interval | None]]:
-    """Mean-value form of every output; also the Jacobian enclosures (m, ...) per output."""
+    """Mean-value form of every output; also the Jacobian enclosures (m, ...) per output.
+
+    ``fc``: the natural extension at the box centres, if already computed.
+    """
     free = [i for i in range(chain.n_parameters) if np.any(P.hi[..., i] > P.lo[..., i])]
     c = sets.mid(P)
     centre = Interval(c, c.copy())
-    fc = [_as_iv(o, shape) for o in _outputs(chain, iv, centre, Q, rnom)]
+    if fc is None:
+        fc = [_as_iv(o, shape) for o in _outputs(chain, iv, centre, Q, rnom)]
     if not free:
         return fc, [None] * len(fc)
     # the gradient axis leads, so every dual must carry the full batch shape for numpy's
@@ -245,8 +266,8 @@ def evaluate(
     if method == "expm":
         return _natural(chain, boxes, Qb, rnom, shape, method="expm")
     if method == "mean-value":
-        nat = _natural(chain, boxes, Qb, rnom, shape)
-        mv, _ = _mean_value(chain, boxes, Qb, rnom, shape)
+        nat, fc = _natural_and_centre(chain, boxes, Qb, rnom, shape)
+        mv, _ = _mean_value(chain, boxes, Qb, rnom, shape, fc)
         return _intersect(nat, mv)
     raise PremoError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
 
@@ -285,8 +306,8 @@ def adaptive(
     ref: npt.NDArray[np.float64] | None = None
     while True:
         shape = (Q.shape[0], boxes.shape[0])
-        nat = _natural(chain, boxes, Qb, rnom, shape)
-        mv, jac = _mean_value(chain, boxes, Qb, rnom, shape)
+        nat, fc = _natural_and_centre(chain, boxes, Qb, rnom, shape)
+        mv, jac = _mean_value(chain, boxes, Qb, rnom, shape, fc)
         outs = _hull_axis(_intersect(nat, mv), axis=1)
         outs = outs if best is None else _intersect(outs, best)
         w = _widths(outs)
