@@ -161,24 +161,22 @@ def all_true(m: NDArray[np.bool_] | np.bool_) -> bool:
 def step_down(c: Float) -> Float:
     """A float <= the predecessor of ``c``, for lower bounds: Rump's ``c - (phi |c| + eta)``.
 
-    ``-inf`` stays; ``+inf`` (an overflowed lower bound) becomes a float just below MAX;
-    NaN stays. Floating-point warnings are the caller's to silence (this is the inner
-    loop of every operation: it avoids ``np.errstate`` and ``np.where``).
+    ``-inf`` stays; ``+inf`` (an overflowed lower bound) becomes MAX; NaN stays.
+    Floating-point warnings are the caller's to silence (this is the inner loop of every
+    operation: it avoids ``np.errstate`` and ``np.where``).
     """
-    c = np.minimum(c, MAX)
-    t = np.abs(c)
+    t = np.minimum(np.abs(c), MAX)  # keeps inf - inf out of c - t
     t *= _PHI
     t += ETA
-    return c - t
+    return np.minimum(c - t, MAX)
 
 
 def step_up(c: Float) -> Float:
     """A float >= the successor of ``c``, for upper bounds (mirror of :func:`step_down`)."""
-    c = np.maximum(c, -MAX)
-    t = np.abs(c)
+    t = np.minimum(np.abs(c), MAX)
     t *= _PHI
     t += ETA
-    return c + t
+    return np.maximum(c + t, -MAX)
 
 
 _ONE_DOWN = 1.0 - 2.0**-52
