@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from premo.interval import rounding as r
-from premo.interval.arithmetic import add, div, mul, sqrt, sub
+from premo.interval.arithmetic import add, div, sqrt, sub
 from premo.interval.array import Interval, IntervalLike, as_interval, broadcast_arrays
 from premo.interval.elementary import acos, asin
 from premo.interval.sets import convex_hull, intersection
@@ -117,7 +117,6 @@ def _periodic_rev(
     bad = fallback | np.isnan(lo_x)
     a = np.where(bad, 0.0, a)
     b = np.where(bad, 0.0, b)
-    dom = Interval(a, b)
     period = 2.0 * np.pi
     k_lo = np.floor((a - window_lo) / period)
     k_hi = np.floor((b - window_lo) / period)
@@ -125,11 +124,18 @@ def _periodic_rev(
     hi = np.full(xi.shape, -np.inf)
     # x's ends may be misplaced by one period by the rounding of k: look one period wider
     for j in (-1.0, 0.0, 1.0, 2.0):
-        shift_lo = mul(k_lo + j, _TWO_PI)
-        shift_hi = mul(k_hi - j, _TWO_PI)
-        for p in pieces:
-            lo = np.fmin(lo, intersection(add(p, shift_lo), dom).lo)
-            hi = np.fmax(hi, intersection(add(p, shift_hi), dom).hi)
+        for k, toward_lo in ((k_lo + j, True), (k_hi - j, False)):
+            # k * 2 pi enclosed (k is an integer-valued float)
+            s_lo = r.mul_down(k, np.where(k >= 0, _TWO_PI.lo, _TWO_PI.hi))
+            s_hi = r.mul_up(k, np.where(k >= 0, _TWO_PI.hi, _TWO_PI.lo))
+            for p in pieces:
+                p_lo = r.add_down(p.lo, s_lo)
+                p_hi = r.add_up(p.hi, s_hi)
+                meets = (p_hi >= a) & (p_lo <= b)  # False for empty pieces (NaN)
+                if toward_lo:
+                    lo = np.minimum(lo, np.where(meets, np.maximum(p_lo, a), np.inf))
+                else:
+                    hi = np.maximum(hi, np.where(meets, np.minimum(p_hi, b), -np.inf))
     found = lo <= hi
     lo = np.where(inf_lo | fallback, lo_x, lo)
     hi = np.where(inf_hi | fallback, hi_x, hi)
