@@ -184,7 +184,12 @@ def check_box(box: Interval | ArrayLike, name: str) -> Interval:
 
 def check_eps(eps: float | ArrayLike, n: int) -> Float:
     """``eps`` as positive finite widths of shape (n,), or a PremoError."""
-    e = np.broadcast_to(np.asarray(eps, dtype=np.float64), (n,)).copy()
+    a = np.asarray(eps, dtype=np.float64)
+    if a.ndim > 1 or a.size not in (1, n):
+        raise PremoError(
+            f"eps must be one width or {n} widths (one per unknown), got shape {a.shape}"
+        )
+    e = np.broadcast_to(a.reshape(-1)[0] if a.size == 1 else a, (n,)).copy()
     if not (np.isfinite(e).all() and (e > 0).all()):
         raise PremoError(f"eps must be positive and finite for each of the {n} unknowns, got {e}")
     return e
@@ -438,6 +443,12 @@ class ChunkClassifier:
             pieces, valid = box_difference(out_c[live], rem[live])
             return pieces[valid], rem[~rem_empty], int(out_empty.sum())
         ys = self.f(boxes)
+        if ys.shape != (boxes.shape[0], y.shape[0]):
+            raise PremoError(
+                f"the inclusion function returned shape {ys.shape} for {boxes.shape[0]} boxes; "
+                f"expected ({boxes.shape[0]}, {y.shape[0]}) to match the target's {y.shape[0]} "
+                f"outputs"
+            )
         if self.mode == "centered":
             assert self.centered is not None
             ys = iv.intersection(ys, self.centered(boxes))

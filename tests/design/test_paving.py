@@ -291,6 +291,8 @@ def test_progress_bar_runs() -> None:
         ({"mode": "contract"}, "needs a contractor"),
         ({"mode": "centered"}, "needs a centered inclusion"),
         ({"eps": 0.0}, "eps must be positive"),
+        ({"eps": [0.1, 0.1, 0.1]}, r"eps must be one width or 2 widths .* got shape \(3,\)"),
+        ({"target": Interval(np.zeros(3), np.ones(3))}, r"expected \(1, 3\) to match the target"),
         ({"max_boxes": 0}, "max_boxes must be a positive"),
         ({"search_box": Interval(np.array([0.0, 1.0]), np.array([np.inf, 2.0]))}, "bounded"),
     ],
