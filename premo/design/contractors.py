@@ -95,10 +95,14 @@ class Expr:
         return f"{self.op}({', '.join(map(repr, self.args))})"
 
 
-def _wrap(x: Expr | float | Interval) -> Expr:
+def as_expr(x: Expr | float | Interval) -> Expr:
+    """``x`` as a graph node: nodes pass through, numbers and intervals become constants."""
     if isinstance(x, Expr):
         return x
     return constant(x)
+
+
+_wrap = as_expr  # the name the operators use (and premo.design.inverse)
 
 
 def constant(c: float | Interval) -> Expr:
