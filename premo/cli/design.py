@@ -53,6 +53,7 @@ def register(subparsers: Any) -> None:
     )
     res.add_argument("--joints", metavar="a,b,c", help="joints to synthesize (default: all)")
     res.add_argument("--weights", metavar="a=1,b=2", help="relative tolerances per joint")
+    _cluster_options(res)
     res.add_argument("--json", action="store_true", help="print a JSON object")
     res.add_argument("--plot", metavar="FILE", help="bar chart of the tolerances (PNG, PDF...)")
     res.set_defaults(func=run_resolution)
@@ -128,6 +129,7 @@ def register(subparsers: Any) -> None:
         metavar="V1,V2,...",
         help="values of the joints that are not unknowns (model units)",
     )
+    _cluster_options(inv)
     inv.add_argument("--json", action="store_true", help="print a JSON object")
     inv.add_argument(
         "--plot",
@@ -135,6 +137,16 @@ def register(subparsers: Any) -> None:
         help="2-D paving of the first two unknowns with Monte Carlo solutions",
     )
     inv.set_defaults(func=run_inverse)
+
+
+def _cluster_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument(
+        "--workers", type=int, metavar="N", help="run on a local Dask cluster of N worker processes"
+    )
+    group.add_argument(
+        "--scheduler", metavar="ADDRESS", help="run on an existing Dask cluster (tcp://host:8786)"
+    )
 
 
 def _floats(text: str, what: str) -> list[float]:
@@ -197,7 +209,17 @@ def run_resolution(args: argparse.Namespace) -> int:
     weights = None
     if args.weights:
         weights = {k: _float(v, "--weights") for k, v in _pairs(args.weights, "--weights").items()}
-    result = synthesize_resolution(chain, accuracy, configs, joints, weights)
+    if args.workers is not None and args.workers < 1:
+        raise PremoError(f"--workers: expected a positive number, got {args.workers}")
+    result = synthesize_resolution(
+        chain,
+        accuracy,
+        configs,
+        joints,
+        weights,
+        workers=args.workers,
+        scheduler=args.scheduler,
+    )
     return _print_resolution(args, model, accuracy, result)
 
 
@@ -414,6 +436,8 @@ def run_inverse(args: argparse.Namespace) -> int:
         raise PremoError(
             f"--config: expected {model.n_joints} values ({', '.join(model.joint_names)})"
         )
+    if args.workers is not None and args.workers < 1:
+        raise PremoError(f"--workers: expected a positive number, got {args.workers}")
     paving = solve_inverse(
         chain,
         unknowns,
@@ -423,6 +447,8 @@ def run_inverse(args: argparse.Namespace) -> int:
         max_boxes=args.max_boxes,
         config=config,
         progress=not args.json,
+        workers=args.workers,
+        scheduler=args.scheduler,
     )
     if args.plot:
         from premo.design.inverse import setup_inverse

@@ -130,3 +130,28 @@ def pave_distributed(
 
 def _run(step: ChunkClassifier, lo: Float, hi: Float) -> ChunkResult:
     return step(lo, hi)
+
+
+def map_distributed(
+    func: Any,
+    items: list[Any],
+    *,
+    client: Any = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+) -> list[Any]:
+    """``[func(item) for item in items]`` on Dask workers, in order (a configuration
+    sweep spread over a cluster). ``func`` and the items must be picklable."""
+    owned: list[Any] = []
+    if client is None:
+        client, owned = _client(scheduler, workers)
+    try:
+        futures = client.map(func, items, pure=False)
+        try:
+            return list(client.gather(futures))
+        except KeyboardInterrupt:
+            client.cancel(futures)
+            raise
+    finally:
+        for obj in owned:
+            obj.close()

@@ -176,84 +176,117 @@ def setup_inverse(
         if kind == "joint":
             k = [f"{n}.value" for n in chain.model.joint_names].index(chain.names[col])
             Q0[k] = 0.0
-    base = chain.parameter_box()
-
-    def full_box(boxes: Interval) -> Interval:
-        b = boxes.shape[0]
-        P = base.broadcast_to((b, chain.n_parameters))
-        plo, phi = P.lo.copy(), P.hi.copy()
-        for u, (kind, col, scale, _) in enumerate(cols):
-            if kind == "joint":
-                plo[:, col] = plo[:, col] + boxes.lo[:, u] * scale
-                phi[:, col] = phi[:, col] + boxes.hi[:, u] * scale
-            else:
-                plo[:, col] = boxes.lo[:, u]
-                phi[:, col] = boxes.hi[:, u]
-        # scaling and adding are rounded: widen by the rounding kernels' one-ulp step
-        from premo.interval import rounding
-
-        return Interval(rounding.next_down(plo), rounding.next_up(phi))
-
-    def inclusion(boxes: Interval) -> Interval:
-        from premo.interval.ctx import iv
-
-        p = chain.position(iv, full_box(boxes), Q0)
-        return iv.stack([p[a] for a in axes], axis=-1)
-
-    def centered(boxes: Interval) -> Interval:
-        from premo.analysis.dual import dual_ctx, seed
-        from premo.interval import arithmetic as ar
-        from premo.interval import sets
-        from premo.interval.ctx import iv
-
-        P = full_box(boxes)
-        free = [i for i in range(chain.n_parameters) if np.any(P.hi[:, i] > P.lo[:, i])]
-        c = sets.mid(P)
-        fc = chain.position(iv, Interval(c, c.copy()), Q0)
-        d = chain.position(dual_ctx, seed(P, free), Q0)
-        delta = ar.sub(P[:, free], Interval(c[:, free], c[:, free].copy())).T
-        outs = []
-        for a in axes:
-            dx = getattr(d[a], "dx", None)
-            f0 = fc[a] if isinstance(fc[a], Interval) else Interval(fc[a], fc[a])
-            if dx is None:
-                outs.append(f0)
-                continue
-            mv = ar.add(
-                f0, ar.sum(ar.mul(dx.broadcast_to((len(free), boxes.shape[0])), delta), axis=0)
-            )
-            outs.append(mv)
-        return sets.intersection(iv.stack(outs, axis=-1), inclusion(boxes))
-
+    fns = ChainInverse(chain, tuple(cols), axes, Q0, lo, hi, t_lo, t_hi)
     separate = _traced_separator(chain, cols, axes, Q0)
     units = tuple(c[3] for c in cols)
-
-    def sample(n: int, rng: np.random.Generator) -> npt.NDArray[np.float64]:
-        """Unknown points (model units) that reach the target for a sampled nuisance."""
-        from premo.interval.ctx import fp
-
-        u = lo + (hi - lo) * rng.random((n, len(names)))
-        P = chain.lo + (chain.hi - chain.lo) * rng.random((n, chain.n_parameters))
-        for k, (kind, col, scale, _) in enumerate(cols):
-            P[:, col] = P[:, col] + u[:, k] * scale if kind == "joint" else u[:, k]
-        p = chain.position(fp, P, Q0)
-        ok = np.ones(n, dtype=bool)
-        for a, tl, th in zip(axes, t_lo, t_hi, strict=True):
-            v = np.broadcast_to(p[a], (n,))
-            ok &= (v >= tl) & (v <= th)
-        return u[ok]
-
     return InverseSetup(
         names,
         units,
         Interval(lo, hi),
         Interval(t_lo, t_hi),
         axes,
-        inclusion,
-        centered,
+        fns.inclusion,
+        fns.centered,
         separate,
-        sample,
+        fns.sample,
     )
+
+
+def _scale_interval(scale: float) -> Interval:
+    """An enclosure of the exact unit factor (deg -> rad is pi/180, itself rounded)."""
+    from premo.interval import rounding
+
+    s = np.array(scale)
+    if scale == 1.0:
+        return Interval(s, s.copy())
+    return Interval(
+        rounding.next_down(rounding.next_down(s)), rounding.next_up(rounding.next_up(s))
+    )
+
+
+class ChainInverse:
+    """Inclusion functions of an inverse problem on a chain (picklable, for Dask workers)."""
+
+    def __init__(
+        self,
+        chain: Chain,
+        cols: tuple[tuple[str, int, float, str], ...],
+        axes: tuple[int, ...],
+        Q0: npt.NDArray[np.float64],
+        lo: npt.NDArray[np.float64],
+        hi: npt.NDArray[np.float64],
+        t_lo: npt.NDArray[np.float64],
+        t_hi: npt.NDArray[np.float64],
+    ) -> None:
+        self.chain, self.cols, self.axes, self.Q0 = chain, cols, axes, Q0
+        self.lo, self.hi, self.t_lo, self.t_hi = lo, hi, t_lo, t_hi
+        self.scales = [_scale_interval(c[2]) for c in cols]
+
+    def full_box(self, boxes: Interval) -> Interval:
+        """Parameter boxes (B, n) for unknown boxes (B, k), model units to internal."""
+        from premo.interval import arithmetic as ar
+
+        chain = self.chain
+        b = boxes.shape[0]
+        plo = np.repeat(chain.lo[None, :], b, axis=0)
+        phi = np.repeat(chain.hi[None, :], b, axis=0)
+        for u, ((kind, col, _, _), sc) in enumerate(zip(self.cols, self.scales, strict=True)):
+            if kind == "joint":
+                # encoder tolerance box + unknown value * unit factor, rounded outward
+                v = ar.add(Interval(plo[:, col], phi[:, col]), ar.mul(boxes[:, u], sc))
+                plo[:, col], phi[:, col] = v.lo, v.hi
+            else:
+                plo[:, col] = boxes.lo[:, u]
+                phi[:, col] = boxes.hi[:, u]
+        return Interval(plo, phi)
+
+    def inclusion(self, boxes: Interval) -> Interval:
+        """Natural enclosure of the targeted position coordinates, (B, m)."""
+        from premo.interval.ctx import iv
+
+        p = self.chain.position(iv, self.full_box(boxes), self.Q0)
+        return iv.stack([p[a] for a in self.axes], axis=-1)
+
+    def centered(self, boxes: Interval) -> Interval:
+        """Mean-value enclosure intersected with the natural one, (B, m)."""
+        from premo.analysis.dual import dual_ctx, seed
+        from premo.interval import arithmetic as ar
+        from premo.interval import sets
+        from premo.interval.ctx import iv
+
+        chain = self.chain
+        P = self.full_box(boxes)
+        free = [i for i in range(chain.n_parameters) if np.any(P.hi[:, i] > P.lo[:, i])]
+        c = sets.mid(P)
+        fc = chain.position(iv, Interval(c, c.copy()), self.Q0)
+        d = chain.position(dual_ctx, seed(P, free), self.Q0)
+        delta = ar.sub(P[:, free], Interval(c[:, free], c[:, free].copy())).T
+        outs = []
+        for a in self.axes:
+            dx = getattr(d[a], "dx", None)
+            f0 = fc[a] if isinstance(fc[a], Interval) else Interval(fc[a], fc[a])
+            if dx is None:
+                outs.append(f0)
+                continue
+            term = ar.sum(ar.mul(dx.broadcast_to((len(free), boxes.shape[0])), delta), axis=0)
+            outs.append(ar.add(f0, term))
+        return sets.intersection(iv.stack(outs, axis=-1), self.inclusion(boxes))
+
+    def sample(self, n: int, rng: np.random.Generator) -> npt.NDArray[np.float64]:
+        """Unknown points (model units) that reach the target for a sampled nuisance."""
+        from premo.interval.ctx import fp
+
+        chain = self.chain
+        u = self.lo + (self.hi - self.lo) * rng.random((n, len(self.cols)))
+        P = chain.lo + (chain.hi - chain.lo) * rng.random((n, chain.n_parameters))
+        for k, (kind, col, scale, _) in enumerate(self.cols):
+            P[:, col] = P[:, col] + u[:, k] * scale if kind == "joint" else u[:, k]
+        p = chain.position(fp, P, self.Q0)
+        ok = np.ones(n, dtype=bool)
+        for a, tl, th in zip(self.axes, self.t_lo, self.t_hi, strict=True):
+            v = np.broadcast_to(p[a], (n,))
+            ok &= (v >= tl) & (v <= th)
+        return u[ok]
 
 
 def _traced_separator(
@@ -270,11 +303,8 @@ def _traced_separator(
         lo, hi = chain.lo[i], chain.hi[i]
         items.append(dag.constant(float(lo)) if lo == hi else var[n_u + i])
     for u, (kind, col, scale, _) in enumerate(cols):
-        from premo.interval import rounding
-
         # the unit factor (e.g. pi/180) is enclosed, not rounded
-        factor = Interval(rounding.next_down(np.array(scale)), rounding.next_up(np.array(scale)))
-        unknown = var[u] if scale == 1.0 else dag.constant(factor) * var[u]
+        unknown = var[u] if scale == 1.0 else dag.constant(_scale_interval(scale)) * var[u]
         items[col] = unknown if kind == "parameter" else items[col] + unknown
     try:
         p = chain.position(dag_ctx, _DagVector(items), Q0)
@@ -297,12 +327,17 @@ def solve_inverse(
     max_boxes: int | None = None,
     config: npt.ArrayLike | None = None,
     progress: bool = False,
+    workers: int | None = None,
+    scheduler: str | None = None,
 ) -> Paving:
     """Pave the unknowns' search box for the target (see :func:`setup_inverse`).
 
     ``eps`` is per unknown, model units. ``mode``: ``plain`` (natural interval extension of
     the chain), ``centered`` (mean-value form intersected with it) or ``contract``
     (forward-backward contractor of the traced chain; exact joint axes needed).
+    ``workers`` (a local cluster of that many processes) or ``scheduler`` (the address of a
+    running Dask scheduler) run each level's frontier on Dask
+    (:func:`premo.design.distributed.pave_distributed`); the paving is the same.
     """
     s = setup_inverse(chain, unknowns, target, config)
     if mode == "contract" and s.separate is None:
@@ -310,14 +345,23 @@ def solve_inverse(
             "mode 'contract' needs exact joint axes (the traced graph has no "
             "square root); use --mode plain or centered for this model"
         )
-    return pave(
-        s.inclusion,
-        s.search_box,
-        s.target,
-        eps,
-        mode=mode,  # type: ignore[arg-type]
-        contractor=s.separate,
-        centered=s.centered,
-        max_boxes=max_boxes,
-        progress=progress,
-    )
+    kwargs: dict[str, Any] = {
+        "mode": mode,
+        "contractor": s.separate,
+        "centered": s.centered,
+        "max_boxes": max_boxes,
+        "progress": progress,
+    }
+    if workers is not None or scheduler is not None:
+        from premo.design.distributed import pave_distributed
+
+        return pave_distributed(
+            s.inclusion,
+            s.search_box,
+            s.target,
+            eps,
+            workers=workers,
+            scheduler=scheduler,
+            **kwargs,
+        )
+    return pave(s.inclusion, s.search_box, s.target, eps, **kwargs)

@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -129,17 +130,10 @@ def _violated_by_sampling(
     weights: npt.NDArray[np.float64],
     s: npt.NDArray[np.float64],
     accuracy: float,
-    samples: int,
-    rng: np.random.Generator,
+    unit: npt.NDArray[np.float64],
 ) -> npt.NDArray[np.bool_]:
-    """Whether sampled joint errors (corners and uniform draws, other parameters at their
-    nominal values) break the accuracy at configuration k with tolerance ``weights * s[k]``."""
-    import itertools
-
-    m = len(joints)
-    corners = np.array(list(itertools.product((-1.0, 1.0), repeat=m)))
-    draws = rng.uniform(-1.0, 1.0, (samples, m))
-    unit = np.concatenate([corners, draws])  # (S, m)
+    """Whether the sampled unit joint errors ``unit`` (S, m), scaled to ``weights * s[k]``
+    (other parameters at their nominal values), break the accuracy at configuration k."""
     P = np.repeat(chain.nominal_parameters[None, None, :], len(unit), axis=1)
     P = np.repeat(P, Q.shape[0], axis=0)  # (N, S, n)
     for col, (j, w) in enumerate(zip(joints, weights, strict=True)):
@@ -160,6 +154,8 @@ def synthesize_resolution(
     rel_tol: float = 1e-3,
     samples: int = 256,
     rng: int = 0,
+    workers: int | None = None,
+    scheduler: str | None = None,
 ) -> Resolution:
     """The largest guaranteed joint tolerances for an end-effector accuracy.
 
@@ -177,7 +173,14 @@ def synthesize_resolution(
         units (rad or length).
     rel_tol : float
         Relative precision of the bisection on ``s``.
+    workers, scheduler : optional
+        Spread the configurations over a local Dask cluster of ``workers`` processes or
+        the cluster at ``scheduler`` (the result is the same).
     """
+    if (workers is not None or scheduler is not None) and not isinstance(configs, Interval):
+        return _distributed(
+            chain, accuracy, configs, joints, weights, rel_tol, samples, rng, workers, scheduler
+        )
     if not accuracy > 0:
         raise PremoError(f"accuracy must be positive, got {accuracy}")
     idx = _joint_indices(chain, joints)
@@ -205,31 +208,38 @@ def synthesize_resolution(
         Qmid = Qf
         cfg_out = chain.model.config_from_internal(Qf)
     n = Q.shape[0]
+    # one fixed set of unit joint errors (box corners and uniform draws) for every test,
+    # and per-configuration iterations only, so that a configuration's answer does not
+    # depend on the others (a chunked or distributed run gives the same numbers)
+    import itertools
+
     gen = np.random.default_rng(rng)
+    corners = np.array(list(itertools.product((-1.0, 1.0), repeat=len(idx))))
+    unit_err = np.concatenate([corners, gen.uniform(-1.0, 1.0, (samples, len(idx)))])
     # bracket the sampled violation: grow s until sampling breaks the accuracy
-    s_hi = np.full(n, accuracy / max(1.0, float(np.max(np.abs(Qmid)) + 1.0)) * 1e-3)
+    s_hi = accuracy * 1e-3 / (1.0 + np.max(np.abs(Qmid), axis=1))
     found = np.zeros(n, dtype=bool)
     for _ in range(80):
-        bad = _violated_by_sampling(chain, Qmid, idx, w, s_hi, accuracy, samples, gen)
+        bad = _violated_by_sampling(chain, Qmid, idx, w, s_hi, accuracy, unit_err)
         found |= bad
         if found.all():
             break
         s_hi = np.where(found, s_hi, s_hi * 2.0)
+    n_iter = math.ceil(math.log2(1 / rel_tol)) + 1
     # sampled upper bound: bisect between the last clean and the first violating s
     up_lo, up_hi = np.where(found, s_hi / 2, s_hi), s_hi.copy()
-    for _ in range(math.ceil(math.log2(1 / rel_tol)) + 1):
+    for _ in range(n_iter):
         mid = 0.5 * (up_lo + up_hi)
-        bad = _violated_by_sampling(chain, Qmid, idx, w, mid, accuracy, samples, gen)
+        bad = _violated_by_sampling(chain, Qmid, idx, w, mid, accuracy, unit_err)
         up_hi = np.where(found & bad, mid, up_hi)
         up_lo = np.where(found & ~bad, mid, up_lo)
     sampled = np.where(found, up_hi, np.inf)
-    # guaranteed s: bisection below the sampled bound
-    g_lo = np.zeros(n)
+    # guaranteed s: bisection below the sampled bound, to rel_tol of it
     g_hi = np.where(found, up_hi, s_hi)
     ok0 = verify(chain, Q, idx, w, g_hi, accuracy)
-    g_lo = np.where(ok0, g_hi, g_lo)
-    for _ in range(60):
-        if np.all((g_hi - g_lo) <= rel_tol * g_hi) or np.all(ok0):
+    g_lo = np.where(ok0, g_hi, 0.0)
+    for _ in range(n_iter):
+        if np.all(ok0):
             break
         mid = np.where(ok0, g_hi, 0.5 * (g_lo + g_hi))
         ok = verify(chain, Q, idx, w, mid, accuracy)
@@ -242,3 +252,46 @@ def synthesize_resolution(
     )
     to_model = np.array([1 / scale if a else 1.0 for a in angular])
     return Resolution(names, w, g_lo, sampled, cfg_out, accuracy, unit, to_model, angular)
+
+
+def _one_chunk(args: tuple[Any, ...]) -> Resolution:
+    chain, accuracy, configs, joints, weights, rel_tol, samples, rng = args
+    return synthesize_resolution(chain, accuracy, configs, joints, weights, rel_tol, samples, rng)
+
+
+def _distributed(
+    chain: Chain,
+    accuracy: float,
+    configs: Any,
+    joints: Sequence[str] | None,
+    weights: Mapping[str, float] | None,
+    rel_tol: float,
+    samples: int,
+    rng: int,
+    workers: int | None,
+    scheduler: str | None,
+) -> Resolution:
+    """The configurations in chunks on Dask workers, the results joined in order."""
+    from premo.design.distributed import map_distributed
+
+    cfg = chain.model.config_from_internal(chain.configs_internal(configs))
+    n_chunks = max(1, min(len(cfg), 4 * (workers or 2)))
+    chunks = [c for c in np.array_split(cfg, n_chunks) if len(c)]
+    parts = map_distributed(
+        _one_chunk,
+        [(chain, accuracy, c, joints, weights, rel_tol, samples, rng) for c in chunks],
+        workers=workers,
+        scheduler=scheduler,
+    )
+    first = parts[0]
+    return Resolution(
+        first.joints,
+        first.weights,
+        np.concatenate([p.scale for p in parts]),
+        np.concatenate([p.sampled_upper for p in parts]),
+        cfg,
+        first.accuracy,
+        first.unit,
+        first.scales_to_model,
+        first.angular,
+    )
