@@ -20,6 +20,7 @@ import json
 import subprocess
 import sys
 import time
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -169,6 +170,53 @@ def table(rows: list[dict[str, Any]], codac: dict[str, Any], note: str) -> str:
     return head + "\n".join(lines) + f"\n\n{note}.\n"
 
 
+def run_model_problems() -> str:
+    """The design problems on model files: the Puma 560 resolution synthesis over its 27
+    configurations (thesis table 6.3), the PPR tolerance allocation (6.3.2), and the
+    two-link paving traced from its model file, each timed in this process."""
+    import premo
+    from premo.design.inverse import solve_inverse
+    from premo.design.resolution import synthesize_resolution
+    from premo.design.tolerances import allocate_tolerances
+
+    examples = Path(__file__).resolve().parents[1] / "examples"
+    rows = []
+    puma = premo.load_model(examples / "puma560.yaml")
+    t0 = time.perf_counter()
+    res = synthesize_resolution(puma, 0.1, joints=["theta1", "theta2", "theta3"])
+    dt = time.perf_counter() - t0
+    ratio = float(np.max(res.scale / res.sampled_upper))
+    worst = float(np.min(res.scale / res.sampled_upper))
+    rows.append(
+        f"| Puma 560 resolution, 27 configurations, 100 um | {dt:.2f} | "
+        f"guaranteed / sampled bound {worst:.4f} to {ratio:.4f} |"
+    )
+    ppr = premo.load_model(examples / "ppr_stage.yaml")
+    t0 = time.perf_counter()
+    alloc = allocate_tolerances(ppr, 0.030, ["dvx", "dvy", "dq"])
+    dt = time.perf_counter() - t0
+    rows.append(
+        f"| PPR tolerance allocation, 30 um | {dt:.2f} | sampling breaks the target "
+        f"at {alloc.sampled_violation_scale:.4f} x the box |"
+    )
+    arm = premo.load_model(examples / "two_link_sivia.yaml")
+    for mode in ("plain", "centered", "contract"):
+        t0 = time.perf_counter()
+        pv = solve_inverse(
+            arm,
+            {"theta1": (0.0, np.pi / 2), "theta2": (-np.pi / 2, np.pi / 2)},
+            {"x": (1.39, 1.41), "y": (1.19, 1.21)},
+            np.pi / 1800,
+            mode=mode,
+        )
+        dt = time.perf_counter() - t0
+        rows.append(
+            f"| two-link paving from its model file (traced chain), {mode}, pi/1800 "
+            f"| {dt:.2f} | {pv.evaluated:,} boxes, inner area {pv.inner_volume:.4e} |"
+        )
+    return "| model problem | seconds | result |\n|---|---:|---|\n" + "\n".join(rows) + "\n"
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="skip the contractor modes at pi/36000")
@@ -188,7 +236,7 @@ def main(argv: list[str] | None = None) -> int:
                 file=sys.stderr,
             )
     codac, note = run_codac(list(EPS))
-    text = table(rows, codac, note)
+    text = table(rows, codac, note) + "\n" + run_model_problems()
     if args.json:
         print(json.dumps({"premo": rows, "codac": codac, "codac_note": note}, indent=2))
     else:
