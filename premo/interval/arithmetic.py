@@ -44,9 +44,42 @@ def pos(x: IntervalLike) -> Interval:
     return as_interval(x)
 
 
+def _one(a: Interval, b: Interval) -> tuple[float, float, float, float, tuple[int, ...]] | None:
+    """The four endpoints as Python floats and the result shape, if both hold one interval
+    and the mode is ``"fast"`` (the scalar paths repeat the array kernels bit for bit)."""
+    if a.lo.size != 1 or b.lo.size != 1 or r.get_rounding() != "fast":
+        return None
+    shape = a.shape if a.shape == b.shape else np.broadcast_shapes(a.shape, b.shape)
+    return float(a.lo.flat[0]), float(a.hi.flat[0]), float(b.lo.flat[0]), float(b.hi.flat[0]), shape
+
+
+def _shaped(lo: float, hi: float, shape: tuple[int, ...]) -> Interval:
+    if shape == ():
+        return Interval(lo, hi)
+    return Interval(np.full(shape, lo), np.full(shape, hi))
+
+
+def _fmin(x: float, y: float) -> float:
+    """``np.fmin`` of two floats (NaN ignored unless both are)."""
+    if x != x:
+        return y
+    return x if (x <= y or y != y) else y
+
+
+def _fmax(x: float, y: float) -> float:
+    """``np.fmax`` of two floats."""
+    if x != x:
+        return y
+    return x if (x >= y or y != y) else y
+
+
 def add(x: IntervalLike, y: IntervalLike) -> Interval:
     """``x + y``: ``[x.lo + y.lo, x.hi + y.hi]`` rounded outward."""
     a, b = as_interval(x), as_interval(y)
+    one = _one(a, b)
+    if one is not None:
+        al, ah, bl, bh, shape = one
+        return _shaped(r.step_down_scalar(al + bl), r.step_up_scalar(ah + bh), shape)
     if r.get_rounding() == "fast":
         with np.errstate(invalid="ignore", over="ignore"):
             return Interval(*r.blockwise(_add_fast, a.lo, b.lo, a.hi, b.hi))
@@ -60,6 +93,10 @@ def _add_fast(al: Float, bl: Float, ah: Float, bh: Float) -> tuple[Float, Float]
 def sub(x: IntervalLike, y: IntervalLike) -> Interval:
     """``x - y``: ``[x.lo - y.hi, x.hi - y.lo]`` rounded outward."""
     a, b = as_interval(x), as_interval(y)
+    one = _one(a, b)
+    if one is not None:
+        al, ah, bl, bh, shape = one
+        return _shaped(r.step_down_scalar(al + -bh), r.step_up_scalar(ah + -bl), shape)
     if r.get_rounding() == "fast":
         with np.errstate(invalid="ignore", over="ignore"):
             return Interval(*r.blockwise(_add_fast, a.lo, -b.hi, a.hi, -b.lo))
@@ -102,6 +139,14 @@ def mul(x: IntervalLike, y: IntervalLike) -> Interval:
     factors) are redone product by product.
     """
     a, b = as_interval(x), as_interval(y)
+    one = _one(a, b)
+    if one is not None:
+        al, ah, bl, bh, shape = one
+        p1, p2, p3, p4 = al * bl, al * bh, ah * bl, ah * bh
+        lo = _fmin(_fmin(p1, p2), _fmin(p3, p4))
+        hi = _fmax(_fmax(p1, p2), _fmax(p3, p4))
+        if builtins.abs(lo * hi) > 0:
+            return _shaped(r.step_down_scalar(lo), r.step_up_scalar(hi), shape)
     if r.get_rounding() != "fast":
         return _mul_each(a, b)
     with np.errstate(invalid="ignore", over="ignore", under="ignore"):
@@ -189,6 +234,14 @@ def recip(x: IntervalLike) -> Interval:
 def sqr(x: IntervalLike) -> Interval:
     """``x**2``, tight: ``sqr([-1, 2]) = [0, 4]`` (not the product ``[-2, 4]``)."""
     a = as_interval(x)
+    if a.lo.size == 1 and r.get_rounding() == "fast":
+        lo, hi = float(a.lo.flat[0]), float(a.hi.flat[0])
+        if lo != lo:
+            return a.copy()
+        lo_m, hi_m = builtins.max(builtins.max(lo, -hi), 0.0), builtins.max(-lo, hi)
+        return _shaped(
+            r.step_down_nonneg_scalar(lo_m * lo_m), r.step_up_nonneg_scalar(hi_m * hi_m), a.shape
+        )
     with np.errstate(over="ignore", under="ignore", invalid="ignore"):
         if r.get_rounding() == "fast":
             return Interval(*r.blockwise(_sqr_fast, a.lo, a.hi))

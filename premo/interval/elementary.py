@@ -66,8 +66,9 @@ def _contains_grid_point(a: Float, b: Float, period: float, offset: float) -> Bo
 
 def _trig(x: IntervalLike, f: np.ufunc, max_offset: float, min_offset: float) -> Interval:
     a = as_interval(x)
-    if a.ndim == 0:
-        return Interval(*_trig_scalar(float(a.lo), float(a.hi), f, max_offset, min_offset))
+    if a.size == 1:
+        lo, hi = _trig_scalar(float(a.lo.flat[0]), float(a.hi.flat[0]), f, max_offset, min_offset)
+        return Interval(np.full(a.shape, lo), np.full(a.shape, hi))
     with np.errstate(invalid="ignore", over="ignore", under="ignore"):
         lo, hi = r.blockwise(
             lambda lo_x, hi_x: _trig_kernel(lo_x, hi_x, f, max_offset, min_offset), a.lo, a.hi

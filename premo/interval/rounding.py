@@ -179,6 +179,28 @@ def step_up(c: Float) -> Float:
     return np.maximum(c + t, -MAX)
 
 
+def step_down_scalar(c: float) -> float:
+    """:func:`step_down` of one Python float, bit for bit, without numpy overhead."""
+    t = min(abs(c), MAX) * _PHI + ETA
+    return min(c - t, MAX)  # NaN stays: min returns its first argument when unordered
+
+
+def step_up_scalar(c: float) -> float:
+    """:func:`step_up` of one Python float, bit for bit."""
+    t = min(abs(c), MAX) * _PHI + ETA
+    return max(c + t, -MAX)
+
+
+def step_down_nonneg_scalar(c: float) -> float:
+    """:func:`step_down_nonneg` of one Python float, bit for bit."""
+    return min(max(c * _ONE_DOWN - ETA, 0.0), MAX)
+
+
+def step_up_nonneg_scalar(c: float) -> float:
+    """:func:`step_up_nonneg` of one Python float, bit for bit."""
+    return c * _ONE_UP + ETA
+
+
 _ONE_DOWN = 1.0 - 2.0**-52
 _ONE_UP = 1.0 + 2.0**-52
 
