@@ -143,10 +143,10 @@ def mul(x: IntervalLike, y: IntervalLike) -> Interval:
     if one is not None:
         al, ah, bl, bh, shape = one
         p1, p2, p3, p4 = al * bl, al * bh, ah * bl, ah * bh
-        lo = _fmin(_fmin(p1, p2), _fmin(p3, p4))
-        hi = _fmax(_fmax(p1, p2), _fmax(p3, p4))
-        if builtins.abs(lo * hi) > 0:
-            return _shaped(r.step_down_scalar(lo), r.step_up_scalar(hi), shape)
+        plo = _fmin(_fmin(p1, p2), _fmin(p3, p4))
+        phi = _fmax(_fmax(p1, p2), _fmax(p3, p4))
+        if builtins.abs(plo * phi) > 0:
+            return _shaped(r.step_down_scalar(plo), r.step_up_scalar(phi), shape)
     if r.get_rounding() != "fast":
         return _mul_each(a, b)
     with np.errstate(invalid="ignore", over="ignore", under="ignore"):
@@ -235,12 +235,12 @@ def sqr(x: IntervalLike) -> Interval:
     """``x**2``, tight: ``sqr([-1, 2]) = [0, 4]`` (not the product ``[-2, 4]``)."""
     a = as_interval(x)
     if a.lo.size == 1 and r.get_rounding() == "fast":
-        lo, hi = float(a.lo.flat[0]), float(a.hi.flat[0])
-        if lo != lo:
+        xlo, xhi = float(a.lo.flat[0]), float(a.hi.flat[0])
+        if xlo != xlo:
             return a.copy()
-        lo_m, hi_m = builtins.max(builtins.max(lo, -hi), 0.0), builtins.max(-lo, hi)
+        m_lo, m_hi = builtins.max(builtins.max(xlo, -xhi), 0.0), builtins.max(-xlo, xhi)
         return _shaped(
-            r.step_down_nonneg_scalar(lo_m * lo_m), r.step_up_nonneg_scalar(hi_m * hi_m), a.shape
+            r.step_down_nonneg_scalar(m_lo * m_lo), r.step_up_nonneg_scalar(m_hi * m_hi), a.shape
         )
     with np.errstate(over="ignore", under="ignore", invalid="ignore"):
         if r.get_rounding() == "fast":
