@@ -60,10 +60,12 @@ def best_time(f: Callable[[], Any], budget: float = 0.25, repeats: int = 5) -> f
 
 
 def make_data(n: int, rng: np.random.Generator) -> dict[str, Any]:
-    lo = rng.uniform(-3, 3, n)
-    hi = lo + rng.uniform(0, 0.5, n)
-    lo2 = rng.uniform(-3, 3, n)
-    hi2 = lo2 + rng.uniform(0, 0.5, n)
+    """Random intervals; ``n = 1`` gives 0-d arrays (a single scalar interval)."""
+    shape = () if n == 1 else (n,)
+    lo = np.asarray(rng.uniform(-3, 3, shape))
+    hi = lo + rng.uniform(0, 0.5, shape)
+    lo2 = np.asarray(rng.uniform(-3, 3, shape))
+    hi2 = lo2 + rng.uniform(0, 0.5, shape)
     return {"x": Interval(lo, hi), "y": Interval(lo2, hi2), "a": lo, "b": lo2}
 
 

@@ -165,18 +165,27 @@ def step_down(c: Float) -> Float:
     Floating-point warnings are the caller's to silence (this is the inner loop of every
     operation: it avoids ``np.errstate`` and ``np.where``).
     """
-    t = np.minimum(np.abs(c), MAX)  # keeps inf - inf out of c - t
+    t = np.abs(c)
     t *= _PHI
     t += ETA
-    return np.minimum(c - t, MAX)
+    res = c - t
+    # c = +inf gave inf - inf = NaN; a byte-wide test is cheaper than clipping c first
+    inf = c == INF
+    if any_true(inf):
+        res = np.where(inf, MAX, res)
+    return res
 
 
 def step_up(c: Float) -> Float:
     """A float >= the successor of ``c``, for upper bounds (mirror of :func:`step_down`)."""
-    t = np.minimum(np.abs(c), MAX)
+    t = np.abs(c)
     t *= _PHI
     t += ETA
-    return np.maximum(c + t, -MAX)
+    res = c + t
+    inf = c == -INF
+    if any_true(inf):
+        res = np.where(inf, -MAX, res)
+    return res
 
 
 def step_down_scalar(c: float) -> float:
