@@ -371,3 +371,49 @@ def test_interval_error_messages() -> None:
         iv.add(Interval(0.0, 1.0), math.nan)
     x = iv.interval([1.0, -INF], [1.0, 3.0])
     assert np.array_equal(x.lo, [1.0, -INF]) and np.array_equal(x.hi, [1.0, 3.0])
+
+
+def _mixed_batch(rng: np.random.Generator, shape: tuple[int, ...]) -> Interval:
+    """Random intervals with special entries: zeros, infinite ends, empties, wide, tiny."""
+    n = int(np.prod(shape))
+    pool = np.array([*SPECIAL, INF, -INF])
+    a = np.where(rng.random(n) < 0.3, rng.choice(pool, n), rng.standard_normal(n) * 10)
+    b = np.where(rng.random(n) < 0.3, rng.choice(pool, n), rng.standard_normal(n) * 10)
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    lo = np.where(lo == INF, MAX, lo)
+    hi = np.where(hi == -INF, -MAX, hi)
+    empty = rng.random(n) < 0.02
+    lo[empty] = hi[empty] = np.nan
+    return Interval(lo.reshape(shape), hi.reshape(shape))
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_blockwise_equals_whole_array(mode: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Large arrays run block by block; the blocks must assemble to the whole-array result."""
+    rng = np.random.default_rng(7)
+    shape = (150, 300)  # 45000 entries: above the blockwise threshold, not a block multiple
+    x, y = _mixed_batch(rng, shape), _mixed_batch(rng, shape)
+    cases: list[tuple[str, Callable[[], Interval]]] = [
+        ("add", lambda: x + y),
+        ("sub", lambda: x - y),
+        ("mul", lambda: x * y),
+        ("div", lambda: x / y),
+        ("sqr", lambda: iv.sqr(x)),
+        ("sin", lambda: iv.sin(x)),
+        ("cos", lambda: iv.cos(x)),
+    ]
+    with iv.rounding_mode(mode):  # type: ignore[arg-type]
+        blocked = {name: f() for name, f in cases}
+        monkeypatch.setattr(rnd, "BLOCK", 10**9)  # everything in one piece
+        for name, f in cases:
+            whole = f()
+            assert blocked[name].shape == shape
+            assert _same(blocked[name], whole), name
+    # and a sample of entries against the 0-d evaluation of the same operation
+    rows, cols = rng.integers(0, 150, 40), rng.integers(0, 300, 40)
+    idx = [(int(i), int(j)) for i, j in zip(rows, cols, strict=True)]
+    with iv.rounding_mode(mode):  # type: ignore[arg-type]
+        for i, j in idx:
+            assert _same(blocked["mul"][i, j], x[i, j] * y[i, j])
+            assert _same(blocked["sin"][i, j], iv.sin(x[i, j]))
+            assert _same(blocked["add"][i, j], x[i, j] + y[i, j])
