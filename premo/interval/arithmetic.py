@@ -119,12 +119,30 @@ def _mul_each(a: Interval, b: Interval) -> Interval:
     return _restore_empty(Interval(lo, hi), _empty_mask(a, b))
 
 
+_NO_UNDERFLOW = 2.0**-511  # products of two such magnitudes are normal numbers
+
+
+def _zero_or_safe(x: Float) -> NDArray[np.bool_]:
+    """Where ``x`` is 0 or finite and large enough that no product with another such
+    number underflows (then a product is 0 exactly when a factor is)."""
+    ax = np.abs(x)
+    return (x == 0) | ((ax >= _NO_UNDERFLOW) & (ax <= r.MAX))
+
+
 def _mul_fast(al: Float, ah: Float, bl: Float, bh: Float) -> tuple[Float, Float, Float]:
     p1, p2, p3, p4 = al * bl, al * bh, ah * bl, ah * bh
     lo = np.fmin(np.fmin(p1, p2), np.fmin(p3, p4))  # fmin: 0 * inf = NaN is ignored
     hi = np.fmax(np.fmax(p1, p2), np.fmax(p3, p4))
     regular = np.abs(lo * hi) > 0  # false where a bound is 0 or NaN (or lo*hi underflows)
-    return r.step_down(lo), r.step_up(hi), regular
+    lo_s, hi_s = r.step_down(lo), r.step_up(hi)
+    if not r.all_true(regular):
+        # a bound of 0 is the exact zero product when nothing can underflow and every
+        # factor is finite: keep it, instead of redoing the entry product by product
+        safe = _zero_or_safe(al) & _zero_or_safe(ah) & _zero_or_safe(bl) & _zero_or_safe(bh)
+        lo_s = np.where(safe & (lo == 0), 0.0, lo_s)
+        hi_s = np.where(safe & (hi == 0), 0.0, hi_s)
+        regular = regular | safe
+    return lo_s, hi_s, regular
 
 
 def mul(x: IntervalLike, y: IntervalLike) -> Interval:
