@@ -283,14 +283,16 @@ def adaptive(
     Q: npt.NDArray[np.float64],
     box: Interval,
     budget: float,
-    max_boxes: int = 256,
+    max_boxes: int = 1024,
     patience: int = 2,
+    fan: int = 3,
 ) -> list[Interval]:
     """Adaptive refinement of the mean-value form for configurations Q (N, nj).
 
-    Every round evaluates all sub-boxes for all configurations in one batch, then bisects
-    every sub-box along the parameter whose Jacobian term ``|J_j| w_j`` contributes most
-    to the position and orientation widths (summed over configurations). It stops when
+    Every round evaluates all sub-boxes for all configurations in one batch, then splits
+    every sub-box into ``fan`` parts along each of the (at most two) parameters whose
+    Jacobian terms ``|J_j| w_j`` contribute most to the position and orientation widths
+    (summed over configurations). It stops when
     ``patience`` rounds in a row each shrink the total width by less than 1 % (one bisection
     often cannot help: a dependency between two parameters needs both split), when
     ``budget`` seconds have passed, or at ``max_boxes`` sub-boxes. Returns the 19 hull
@@ -319,7 +321,7 @@ def adaptive(
         if (
             stalled >= patience
             or time.perf_counter() - t0 > budget
-            or 2 * boxes.shape[0] > max_boxes
+            or fan * fan * boxes.shape[0] > max_boxes
         ):
             return best
         free = [i for i in range(chain.n_parameters) if np.any(boxes.hi[:, i] > boxes.lo[:, i])]
@@ -333,9 +335,22 @@ def adaptive(
                 # dx: (m, N, K) -> contribution per sub-box and parameter, summed over N
                 contrib = np.sum(ar.mag(dx) / scale[None, :, col, None], axis=1)  # (m, K)
                 score += contrib.T * widths
-        pick = np.asarray(free)[np.argmax(score, axis=1)]
-        left, right = sets.bisect(boxes, pick)
-        boxes = concatenate([left, right], axis=0)
+        # split the two top contributors of every sub-box into `parts` pieces each: one
+        # round then does the work of several bisection rounds, for about the cost of one
+        # (small batches are dominated by per-operation overhead, not by their size)
+        order = np.argsort(-score, axis=1)
+        for r in range(min(2, len(free))):
+            pick = np.asarray(free)[order[:, r]]
+            if r == 1:
+                # only where the second parameter still matters
+                keep = score[np.arange(len(score)), order[:, 1]] > 0.05 * score.max(axis=1)
+                if not keep.any():
+                    break
+            k = boxes.shape[0]
+            parts = sets.subdivide(boxes, fan, pick)  # (k, fan, n)
+            boxes = parts.reshape(k * fan, -1)
+            score = np.repeat(score, fan, axis=0)
+            order = np.repeat(order, fan, axis=0)
 
 
 def bounds(
