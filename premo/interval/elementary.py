@@ -87,6 +87,15 @@ def _trig_scalar(
         return -1.0, 1.0
     ya_lo, ya_hi = r.libm_bounds_scalar(float(f(lo_x)))
     yb_lo, yb_hi = r.libm_bounds_scalar(float(f(hi_x)))
+    # sin(0) = 0 and cos(0) = 1 exactly: an exact endpoint 0 needs no libm margin
+    if lo_x == 0:
+        ya_lo = ya_hi = float(f(0.0))
+    if hi_x == 0:
+        yb_lo = yb_hi = float(f(0.0))
+    if f is np.sin:
+        # sin keeps the sign of its argument on (-pi, pi): clamp the libm margin to it
+        ya_lo, ya_hi = _sin_sign_clamp_scalar(lo_x, ya_lo, ya_hi)
+        yb_lo, yb_hi = _sin_sign_clamp_scalar(hi_x, yb_lo, yb_hi)
     u, v = lo_x / _TWO_PI, hi_x / _TWO_PI
     mu, mv = (abs(u) + 1.0) * _MARGIN, (abs(v) + 1.0) * _MARGIN
     s_max, s_min = max_offset / _TWO_PI, min_offset / _TWO_PI
@@ -94,6 +103,20 @@ def _trig_scalar(
     has_min = math.floor(v - s_min + mv) >= math.ceil(u - s_min - mu)
     hi = 1.0 if has_max else min(max(ya_hi, yb_hi), 1.0)
     lo = -1.0 if has_min else max(min(ya_lo, yb_lo), -1.0)
+    return lo, hi
+
+
+def _sin_sign_clamp_scalar(x: float, lo: float, hi: float) -> tuple[float, float]:
+    if 0.0 <= x <= 3.0:
+        lo = max(lo, 0.0)
+    if -3.0 <= x <= 0.0:
+        hi = min(hi, 0.0)
+    return lo, hi
+
+
+def _sin_sign_clamp(x: Float, lo: Float, hi: Float) -> tuple[Float, Float]:
+    lo = np.where((x >= 0.0) & (x <= 3.0), np.maximum(lo, 0.0), lo)
+    hi = np.where((x <= 0.0) & (x >= -3.0), np.minimum(hi, 0.0), hi)
     return lo, hi
 
 
@@ -109,6 +132,18 @@ def _trig_kernel(
         hi_x = np.where(full, 0.0, hi_x)
     ya_lo, ya_hi = r.libm_bounds(f(lo_x))
     yb_lo, yb_hi = r.libm_bounds(f(hi_x))
+    # sin(0) = 0 and cos(0) = 1 exactly: an exact endpoint 0 needs no libm margin (and a
+    # subnormal margin there would make every later product take the slow exact path)
+    za, zb = lo_x == 0, hi_x == 0
+    if r.any_true(za) or r.any_true(zb):
+        f0 = float(f(0.0))
+        ya_lo, ya_hi = np.where(za, f0, ya_lo), np.where(za, f0, ya_hi)
+        yb_lo, yb_hi = np.where(zb, f0, yb_lo), np.where(zb, f0, yb_hi)
+    if f is np.sin:
+        # sin keeps the sign of its argument on (-pi, pi): clamp the libm margin to it, so
+        # that [0, tiny] maps to a subset of what [0, larger] maps to (isotonicity at 0)
+        ya_lo, ya_hi = _sin_sign_clamp(lo_x, ya_lo, ya_hi)
+        yb_lo, yb_hi = _sin_sign_clamp(hi_x, yb_lo, yb_hi)
     coords = _grid_coordinates(lo_x, hi_x, _TWO_PI)
     has_max = _has_grid_point(coords, max_offset / _TWO_PI)
     has_min = _has_grid_point(coords, min_offset / _TWO_PI)
