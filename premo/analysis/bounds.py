@@ -34,7 +34,7 @@ import numpy.typing as npt
 
 from premo.analysis.dual import dual_ctx, seed
 from premo.errors import PremoError
-from premo.interval import Interval, concatenate, sets
+from premo.interval import Interval, sets
 from premo.interval import arithmetic as ar
 from premo.interval import elementary as el
 from premo.interval.ctx import fp, iv
@@ -278,6 +278,31 @@ def _widths(outs: list[Interval]) -> npt.NDArray[np.float64]:
     return np.where(np.isfinite(w), w, 0.0)
 
 
+def _first_order_tight(
+    jac: list[Interval | None], boxes: Interval, w: npt.NDArray[np.float64], tol: float = 0.02
+) -> bool:
+    """Whether the widths ``w`` (N, 6) of an unsplit box are within ``tol`` of the
+    first-order width estimate ``sum_j |mid J_j| wid_j``: refinement cannot gain more than
+    about that (the estimate is the width of the linearised image of the box)."""
+    free = [i for i in range(boxes.shape[-1]) if np.any(boxes.hi[:, i] > boxes.lo[:, i])]
+    if not free:
+        return True
+    widths = sets.wid(boxes[:, free])[0]  # (m,)
+    est = np.zeros_like(w)
+    for col, dx in enumerate(jac[12:18]):
+        if dx is not None:
+            mj = np.abs(sets.mid(dx))[:, :, 0]  # (m, N)
+            est[:, col] = np.sum(mj * widths[:, None], axis=0)
+    # a width the linearisation misses entirely (est = 0, a second-order effect) counts,
+    # unless it is below 0.1 % of the largest width of its group (position, orientation)
+    pos = np.max(w[:, :3], axis=1, keepdims=True)
+    ori = np.max(w[:, 3:], axis=1, keepdims=True)
+    scale = np.concatenate([np.repeat(pos, 3, axis=1), np.repeat(ori, 3, axis=1)], axis=1)
+    relevant = w > 1e-3 * np.maximum(scale, 1e-300)
+    ok = ~relevant | (w <= (1.0 + tol) * est)
+    return bool(np.all(ok))
+
+
 def adaptive(
     chain: Chain,
     Q: npt.NDArray[np.float64],
@@ -318,6 +343,8 @@ def adaptive(
         size = float(np.sum(w / np.where(ref > 0, ref, 1.0)))
         stalled = 0 if size < best_size * 0.99 else stalled + 1
         best, best_size = outs, min(size, best_size)
+        if best_size == size and boxes.shape[0] == 1 and _first_order_tight(jac, boxes, w):
+            return best
         if (
             stalled >= patience
             or time.perf_counter() - t0 > budget
