@@ -244,6 +244,21 @@ def _resolve_splits(chain: Chain, subdivide: Mapping[str, int] | None) -> dict[i
     return splits
 
 
+def config_enclosure(Q: npt.NDArray[np.float64]) -> Interval:
+    """An interval enclosure of the exact configurations behind the floats ``Q``.
+
+    ``Q`` comes from the model's units by a rounded product (degrees times the rounded
+    ``pi/180``, or a pint conversion), so it is within about two ulps of the exact joint
+    value; two outward steps each way enclose that. Zeros convert exactly and stay points.
+    """
+    from premo.interval import rounding
+
+    lo = rounding.next_down(rounding.next_down(Q))
+    hi = rounding.next_up(rounding.next_up(Q))
+    zero = Q == 0
+    return Interval(np.where(zero, 0.0, lo), np.where(zero, 0.0, hi))
+
+
 def _nominal_rotations(chain: Chain, Q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Nominal rotations, shape (N, 3, 3) (entries that are exact constants, as in an
     all-prismatic chain, are broadcast to the configurations)."""
@@ -259,7 +274,7 @@ def evaluate(
 ) -> list[Interval]:
     """Output enclosures for parameter boxes (K, n) at configurations Q (N, nj): (N, K)."""
     rnom = _nominal_rotations(chain, Q)[:, None]  # (N, 1, 3, 3)
-    Qb = Q[:, None, :]
+    Qb = config_enclosure(Q)[:, None, :]
     shape = (Q.shape[0], boxes.shape[0])
     if method in ("natural", "rodrigues"):
         return _natural(chain, boxes, Qb, rnom, shape)
@@ -326,7 +341,7 @@ def adaptive(
     t0 = time.perf_counter()
     boxes = box.reshape(1, -1)
     rnom = _nominal_rotations(chain, Q)[:, None]
-    Qb = Q[:, None, :]
+    Qb = config_enclosure(Q)[:, None, :]
     best: list[Interval] | None = None
     best_size = np.inf
     stalled = 0

@@ -57,10 +57,17 @@ def _si(text: str, kind: str, option: str) -> float:
 
 def _add_common(p: argparse.ArgumentParser, agent: bool = True, drive: bool = True) -> None:
     if agent:
-        p.add_argument("agent", nargs="?", metavar="AGENT",
-                       help="agent YAML file (default: the bundled default agent)")
-        p.add_argument("--symmetric", action="store_true",
-                       help="use the symmetric design: equal air gaps, no gold, h_scale 1")
+        p.add_argument(
+            "agent",
+            nargs="?",
+            metavar="AGENT",
+            help="agent YAML file (default: the bundled default agent)",
+        )
+        p.add_argument(
+            "--symmetric",
+            action="store_true",
+            help="use the symmetric design: equal air gaps, no gold, h_scale 1",
+        )
     if drive:
         p.add_argument("--frequency", metavar="F", help="pulse frequency (Hz if bare)")
         p.add_argument("--duty", metavar="D", help="duty cycle, a fraction in (0, 1)")
@@ -72,74 +79,149 @@ def _add_common(p: argparse.ArgumentParser, agent: bool = True, drive: bool = Tr
 def register(subparsers: Any) -> None:
     """Add the ``agent`` command and its sub-commands."""
     parser = subparsers.add_parser(
-        "agent", help="laser-driven micro-agents: simulate, sweep, crossover, trajectory",
-        description="Mobility analysis of laser-driven thermal micro-agents (thesis 7.4-7.5).")
+        "agent",
+        help="laser-driven micro-agents: simulate, sweep, crossover, trajectory",
+        description="Mobility analysis of laser-driven thermal micro-agents (thesis 7.4-7.5).",
+    )
     sub = parser.add_subparsers(dest="agent_command", metavar="SUBCOMMAND", required=True)
 
-    sim = sub.add_parser("simulate", help="time series of temperatures, forces and pose",
-                         description="Simulate the agent under a pulsed laser.")
+    sim = sub.add_parser(
+        "simulate",
+        help="time series of temperatures, forces and pose",
+        description="Simulate the agent under a pulsed laser.",
+    )
     _add_common(sim)
-    sim.add_argument("--duration", metavar="T", default="10 ms",
-                     help="simulated time (s if bare; default 10 ms)")
-    sim.add_argument("--model", choices=("quasi-static", "dynamic"), default="quasi-static",
-                     help="mechanical model (default quasi-static)")
-    sim.add_argument("--start", choices=("ambient", "periodic"), default="ambient",
-                     help="initial temperatures (default: substrate temperature)")
+    sim.add_argument(
+        "--duration", metavar="T", default="10 ms", help="simulated time (s if bare; default 10 ms)"
+    )
+    sim.add_argument(
+        "--model",
+        choices=("quasi-static", "dynamic"),
+        default="quasi-static",
+        help="mechanical model (default quasi-static)",
+    )
+    sim.add_argument(
+        "--start",
+        choices=("ambient", "periodic"),
+        default="ambient",
+        help="initial temperatures (default: substrate temperature)",
+    )
     sim.set_defaults(func=run_simulate)
 
-    sw = sub.add_parser("sweep", help="steady-state velocities over a drive parameter",
-                        description="Sweep frequency, duty or irradiance.")
+    sw = sub.add_parser(
+        "sweep",
+        help="steady-state velocities over a drive parameter",
+        description="Sweep frequency, duty or irradiance.",
+    )
     _add_common(sw)
-    sw.add_argument("--param", choices=("frequency", "duty", "irradiance"),
-                    default="frequency", help="parameter to sweep (default frequency)")
-    sw.add_argument("--from", dest="start", metavar="A",
-                    help="first value (bare: Hz, a fraction or W/mm^2 as --param; defaults "
-                    "100 Hz, 0.05, 0.05 W/mm^2)")
-    sw.add_argument("--to", dest="stop", metavar="B",
-                    help="last value (defaults 3000 Hz, 0.95, 2 W/mm^2)")
+    sw.add_argument(
+        "--param",
+        choices=("frequency", "duty", "irradiance"),
+        default="frequency",
+        help="parameter to sweep (default frequency)",
+    )
+    sw.add_argument(
+        "--from",
+        dest="start",
+        metavar="A",
+        help="first value (bare: Hz, a fraction or W/mm^2 as --param; defaults "
+        "100 Hz, 0.05, 0.05 W/mm^2)",
+    )
+    sw.add_argument(
+        "--to", dest="stop", metavar="B", help="last value (defaults 3000 Hz, 0.95, 2 W/mm^2)"
+    )
     sw.add_argument("--num", type=int, default=50, metavar="N", help="points (default 50)")
     sw.add_argument("--log", action="store_true", help="geometric spacing")
-    sw.add_argument("--model", choices=("quasi-static", "dynamic"), default="quasi-static",
-                    help="mechanical model (default quasi-static; dynamic is ~1 s per point)")
+    sw.add_argument(
+        "--model",
+        choices=("quasi-static", "dynamic"),
+        default="quasi-static",
+        help="mechanical model (default quasi-static; dynamic is ~1 s per point)",
+    )
     sw.set_defaults(func=run_sweep)
 
-    cr = sub.add_parser("crossover", help="frequency where the turning direction changes",
-                        description="Root of the angular velocity versus pulse frequency.")
+    cr = sub.add_parser(
+        "crossover",
+        help="frequency where the turning direction changes",
+        description="Root of the angular velocity versus pulse frequency.",
+    )
     _add_common(cr)
-    cr.add_argument("--from", dest="start", default="200", metavar="A",
-                    help="lower end of the search (Hz if bare; default 200)")
-    cr.add_argument("--to", dest="stop", default="5000", metavar="B",
-                    help="upper end of the search (Hz if bare; default 5000)")
+    cr.add_argument(
+        "--from",
+        dest="start",
+        default="200",
+        metavar="A",
+        help="lower end of the search (Hz if bare; default 200)",
+    )
+    cr.add_argument(
+        "--to",
+        dest="stop",
+        default="5000",
+        metavar="B",
+        help="upper end of the search (Hz if bare; default 5000)",
+    )
     cr.set_defaults(func=run_crossover)
 
-    pk = sub.add_parser("peak", help="pulse frequency of the largest forward velocity",
-                        description="Frequency of the forward-velocity peak (grid bracket "
-                        "refined by Brent's method).")
+    pk = sub.add_parser(
+        "peak",
+        help="pulse frequency of the largest forward velocity",
+        description="Frequency of the forward-velocity peak (grid bracket "
+        "refined by Brent's method).",
+    )
     _add_common(pk)
-    pk.add_argument("--from", dest="start", default="100", metavar="A",
-                    help="lower end of the search (Hz if bare; default 100)")
-    pk.add_argument("--to", dest="stop", default="5000", metavar="B",
-                    help="upper end of the search (Hz if bare; default 5000)")
+    pk.add_argument(
+        "--from",
+        dest="start",
+        default="100",
+        metavar="A",
+        help="lower end of the search (Hz if bare; default 100)",
+    )
+    pk.add_argument(
+        "--to",
+        dest="stop",
+        default="5000",
+        metavar="B",
+        help="upper end of the search (Hz if bare; default 5000)",
+    )
     pk.set_defaults(func=run_peak)
 
-    tr = sub.add_parser("trajectory", help="steady-state paths on the plane",
-                        description="Paths of the agent for several pulse frequencies.")
+    tr = sub.add_parser(
+        "trajectory",
+        help="steady-state paths on the plane",
+        description="Paths of the agent for several pulse frequencies.",
+    )
     _add_common(tr, drive=False)
-    tr.add_argument("--frequency", metavar="F", nargs="+", required=True,
-                    help="one or more pulse frequencies (Hz if bare)")
+    tr.add_argument(
+        "--frequency",
+        metavar="F",
+        nargs="+",
+        required=True,
+        help="one or more pulse frequencies (Hz if bare)",
+    )
     tr.add_argument("--duty", metavar="D", help="duty cycle, a fraction in (0, 1)")
     tr.add_argument("--irradiance", metavar="G", help="laser irradiance (W/mm^2 if bare)")
-    tr.add_argument("--duration", metavar="T", default="300 s",
-                    help="time along each path (s if bare; default 300 s)")
+    tr.add_argument(
+        "--duration",
+        metavar="T",
+        default="300 s",
+        help="time along each path (s if bare; default 300 s)",
+    )
     tr.set_defaults(func=run_trajectory)
 
-    ft = sub.add_parser("fit-tau", help="thermal time constant from deflection vs on-time",
-                        description="Fit a first-order time constant to peak tip deflection "
-                        "measured at several laser on-times (CSV with columns "
-                        "'on_time [unit]' and 'deflection [unit]').")
+    ft = sub.add_parser(
+        "fit-tau",
+        help="thermal time constant from deflection vs on-time",
+        description="Fit a first-order time constant to peak tip deflection "
+        "measured at several laser on-times (CSV with columns "
+        "'on_time [unit]' and 'deflection [unit]').",
+    )
     ft.add_argument("data", metavar="DATA.csv", help="CSV file")
-    ft.add_argument("--period", metavar="P", default=None,
-                    help="pulse period (s if bare; default: full cooling between pulses)")
+    ft.add_argument(
+        "--period",
+        metavar="P",
+        default=None,
+        help="pulse period (s if bare; default: full cooling between pulses)",
+    )
     ft.add_argument("--level", type=float, default=0.95, help="confidence level (0.95)")
     _add_common(ft, agent=False, drive=False)
     ft.set_defaults(func=run_fit_tau)
@@ -165,8 +247,7 @@ def _agent(args: argparse.Namespace) -> Any:
     if "duty" in drive and not 0 < drive["duty"] < 1:
         raise PremoError(f"--duty: expected a fraction in (0, 1), got {args.duty!r}")
     if "irradiance" in drive and not drive["irradiance"] > 0:
-        raise PremoError(f"--irradiance: expected a positive irradiance, "
-                         f"got {args.irradiance!r}")
+        raise PremoError(f"--irradiance: expected a positive irradiance, got {args.irradiance!r}")
     return Agent(model.with_drive(**drive))
 
 
@@ -201,13 +282,16 @@ def _plot(args: argparse.Namespace, name: str, *data: Any) -> None:
 
 def _drive_line(agent: Any) -> str:
     d = agent.model.drive
-    return (f"drive: {d.frequency:.6g} Hz, duty {d.duty:.3g}, "
-            f"{d.irradiance * 1e-6:.6g} W/mm^2 ({agent.model.name})")
+    return (
+        f"drive: {d.frequency:.6g} Hz, duty {d.duty:.3g}, "
+        f"{d.irradiance * 1e-6:.6g} W/mm^2 ({agent.model.name})"
+    )
 
 
 # ------------------------------------------------------------------------------ commands
 def run_simulate(args: argparse.Namespace) -> int:
     """``premo agent simulate``."""
+
     def work() -> int:
         agent = _agent(args)
         duration = _si(args.duration, "time", "--duration")
@@ -215,22 +299,37 @@ def run_simulate(args: argparse.Namespace) -> int:
             raise PremoError(f"--duration: expected a positive time, got {args.duration!r}")
         periods = duration * agent.model.drive.frequency
         if periods > 20_000:
-            raise PremoError(f"--duration: {periods:.0f} laser periods is too many for a time "
-                             "series (at most 20000); use 'premo agent sweep' for steady state")
+            raise PremoError(
+                f"--duration: {periods:.0f} laser periods is too many for a time "
+                "series (at most 20000); use 'premo agent sweep' for steady state"
+            )
         sim = agent.simulate(duration, model=args.model, start=args.start)
-        beams = [sim.section_names.index(n) for n in (agent.model.actuator_left,
-                                                      agent.model.actuator_right)]
+        beams = [
+            sim.section_names.index(n)
+            for n in (agent.model.actuator_left, agent.model.actuator_right)
+        ]
         x, y, psi = sim.pose[-1]
         v_mean = float(0.5 * (sim.dimple[-1] + sim.foot[-1]).mean() / sim.times[-1])
         payload = {
-            "agent": agent.model.name, "model": args.model,
-            "frequency": agent.model.drive.frequency, "duty": agent.model.drive.duty,
-            "irradiance": agent.model.drive.irradiance, "irradiance_unit": "W/m^2",
-            "duration": float(sim.times[-1]), "time_unit": "s",
-            "mean_forward_velocity": v_mean, "velocity_unit": "m/s",
-            "final_pose": {"x": float(x), "y": float(y), "heading": float(psi),
-                           "length_unit": "m", "angle_unit": "rad"},
-            "peak_temperature": float(sim.temperatures.max()), "temperature_unit": "K",
+            "agent": agent.model.name,
+            "model": args.model,
+            "frequency": agent.model.drive.frequency,
+            "duty": agent.model.drive.duty,
+            "irradiance": agent.model.drive.irradiance,
+            "irradiance_unit": "W/m^2",
+            "duration": float(sim.times[-1]),
+            "time_unit": "s",
+            "mean_forward_velocity": v_mean,
+            "velocity_unit": "m/s",
+            "final_pose": {
+                "x": float(x),
+                "y": float(y),
+                "heading": float(psi),
+                "length_unit": "m",
+                "angle_unit": "rad",
+            },
+            "peak_temperature": float(sim.temperatures.max()),
+            "temperature_unit": "K",
             "events": [[t, side, what] for t, side, what in sim.events],
             "series": {
                 "time": sim.times.tolist(),
@@ -244,12 +343,25 @@ def run_simulate(args: argparse.Namespace) -> int:
                 "torque": sim.torque.tolist(),
                 "contact_state_left": sim.contacts[:, 0].tolist(),
                 "contact_state_right": sim.contacts[:, 1].tolist(),
-                "contact_states": {"0": "both stuck", "1": "foot slips", "2": "dimple slips",
-                                   "3": "both slip"},
-                "x": sim.pose[:, 0].tolist(), "y": sim.pose[:, 1].tolist(),
+                "contact_states": {
+                    "0": "both stuck",
+                    "1": "foot slips",
+                    "2": "dimple slips",
+                    "3": "both slip",
+                },
+                "x": sim.pose[:, 0].tolist(),
+                "y": sim.pose[:, 1].tolist(),
                 "heading": sim.pose[:, 2].tolist(),
-                "units": {"time": "s", "temperature": "K", "deflection": "m", "force": "N",
-                          "torque": "N m", "x": "m", "y": "m", "heading": "rad"},
+                "units": {
+                    "time": "s",
+                    "temperature": "K",
+                    "deflection": "m",
+                    "force": "N",
+                    "torque": "N m",
+                    "x": "m",
+                    "y": "m",
+                    "heading": "rad",
+                },
             },
         }
         lines = [
@@ -258,17 +370,20 @@ def run_simulate(args: argparse.Namespace) -> int:
             f"{len(sim.events)} stick-slip events",
             f"peak temperature      {sim.temperatures.max():10.4f} K",
             f"mean forward velocity {v_mean * 1e6:10.4f} um/s",
-            f"final pose            x {x * 1e9:.4f} nm, y {y * 1e9:.4f} nm, "
-            f"heading {psi:.4g} rad",
+            f"final pose            x {x * 1e9:.4f} nm, y {y * 1e9:.4f} nm, heading {psi:.4g} rad",
         ]
         _emit(args, payload, lines)
         _plot(args, "plot_simulation", sim, agent.model)
         return 0
+
     return _run_with_warnings(work)
 
 
-_SWEEP_DEFAULTS = {"frequency": ("100", "3000"), "duty": ("0.05", "0.95"),
-                   "irradiance": ("0.05", "2")}
+_SWEEP_DEFAULTS = {
+    "frequency": ("100", "3000"),
+    "duty": ("0.05", "0.95"),
+    "irradiance": ("0.05", "2"),
+}
 _SWEEP_UNITS = {"frequency": "Hz", "duty": "", "irradiance": "W/m^2"}
 
 
@@ -293,27 +408,34 @@ def run_sweep(args: argparse.Namespace) -> int:
         values = np.geomspace(lo, hi, args.num) if args.log else np.linspace(lo, hi, args.num)
         with Progress(transient=True, disable=not sys.stderr.isatty()) as bar:
             task = bar.add_task(f"sweeping {kind}", total=args.num)
-            result = sweep(agent, kind, values, model=args.model,
-                           progress=lambda k: bar.advance(task, k))
+            result = sweep(
+                agent, kind, values, model=args.model, progress=lambda k: bar.advance(task, k)
+            )
         unit = _SWEEP_UNITS[kind]
         payload = {
-            "param": kind, "unit": unit, "values": result.values.tolist(),
+            "param": kind,
+            "unit": unit,
+            "values": result.values.tolist(),
             "forward_velocity": result.forward_velocity.tolist(),
             "angular_velocity": result.angular_velocity.tolist(),
-            "velocity_unit": "m/s", "angular_velocity_unit": "rad/s",
+            "velocity_unit": "m/s",
+            "angular_velocity_unit": "rad/s",
         }
         i = int(np.argmax(result.forward_velocity))
         label = f"{kind} [{unit}]" if unit else kind
-        lines = [_drive_line(agent),
-                 f"{label:>18} {'forward [um/s]':>15} {'angular [mrad/s]':>17}"]
-        for val, v, w in zip(result.values, result.forward_velocity,
-                             result.angular_velocity, strict=True):
+        lines = [_drive_line(agent), f"{label:>18} {'forward [um/s]':>15} {'angular [mrad/s]':>17}"]
+        for val, v, w in zip(
+            result.values, result.forward_velocity, result.angular_velocity, strict=True
+        ):
             lines.append(f"{val:18.6g} {v * 1e6:15.5f} {w * 1e3:17.5f}")
-        lines.append(f"largest forward velocity {result.forward_velocity[i] * 1e6:.5f} um/s "
-                     f"at {kind} {result.values[i]:.6g} {unit}".rstrip())
+        lines.append(
+            f"largest forward velocity {result.forward_velocity[i] * 1e6:.5f} um/s "
+            f"at {kind} {result.values[i]:.6g} {unit}".rstrip()
+        )
         _emit(args, payload, lines)
         _plot(args, "plot_sweep", result)
         return 0
+
     return _run_with_warnings(work)
 
 
@@ -326,16 +448,23 @@ def run_crossover(args: argparse.Namespace) -> int:
         lo = _si(args.start, "frequency", "--from")
         hi = _si(args.stop, "frequency", "--to")
         if not 0 < lo < hi:
-            raise PremoError(f"--from/--to: expected 0 < A < B, got {args.start!r} and "
-                             f"{args.stop!r}")
+            raise PremoError(
+                f"--from/--to: expected 0 < A < B, got {args.start!r} and {args.stop!r}"
+            )
         fc = crossover_frequency(agent, lo, hi)
-        _emit(args, {"crossover_frequency": fc, "unit": "Hz"},
-              [_drive_line(agent), f"crossover frequency {fc:.6g} Hz "
-               "(angular velocity changes sign)"])
+        _emit(
+            args,
+            {"crossover_frequency": fc, "unit": "Hz"},
+            [
+                _drive_line(agent),
+                f"crossover frequency {fc:.6g} Hz (angular velocity changes sign)",
+            ],
+        )
         if args.plot:
             curve = sweep(agent, "frequency", np.geomspace(lo, hi, 80))
             _plot(args, "plot_angular_velocity", curve, fc)
         return 0
+
     return _run_with_warnings(work)
 
 
@@ -348,18 +477,31 @@ def run_peak(args: argparse.Namespace) -> int:
         lo = _si(args.start, "frequency", "--from")
         hi = _si(args.stop, "frequency", "--to")
         if not 0 < lo < hi:
-            raise PremoError(f"--from/--to: expected 0 < A < B, got {args.start!r} and "
-                             f"{args.stop!r}")
+            raise PremoError(
+                f"--from/--to: expected 0 < A < B, got {args.start!r} and {args.stop!r}"
+            )
         fp = peak_frequency(agent, lo, hi)
         v, w = agent.with_drive(frequency=fp).steady_velocity()
-        _emit(args, {"peak_frequency": fp, "unit": "Hz", "forward_velocity": v,
-                     "angular_velocity": w, "velocity_unit": "m/s",
-                     "angular_velocity_unit": "rad/s"},
-              [_drive_line(agent), f"peak frequency {fp:.6g} Hz: forward velocity "
-               f"{v * 1e6:.5g} um/s, angular velocity {w * 1e3:.5g} mrad/s"])
+        _emit(
+            args,
+            {
+                "peak_frequency": fp,
+                "unit": "Hz",
+                "forward_velocity": v,
+                "angular_velocity": w,
+                "velocity_unit": "m/s",
+                "angular_velocity_unit": "rad/s",
+            },
+            [
+                _drive_line(agent),
+                f"peak frequency {fp:.6g} Hz: forward velocity "
+                f"{v * 1e6:.5g} um/s, angular velocity {w * 1e3:.5g} mrad/s",
+            ],
+        )
         if args.plot:
             _plot(args, "plot_sweep", sweep(agent, "frequency", np.geomspace(lo, hi, 80)))
         return 0
+
     return _run_with_warnings(work)
 
 
@@ -376,24 +518,41 @@ def run_trajectory(args: argparse.Namespace) -> int:
         if not duration > 0:
             raise PremoError(f"--duration: expected a positive time, got {args.duration!r}")
         paths = trajectories(agent, freqs, duration)
-        payload = {"duration": duration, "time_unit": "s", "length_unit": "m",
-                   "angle_unit": "rad", "velocity_unit": "m/s",
-                   "angular_velocity_unit": "rad/s", "trajectories": [
-                       {"frequency": p.frequency, "frequency_unit": "Hz",
-                        "forward_velocity": p.forward_velocity,
-                        "angular_velocity": p.angular_velocity,
-                        "x": p.poses[:, 0].tolist(), "y": p.poses[:, 1].tolist(),
-                        "heading": p.poses[:, 2].tolist()} for p in paths]}
-        lines = [_drive_line(agent),
-                 f"{'frequency [Hz]':>15} {'forward [um/s]':>15} {'angular [mrad/s]':>17} "
-                 f"{'end x [um]':>11} {'end y [um]':>11}"]
+        payload = {
+            "duration": duration,
+            "time_unit": "s",
+            "length_unit": "m",
+            "angle_unit": "rad",
+            "velocity_unit": "m/s",
+            "angular_velocity_unit": "rad/s",
+            "trajectories": [
+                {
+                    "frequency": p.frequency,
+                    "frequency_unit": "Hz",
+                    "forward_velocity": p.forward_velocity,
+                    "angular_velocity": p.angular_velocity,
+                    "x": p.poses[:, 0].tolist(),
+                    "y": p.poses[:, 1].tolist(),
+                    "heading": p.poses[:, 2].tolist(),
+                }
+                for p in paths
+            ],
+        }
+        lines = [
+            _drive_line(agent),
+            f"{'frequency [Hz]':>15} {'forward [um/s]':>15} {'angular [mrad/s]':>17} "
+            f"{'end x [um]':>11} {'end y [um]':>11}",
+        ]
         for p in paths:
-            lines.append(f"{p.frequency:15.6g} {p.forward_velocity * 1e6:15.5f} "
-                         f"{p.angular_velocity * 1e3:17.5f} {p.poses[-1, 0] * 1e6:11.3f} "
-                         f"{p.poses[-1, 1] * 1e6:11.3f}")
+            lines.append(
+                f"{p.frequency:15.6g} {p.forward_velocity * 1e6:15.5f} "
+                f"{p.angular_velocity * 1e3:17.5f} {p.poses[-1, 0] * 1e6:11.3f} "
+                f"{p.poses[-1, 1] * 1e6:11.3f}"
+            )
         _emit(args, payload, lines)
         _plot(args, "plot_trajectories", paths)
         return 0
+
     return _run_with_warnings(work)
 
 
@@ -407,12 +566,18 @@ def run_fit_tau(args: argparse.Namespace) -> int:
         if not period > 0:
             raise PremoError(f"--period: expected a positive time, got {args.period!r}")
         fit = fit_time_constant(on_times, deflections, period, args.level)
-        payload = {"tau": fit.tau, "tau_interval": list(fit.tau_interval), "time_unit": "s",
-                   "max_deflection": fit.max_deflection,
-                   "max_deflection_interval": list(fit.max_deflection_interval),
-                   "length_unit": "m", "level": fit.level,
-                   "settling_time": fit.settling_time, "residual_rms": fit.residual_rms,
-                   "points": int(on_times.size)}
+        payload = {
+            "tau": fit.tau,
+            "tau_interval": list(fit.tau_interval),
+            "time_unit": "s",
+            "max_deflection": fit.max_deflection,
+            "max_deflection_interval": list(fit.max_deflection_interval),
+            "length_unit": "m",
+            "level": fit.level,
+            "settling_time": fit.settling_time,
+            "residual_rms": fit.residual_rms,
+            "points": int(on_times.size),
+        }
         pct = f"{fit.level * 100:g} %"
         lines = [
             f"{args.data}: {on_times.size} points",
@@ -427,4 +592,5 @@ def run_fit_tau(args: argparse.Namespace) -> int:
         _emit(args, payload, lines)
         _plot(args, "plot_fit", on_times, deflections, fit, period)
         return 0
+
     return _run_with_warnings(work)

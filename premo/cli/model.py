@@ -20,7 +20,8 @@ from premo.kinematics.units import unit_label
 def register(subparsers: Any) -> None:
     """Add the ``model`` command and its ``check`` sub-command."""
     parser = subparsers.add_parser(
-        "model", help="model files: validate and list parameters",
+        "model",
+        help="model files: validate and list parameters",
         description="Work with manipulator model files.",
     )
     sub = parser.add_subparsers(dest="model_command", metavar="SUBCOMMAND", required=True)
@@ -121,8 +122,13 @@ def _print_table(model: Model, report: dict[str, Any]) -> None:
     table.add_column("unit", overflow="fold")
     for row in report["parameters"]:
         table.add_row(
-            row["name"], row["type"], row["field"],
-            _fmt(row["nominal"]), _fmt(row["lo"]), _fmt(row["hi"]), _fmt(row["tol"]),
+            row["name"],
+            row["type"],
+            row["field"],
+            _fmt(row["nominal"]),
+            _fmt(row["lo"]),
+            _fmt(row["hi"]),
+            _fmt(row["tol"]),
             row["unit"],
         )
     console = Console(file=sys.stdout, width=max(100, Console(file=sys.stdout).width))

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from premo.analysis.bounds import _natural, _nominal_rotations, _outputs
+from premo.analysis.bounds import _natural, _nominal_rotations, _outputs, config_enclosure
 from premo.analysis.dual import dual_ctx, seed
 from premo.interval import Interval, sets
 from premo.interval import arithmetic as ar
@@ -39,8 +39,12 @@ def position_error(chain: Chain, box: Interval, Q: Configs) -> Interval:
         Contains ``f(q, x) - f(q, mid(box))`` for every ``q`` in ``Q`` and ``x`` in ``box``.
     """
     n = Q.shape[0]
-    qmid = np.asarray(Q.mid) if isinstance(Q, Interval) else Q
+    point_configs = not isinstance(Q, Interval)
+    qmid = Q if not isinstance(Q, Interval) else np.asarray(Q.mid)
     rnom = _nominal_rotations(chain, qmid)
+    if not isinstance(Q, Interval):
+        # the floats stand for exact joint values within rounding of them
+        Q = config_enclosure(Q)
     full = box.broadcast_to((n, box.shape[-1])) if box.shape[0] != n else box
     free = [i for i in range(chain.n_parameters) if np.any(full.hi[:, i] > full.lo[:, i])]
     if not free:
@@ -57,7 +61,7 @@ def position_error(chain: Chain, box: Interval, Q: Configs) -> Interval:
             continue
         comps.append(ar.sum(ar.mul(dx.broadcast_to((len(free), n)), delta), axis=0))
     err = iv.stack(comps, axis=-1)
-    if not isinstance(Q, Interval):
+    if point_configs:
         nat = _natural(chain, full, Q, rnom, (n,))[12:15]
         fc = _natural(chain, Interval(c, c.copy()), Q, rnom, (n,))[12:15]
         err_nat = iv.stack([ar.sub(a, b) for a, b in zip(nat, fc, strict=True)], axis=-1)

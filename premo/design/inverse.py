@@ -218,7 +218,11 @@ class ChainInverse:
         t_lo: npt.NDArray[np.float64],
         t_hi: npt.NDArray[np.float64],
     ) -> None:
+        from premo.analysis.bounds import config_enclosure
+
         self.chain, self.cols, self.axes, self.Q0 = chain, cols, axes, Q0
+        # the interval evaluations take the exact joint values behind the rounded floats
+        self.Q0e = config_enclosure(Q0)
         self.lo, self.hi, self.t_lo, self.t_hi = lo, hi, t_lo, t_hi
         self.scales = [_scale_interval(c[2]) for c in cols]
 
@@ -244,7 +248,7 @@ class ChainInverse:
         """Natural enclosure of the targeted position coordinates, (B, m)."""
         from premo.interval.ctx import iv
 
-        p = self.chain.position(iv, self.full_box(boxes), self.Q0)
+        p = self.chain.position(iv, self.full_box(boxes), self.Q0e)
         return iv.stack([p[a] for a in self.axes], axis=-1)
 
     def centered(self, boxes: Interval) -> Interval:
@@ -258,8 +262,8 @@ class ChainInverse:
         P = self.full_box(boxes)
         free = [i for i in range(chain.n_parameters) if np.any(P.hi[:, i] > P.lo[:, i])]
         c = sets.mid(P)
-        fc = chain.position(iv, Interval(c, c.copy()), self.Q0)
-        d = chain.position(dual_ctx, seed(P, free), self.Q0)
+        fc = chain.position(iv, Interval(c, c.copy()), self.Q0e)
+        d = chain.position(dual_ctx, seed(P, free), self.Q0e)
         delta = ar.sub(P[:, free], Interval(c[:, free], c[:, free].copy())).T
         outs = []
         for a in self.axes:
@@ -306,8 +310,10 @@ def _traced_separator(
         # the unit factor (e.g. pi/180) is enclosed, not rounded
         unknown = var[u] if scale == 1.0 else dag.constant(_scale_interval(scale)) * var[u]
         items[col] = unknown if kind == "parameter" else items[col] + unknown
+    from premo.analysis.bounds import config_enclosure
+
     try:
-        p = chain.position(dag_ctx, _DagVector(items), Q0)
+        p = chain.position(dag_ctx, _DagVector(items), config_enclosure(Q0))
     except _NotTraceable:
         return None
     outputs = [dag._wrap(p[a]) for a in axes]

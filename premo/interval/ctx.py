@@ -20,7 +20,6 @@ from premo.interval import rounding as rnd
 from premo.interval.array import Interval, as_interval
 from premo.interval.array import stack as istack
 
-
 _HALF = np.array(0.5)
 
 

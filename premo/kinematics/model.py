@@ -392,9 +392,7 @@ class Model(_ArrayFields):
     joints: tuple[JointSpec, ...]
     tool: ToolSpec
     fixtures: tuple[FixtureSpec, ...] = ()
-    configs: np.ndarray = dataclasses.field(
-        default_factory=lambda: _readonly(np.zeros((0, 0)))
-    )
+    configs: np.ndarray = dataclasses.field(default_factory=lambda: _readonly(np.zeros((0, 0))))
     description: str = ""
     parameters: tuple[NamedParameter, ...] = ()
 
@@ -498,8 +496,16 @@ class Model(_ArrayFields):
             unit_p = {"length": length, "angle": angle}.get(p.kind, "1")
             lo_p, hi_p = p.lo / div_p, p.hi / div_p
             rows.append(
-                ParameterRow(p.name, "parameter", "value", 0.5 * (lo_p + hi_p), lo_p, hi_p,
-                             0.5 * (hi_p - lo_p), unit_p)
+                ParameterRow(
+                    p.name,
+                    "parameter",
+                    "value",
+                    0.5 * (lo_p + hi_p),
+                    lo_p,
+                    hi_p,
+                    0.5 * (hi_p - lo_p),
+                    unit_p,
+                )
             )
         for j in self.joints:
             add_box(j.name, j.type, "axis", j.axis, "1")
@@ -511,7 +517,13 @@ class Model(_ArrayFields):
             offset, tol = j.value_offset / div, j.value_tol / div
             rows.append(
                 ParameterRow(
-                    j.name, j.type, "value", offset, offset - tol, offset + tol, tol,
+                    j.name,
+                    j.type,
+                    "value",
+                    offset,
+                    offset - tol,
+                    offset + tol,
+                    tol,
                     angle if j.is_angular else length,
                 )
             )
@@ -519,8 +531,9 @@ class Model(_ArrayFields):
         for f in self.fixtures:
             for axis in "xy":
                 rows.append(
-                    ParameterRow(f.name, "fixture", f"d.{axis}", 0.0, -f.d_max, f.d_max,
-                                 f.d_max, length)
+                    ParameterRow(
+                        f.name, "fixture", f"d.{axis}", 0.0, -f.d_max, f.d_max, f.d_max, length
+                    )
                 )
             theta = f.theta_max / scale
             rows.append(ParameterRow(f.name, "fixture", "theta", 0.0, -theta, theta, theta, angle))
@@ -704,8 +717,9 @@ class _Reader:
         if unknown:
             if expr.names & set(self.params):
                 raise self.fail(
-                    path, f"an expression over the parameters {', '.join(self.params)} "
-                    f"(unknown name {unknown[0]!r} in {obj!r})"
+                    path,
+                    f"an expression over the parameters {', '.join(self.params)} "
+                    f"(unknown name {unknown[0]!r} in {obj!r})",
                 )
             return None
         return expr
@@ -812,11 +826,14 @@ class _Reader:
             raise self.fail("parameters", f"a mapping of names to values (got {_describe(obj)})")
         for name, value in obj.items():
             path = f"parameters.{name}"
-            if not isinstance(name, str) or not name.isidentifier() or name in (
-                "sin", "cos", "sqrt", "pi"
+            if (
+                not isinstance(name, str)
+                or not name.isidentifier()
+                or name in ("sin", "cos", "sqrt", "pi")
             ):
-                raise self.fail(path, "a parameter name that is an identifier other than "
-                                "sin, cos, sqrt, pi")
+                raise self.fail(
+                    path, "a parameter name that is an identifier other than sin, cos, sqrt, pi"
+                )
             kind = self._param_kind(value)
             if isinstance(value, Mapping):
                 spec = self.mapping(value, path, ("nominal",), ("tol",))
@@ -870,8 +887,9 @@ class _Reader:
         if not isinstance(obj, Mapping):
             raise self.fail(path, f"a mapping describing a joint (got {_describe(obj)})")
         if "type" not in obj:
-            raise self.fail(f"{path}.type", f"a required entry (missing): one of "
-                            f"{', '.join(JOINT_TYPES)}")
+            raise self.fail(
+                f"{path}.type", f"a required entry (missing): one of {', '.join(JOINT_TYPES)}"
+            )
         if obj["type"] not in JOINT_TYPES:
             raise self.fail(
                 f"{path}.type", f"one of {', '.join(JOINT_TYPES)} (got {_describe(obj['type'])})"
@@ -967,8 +985,10 @@ class _Reader:
         dims = {}
         for key in ("hole_diameter", "screw_diameter", "thread_tol", "span"):
             if isinstance(spec[key], list | tuple):
-                raise self.fail(f"{path}.{key}", f"a single length, not an interval "
-                                f"(got {_describe(spec[key])})")
+                raise self.fail(
+                    f"{path}.{key}",
+                    f"a single length, not an interval (got {_describe(spec[key])})",
+                )
             dims[key] = self.number(spec[key], f"{path}.{key}", "length")
         hole, screw = dims["hole_diameter"], dims["screw_diameter"]
         thread, span = dims["thread_tol"], dims["span"]
@@ -997,9 +1017,7 @@ class _Reader:
         center = np.array(
             [self.number(v, f"{path}.center[{i}]", "length") for i, v in enumerate(items)]
         )
-        return FixtureSpec(
-            name, at, hole, screw, thread, span, _readonly(center), d_max, theta_max
-        )
+        return FixtureSpec(name, at, hole, screw, thread, span, _readonly(center), d_max, theta_max)
 
     def configs(self, obj: Any, joints: Sequence[JointSpec]) -> np.ndarray:
         n = len(joints)

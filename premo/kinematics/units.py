@@ -123,9 +123,7 @@ def parse_quantity(text: str, kind: Kind, length_unit: str, angle_unit: str) -> 
         return _finite(quantity.m_as(LENGTH_UNITS[length_unit]), text)
     if kind == "angle":
         if root != ureg.radian:
-            raise QuantityError(
-                f"an angle such as '0.5 deg' (got {text!r}, which is not an angle)"
-            )
+            raise QuantityError(f"an angle such as '0.5 deg' (got {text!r}, which is not an angle)")
         return _finite(quantity.m_as(ANGLE_UNITS[angle_unit]), text)
     # pitch: length per angle
     target = LENGTH_UNITS[length_unit]

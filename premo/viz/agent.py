@@ -20,8 +20,11 @@ from premo.microagent.agent import Simulation, Sweep, Trajectory
 from premo.microagent.agentfile import AgentModel
 from premo.microagent.fit import TauFit, first_order_peaks
 
-_AXIS = {"frequency": ("pulse frequency", "Hz", 1.0), "duty": ("duty cycle", "%", 100.0),
-         "irradiance": ("irradiance", "W/mm$^2$", 1e-6)}
+_AXIS = {
+    "frequency": ("pulse frequency", "Hz", 1.0),
+    "duty": ("duty cycle", "%", 100.0),
+    "irradiance": ("irradiance", "W/mm$^2$", 1e-6),
+}
 
 
 def _save(fig: Any, path: str) -> None:
@@ -37,8 +40,15 @@ def plot_simulation(sim: Simulation, model: AgentModel, path: str) -> None:
     for name, style in ((model.actuator_left, "-"), (model.actuator_right, "--")):
         j = sim.section_names.index(name)
         axes[0].plot(t, sim.temperatures[:, j] - model.ambient, style, label=name)
-    axes[0].fill_between(t, 0, sim.laser * axes[0].get_ylim()[1], step="post",
-                         color="tab:red", alpha=0.08, label="laser on")
+    axes[0].fill_between(
+        t,
+        0,
+        sim.laser * axes[0].get_ylim()[1],
+        step="post",
+        color="tab:red",
+        alpha=0.08,
+        label="laser on",
+    )
     axes[0].set_ylabel("beam temperature rise [K]")
     axes[0].legend(loc="upper left", fontsize=8)
     for k, side in enumerate(("left", "right")):
@@ -97,14 +107,18 @@ def plot_trajectories(paths: Sequence[Trajectory], path: str) -> None:
     _save(fig, path)
 
 
-def plot_fit(on_times: np.ndarray, deflections: np.ndarray, fit: TauFit, period: float,
-             path: str) -> None:
+def plot_fit(
+    on_times: np.ndarray, deflections: np.ndarray, fit: TauFit, period: float, path: str
+) -> None:
     """Measured deflection versus on-time with the fitted first-order curve (fig. 7.20)."""
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.plot(on_times * 1e3, deflections * 1e6, "o", label="data")
     t = np.linspace(0.0, float(on_times.max()), 300)
-    ax.plot(t * 1e3, first_order_peaks(t, fit.tau, fit.max_deflection, period) * 1e6,
-            label=f"first order, tau = {fit.tau * 1e3:.3g} ms")
+    ax.plot(
+        t * 1e3,
+        first_order_peaks(t, fit.tau, fit.max_deflection, period) * 1e6,
+        label=f"first order, tau = {fit.tau * 1e3:.3g} ms",
+    )
     if not math.isinf(period):
         ax.set_title(f"pulse period {period * 1e3:.4g} ms", fontsize=9)
     ax.set_xlabel("laser on-time [ms]")

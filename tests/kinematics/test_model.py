@@ -185,9 +185,11 @@ def test_boxes_contain_the_decimal_interval_written(nominal: Any, tol: Any, in_u
     assert Fraction(float(box.lo[0])) <= lo_exact
     assert Fraction(float(box.hi[0])) >= hi_exact
     # and only a few ulps wider
-    assert float(hi_exact - lo_exact) <= float(box.hi[0] - box.lo[0]) <= float(
-        hi_exact - lo_exact
-    ) + 1e-12 * max(1.0, float(abs(hi_exact) + abs(lo_exact)))
+    assert (
+        float(hi_exact - lo_exact)
+        <= float(box.hi[0] - box.lo[0])
+        <= float(hi_exact - lo_exact) + 1e-12 * max(1.0, float(abs(hi_exact) + abs(lo_exact)))
+    )
 
 
 # -- units ------------------------------------------------------------------------------
@@ -234,8 +236,11 @@ def test_pitch_in_a_unit_length_model() -> None:
     assert float(pitch.nominal) == pytest.approx(0.01)
     assert float(pitch.tol) == pytest.approx(0.002 / (2 * math.pi))
     spec["joints"][2]["pitch"] = "0.01 mm/rad"
-    with pytest.raises(ModelError, match=r"joints\[2\]\.pitch: a plain number per radian: the "
-                       r"model's length unit is 'unit'"):
+    with pytest.raises(
+        ModelError,
+        match=r"joints\[2\]\.pitch: a plain number per radian: the "
+        r"model's length unit is 'unit'",
+    ):
         load_model_spec(spec)
 
 
@@ -421,8 +426,10 @@ ERRORS: list[tuple[str, Callable[[dict[str, Any]], object], str]] = [
     ),
     (
         "dimensional string in a unit-length model",
-        lambda s: (s.update(units={"length": "unit", "angle": "deg"}),
-                   s["tool"].update(point=["10 um", 0, 0])),
+        lambda s: (
+            s.update(units={"length": "unit", "angle": "deg"}),
+            s["tool"].update(point=["10 um", 0, 0]),
+        ),
         r"tool\.point\[0\]: a plain number: the model's length unit is 'unit' \(dimensionless\)",
     ),
     (
@@ -609,12 +616,13 @@ def test_fixture_stackup_matches_thesis_tables() -> None:
     ):
         assert fixture.name == mate["name"]
         assert (fixture.hole_diameter, fixture.screw_diameter) == (
-            mate["hole_diameter"], mate["screw_diameter"],
+            mate["hole_diameter"],
+            mate["screw_diameter"],
         )
         assert (fixture.thread_tol, fixture.span) == (mate["thread_tol"], mate["span_l"])
         np.testing.assert_array_equal(fixture.center, mate["q"])
         # eq. 5.1 with diameters, and never below the exact value
-        exact_d = (Fraction(str(mate["hole_diameter"])) - Fraction(str(mate["screw_diameter"])))
+        exact_d = Fraction(str(mate["hole_diameter"])) - Fraction(str(mate["screw_diameter"]))
         exact_d = exact_d / 2 + Fraction(str(mate["thread_tol"]))
         assert Fraction(fixture.d_max) >= exact_d
         assert fixture.d_max == pytest.approx(float(exact_d), rel=1e-13)
