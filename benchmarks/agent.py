@@ -31,8 +31,9 @@ from premo.microagent.agent import Agent, sweep
 from premo.microagent.agentfile import load_agent
 
 
-def naive_mean_velocity(agent: Agent, duration: float, window: float, v_eps: float,
-                        rtol: float = 1e-6) -> float:
+def naive_mean_velocity(
+    agent: Agent, duration: float, window: float, v_eps: float, rtol: float = 1e-6
+) -> float:
     """Mean forward velocity (m/s) over the last ``window`` s, naive smoothed integration.
 
     Starts from the periodic thermal state (as the premo runs it is compared with) and the
@@ -52,19 +53,27 @@ def naive_mean_velocity(agent: Agent, duration: float, window: float, v_eps: flo
         out = np.empty_like(y)
         out[:n] = (p * on - g @ theta) / c
         for k, (walker, j) in enumerate(zip(walkers, beams, strict=True)):
-            x1, v1, x2, v2 = y[n + 4 * k: n + 4 * k + 4]
+            x1, v1, x2, v2 = y[n + 4 * k : n + 4 * k + 4]
             f = float(walker.chevron.force(theta[j], x2 - x1))
             n1, n2 = walker.normals(f)
             m1, m2 = walker.masses
             fr1 = -walker.dimple.dynamic_friction * n1 * np.tanh(v1 / v_eps)
             fr2 = -walker.foot.dynamic_friction * n2 * np.tanh(v2 / v_eps)
-            out[n + 4 * k: n + 4 * k + 4] = (v1, (-f + fr1) / m1, v2, (f + fr2) / m2)
+            out[n + 4 * k : n + 4 * k + 4] = (v1, (-f + fr1) / m1, v2, (f + fr2) / m2)
         return out
 
     y0 = np.concatenate([theta0, np.zeros(8)])
     scale = np.concatenate([np.full(n, 1e-6), np.tile([1e-13, 1e-9], 4)])
-    sol = solve_ivp(rhs, (0.0, duration), y0, method="BDF", rtol=rtol, atol=scale,
-                    t_eval=[duration - window, duration], max_step=drive.period / 20)
+    sol = solve_ivp(
+        rhs,
+        (0.0, duration),
+        y0,
+        method="BDF",
+        rtol=rtol,
+        atol=scale,
+        t_eval=[duration - window, duration],
+        max_step=drive.period / 20,
+    )
     if not sol.success:
         raise RuntimeError(sol.message)
     pos = sol.y[n:, :]
@@ -101,8 +110,10 @@ def main() -> None:
     baseline = None
     for v_eps in (1e-6, 3e-7, 1e-7):
         t_nv, v_nv = timed(lambda e=v_eps: naive_mean_velocity(agent, duration, window, e))
-        print(f"  baseline v_eps {v_eps:.0e} m/s: {t_nv:7.2f} s, "
-              f"error {abs(v_nv / v_ref - 1) * 100:6.2f} %")
+        print(
+            f"  baseline v_eps {v_eps:.0e} m/s: {t_nv:7.2f} s, "
+            f"error {abs(v_nv / v_ref - 1) * 100:6.2f} %"
+        )
         if abs(v_nv / v_ref - 1) <= 0.02:
             baseline = (v_eps, t_nv, v_nv)
             break
@@ -119,22 +130,33 @@ def main() -> None:
     rows = [
         ("premo quasi-static", t_qs * per_s, v_qs, t_sweep, "measured"),
         ("premo dynamic (events)", t_ref * per_s, v_ref, float("nan"), "-"),
-        (f"naive solve_ivp BDF, v_eps {v_eps:.0e}", t_nv * per_s, v_nv, t_naive_sweep,
-         "estimated from its cost rate"),
+        (
+            f"naive solve_ivp BDF, v_eps {v_eps:.0e}",
+            t_nv * per_s,
+            v_nv,
+            t_naive_sweep,
+            "estimated from its cost rate",
+        ),
     ]
     print()
-    print(f"1 kHz drive, {duration * 1e3:.0f} ms simulated (mean velocity over the last "
-          f"{window * 1e3:.0f} ms); 100-point sweep 100-4000 Hz")
-    print(f"{'method':40} {'s per sim. s':>13} {'v [um/s]':>9} {'error':>7} "
-          f"{'sweep [s]':>10} {'speed-up':>9}  sweep timing")
+    print(
+        f"1 kHz drive, {duration * 1e3:.0f} ms simulated (mean velocity over the last "
+        f"{window * 1e3:.0f} ms); 100-point sweep 100-4000 Hz"
+    )
+    print(
+        f"{'method':40} {'s per sim. s':>13} {'v [um/s]':>9} {'error':>7} "
+        f"{'sweep [s]':>10} {'speed-up':>9}  sweep timing"
+    )
     for name, cost, v, sw, note in rows:
         err = abs(v / v_ref - 1) * 100
         up = t_naive_sweep / sw if np.isfinite(sw) else float("nan")
         sw_text = f"{sw:10.2f}" if np.isfinite(sw) else f"{'-':>10}"
         up_text = f"{up:8.0f}x" if np.isfinite(up) else f"{'-':>9}"
         print(f"{name:40} {cost:13.2f} {v * 1e6:9.4f} {err:6.2f}% {sw_text} {up_text}  {note}")
-    print(f"time-series speed-up (naive / premo quasi-static): {t_nv / t_qs:.0f}x; "
-          f"(naive / premo dynamic): {t_nv / t_ref:.1f}x")
+    print(
+        f"time-series speed-up (naive / premo quasi-static): {t_nv / t_qs:.0f}x; "
+        f"(naive / premo dynamic): {t_nv / t_ref:.1f}x"
+    )
 
 
 if __name__ == "__main__":

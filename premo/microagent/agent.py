@@ -74,8 +74,13 @@ def build_network(model: AgentModel, irradiance: float | None = None) -> Thermal
         caps[i] = mat.density * mat.specific_heat * area * h
         shape = lin_chiao_shape_factor(h, s.width, s.air_gap)
         cond[i, i] = s.h_scale * mat.air_conductivity * shape * area / s.air_gap
-        check_biot(s.air_gap / s.h_scale, h, mat.air_conductivity, mat.conductivity,
-                   where=f"{model.source}: section {s.name}")
+        check_biot(
+            s.air_gap / s.h_scale,
+            h,
+            mat.air_conductivity,
+            mat.conductivity,
+            where=f"{model.source}: section {s.name}",
+        )
         refl = s.gold_fraction * mat.gold_reflectivity + (1 - s.gold_fraction) * mat.reflectivity
         powers[i] = area * absorbed_flux(g_irr, refl, mat.absorption, h)
     pairs: list[tuple[str, str, float]] = []
@@ -84,8 +89,7 @@ def build_network(model: AgentModel, irradiance: float | None = None) -> Thermal
         res = sum(0.5 * s.length / (mat.conductivity * s.count * s.width * h) for s in (sa, sb))
         pairs.append((a_name, b_name, 1.0 / res))
     for link in model.air_links:
-        pairs.append((link.a, link.b,
-                      mat.air_conductivity * link.facing_length * h / link.gap))
+        pairs.append((link.a, link.b, mat.air_conductivity * link.facing_length * h / link.gap))
     for a_name, b_name, g in pairs:
         a, b = model.index(a_name), model.index(b_name)
         cond[a, b] -= g
@@ -99,8 +103,9 @@ def build_walkers(model: AgentModel) -> tuple[Walker, Walker]:
     """The left and right walkers (fig. 7.29 mass split, halves of the dimple load)."""
     masses = section_masses(model)
     out = []
-    for side, beam_name in zip(SIDE_NAMES, (model.actuator_left, model.actuator_right),
-                               strict=True):
+    for side, beam_name in zip(
+        SIDE_NAMES, (model.actuator_left, model.actuator_right), strict=True
+    ):
         beam = model.section(beam_name)
         m1 = m2 = 0.0
         for s, mass in zip(model.sections, masses, strict=True):
@@ -112,16 +117,26 @@ def build_walkers(model: AgentModel) -> tuple[Walker, Walker]:
             elif s.name == beam_name:
                 m1 += 0.5 * mass
                 m2 += 0.5 * mass
-        chevron = Chevron(count=beam.count, length=beam.length, width=beam.width,
-                          thickness=model.thickness, initial_angle=model.initial_angle,
-                          youngs_modulus=model.material.youngs_modulus,
-                          expansion=model.material.thermal_expansion)
+        chevron = Chevron(
+            count=beam.count,
+            length=beam.length,
+            width=beam.width,
+            thickness=model.thickness,
+            initial_angle=model.initial_angle,
+            youngs_modulus=model.material.youngs_modulus,
+            expansion=model.material.thermal_expansion,
+        )
         d, f = model.dimple, model.foot
-        out.append(Walker(
-            chevron=chevron,
-            dimple=Contact(d.static_friction, d.dynamic_friction, 0.5 * d.adhesion),
-            foot=Contact(f.static_friction, f.dynamic_friction, f.adhesion),
-            masses=(m1, m2), tilt_rest=model.tilt_rest, tilt_contracted=model.tilt_contracted))
+        out.append(
+            Walker(
+                chevron=chevron,
+                dimple=Contact(d.static_friction, d.dynamic_friction, 0.5 * d.adhesion),
+                foot=Contact(f.static_friction, f.dynamic_friction, f.adhesion),
+                masses=(m1, m2),
+                tilt_rest=model.tilt_rest,
+                tilt_contracted=model.tilt_contracted,
+            )
+        )
     return out[0], out[1]
 
 
@@ -174,24 +189,36 @@ class Agent:
         self.walkers = build_walkers(self.model)
         # a mirror-symmetric agent's right side is its left side: computing it once makes the
         # turning rate exactly zero instead of zero up to the rounding of the modal solution
-        self.mirror_symmetric = (self.model.mirror_pairs() is not None
-                                 and self.walkers[0] == self.walkers[1])
-        self.beam_indices = (self.model.index(self.model.actuator_left),
-                             self.model.index(self.model.actuator_right))
+        self.mirror_symmetric = (
+            self.model.mirror_pairs() is not None and self.walkers[0] == self.walkers[1]
+        )
+        self.beam_indices = (
+            self.model.index(self.model.actuator_left),
+            self.model.index(self.model.actuator_right),
+        )
 
     @classmethod
     def from_model(cls, model: AgentModel) -> Agent:
         """Build an agent (network and walkers) from a validated model."""
         return cls(model)
 
-    def with_drive(self, irradiance: float | None = None, frequency: float | None = None,
-                   duty: float | None = None) -> Agent:
+    def with_drive(
+        self,
+        irradiance: float | None = None,
+        frequency: float | None = None,
+        duty: float | None = None,
+    ) -> Agent:
         """A copy with other drive values (SI)."""
         return Agent(self.model.with_drive(irradiance, frequency, duty))
 
     # ------------------------------------------------------------------ time series
-    def simulate(self, duration: float, model: str = "quasi-static",
-                 start: str = "ambient", samples_per_phase: int = 16) -> Simulation:
+    def simulate(
+        self,
+        duration: float,
+        model: str = "quasi-static",
+        start: str = "ambient",
+        samples_per_phase: int = 16,
+    ) -> Simulation:
         """Simulate the drive of the model file for ``duration`` seconds.
 
         Parameters
@@ -217,8 +244,11 @@ class Agent:
         drive = self.model.drive
         t_on, t_off = drive.duty * drive.period, (1 - drive.duty) * drive.period
         net = self.network
-        theta = (np.zeros(net.size) if start == "ambient"
-                 else net.periodic_starts(drive.period, drive.duty)[0])
+        theta = (
+            np.zeros(net.size)
+            if start == "ambient"
+            else net.periodic_starts(drive.period, drive.duty)[0]
+        )
         states = [WalkState(), WalkState()]
         times, temps, lasers = [], [], []
         dimple: list[list[FloatArray]] = [[], []]
@@ -235,14 +265,18 @@ class Agent:
             temps.append(self.model.ambient + net.propagate(theta, ts, u))
             times.append(t0 + ts)
             lasers.append(np.full(ts.size, u))
-            for k, (walker, state, j) in enumerate(zip(self.walkers, states,
-                                                       self.beam_indices, strict=True)):
+            for k, (walker, state, j) in enumerate(
+                zip(self.walkers, states, self.beam_indices, strict=True)
+            ):
                 if k == 1 and self.mirror_symmetric:
                     dimple[1].append(dimple[0][-1])
                     foot[1].append(foot[0][-1])
                     contacts[1].append(contacts[0][-1])
-                    events.extend((t, "right", what) for t, side, what in list(events)
-                                  if side == "left" and t >= t0)
+                    events.extend(
+                        (t, "right", what)
+                        for t, side, what in list(events)
+                        if side == "left" and t >= t0
+                    )
                     continue
                 rise, rate = _beam_functions(net, theta, u, j)
                 if model == "quasi-static":
@@ -263,31 +297,45 @@ class Agent:
             for s in self.model.sections:
                 if s.side == "right":
                     temp_all[:, self.model.index(s.name)] = temp_all[
-                        :, self.model.index(pairs[s.name])]
+                        :, self.model.index(pairs[s.name])
+                    ]
         _check_temperature(self.model, float(temp_all.max()))
         d_all = np.stack([np.concatenate(d) for d in dimple], axis=1)
         f_all = np.stack([np.concatenate(f) for f in foot], axis=1)
         rises = temp_all[:, list(self.beam_indices)] - self.model.ambient
-        defl = np.stack([w.chevron.deflection(rises[:, k])
-                         for k, w in enumerate(self.walkers)], axis=1)
-        forces = np.stack([w.chevron.force(rises[:, k], f_all[:, k] - d_all[:, k])
-                           for k, w in enumerate(self.walkers)], axis=1)
-        beta = np.where(forces.mean(axis=1) > 0, self.model.tilt_contracted,
-                        self.model.tilt_rest)
+        defl = np.stack(
+            [w.chevron.deflection(rises[:, k]) for k, w in enumerate(self.walkers)], axis=1
+        )
+        forces = np.stack(
+            [
+                w.chevron.force(rises[:, k], f_all[:, k] - d_all[:, k])
+                for k, w in enumerate(self.walkers)
+            ],
+            axis=1,
+        )
+        beta = np.where(forces.mean(axis=1) > 0, self.model.tilt_contracted, self.model.tilt_rest)
         lever = self.model.leg_length + 0.5 * self.model.shuttle_width
         torque = (forces[:, 0] - forces[:, 1]) * np.cos(beta) * lever
         events.sort(key=lambda e: e[0])
         return Simulation(
-            times=t_all, temperatures=temp_all,
+            times=t_all,
+            temperatures=temp_all,
             section_names=tuple(s.name for s in self.model.sections),
-            deflections=defl, forces=forces, torque=torque, dimple=d_all, foot=f_all,
+            deflections=defl,
+            forces=forces,
+            torque=torque,
+            dimple=d_all,
+            foot=f_all,
             pose=pose_from_tracks(0.5 * (d_all + f_all), self.model.track),
             laser=np.concatenate(lasers),
-            contacts=np.stack([np.concatenate(c) for c in contacts], axis=1), events=events)
+            contacts=np.stack([np.concatenate(c) for c in contacts], axis=1),
+            events=events,
+        )
 
     # ------------------------------------------------------------------ steady state
-    def steady_velocity(self, model: str = "quasi-static", cycles: int = 3,
-                        check_temperature: bool = True) -> tuple[float, float]:
+    def steady_velocity(
+        self, model: str = "quasi-static", cycles: int = 3, check_temperature: bool = True
+    ) -> tuple[float, float]:
         """Mean forward velocity (m/s) and angular velocity (rad/s) in periodic steady state.
 
         Starts from the exact periodic thermal state; the mechanical state forgets its
@@ -296,8 +344,9 @@ class Agent:
         sides = self.side_velocities(model, cycles, check_temperature)
         return differential_drive(sides[0], sides[1], self.model.track)
 
-    def side_velocities(self, model: str = "quasi-static", cycles: int = 3,
-                        check_temperature: bool = True) -> tuple[float, float]:
+    def side_velocities(
+        self, model: str = "quasi-static", cycles: int = 3, check_temperature: bool = True
+    ) -> tuple[float, float]:
         """Mean advance speed (m/s) of the left and right walkers in periodic steady state."""
         drive = self.model.drive
         net = self.network
@@ -328,9 +377,9 @@ class Agent:
         return out[0], out[1]
 
 
-def _beam_functions(net: ThermalNetwork, theta0: FloatArray, u: float, j: int
-                    ) -> tuple[Callable[[FloatArray], FloatArray],
-                               Callable[[FloatArray], FloatArray]]:
+def _beam_functions(
+    net: ThermalNetwork, theta0: FloatArray, u: float, j: int
+) -> tuple[Callable[[FloatArray], FloatArray], Callable[[FloatArray], FloatArray]]:
     # exact rise and rate of one node within a phase, through the modal solution
     base, amp = net.node_phase(theta0, u, j)
     lam = net.rates
@@ -353,7 +402,10 @@ def _check_temperature(model: AgentModel, peak: float) -> None:
     if peak > model.max_temperature:
         warnings.warn(
             f"{model.source}: peak temperature {peak:.0f} K exceeds max_temperature "
-            f"{model.max_temperature:.0f} K", TemperatureLimitWarning, stacklevel=3)
+            f"{model.max_temperature:.0f} K",
+            TemperatureLimitWarning,
+            stacklevel=3,
+        )
 
 
 def differential_drive(v_left: float, v_right: float, track: float) -> tuple[float, float]:
@@ -417,9 +469,13 @@ def drive_with(agent: Agent, param: str, value: float) -> Agent:
     return agent.with_drive(**{param: float(value)})
 
 
-def sweep(agent: Agent, param: str, values: Sequence[float] | FloatArray,
-          model: str = "quasi-static",
-          progress: Callable[[int], None] | None = None) -> Sweep:
+def sweep(
+    agent: Agent,
+    param: str,
+    values: Sequence[float] | FloatArray,
+    model: str = "quasi-static",
+    progress: Callable[[int], None] | None = None,
+) -> Sweep:
     """Periodic-steady-state velocities for each value of ``param``.
 
     ``progress`` (if given) is called with 1 after each point (for a progress bar). The
@@ -438,15 +494,17 @@ def sweep(agent: Agent, param: str, values: Sequence[float] | FloatArray,
         if not issubclass(w.category, TemperatureLimitWarning):
             warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     if hot:
-        warnings.warn(f"{hot[-1].message} (at {len(hot)} of {vals.size} sweep points)",
-                      TemperatureLimitWarning, stacklevel=2)
+        warnings.warn(
+            f"{hot[-1].message} (at {len(hot)} of {vals.size} sweep points)",
+            TemperatureLimitWarning,
+            stacklevel=2,
+        )
     fwd = 0.5 * sides.sum(axis=1)
     ang = (sides[:, 1] - sides[:, 0]) / agent.model.track
     return Sweep(param, vals, fwd, ang, sides)
 
 
-def peak_frequency(agent: Agent, low: float = 100.0, high: float = 5000.0,
-                   num: int = 50) -> float:
+def peak_frequency(agent: Agent, low: float = 100.0, high: float = 5000.0, num: int = 50) -> float:
     """Frequency (Hz) of the largest forward velocity: a grid bracket refined by Brent."""
     freqs = np.geomspace(low, high, num)
     fwd = sweep(agent, "frequency", freqs).forward_velocity
@@ -455,13 +513,16 @@ def peak_frequency(agent: Agent, low: float = 100.0, high: float = 5000.0,
         raise PremoError(f"the forward velocity has no interior peak in [{low}, {high}] Hz")
     res = minimize_scalar(
         lambda lf: -drive_with(agent, "frequency", math.exp(lf)).steady_velocity()[0],
-        bounds=(math.log(freqs[i - 1]), math.log(freqs[i + 1])), method="bounded",
-        options={"xatol": 1e-5})
+        bounds=(math.log(freqs[i - 1]), math.log(freqs[i + 1])),
+        method="bounded",
+        options={"xatol": 1e-5},
+    )
     return float(math.exp(res.x))
 
 
-def crossover_frequency(agent: Agent, low: float = 200.0, high: float = 5000.0,
-                        num: int = 40) -> float:
+def crossover_frequency(
+    agent: Agent, low: float = 200.0, high: float = 5000.0, num: int = 40
+) -> float:
     """Frequency (Hz) where the angular velocity changes sign, found with Brent's method.
 
     A coarse grid brackets the first sign change; :func:`scipy.optimize.brentq` then finds the
@@ -473,11 +534,18 @@ def crossover_frequency(agent: Agent, low: float = 200.0, high: float = 5000.0,
         if ang[i] == 0.0 and ang[i + 1] == 0.0:
             continue
         if ang[i] * ang[i + 1] < 0:
-            return float(brentq(
-                lambda f: drive_with(agent, "frequency", f).steady_velocity()[1],
-                freqs[i], freqs[i + 1], rtol=1e-6))
-    raise PremoError(f"the angular velocity does not change sign in [{low}, {high}] Hz "
-                     "(a symmetric design never turns)")
+            return float(
+                brentq(
+                    lambda f: drive_with(agent, "frequency", f).steady_velocity()[1],
+                    freqs[i],
+                    freqs[i + 1],
+                    rtol=1e-6,
+                )
+            )
+    raise PremoError(
+        f"the angular velocity does not change sign in [{low}, {high}] Hz "
+        "(a symmetric design never turns)"
+    )
 
 
 @dataclass
@@ -491,8 +559,9 @@ class Trajectory:
     poses: FloatArray
 
 
-def trajectories(agent: Agent, frequencies: Sequence[float], duration: float,
-                 num: int = 200) -> list[Trajectory]:
+def trajectories(
+    agent: Agent, frequencies: Sequence[float], duration: float, num: int = 200
+) -> list[Trajectory]:
     """Paths on the plane in periodic steady state for each drive frequency (fig. 7.36).
 
     With constant mean forward and angular velocities ``v, w`` the path is the circular arc

@@ -166,8 +166,7 @@ class AgentModel:
         for s in lefts:
             twins = [r for r in rights if r.group == s.group]
             if len(twins) > 1:
-                twins = [r for r in twins if r.name == s.name[:-1] + "R" and
-                         s.name.endswith("L")]
+                twins = [r for r in twins if r.name == s.name[:-1] + "R" and s.name.endswith("L")]
             if len(twins) != 1:
                 return None
             twin = twins[0]
@@ -196,14 +195,22 @@ class AgentModel:
             out.append(replace(s, h_scale=1.0, gold_fraction=0.0, air_gap=gap))
         return replace(self, sections=tuple(out), name=f"{self.name} (symmetric)")
 
-    def with_drive(self, irradiance: float | None = None, frequency: float | None = None,
-                   duty: float | None = None) -> AgentModel:
+    def with_drive(
+        self,
+        irradiance: float | None = None,
+        frequency: float | None = None,
+        duty: float | None = None,
+    ) -> AgentModel:
         """A copy with some drive values replaced (SI)."""
         d = self.drive
-        return replace(self, drive=Drive(
-            irradiance=d.irradiance if irradiance is None else irradiance,
-            frequency=d.frequency if frequency is None else frequency,
-            duty=d.duty if duty is None else duty))
+        return replace(
+            self,
+            drive=Drive(
+                irradiance=d.irradiance if irradiance is None else irradiance,
+                frequency=d.frequency if frequency is None else frequency,
+                duty=d.duty if duty is None else duty,
+            ),
+        )
 
 
 class _Reader:
@@ -223,9 +230,16 @@ class _Reader:
             raise self.fail(f"{field}.{key}" if field else key, "missing required field")
         return data[key]
 
-    def quantity(self, data: dict[str, Any], key: str, unit: str, field: str,
-                 default: float | None = None, positive: bool = True,
-                 bounds: tuple[float, float] | None = None) -> float:
+    def quantity(
+        self,
+        data: dict[str, Any],
+        key: str,
+        unit: str,
+        field: str,
+        default: float | None = None,
+        positive: bool = True,
+        bounds: tuple[float, float] | None = None,
+    ) -> float:
         path = f"{field}.{key}" if field else key
         if key not in data:
             if default is None:
@@ -235,12 +249,14 @@ class _Reader:
         if positive and not value > 0:
             raise self.fail(path, f"expected a positive value, got {data[key]!r}")
         if bounds is not None and not bounds[0] <= value <= bounds[1]:
-            raise self.fail(path, f"expected a value in [{bounds[0]}, {bounds[1]}], "
-                                  f"got {data[key]!r}")
+            raise self.fail(
+                path, f"expected a value in [{bounds[0]}, {bounds[1]}], got {data[key]!r}"
+            )
         return value
 
-    def string(self, data: dict[str, Any], key: str, field: str,
-               choices: tuple[str, ...] | None = None) -> str:
+    def string(
+        self, data: dict[str, Any], key: str, field: str, choices: tuple[str, ...] | None = None
+    ) -> str:
         value = self.get(data, key, field)
         path = f"{field}.{key}" if field else key
         if not isinstance(value, str):
@@ -284,11 +300,13 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
         conductivity=r.quantity(m, "conductivity", "W/(m*K)", "material"),
         youngs_modulus=r.quantity(m, "youngs_modulus", "Pa", "material"),
         thermal_expansion=r.quantity(m, "thermal_expansion", "1/K", "material"),
-        reflectivity=r.quantity(m, "reflectivity", "", "material", positive=False,
-                                bounds=(0.0, 1.0)),
+        reflectivity=r.quantity(
+            m, "reflectivity", "", "material", positive=False, bounds=(0.0, 1.0)
+        ),
         absorption=r.quantity(m, "absorption", "1/m", "material"),
-        gold_reflectivity=r.quantity(m, "gold_reflectivity", "", "material", positive=False,
-                                     bounds=(0.0, 1.0)),
+        gold_reflectivity=r.quantity(
+            m, "gold_reflectivity", "", "material", positive=False, bounds=(0.0, 1.0)
+        ),
         air_conductivity=r.quantity(m, "air_conductivity", "W/(m*K)", "material"),
     )
 
@@ -307,26 +325,32 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
         count = d.get("count", 1)
         if isinstance(count, bool) or not isinstance(count, int) or count < 1:
             raise r.fail(f"{f}.count", f"expected a positive integer, got {count!r}")
-        sections.append(Section(
-            name=sname,
-            group=r.string(d, "group", f, GROUPS),
-            side=r.string(d, "side", f, SIDES),
-            length=r.quantity(d, "length", "m", f),
-            width=r.quantity(d, "width", "m", f),
-            count=count,
-            air_gap=r.quantity(d, "air_gap", "m", f),
-            h_scale=r.quantity(d, "h_scale", "", f, default=1.0),
-            gold_fraction=r.quantity(d, "gold_fraction", "", f, default=0.0, positive=False,
-                                     bounds=(0.0, 1.0)),
-        ))
+        sections.append(
+            Section(
+                name=sname,
+                group=r.string(d, "group", f, GROUPS),
+                side=r.string(d, "side", f, SIDES),
+                length=r.quantity(d, "length", "m", f),
+                width=r.quantity(d, "width", "m", f),
+                count=count,
+                air_gap=r.quantity(d, "air_gap", "m", f),
+                h_scale=r.quantity(d, "h_scale", "", f, default=1.0),
+                gold_fraction=r.quantity(
+                    d, "gold_fraction", "", f, default=0.0, positive=False, bounds=(0.0, 1.0)
+                ),
+            )
+        )
 
     raw_links = top.get("links", [])
     if not isinstance(raw_links, list):
         raise r.fail("links", "expected a list of [section, section] pairs")
     links: list[tuple[str, str]] = []
     for i, pair in enumerate(raw_links):
-        if (not isinstance(pair, list) or len(pair) != 2
-                or not all(isinstance(p, str) for p in pair)):
+        if (
+            not isinstance(pair, list)
+            or len(pair) != 2
+            or not all(isinstance(p, str) for p in pair)
+        ):
             raise r.fail(f"links[{i}]", "expected a pair [section, section]")
         for p in pair:
             if p not in seen:
@@ -343,12 +367,21 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
         f = f"air_links[{i}]"
         d = r.mapping(raw, f)
         pair = r.get(d, "between", f)
-        if (not isinstance(pair, list) or len(pair) != 2
-                or not all(isinstance(p, str) and p in seen for p in pair)
-                or pair[0] == pair[1]):
+        if (
+            not isinstance(pair, list)
+            or len(pair) != 2
+            or not all(isinstance(p, str) and p in seen for p in pair)
+            or pair[0] == pair[1]
+        ):
             raise r.fail(f"{f}.between", f"expected two different known sections, got {pair!r}")
-        air_links.append(AirLink(pair[0], pair[1], r.quantity(d, "gap", "m", f),
-                                 r.quantity(d, "facing_length", "m", f)))
+        air_links.append(
+            AirLink(
+                pair[0],
+                pair[1],
+                r.quantity(d, "gap", "m", f),
+                r.quantity(d, "facing_length", "m", f),
+            )
+        )
 
     a = r.mapping(r.get(top, "actuators", ""), "actuators")
     act = {}
@@ -365,26 +398,41 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
     dimple = _contact(r, r.get(c, "dimple", "contacts"), "contacts.dimple")
     foot = _contact(r, r.get(c, "foot", "contacts"), "contacts.foot")
     tilt0 = r.quantity(c, "tilt_rest", "rad", "contacts", positive=False, bounds=(0.0, 0.5))
-    tilt1 = r.quantity(c, "tilt_contracted", "rad", "contacts", default=tilt0, positive=False,
-                       bounds=(0.0, 0.5))
+    tilt1 = r.quantity(
+        c, "tilt_contracted", "rad", "contacts", default=tilt0, positive=False, bounds=(0.0, 0.5)
+    )
 
     b = r.mapping(r.get(top, "body", ""), "body")
     lz = r.mapping(r.get(top, "laser", ""), "laser")
     if ("frequency" in lz) == ("period" in lz):
         raise r.fail("laser", "expected exactly one of 'frequency' and 'period'")
-    freq = (r.quantity(lz, "frequency", "Hz", "laser") if "frequency" in lz
-            else 1.0 / r.quantity(lz, "period", "s", "laser"))
+    freq = (
+        r.quantity(lz, "frequency", "Hz", "laser")
+        if "frequency" in lz
+        else 1.0 / r.quantity(lz, "period", "s", "laser")
+    )
     drive = Drive(
         irradiance=r.quantity(lz, "irradiance", "W/m^2", "laser"),
         frequency=freq,
         duty=r.quantity(lz, "duty", "", "laser", bounds=(1e-6, 1 - 1e-6)),
     )
     return AgentModel(
-        name=name, source=source, thickness=thickness, ambient=ambient, max_temperature=max_t,
-        material=material, sections=tuple(sections), links=tuple(links),
+        name=name,
+        source=source,
+        thickness=thickness,
+        ambient=ambient,
+        max_temperature=max_t,
+        material=material,
+        sections=tuple(sections),
+        links=tuple(links),
         air_links=tuple(air_links),
-        actuator_left=act["left"], actuator_right=act["right"], initial_angle=angle,
-        dimple=dimple, foot=foot, tilt_rest=tilt0, tilt_contracted=tilt1,
+        actuator_left=act["left"],
+        actuator_right=act["right"],
+        initial_angle=angle,
+        dimple=dimple,
+        foot=foot,
+        tilt_rest=tilt0,
+        tilt_contracted=tilt1,
         track=r.quantity(b, "track", "m", "body"),
         leg_length=r.quantity(b, "leg_length", "m", "body"),
         shuttle_width=r.quantity(b, "shuttle_width", "m", "body"),

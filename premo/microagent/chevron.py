@@ -112,8 +112,14 @@ class Chevron:
         """Axial stiffness ``k = 2 N A_B E sin^2(theta) / L_B``, N/m (eq. 7.18)."""
         stretch = 1.0 + self.expansion * np.asarray(rises, dtype=float)
         sin2 = (_rise_term(rises, self.initial_angle, self.expansion) / stretch) ** 2
-        return (2.0 * self.count * self.section_area * self.youngs_modulus
-                * sin2 / self.projected_length)
+        return (
+            2.0
+            * self.count
+            * self.section_area
+            * self.youngs_modulus
+            * sin2
+            / self.projected_length
+        )
 
     def force(self, rises: ArrayLike, contractions: ArrayLike) -> FloatArray:
         """Actuator tension ``F = k (d - s)``, N (eq. 7.18).

@@ -178,8 +178,12 @@ def integrate_stick_slip(
         cur = modes.copy()
         slipping = cur != 0
 
-        def rhs(tt: float, y: FloatArray, cur: NDArray[np.int_] = cur,
-                slipping: NDArray[np.bool_] = slipping) -> FloatArray:
+        def rhs(
+            tt: float,
+            y: FloatArray,
+            cur: NDArray[np.int_] = cur,
+            slipping: NDArray[np.bool_] = slipping,
+        ) -> FloatArray:
             xx, vv = y[:n], y[n:]
             f = forces(tt, xx, vv)
             nf = normals(tt, xx, f)
@@ -189,24 +193,36 @@ def integrate_stick_slip(
         events = []
         for i in range(n):
             if cur[i] != 0:
+
                 def ev_slip(tt: float, y: FloatArray, i: int = i) -> float:
                     return float(y[n + i] - u[i])
+
                 ev_slip.terminal = True  # type: ignore[attr-defined]
                 ev_slip.direction = -float(cur[i])  # type: ignore[attr-defined]
                 events.append(ev_slip)
             else:
+
                 def ev_stick(tt: float, y: FloatArray, i: int = i) -> float:
                     xx, vv = y[:n], y[n:]
                     f = forces(tt, xx, vv)
                     nf = normals(tt, xx, f)
                     return float(abs(f[i]) - mus[i] * nf[i])
+
                 ev_stick.terminal = True  # type: ignore[attr-defined]
                 ev_stick.direction = 1.0  # type: ignore[attr-defined]
                 events.append(ev_stick)
         pending = samples[filled:]
-        sol = solve_ivp(rhs, (t, t_end), np.concatenate([x, v]), method="RK45",
-                        t_eval=pending if pending.size else None, events=events,
-                        rtol=rtol, atol=atol, max_step=max_step)
+        sol = solve_ivp(
+            rhs,
+            (t, t_end),
+            np.concatenate([x, v]),
+            method="RK45",
+            t_eval=pending if pending.size else None,
+            events=events,
+            rtol=rtol,
+            atol=atol,
+            max_step=max_step,
+        )
         if sol.status == -1:
             raise RuntimeError(f"stick-slip integration failed: {sol.message}")
         reported = np.asarray(sol.t).size if pending.size else 0
@@ -238,7 +254,12 @@ def integrate_stick_slip(
             t = t_end
             x, v = sol.y[:n, -1].copy(), sol.y[n:, -1].copy()
     return StickSlipResult(
-        times=samples, positions=out_x, velocities=out_v, modes=out_m,
-        transitions=transitions, final_positions=x, final_velocities=v,
+        times=samples,
+        positions=out_x,
+        velocities=out_v,
+        modes=out_m,
+        transitions=transitions,
+        final_positions=x,
+        final_velocities=v,
         final_modes=modes.copy(),
     )

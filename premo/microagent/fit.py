@@ -59,16 +59,18 @@ class TauFit:
     settling_time: float
 
 
-def first_order_peaks(on_times: ArrayLike, tau: float, max_deflection: float,
-                      period: float = math.inf) -> FloatArray:
+def first_order_peaks(
+    on_times: ArrayLike, tau: float, max_deflection: float, period: float = math.inf
+) -> FloatArray:
     """Peak deflection of a first-order actuator pulsed with on-times ``t_on`` (s), in m."""
     t = np.asarray(on_times, dtype=float)
     carry = 1.0 if math.isinf(period) else -math.expm1(-period / tau)
     return max_deflection * -np.expm1(-t / tau) / carry
 
 
-def fit_time_constant(on_times: ArrayLike, deflections: ArrayLike, period: float = math.inf,
-                      level: float = 0.95) -> TauFit:
+def fit_time_constant(
+    on_times: ArrayLike, deflections: ArrayLike, period: float = math.inf, level: float = 0.95
+) -> TauFit:
     """Fit ``tau`` and ``d_max`` to peak deflections measured at several on-times.
 
     Parameters
@@ -107,9 +109,9 @@ def fit_time_constant(on_times: ArrayLike, deflections: ArrayLike, period: float
         return first_order_peaks(tt, tau, dmax, period)
 
     try:
-        popt, pcov = curve_fit(model, t, d, p0=(tau0, d0), bounds=([1e-12, -np.inf],
-                                                                  [np.inf, np.inf]),
-                               maxfev=10_000)
+        popt, pcov = curve_fit(
+            model, t, d, p0=(tau0, d0), bounds=([1e-12, -np.inf], [np.inf, np.inf]), maxfev=10_000
+        )
     except (RuntimeError, ValueError) as exc:
         raise PremoError(f"the first-order fit did not converge ({exc})") from None
     dof = max(t.size - 2, 1)
@@ -118,11 +120,14 @@ def fit_time_constant(on_times: ArrayLike, deflections: ArrayLike, period: float
     q = float(stats.t.ppf(0.5 + level / 2, dof))
     tau, dmax = (float(v) for v in popt)
     return TauFit(
-        tau=tau, tau_interval=(float(tau - q * se[0]), float(tau + q * se[0])),
+        tau=tau,
+        tau_interval=(float(tau - q * se[0]), float(tau + q * se[0])),
         max_deflection=dmax,
         max_deflection_interval=(float(dmax - q * se[1]), float(dmax + q * se[1])),
-        level=level, residual_rms=float(np.sqrt(np.mean(resid ** 2))),
-        settling_time=tau * math.log(100.0))
+        level=level,
+        residual_rms=float(np.sqrt(np.mean(resid**2))),
+        settling_time=tau * math.log(100.0),
+    )
 
 
 _HEADER = re.compile(r"^\s*([A-Za-z_][\w ]*?)\s*\[(.+)\]\s*$")
@@ -139,27 +144,37 @@ def read_deflection_csv(path: str | Path) -> tuple[FloatArray, FloatArray]:
         text = Path(path).read_text(encoding="utf-8")
     except OSError as exc:
         raise ModelError(source, "(file)", f"a readable CSV file ({exc.strerror})") from None
-    rows = [r for r in csv.reader(line for line in text.splitlines()
-                                  if line.strip() and not line.lstrip().startswith("#"))]
+    rows = [
+        r
+        for r in csv.reader(
+            line for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")
+        )
+    ]
     if not rows:
         raise ModelError(source, "header", "expected 'on_time [ms],deflection [um]'")
     header = rows[0]
     if len(header) != 2:
-        raise ModelError(source, "header", "expected two columns 'on_time [unit]' and "
-                                           f"'deflection [unit]', got {len(header)}")
+        raise ModelError(
+            source,
+            "header",
+            f"expected two columns 'on_time [unit]' and 'deflection [unit]', got {len(header)}",
+        )
     ureg = registry()
     factors = []
     for col, (expect, dim) in zip(header, (("on_time", "s"), ("deflection", "m")), strict=True):
         m = _HEADER.match(col)
         if not m or m.group(1).strip() != expect:
-            raise ModelError(source, "header", f"expected a column '{expect} [unit]', "
-                                               f"got {col.strip()!r}")
+            raise ModelError(
+                source, "header", f"expected a column '{expect} [unit]', got {col.strip()!r}"
+            )
         try:
             factors.append(float(ureg.Quantity(1.0, m.group(2)).to(dim).magnitude))
         except Exception:
-            raise ModelError(source, f"header.{expect}",
-                             f"expected a unit of {'time' if dim == 's' else 'length'}, "
-                             f"got {m.group(2)!r}") from None
+            raise ModelError(
+                source,
+                f"header.{expect}",
+                f"expected a unit of {'time' if dim == 's' else 'length'}, got {m.group(2)!r}",
+            ) from None
     values = []
     for i, row in enumerate(rows[1:], start=2):
         try:

@@ -51,8 +51,9 @@ def depth_for_fraction(fraction: float, absorption: float) -> float:
     return -math.log1p(-fraction) / absorption
 
 
-def absorbed_flux(irradiance: float, reflectivity: float, absorption: float,
-                  thickness: float) -> float:
+def absorbed_flux(
+    irradiance: float, reflectivity: float, absorption: float, thickness: float
+) -> float:
     """Laser power absorbed per unit illuminated area of a film, in W/m^2 (eq. 7.2 at z = H).
 
     The light that is neither reflected nor absorbed within the film thickness ``H``
@@ -63,20 +64,27 @@ def absorbed_flux(irradiance: float, reflectivity: float, absorption: float,
     return irradiance * (1.0 - reflectivity) * float(absorbed_fraction(thickness, absorption))
 
 
-def volumetric_heat(irradiance: float, reflectivity: float, absorption: float,
-                    thickness: float) -> float:
+def volumetric_heat(
+    irradiance: float, reflectivity: float, absorption: float, thickness: float
+) -> float:
     """Mean volumetric heat generation Q_L through the thickness, in W/m^3 (eq. 7.4)."""
     return absorbed_flux(irradiance, reflectivity, absorption, thickness) / thickness
 
 
-def biot_number(air_gap: float, thickness: float, air_conductivity: float,
-                solid_conductivity: float) -> float:
+def biot_number(
+    air_gap: float, thickness: float, air_conductivity: float, solid_conductivity: float
+) -> float:
     """Biot number ``h L_c / k`` with ``h = k_air / gap`` and ``L_c`` the thickness (eq. 7.3)."""
     return (air_conductivity / air_gap) * thickness / solid_conductivity
 
 
-def check_biot(air_gap: float, thickness: float, air_conductivity: float,
-               solid_conductivity: float, where: str = "") -> float:
+def check_biot(
+    air_gap: float,
+    thickness: float,
+    air_conductivity: float,
+    solid_conductivity: float,
+    where: str = "",
+) -> float:
     """Return the Biot number and warn (:class:`LumpedModelWarning`) when it exceeds 0.1."""
     bi = biot_number(air_gap, thickness, air_conductivity, solid_conductivity)
     if bi > BIOT_LIMIT:

@@ -69,8 +69,10 @@ class ThermalNetwork:
         s = g / np.sqrt(np.outer(c, c))
         lam, q = np.linalg.eigh(s)
         if lam[0] <= 0:
-            raise ValueError("the conductance matrix must be positive definite: every control "
-                             "volume needs a path to the substrate")
+            raise ValueError(
+                "the conductance matrix must be positive definite: every control "
+                "volume needs a path to the substrate"
+            )
         object.__setattr__(self, "capacities", c)
         object.__setattr__(self, "conductances", g)
         object.__setattr__(self, "powers", p)
@@ -195,8 +197,10 @@ class ThermalNetwork:
         -------
         ndarray, shape (m, n): rise at switch-on, K.
         """
-        per, dut = np.broadcast_arrays(np.atleast_1d(np.asarray(periods, dtype=float)),
-                                       np.atleast_1d(np.asarray(duties, dtype=float)))
+        per, dut = np.broadcast_arrays(
+            np.atleast_1d(np.asarray(periods, dtype=float)),
+            np.atleast_1d(np.asarray(duties, dtype=float)),
+        )
         t_on, t_off = _phase_durations(per, dut)
         e_on = np.exp(-np.multiply.outer(t_on, self._lam))
         e_off = np.exp(-np.multiply.outer(t_off, self._lam))

@@ -70,8 +70,10 @@ class Walker:
     @property
     def loads(self) -> tuple[float, float]:
         """Normal loads without actuator force, ``W_i = F_h,i + m_i g``, N."""
-        return (self.dimple.adhesion + self.masses[0] * GRAVITY,
-                self.foot.adhesion + self.masses[1] * GRAVITY)
+        return (
+            self.dimple.adhesion + self.masses[0] * GRAVITY,
+            self.foot.adhesion + self.masses[1] * GRAVITY,
+        )
 
     def normals(self, tension: FloatArray | float) -> FloatArray:
         """Normal forces ``(N1, N2)`` under the actuator tension (eq. 7.13), shape (2, ...)."""
@@ -95,10 +97,12 @@ class Walker:
         out: dict[int, tuple[float, float, int]] = {}
         for sign, beta in ((1, self.tilt_contracted), (-1, self.tilt_rest)):
             sb = np.sin(beta)
+
             # tension unloads the foot (+) and loads the dimple; compression the reverse
             def level(mu: float, load: float, unloads: bool, sb: float = sb) -> float:
                 denom = 1.0 + mu * sb if unloads else 1.0 - mu * sb
                 return mu * load / denom if denom > 0 else np.inf
+
             s_dimple = level(self.dimple.static_friction, w1, unloads=sign < 0)
             s_foot = level(self.foot.static_friction, w2, unloads=sign > 0)
             if s_foot <= s_dimple:
@@ -155,8 +159,9 @@ class WalkTrace:
     contacts: NDArray[np.int_] = field(default_factory=lambda: np.zeros(0, dtype=int))
 
 
-def monotone_pieces(rise: RiseFunction, rate: RiseFunction, duration: float,
-                    grid: int = 24) -> list[tuple[float, float]]:
+def monotone_pieces(
+    rise: RiseFunction, rate: RiseFunction, duration: float, grid: int = 24
+) -> list[tuple[float, float]]:
     """Split ``[0, duration]`` at the interior extrema of a rise function.
 
     Extrema are bracketed by sign changes of ``rate`` on a ``grid``-point grid and refined with
@@ -176,9 +181,15 @@ def monotone_pieces(rise: RiseFunction, rate: RiseFunction, duration: float,
     return list(itertools.pairwise(cuts))
 
 
-def walk_quasi_static(walker: Walker, state: WalkState, rise: RiseFunction,
-                      rate: RiseFunction, duration: float, t_offset: float = 0.0,
-                      sample_times: FloatArray | None = None) -> WalkTrace:
+def walk_quasi_static(
+    walker: Walker,
+    state: WalkState,
+    rise: RiseFunction,
+    rate: RiseFunction,
+    duration: float,
+    t_offset: float = 0.0,
+    sample_times: FloatArray | None = None,
+) -> WalkTrace:
     """Advance the quasi-static walker through one laser phase (in place on ``state``).
 
     Parameters
@@ -223,8 +234,9 @@ def walk_quasi_static(walker: Walker, state: WalkState, rise: RiseFunction,
         if state.mode == 0:
             target = sign * limits[sign][0]
 
-            def excess(t: float, s_stuck: float = s_stuck, target: float = target,
-                       sign: int = sign) -> float:
+            def excess(
+                t: float, s_stuck: float = s_stuck, target: float = target, sign: int = sign
+            ) -> float:
                 r = rise(np.array([t]))
                 return sign * (float(ch.force(r, s_stuck)[0]) - target)
 
@@ -238,9 +250,15 @@ def walk_quasi_static(walker: Walker, state: WalkState, rise: RiseFunction,
         body = limits[sign][2]
         base_d, base_f = state.dimple, state.foot
 
-        def positions(ts: FloatArray, base_d: float = base_d, base_f: float = base_f,
-                      s0: float = s_stuck, t_slip: float = t_slip, sign: int = sign,
-                      body: int = body) -> tuple[FloatArray, FloatArray]:
+        def positions(
+            ts: FloatArray,
+            base_d: float = base_d,
+            base_f: float = base_f,
+            s0: float = s_stuck,
+            t_slip: float = t_slip,
+            sign: int = sign,
+            body: int = body,
+        ) -> tuple[FloatArray, FloatArray]:
             # sliding only moves s one way; the clamp keeps rounding from stepping backwards
             slid = sign * np.maximum(sign * sliding_contraction(rise(ts), sign), sign * s0)
             s = np.where(ts >= t_slip, slid, s0)
@@ -259,13 +277,20 @@ def walk_quasi_static(walker: Walker, state: WalkState, rise: RiseFunction,
                 out_c[slides] = 1 if body == 1 else 2
         end_d, end_f = positions(np.array([tb]))
         state.dimple, state.foot = float(end_d[0]), float(end_f[0])
-    return WalkTrace(times=t_offset + samples, dimple=out_d, foot=out_f, events=events,
-                     contacts=out_c)
+    return WalkTrace(
+        times=t_offset + samples, dimple=out_d, foot=out_f, events=events, contacts=out_c
+    )
 
 
-def walk_dynamic(walker: Walker, state: WalkState, rise: RiseFunction, duration: float,
-                 t_offset: float = 0.0, sample_times: FloatArray | None = None,
-                 rtol: float = 1e-8) -> WalkTrace:
+def walk_dynamic(
+    walker: Walker,
+    state: WalkState,
+    rise: RiseFunction,
+    duration: float,
+    t_offset: float = 0.0,
+    sample_times: FloatArray | None = None,
+    rtol: float = 1e-8,
+) -> WalkTrace:
     """Advance the full (inertial) walker through one laser phase (in place on ``state``).
 
     Integrates eq. (7.17) for both masses with exact stick and slip events; the normal forces
@@ -290,19 +315,36 @@ def walk_dynamic(walker: Walker, state: WalkState, rise: RiseFunction, duration:
     extra = samples.size == 0 or samples[-1] < duration
     scale = max(float(ch.deflection(max(abs(float(rise(np.array([0.0]))[0])), 1.0))), 1e-9)
     res = integrate_stick_slip(
-        m, np.zeros(2), mus, mud, forces, normals, (0.0, duration),
-        np.array([state.dimple, state.foot]), modes0=state.modes, v0=state.velocities,
-        sample_times=np.concatenate([samples, [duration]]) if extra else samples, rtol=rtol,
-        atol=1e-7 * scale, max_step=duration / 16,
+        m,
+        np.zeros(2),
+        mus,
+        mud,
+        forces,
+        normals,
+        (0.0, duration),
+        np.array([state.dimple, state.foot]),
+        modes0=state.modes,
+        v0=state.velocities,
+        sample_times=np.concatenate([samples, [duration]]) if extra else samples,
+        rtol=rtol,
+        atol=1e-7 * scale,
+        max_step=duration / 16,
     )
     state.dimple, state.foot = (float(v) for v in res.final_positions)
     state.velocities = res.final_velocities
     state.modes = res.final_modes
     names = ("dimple", "foot")
-    events = [(t_offset + t, f"{names[i]} {'sticks' if mode == 0 else 'slips'}")
-              for t, i, mode in res.transitions]
+    events = [
+        (t_offset + t, f"{names[i]} {'sticks' if mode == 0 else 'slips'}")
+        for t, i, mode in res.transitions
+    ]
     keep = slice(0, samples.size)
     modes = res.modes[keep]
     contacts = (modes[:, 1] != 0).astype(int) + 2 * (modes[:, 0] != 0).astype(int)
-    return WalkTrace(times=t_offset + samples, dimple=res.positions[keep, 0],
-                     foot=res.positions[keep, 1], events=events, contacts=contacts)
+    return WalkTrace(
+        times=t_offset + samples,
+        dimple=res.positions[keep, 0],
+        foot=res.positions[keep, 1],
+        events=events,
+        contacts=contacts,
+    )

@@ -73,30 +73,71 @@ def _mutated(path: tuple[Any, ...], value: Any, delete: bool = False) -> dict[st
     return data
 
 
-@pytest.mark.parametrize(("path", "value", "delete", "message"), [
-    (("thickness",), None, True, r"f\.yaml: thickness: missing required field"),
-    (("thickness",), 1.5, False, r"thickness: expected a quantity with units of \[length\] "
-                                 r"stated explicitly, e.g. '1 m'; got the bare number 1.5"),
-    (("laser", "period"), "2 kg", False, r"laser\.period: expected a quantity with units of "
-                                         r"\[time\]"),
-    (("laser", "duty"), 1.5, False, r"laser\.duty: expected a value in \[1e-06, 0.999999\]"),
-    (("laser", "frequency"), "500 Hz", False, r"laser: expected exactly one of 'frequency' "
-                                              r"and 'period'"),
-    (("sections", 2, "air_gap"), "-1 um", False, r"sections\[2\]\.air_gap: expected a "
-                                                 r"positive value"),
-    (("sections", 0, "group"), "wing", False, r"sections\[0\]\.group: expected one of body, "
-                                              r"beams, foot, got 'wing'"),
-    (("sections", 1, "count"), 0, False, r"sections\[1\]\.count: expected a positive integer"),
-    (("links", 0), ["frame_L", "nowhere"], False, r"links\[0\]: unknown section 'nowhere'"),
-    (("actuators", "left"), "frame_L", False, r"actuators\.left: section 'frame_L' must be "
-                                              r"in group 'beams'"),
-    (("contacts", "foot", "dynamic_friction"), 0.5, False,
-     r"contacts\.foot\.dynamic_friction: expected a value in \[0.0, 0.31\]"),
-    (("material", "reflectivity"), "0.3 m", False, r"material\.reflectivity: expected a "
-                                                   r"dimensionless number, e.g. 0.5; got .0.3 m."),
-])
-def test_validation_errors(path: tuple[Any, ...], value: Any, delete: bool,
-                           message: str) -> None:
+@pytest.mark.parametrize(
+    ("path", "value", "delete", "message"),
+    [
+        (("thickness",), None, True, r"f\.yaml: thickness: missing required field"),
+        (
+            ("thickness",),
+            1.5,
+            False,
+            r"thickness: expected a quantity with units of \[length\] "
+            r"stated explicitly, e.g. '1 m'; got the bare number 1.5",
+        ),
+        (
+            ("laser", "period"),
+            "2 kg",
+            False,
+            r"laser\.period: expected a quantity with units of "
+            r"\[time\]",
+        ),
+        (("laser", "duty"), 1.5, False, r"laser\.duty: expected a value in \[1e-06, 0.999999\]"),
+        (
+            ("laser", "frequency"),
+            "500 Hz",
+            False,
+            r"laser: expected exactly one of 'frequency' "
+            r"and 'period'",
+        ),
+        (
+            ("sections", 2, "air_gap"),
+            "-1 um",
+            False,
+            r"sections\[2\]\.air_gap: expected a "
+            r"positive value",
+        ),
+        (
+            ("sections", 0, "group"),
+            "wing",
+            False,
+            r"sections\[0\]\.group: expected one of body, "
+            r"beams, foot, got 'wing'",
+        ),
+        (("sections", 1, "count"), 0, False, r"sections\[1\]\.count: expected a positive integer"),
+        (("links", 0), ["frame_L", "nowhere"], False, r"links\[0\]: unknown section 'nowhere'"),
+        (
+            ("actuators", "left"),
+            "frame_L",
+            False,
+            r"actuators\.left: section 'frame_L' must be "
+            r"in group 'beams'",
+        ),
+        (
+            ("contacts", "foot", "dynamic_friction"),
+            0.5,
+            False,
+            r"contacts\.foot\.dynamic_friction: expected a value in \[0.0, 0.31\]",
+        ),
+        (
+            ("material", "reflectivity"),
+            "0.3 m",
+            False,
+            r"material\.reflectivity: expected a "
+            r"dimensionless number, e.g. 0.5; got .0.3 m.",
+        ),
+    ],
+)
+def test_validation_errors(path: tuple[Any, ...], value: Any, delete: bool, message: str) -> None:
     with pytest.raises(ModelError, match=message):
         agent_from_dict(_mutated(path, value, delete), "f.yaml")
 
@@ -119,8 +160,9 @@ def test_air_links() -> None:
 
     data = _raw()
     base = build_network(agent_from_dict(copy.deepcopy(data), "f.yaml"))
-    data["air_links"] = [{"between": ["beams_L", "frame_L"], "gap": "2 um",
-                          "facing_length": "200 um"}]
+    data["air_links"] = [
+        {"between": ["beams_L", "frame_L"], "gap": "2 um", "facing_length": "200 um"}
+    ]
     model = agent_from_dict(copy.deepcopy(data), "f.yaml")
     added = build_network(model).conductances - base.conductances
     g = 0.026 * 200e-6 * 1.5e-6 / 2e-6
@@ -129,11 +171,14 @@ def test_air_links() -> None:
     assert abs(added).sum() == pytest.approx(4 * g)
     # a one-sided air link breaks the mirror symmetry, a mirrored pair keeps it
     assert model.symmetric().mirror_pairs() is None
-    data["air_links"].append({"between": ["beams_R", "frame_R"], "gap": "2 um",
-                              "facing_length": "200 um"})
+    data["air_links"].append(
+        {"between": ["beams_R", "frame_R"], "gap": "2 um", "facing_length": "200 um"}
+    )
     assert agent_from_dict(data, "f.yaml").symmetric().mirror_pairs() is not None
-    data["air_links"] = [{"between": ["beams_L", "wing"], "gap": "2 um",
-                          "facing_length": "1 um"}]
-    with pytest.raises(ModelError, match=r"air_links\[0\]\.between: expected two different "
-                                         r"known sections"):
+    data["air_links"] = [{"between": ["beams_L", "wing"], "gap": "2 um", "facing_length": "1 um"}]
+    with pytest.raises(
+        ModelError,
+        match=r"air_links\[0\]\.between: expected two different "
+        r"known sections",
+    ):
         agent_from_dict(data, "f.yaml")

@@ -39,8 +39,9 @@ def test_crossover_near_1200_hz(default_agent: Agent, frequency_sweep) -> None:
     below = default_agent.with_drive(frequency=fc * 0.999).steady_velocity()[1]
     above = default_agent.with_drive(frequency=fc * 1.001).steady_velocity()[1]
     assert below * above < 0
-    assert abs(default_agent.with_drive(frequency=fc).steady_velocity()[1]) < 1e-3 * abs(below
-                                                                                          - above)
+    assert abs(default_agent.with_drive(frequency=fc).steady_velocity()[1]) < 1e-3 * abs(
+        below - above
+    )
     # turns one way below, the other above, over the band where it moves
     moving = frequency_sweep.forward_velocity > 0
     ang = frequency_sweep.angular_velocity
@@ -81,8 +82,11 @@ def test_velocity_rises_with_irradiance_until_the_limit(default_agent: Agent) ->
     np.testing.assert_allclose(hot.steady_state(), 2 * net.steady_state(), rtol=1e-12)
     # a lower material limit warns, once per sweep
     cool = Agent(replace(default_agent.model, max_temperature=305.0))
-    with pytest.warns(TemperatureLimitWarning, match=r"exceeds max_temperature 305 K .*at \d+ "
-                                                     r"of 8 sweep points"):
+    with pytest.warns(
+        TemperatureLimitWarning,
+        match=r"exceeds max_temperature 305 K .*at \d+ "
+        r"of 8 sweep points",
+    ):
         sweep(cool, "irradiance", g)
     with warnings.catch_warnings():
         warnings.simplefilter("error", TemperatureLimitWarning)
@@ -94,8 +98,9 @@ def test_speed_scale_and_adiabatic_bound(default_agent: Agent, frequency_sweep) 
     # step <= d(rate * t_on) with rate = absorbed flux / (rho c H)
     m = default_agent.model
     mat = m.material
-    rate = absorbed_flux(m.drive.irradiance, mat.reflectivity, mat.absorption,
-                         m.thickness) / (mat.density * mat.specific_heat * m.thickness)
+    rate = absorbed_flux(m.drive.irradiance, mat.reflectivity, mat.absorption, m.thickness) / (
+        mat.density * mat.specific_heat * m.thickness
+    )
     ch = default_agent.walkers[0].chevron
     f = frequency_sweep.values
     bound = f * ch.deflection(rate * m.drive.duty / f)

@@ -9,8 +9,15 @@ from hypothesis import strategies as st
 
 from premo.microagent.chevron import Chevron, bending_angle
 
-THESIS = Chevron(count=8, length=200e-6, width=3e-6, thickness=1.5e-6, initial_angle=0.0175,
-                 youngs_modulus=169e9, expansion=2.6e-6)
+THESIS = Chevron(
+    count=8,
+    length=200e-6,
+    width=3e-6,
+    thickness=1.5e-6,
+    initial_angle=0.0175,
+    youngs_modulus=169e9,
+    expansion=2.6e-6,
+)
 
 
 def test_zero_rise_is_rest() -> None:

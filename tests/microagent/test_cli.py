@@ -20,10 +20,31 @@ def _json(capsys: pytest.CaptureFixture[str], argv: list[str]) -> dict:
 
 
 def test_sweep_json(capsys: pytest.CaptureFixture[str]) -> None:
-    out = _json(capsys, ["agent", "sweep", "--param", "frequency", "--from", "500",
-                         "--to", "2 kHz", "--num", "4", "--json"])
-    assert list(out) == ["param", "unit", "values", "forward_velocity", "angular_velocity",
-                         "velocity_unit", "angular_velocity_unit"]
+    out = _json(
+        capsys,
+        [
+            "agent",
+            "sweep",
+            "--param",
+            "frequency",
+            "--from",
+            "500",
+            "--to",
+            "2 kHz",
+            "--num",
+            "4",
+            "--json",
+        ],
+    )
+    assert list(out) == [
+        "param",
+        "unit",
+        "values",
+        "forward_velocity",
+        "angular_velocity",
+        "velocity_unit",
+        "angular_velocity_unit",
+    ]
     assert out["param"] == "frequency" and out["unit"] == "Hz"
     assert out["values"] == pytest.approx([500.0, 1000.0, 1500.0, 2000.0])
     assert out["velocity_unit"] == "m/s" and out["angular_velocity_unit"] == "rad/s"
@@ -31,21 +52,67 @@ def test_sweep_json(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_sweep_duty_and_irradiance_table(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["agent", "sweep", EXAMPLE, "--param", "duty", "--from", "0.3", "--to",
-                 "0.7", "--num", "3"]) == 0
+    assert (
+        main(
+            [
+                "agent",
+                "sweep",
+                EXAMPLE,
+                "--param",
+                "duty",
+                "--from",
+                "0.3",
+                "--to",
+                "0.7",
+                "--num",
+                "3",
+            ]
+        )
+        == 0
+    )
     text = capsys.readouterr().out
     assert "duty" in text and "forward [um/s]" in text and "largest forward velocity" in text
-    out = _json(capsys, ["agent", "sweep", "--param", "irradiance", "--from", "0.2",
-                         "--to", "0.8 W/mm^2", "--num", "2", "--symmetric", "--json"])
+    out = _json(
+        capsys,
+        [
+            "agent",
+            "sweep",
+            "--param",
+            "irradiance",
+            "--from",
+            "0.2",
+            "--to",
+            "0.8 W/mm^2",
+            "--num",
+            "2",
+            "--symmetric",
+            "--json",
+        ],
+    )
     assert out["unit"] == "W/m^2" and out["values"] == pytest.approx([2e5, 8e5])
     assert out["angular_velocity"] == [0.0, 0.0]
 
 
 def test_sweep_dynamic_model(capsys: pytest.CaptureFixture[str]) -> None:
-    qs = _json(capsys, ["agent", "sweep", "--from", "1 kHz", "--to", "1.2 kHz", "--num", "2",
-                        "--json"])
-    dyn = _json(capsys, ["agent", "sweep", "--from", "1 kHz", "--to", "1.2 kHz", "--num", "2",
-                         "--model", "dynamic", "--json"])
+    qs = _json(
+        capsys, ["agent", "sweep", "--from", "1 kHz", "--to", "1.2 kHz", "--num", "2", "--json"]
+    )
+    dyn = _json(
+        capsys,
+        [
+            "agent",
+            "sweep",
+            "--from",
+            "1 kHz",
+            "--to",
+            "1.2 kHz",
+            "--num",
+            "2",
+            "--model",
+            "dynamic",
+            "--json",
+        ],
+    )
     assert dyn["forward_velocity"] == pytest.approx(qs["forward_velocity"], rel=0.05)
 
 
@@ -64,13 +131,31 @@ def test_peak_json(capsys: pytest.CaptureFixture[str]) -> None:
 def test_crossover_symmetric_fails_cleanly(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["agent", "crossover", "--symmetric", "--from", "300", "--to", "3000"]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("premo: error: the angular velocity does not change sign in "
-                          "[300.0, 3000.0] Hz") and err.count("\n") == 1
+    assert (
+        err.startswith(
+            "premo: error: the angular velocity does not change sign in [300.0, 3000.0] Hz"
+        )
+        and err.count("\n") == 1
+    )
 
 
 def test_simulate(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
-    out = _json(capsys, ["agent", "simulate", "--frequency", "1 kHz", "--duty", "0.5",
-                         "--irradiance", "0.4", "--duration", "2 ms", "--json"])
+    out = _json(
+        capsys,
+        [
+            "agent",
+            "simulate",
+            "--frequency",
+            "1 kHz",
+            "--duty",
+            "0.5",
+            "--irradiance",
+            "0.4",
+            "--duration",
+            "2 ms",
+            "--json",
+        ],
+    )
     assert out["frequency"] == pytest.approx(1000.0) and out["irradiance"] == pytest.approx(4e5)
     assert out["duration"] == pytest.approx(2e-3) and out["velocity_unit"] == "m/s"
     assert out["mean_forward_velocity"] > 0
@@ -86,8 +171,10 @@ def test_simulate(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
 
 
 def test_trajectory(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
-    out = _json(capsys, ["agent", "trajectory", "--frequency", "800", "1.6 kHz",
-                         "--duration", "10 s", "--json"])
+    out = _json(
+        capsys,
+        ["agent", "trajectory", "--frequency", "800", "1.6 kHz", "--duration", "10 s", "--json"],
+    )
     paths = out["trajectories"]
     assert [p["frequency"] for p in paths] == pytest.approx([800.0, 1600.0])
     assert paths[0]["angular_velocity"] * paths[1]["angular_velocity"] < 0
@@ -113,20 +200,32 @@ def test_sweep_plot(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     assert plot2.stat().st_size > 1000
 
 
-@pytest.mark.parametrize(("argv", "message"), [
-    (["agent", "simulate", "--frequency", "2 kg"],
-     "--frequency: expected a number or a quantity in units of Hz, got '2 kg'"),
-    (["agent", "simulate", "--duty", "1.2"], "--duty: expected a fraction in (0, 1), got '1.2'"),
-    (["agent", "simulate", "--duration", "-1"], "--duration: expected a positive time"),
-    (["agent", "simulate", "--duration", "100 s"], "--duration: 50000 laser periods is too "
-                                                   "many"),
-    (["agent", "sweep", "--from", "2000", "--to", "1000"], "--from/--to: expected 0 < A < B"),
-    (["agent", "sweep", "--num", "1"], "--num: expected at least 2 points, got 1"),
-    (["agent", "simulate", "nope.yaml"], "nope.yaml: (file): a readable agent file"),
-    (["agent", "fit-tau", "missing.csv"], "missing.csv: (file): a readable CSV file"),
-    (["agent", "fit-tau", CSV, "--period", "3 m"],
-     "--period: expected a number or a quantity in units of s, got '3 m'"),
-])
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (
+            ["agent", "simulate", "--frequency", "2 kg"],
+            "--frequency: expected a number or a quantity in units of Hz, got '2 kg'",
+        ),
+        (
+            ["agent", "simulate", "--duty", "1.2"],
+            "--duty: expected a fraction in (0, 1), got '1.2'",
+        ),
+        (["agent", "simulate", "--duration", "-1"], "--duration: expected a positive time"),
+        (
+            ["agent", "simulate", "--duration", "100 s"],
+            "--duration: 50000 laser periods is too many",
+        ),
+        (["agent", "sweep", "--from", "2000", "--to", "1000"], "--from/--to: expected 0 < A < B"),
+        (["agent", "sweep", "--num", "1"], "--num: expected at least 2 points, got 1"),
+        (["agent", "simulate", "nope.yaml"], "nope.yaml: (file): a readable agent file"),
+        (["agent", "fit-tau", "missing.csv"], "missing.csv: (file): a readable CSV file"),
+        (
+            ["agent", "fit-tau", CSV, "--period", "3 m"],
+            "--period: expected a number or a quantity in units of s, got '3 m'",
+        ),
+    ],
+)
 def test_errors(capsys: pytest.CaptureFixture[str], argv: list[str], message: str) -> None:
     assert main(argv) == 2
     err = capsys.readouterr().err
@@ -138,23 +237,26 @@ def test_bad_agent_file(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> N
     bad = tmp_path / "agent.yaml"
     bad.write_text(Path(EXAMPLE).read_text().replace("period: 2 ms", "period: 2"))
     assert main(["agent", "sweep", str(bad), "--num", "2"]) == 2
-    assert "agent.yaml: laser.period: expected a quantity with units of [time] stated " \
-           "explicitly" in capsys.readouterr().err
+    assert (
+        "agent.yaml: laser.period: expected a quantity with units of [time] stated "
+        "explicitly" in capsys.readouterr().err
+    )
 
 
-def test_temperature_warning_on_stderr(capsys: pytest.CaptureFixture[str],
-                                       tmp_path: Path) -> None:
+def test_temperature_warning_on_stderr(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     hot = tmp_path / "hot.yaml"
-    hot.write_text(Path(EXAMPLE).read_text().replace("max_temperature: 900 K",
-                                                     "max_temperature: 301 K"))
+    hot.write_text(
+        Path(EXAMPLE).read_text().replace("max_temperature: 900 K", "max_temperature: 301 K")
+    )
     assert main(["agent", "sweep", str(hot), "--num", "2", "--json"]) == 0
     captured = capsys.readouterr()
     json.loads(captured.out)
     assert "premo: warning: " in captured.err and "exceeds max_temperature 301 K" in captured.err
 
 
-def test_interrupt_is_clean(capsys: pytest.CaptureFixture[str],
-                            monkeypatch: pytest.MonkeyPatch) -> None:
+def test_interrupt_is_clean(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
     import premo.microagent.agent as agent_module
 
     def interrupted(*args: object, **kwargs: object) -> None:

@@ -22,8 +22,7 @@ def _belt_reference() -> dict[str, float]:
     slip = (math.pi + 2 * phase) / w
     xb = 2 * xe - xs
     stick = (xs - xb) / BELT
-    return {"stick": stick, "slip": slip, "period": stick + slip,
-            "low": xe - amp, "high": xe + amp}
+    return {"stick": stick, "slip": slip, "period": stick + slip, "low": xe - amp, "high": xe + amp}
 
 
 def test_reference_values() -> None:
@@ -38,16 +37,24 @@ def test_reference_values() -> None:
 def test_belt_limit_cycle() -> None:
     ref = _belt_reference()
     res = integrate_stick_slip(
-        [M], [BELT], [MUS], [MUK], lambda t, x, v: -K * x, lambda t, x, f: np.array([N]),
-        (0.0, 26.0), [0.0], sample_times=np.linspace(0.0, 26.0, 26001), rtol=1e-10,
-        atol=1e-12)
+        [M],
+        [BELT],
+        [MUS],
+        [MUK],
+        lambda t, x, v: -K * x,
+        lambda t, x, f: np.array([N]),
+        (0.0, 26.0),
+        [0.0],
+        sample_times=np.linspace(0.0, 26.0, 26001),
+        rtol=1e-10,
+        atol=1e-12,
+    )
     starts = np.array([t for t, _, mode in res.transitions if mode != 0])
     ends = np.array([t for t, _, mode in res.transitions if mode == 0])
     assert starts.size >= 4 and ends.size >= 3
     assert starts[0] == pytest.approx(MUS * N / K / BELT, rel=1e-9)
     np.testing.assert_allclose(np.diff(starts), ref["period"], rtol=1e-7)
-    np.testing.assert_allclose(ends[: starts.size] - starts[: ends.size], ref["slip"],
-                               rtol=1e-7)
+    np.testing.assert_allclose(ends[: starts.size] - starts[: ends.size], ref["slip"], rtol=1e-7)
     np.testing.assert_allclose(starts[1:] - ends[: starts.size - 1], ref["stick"], rtol=1e-7)
     x = res.positions[res.times > starts[0], 0]
     assert x.min() == pytest.approx(ref["low"], abs=2e-5)
@@ -63,6 +70,14 @@ def test_contact_validation() -> None:
     with pytest.raises(ValueError, match="adhesion"):
         Contact(0.3, 0.2, -1.0)
     with pytest.raises(ValueError, match="sample_times"):
-        integrate_stick_slip([1.0], [0.0], [0.5], [0.3], lambda t, x, v: -x,
-                             lambda t, x, f: np.ones(1), (0.0, 1.0), [0.0],
-                             sample_times=[0.5, 0.2])
+        integrate_stick_slip(
+            [1.0],
+            [0.0],
+            [0.5],
+            [0.3],
+            lambda t, x, v: -x,
+            lambda t, x, f: np.ones(1),
+            (0.0, 1.0),
+            [0.0],
+            sample_times=[0.5, 0.2],
+        )

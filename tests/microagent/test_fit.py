@@ -56,13 +56,16 @@ def test_example_file() -> None:
     assert fit.tau_interval[0] < 20e-3 < fit.tau_interval[1]
 
 
-@pytest.mark.parametrize(("text", "message"), [
-    ("", r"header: expected 'on_time \[ms\],deflection \[um\]'"),
-    ("time [ms],deflection [um]\n1,2\n", r"header: expected a column 'on_time \[unit\]'"),
-    ("on_time [kg],deflection [um]\n1,2\n", r"header\.on_time: expected a unit of time"),
-    ("on_time [ms],deflection [um]\n1,x\n", r"row 2: expected two numbers"),
-    ("on_time [ms]\n1\n", r"header: expected two columns"),
-])
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("", r"header: expected 'on_time \[ms\],deflection \[um\]'"),
+        ("time [ms],deflection [um]\n1,2\n", r"header: expected a column 'on_time \[unit\]'"),
+        ("on_time [kg],deflection [um]\n1,2\n", r"header\.on_time: expected a unit of time"),
+        ("on_time [ms],deflection [um]\n1,x\n", r"row 2: expected two numbers"),
+        ("on_time [ms]\n1\n", r"header: expected two columns"),
+    ],
+)
 def test_csv_errors(tmp_path: Path, text: str, message: str) -> None:
     path = tmp_path / "d.csv"
     path.write_text(text)

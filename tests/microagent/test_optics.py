@@ -35,9 +35,12 @@ def test_thesis_photothermal_example(thesis_cases: dict) -> None:
     assert depth * 1e6 == pytest.approx(reported, rel=0.01)
     bi = thesis_cases["photothermal"]["biot_example"]
     c = thesis_cases["constants"]
-    value = biot_number(float(bi["air_gap_um"]) * 1e-6, float(bi["thickness_um"]) * 1e-6,
-                        float(c["air_conductivity_W_per_mK"]),
-                        float(c["si_conductivity_W_per_mK"]))
+    value = biot_number(
+        float(bi["air_gap_um"]) * 1e-6,
+        float(bi["thickness_um"]) * 1e-6,
+        float(c["air_conductivity_W_per_mK"]),
+        float(c["si_conductivity_W_per_mK"]),
+    )
     assert value == pytest.approx(float(bi["reported_biot"]), rel=0.01)
 
 

@@ -34,8 +34,9 @@ def test_trajectories_are_steady_arcs(default_agent: Agent) -> None:
         v, w = p.forward_velocity, p.angular_velocity
         radius = v / w
         # a circle through the origin tangent to x, centred at (0, radius)
-        np.testing.assert_allclose(np.hypot(p.poses[:, 0], p.poses[:, 1] - radius),
-                                   abs(radius), rtol=1e-9)
+        np.testing.assert_allclose(
+            np.hypot(p.poses[:, 0], p.poses[:, 1] - radius), abs(radius), rtol=1e-9
+        )
         np.testing.assert_allclose(p.poses[:, 2], w * p.times, rtol=1e-12)
     # below the crossover it turns one way, above the other
     assert paths[0].angular_velocity * paths[1].angular_velocity < 0

@@ -34,8 +34,7 @@ FREQUENCIES = np.geomspace(200.0, 5000.0, 9)
 def _rate(model: AgentModel) -> float:
     """Adiabatic heating rate (K/s) of an uncoated section, written out from eq. (7.4)."""
     mat, h = model.material, model.thickness
-    flux = (model.drive.irradiance * (1.0 - mat.reflectivity)
-            * (1.0 - math.exp(-mat.absorption * h)))
+    flux = model.drive.irradiance * (1.0 - mat.reflectivity) * (1.0 - math.exp(-mat.absorption * h))
     return flux / (h * mat.density * mat.specific_heat)
 
 
@@ -54,10 +53,15 @@ def _speed_bound(model: AgentModel, length: float) -> float:
     adhesion=st.floats(0.0, 5e-6),
     friction=st.floats(0.1, 0.6),
 )
-def test_no_geometry_beats_the_thin_film_bound(gap_scale: float, count: int,
-                                               beam_width: float, frame_width: float,
-                                               h_right: float, adhesion: float,
-                                               friction: float) -> None:
+def test_no_geometry_beats_the_thin_film_bound(
+    gap_scale: float,
+    count: int,
+    beam_width: float,
+    frame_width: float,
+    h_right: float,
+    adhesion: float,
+    friction: float,
+) -> None:
     base = load_agent().symmetric()
     sections = []
     for s in base.sections:
@@ -70,11 +74,18 @@ def test_no_geometry_beats_the_thin_film_bound(gap_scale: float, count: int,
             kw["width"] = frame_width
         sections.append(replace(s, **kw))
     model = replace(
-        base, sections=tuple(sections),
-        dimple=replace(base.dimple, static_friction=friction + 0.01,
-                       dynamic_friction=friction, adhesion=2.0 * adhesion),
-        foot=replace(base.foot, static_friction=friction + 0.01, dynamic_friction=friction,
-                     adhesion=adhesion))
+        base,
+        sections=tuple(sections),
+        dimple=replace(
+            base.dimple,
+            static_friction=friction + 0.01,
+            dynamic_friction=friction,
+            adhesion=2.0 * adhesion,
+        ),
+        foot=replace(
+            base.foot, static_friction=friction + 0.01, dynamic_friction=friction, adhesion=adhesion
+        ),
+    )
     agent = Agent(model)
     rate = _rate(model)
     for f in FREQUENCIES:
@@ -89,19 +100,27 @@ def test_no_geometry_beats_the_thin_film_bound(gap_scale: float, count: int,
     assert np.all(res.side_velocities <= _speed_bound(model, beam_length) * (1 + 1e-9))
 
 
-def test_thesis_constants_cap_the_speed_below_mm_per_s(default_agent: Agent,
-                                                       thesis_cases: dict[str, Any]) -> None:
+def test_thesis_constants_cap_the_speed_below_mm_per_s(
+    default_agent: Agent, thesis_cases: dict[str, Any]
+) -> None:
     # the bound from the table 7.5 constants of the shared reference, at the thesis drive
     # PyYAML reads "1.0e5" (no exponent sign) as a string: convert every value
     c = {k: float(v) for k, v in thesis_cases["constants"].items() if k != "note"}
     drive = {k: float(v) for k, v in thesis_cases["reported_behaviour"]["base_drive"].items()}
     h = c["thickness_m"]
-    flux = (drive["irradiance_W_per_mm2"] * 1e6 * (1.0 - c["si_reflectivity"])
-            * -math.expm1(-c["si_absorption_per_m"] * h))
+    flux = (
+        drive["irradiance_W_per_mm2"]
+        * 1e6
+        * (1.0 - c["si_reflectivity"])
+        * -math.expm1(-c["si_absorption_per_m"] * h)
+    )
     rate = flux / (h * c["si_density_kg_per_m3"] * c["si_specific_heat_J_per_kgK"])
-    slope = (c["beam_length_m"] * c["si_thermal_expansion_per_K"]
-             / math.sin(c["initial_bending_angle_rad"]))
+    slope = (
+        c["beam_length_m"]
+        * c["si_thermal_expansion_per_K"]
+        / math.sin(c["initial_bending_angle_rad"])
+    )
     bound = drive["duty"] * rate * slope
-    assert 2.0e-4 < bound < 3.0e-4     # 0.24 mm/s: "of the order of mm/s" is out of reach
+    assert 2.0e-4 < bound < 3.0e-4  # 0.24 mm/s: "of the order of mm/s" is out of reach
     res = sweep(default_agent, "frequency", FREQUENCIES)
     assert np.all(res.side_velocities <= bound)

@@ -49,8 +49,7 @@ def _random_network(seed: int, n: int) -> ThermalNetwork:
 
 
 @settings(max_examples=25, deadline=None)
-@given(st.integers(0, 10_000), st.integers(1, 7), st.floats(50.0, 5000.0),
-       st.floats(0.05, 0.95))
+@given(st.integers(0, 10_000), st.integers(1, 7), st.floats(50.0, 5000.0), st.floats(0.05, 0.95))
 def test_modal_fixed_point_matches_expm(seed: int, n: int, freq: float, duty: float) -> None:
     net = _random_network(seed, n)
     direct = net.periodic_start(1 / freq, duty)
@@ -58,8 +57,9 @@ def test_modal_fixed_point_matches_expm(seed: int, n: int, freq: float, duty: fl
     np.testing.assert_allclose(modal, direct, rtol=1e-8, atol=1e-12 * np.abs(direct).max())
     # it is a fixed point of the one-period map
     phi, c = net.one_period_map(1 / freq, duty)
-    np.testing.assert_allclose(phi @ direct + c, direct, rtol=1e-8,
-                               atol=1e-12 * np.abs(direct).max())
+    np.testing.assert_allclose(
+        phi @ direct + c, direct, rtol=1e-8, atol=1e-12 * np.abs(direct).max()
+    )
 
 
 def test_exact_phase_against_ode(default_agent) -> None:
@@ -71,8 +71,7 @@ def test_exact_phase_against_ode(default_agent) -> None:
     def rhs(_t: float, y: np.ndarray) -> np.ndarray:
         return (net.powers - net.conductances @ y) / net.capacities
 
-    num = solve_ivp(rhs, (0.0, t[-1]), theta0, t_eval=t, method="Radau", rtol=1e-10,
-                    atol=1e-12)
+    num = solve_ivp(rhs, (0.0, t[-1]), theta0, t_eval=t, method="Radau", rtol=1e-10, atol=1e-12)
     np.testing.assert_allclose(exact, num.y.T, rtol=1e-6, atol=1e-8)
     rate = net.propagate_rate(theta0, t, 1.0)
     np.testing.assert_allclose(rate, [rhs(0, y) for y in exact], rtol=1e-9, atol=1e-6)
@@ -85,14 +84,17 @@ def test_energy_balance(default_agent) -> None:
     theta0 = net.periodic_start(period, duty)
     t_on = duty * period
     sub = net.conductances.sum(axis=1)  # row sums: substrate conductance of each node
-    lost = sub @ (net.phase_integral(theta0, t_on, 1.0)
-                  + net.phase_integral(net.propagate(theta0, t_on, 1.0), period - t_on, 0.0))
+    lost = sub @ (
+        net.phase_integral(theta0, t_on, 1.0)
+        + net.phase_integral(net.propagate(theta0, t_on, 1.0), period - t_on, 0.0)
+    )
     absorbed = net.powers.sum() * t_on
     assert lost == pytest.approx(absorbed, rel=1e-9)
     # the exact phase integral agrees with quadrature of the exact solution
     j = default_agent.beam_indices[0]
-    num, _ = quad(lambda s: float(net.propagate(theta0, s, 1.0)[j]), 0.0, t_on,
-                  epsabs=0, epsrel=1e-11)
+    num, _ = quad(
+        lambda s: float(net.propagate(theta0, s, 1.0)[j]), 0.0, t_on, epsabs=0, epsrel=1e-11
+    )
     assert net.phase_integral(theta0, t_on, 1.0)[j] == pytest.approx(num, rel=1e-9)
 
 
@@ -106,7 +108,8 @@ def test_steady_state_and_time_constant() -> None:
 def test_lin_chiao_shape_factor() -> None:
     # S = H/W (2 dz/H + 1) + 1; a wide plate tends to 1
     assert lin_chiao_shape_factor(1.5e-6, 3e-6, 2.75e-6) == pytest.approx(
-        0.5 * (2 * 2.75 / 1.5 + 1) + 1)
+        0.5 * (2 * 2.75 / 1.5 + 1) + 1
+    )
     assert lin_chiao_shape_factor(1e-6, 1.0, 2e-6) == pytest.approx(1.0, abs=1e-5)
 
 
@@ -126,5 +129,6 @@ def test_node_phase_is_the_node_of_propagate(default_agent) -> None:
     for node in (0, net.size - 1):
         base, amp = net.node_phase(theta0, 0.0, node)
         series = base + np.exp(-np.multiply.outer(t, net.rates)) @ amp
-        np.testing.assert_allclose(series, net.propagate(theta0, t, 0.0)[:, node], rtol=1e-12,
-                                   atol=1e-14)
+        np.testing.assert_allclose(
+            series, net.propagate(theta0, t, 0.0)[:, node], rtol=1e-12, atol=1e-14
+        )

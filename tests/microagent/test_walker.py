@@ -54,11 +54,20 @@ def test_quasi_static_step_closed_form(default_agent: Agent) -> None:
     marks = []
     for cycle in range(3):
         marks.append(0.5 * (state.dimple + state.foot))
-        walk_quasi_static(walker, state, lambda t, c=cycle: rise(t + c * 1e-3),
-                          lambda t, c=cycle: rate(t + c * 1e-3), 1e-3)
+        walk_quasi_static(
+            walker,
+            state,
+            lambda t, c=cycle: rise(t + c * 1e-3),
+            lambda t, c=cycle: rate(t + c * 1e-3),
+            1e-3,
+        )
     marks.append(0.5 * (state.dimple + state.foot))
-    expected = (ch.deflection(hi) - ch.deflection(lo) - lim[1][1] / ch.stiffness(hi)
-                - lim[-1][1] / ch.stiffness(lo))
+    expected = (
+        ch.deflection(hi)
+        - ch.deflection(lo)
+        - lim[1][1] / ch.stiffness(hi)
+        - lim[-1][1] / ch.stiffness(lo)
+    )
     assert marks[-1] - marks[-2] == pytest.approx(float(expected), rel=1e-9)
     assert marks[-2] - marks[-3] == pytest.approx(float(expected), rel=1e-9)
 
@@ -97,8 +106,11 @@ def test_reduction_overestimates_with_a_large_static_excess() -> None:
     # with mu_s - mu_d = 0.05 each dynamic slip overshoots and re-sticks; the quasi-static
     # reduction, which slides at the kinetic level, is then too fast (documented limit)
     m = load_agent()
-    m = replace(m, dimple=replace(m.dimple, static_friction=0.35),
-                foot=replace(m.foot, static_friction=0.35))
+    m = replace(
+        m,
+        dimple=replace(m.dimple, static_friction=0.35),
+        foot=replace(m.foot, static_friction=0.35),
+    )
     agent = Agent(m).with_drive(frequency=1000.0)
     qs = agent.side_velocities("quasi-static", cycles=2)[0]
     dyn = agent.side_velocities("dynamic", cycles=2)[0]
@@ -136,4 +148,3 @@ def test_play_operator_invariants(default_agent: Agent, levels: list[float]) -> 
         assert np.all(force >= -lim[-1][0] * (1 + 1e-9) - 1e-18)
         assert np.all(np.diff(np.concatenate([[before[0]], trace.dimple])) >= 0.0)
         assert np.all(np.diff(np.concatenate([[before[1]], trace.foot])) >= 0.0)
-
