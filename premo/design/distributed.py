@@ -47,7 +47,7 @@ def _client(scheduler: str | None, workers: int | None) -> tuple[Any, list[Any]]
         client = Client(scheduler)
         return client, [client]
     cluster = LocalCluster(
-        n_workers=workers or 2, threads_per_worker=1, processes=True, dashboard_address=None
+        n_workers=workers or 2, threads_per_worker=1, processes=True, dashboard_address=":0"
     )
     client = Client(cluster)
     return client, [client, cluster]
