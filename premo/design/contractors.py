@@ -67,24 +67,26 @@ class Expr:
         self.value = value
 
     def __add__(self, other: Expr | float) -> Expr:
-        return Expr("add", (self, _wrap(other)))
+        return _binary("add", self, _wrap(other))
 
     def __radd__(self, other: float) -> Expr:
-        return Expr("add", (_wrap(other), self))
+        return _binary("add", _wrap(other), self)
 
     def __sub__(self, other: Expr | float) -> Expr:
-        return Expr("sub", (self, _wrap(other)))
+        return _binary("sub", self, _wrap(other))
 
     def __rsub__(self, other: float) -> Expr:
-        return Expr("sub", (_wrap(other), self))
+        return _binary("sub", _wrap(other), self)
 
     def __mul__(self, other: Expr | float) -> Expr:
-        return Expr("mul", (self, _wrap(other)))
+        return _binary("mul", self, _wrap(other))
 
     def __rmul__(self, other: float) -> Expr:
-        return Expr("mul", (_wrap(other), self))
+        return _binary("mul", _wrap(other), self)
 
     def __neg__(self) -> Expr:
+        if self.op == "const" and self.value is not None:
+            return Expr("const", value=iv.neg(self.value))
         return Expr("neg", (self,))
 
     def __repr__(self) -> str:
@@ -93,6 +95,39 @@ class Expr:
         if self.op == "const":
             return repr(self.value)
         return f"{self.op}({', '.join(map(repr, self.args))})"
+
+
+def _point(e: Expr) -> float | None:
+    """The value of a constant node that is a single number, else None."""
+    if e.op == "const" and e.value is not None and e.value.size == 1:
+        lo, hi = float(e.value.lo.flat[0]), float(e.value.hi.flat[0])
+        if lo == hi:
+            return lo
+    return None
+
+
+def _binary(op: str, a: Expr, b: Expr) -> Expr:
+    """A binary node, folded where that is exact: constants combine in interval arithmetic
+    (an enclosure, as the graph itself would compute), ``x + 0``, ``x - 0`` and ``x * 1``
+    give ``x``, and ``x * 0`` gives 0 (variables are bounded, so never infinite)."""
+    if a.op == "const" and b.op == "const" and a.value is not None and b.value is not None:
+        return Expr("const", value=_forward_op(op, [a.value, b.value]))
+    pa, pb = _point(a), _point(b)
+    if op == "mul":
+        if pa == 0.0 or pb == 0.0:
+            return constant(0.0)
+        if pa == 1.0:
+            return b
+        if pb == 1.0:
+            return a
+    elif op == "add":
+        if pa == 0.0:
+            return b
+        if pb == 0.0:
+            return a
+    elif op == "sub" and pb == 0.0:
+        return a
+    return Expr(op, (a, b))
 
 
 def as_expr(x: Expr | float | Interval) -> Expr:
@@ -117,16 +152,22 @@ def variables(k: int) -> list[Expr]:
 
 def sin(e: Expr) -> Expr:
     """``sin(e)``."""
+    if e.op == "const" and e.value is not None:
+        return Expr("const", value=iv.sin(e.value))
     return Expr("sin", (e,))
 
 
 def cos(e: Expr) -> Expr:
     """``cos(e)``."""
+    if e.op == "const" and e.value is not None:
+        return Expr("const", value=iv.cos(e.value))
     return Expr("cos", (e,))
 
 
 def sqr(e: Expr) -> Expr:
     """``e**2``."""
+    if e.op == "const" and e.value is not None:
+        return Expr("const", value=iv.sqr(e.value))
     return Expr("sqr", (e,))
 
 

@@ -45,6 +45,9 @@ def fold(x: Entry) -> Entry:
     """
     if isinstance(x, Interval):
         return _constant(x, x)
+    if getattr(x, "op", None) == "const" and isinstance(getattr(x, "value", None), Interval):
+        # a constant node of an expression graph (premo.design.contractors)
+        return _constant(x.value, x)
     value = getattr(x, "x", None)
     if isinstance(value, Interval) and hasattr(x, "dx"):
         grad = x.dx
