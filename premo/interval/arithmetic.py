@@ -79,7 +79,7 @@ def add(x: IntervalLike, y: IntervalLike) -> Interval:
     one = _one(a, b)
     if one is not None:
         al, ah, bl, bh, shape = one
-        return _shaped(r.step_down_scalar(al + bl), r.step_up_scalar(ah + bh), shape)
+        return _shaped(r.sum_step_down_scalar(al + bl), r.sum_step_up_scalar(ah + bh), shape)
     if r.get_rounding() == "fast":
         with np.errstate(invalid="ignore", over="ignore"):
             return Interval(*r.blockwise(_add_fast, a.lo, b.lo, a.hi, b.hi))
@@ -87,7 +87,7 @@ def add(x: IntervalLike, y: IntervalLike) -> Interval:
 
 
 def _add_fast(al: Float, bl: Float, ah: Float, bh: Float) -> tuple[Float, Float]:
-    return r.step_down(al + bl), r.step_up(ah + bh)
+    return r.sum_step_down(al + bl), r.sum_step_up(ah + bh)
 
 
 def sub(x: IntervalLike, y: IntervalLike) -> Interval:
@@ -96,7 +96,7 @@ def sub(x: IntervalLike, y: IntervalLike) -> Interval:
     one = _one(a, b)
     if one is not None:
         al, ah, bl, bh, shape = one
-        return _shaped(r.step_down_scalar(al + -bh), r.step_up_scalar(ah + -bl), shape)
+        return _shaped(r.sum_step_down_scalar(al + -bh), r.sum_step_up_scalar(ah + -bl), shape)
     if r.get_rounding() == "fast":
         with np.errstate(invalid="ignore", over="ignore"):
             return Interval(*r.blockwise(_add_fast, a.lo, -b.hi, a.hi, -b.lo))
@@ -257,9 +257,9 @@ def sqr(x: IntervalLike) -> Interval:
         if xlo != xlo:
             return a.copy()
         m_lo, m_hi = builtins.max(builtins.max(xlo, -xhi), 0.0), builtins.max(-xlo, xhi)
-        return _shaped(
-            r.step_down_nonneg_scalar(m_lo * m_lo), r.step_up_nonneg_scalar(m_hi * m_hi), a.shape
-        )
+        # the square of an exact 0 is an exact 0 (other squares may underflow)
+        up = 0.0 if m_hi == 0 else r.step_up_nonneg_scalar(m_hi * m_hi)
+        return _shaped(r.step_down_nonneg_scalar(m_lo * m_lo), up, a.shape)
     with np.errstate(over="ignore", under="ignore", invalid="ignore"):
         if r.get_rounding() == "fast":
             return Interval(*r.blockwise(_sqr_fast, a.lo, a.hi))
@@ -271,7 +271,11 @@ def _sqr_fast(lo: Float, hi: Float) -> tuple[Float, Float]:
     lo_m = np.maximum(np.maximum(lo, -hi), 0.0)  # mig
     hi_m = np.maximum(-lo, hi)  # mag
     # a square is >= 0: its bounds step without sign tests, and are cut at 0
-    return r.step_down_nonneg(lo_m * lo_m), r.step_up_nonneg(hi_m * hi_m)
+    up = r.step_up_nonneg(hi_m * hi_m)
+    zero = hi_m == 0  # the square of an exact 0 is an exact 0
+    if r.any_true(zero):
+        up = np.where(zero, 0.0, up)
+    return r.step_down_nonneg(lo_m * lo_m), up
 
 
 def sqrt(x: IntervalLike) -> Interval:

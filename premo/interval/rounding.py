@@ -188,6 +188,40 @@ def step_up(c: Float) -> Float:
     return res
 
 
+def sum_step_down(s: Float) -> Float:
+    """:func:`step_down` for a computed sum or difference ``s``, keeping exact zeros.
+
+    With gradual underflow the exact sum of two floats is a multiple of the smallest
+    subnormal, so a nonzero exact sum never rounds to 0: ``fl(a + b) == 0`` means
+    ``a + b == 0`` exactly, and that bound needs no step (unlike a product, which can
+    underflow to 0).
+    """
+    res = step_down(s)
+    zero = s == 0
+    if any_true(zero):
+        res = np.where(zero, 0.0, res)
+    return res
+
+
+def sum_step_up(s: Float) -> Float:
+    """:func:`step_up` for a computed sum, keeping exact zeros (see :func:`sum_step_down`)."""
+    res = step_up(s)
+    zero = s == 0
+    if any_true(zero):
+        res = np.where(zero, 0.0, res)
+    return res
+
+
+def sum_step_down_scalar(s: float) -> float:
+    """:func:`sum_step_down` of one Python float."""
+    return 0.0 if s == 0 else step_down_scalar(s)
+
+
+def sum_step_up_scalar(s: float) -> float:
+    """:func:`sum_step_up` of one Python float."""
+    return 0.0 if s == 0 else step_up_scalar(s)
+
+
 def step_down_scalar(c: float) -> float:
     """:func:`step_down` of one Python float, bit for bit, without numpy overhead."""
     t = min(abs(c), MAX) * _PHI + ETA
@@ -300,7 +334,7 @@ def _add(a: Float, b: Float, up: bool, tight: bool) -> Float:
     with np.errstate(invalid="ignore", over="ignore"):
         s = np.add(a, b)
         if not tight:
-            return step_up(s) if up else step_down(s)
+            return sum_step_up(s) if up else sum_step_down(s)
         e = _two_sum_err(a, b, s)
         # TwoSum is exact whenever s does not overflow; e is NaN or inf otherwise
         return _directed(s, e, np.isfinite(e), up)
