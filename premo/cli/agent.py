@@ -439,18 +439,22 @@ def run_sweep(args: argparse.Namespace) -> int:
     return _run_with_warnings(work)
 
 
+def _frequency_range(args: argparse.Namespace) -> tuple[float, float]:
+    """``--from`` / ``--to`` as a frequency range in Hz, ``0 < A < B``."""
+    lo = _si(args.start, "frequency", "--from")
+    hi = _si(args.stop, "frequency", "--to")
+    if not 0 < lo < hi:
+        raise PremoError(f"--from/--to: expected 0 < A < B, got {args.start!r} and {args.stop!r}")
+    return lo, hi
+
+
 def run_crossover(args: argparse.Namespace) -> int:
     """``premo agent crossover``."""
     from premo.microagent.agent import crossover_frequency, sweep
 
     def work() -> int:
         agent = _agent(args)
-        lo = _si(args.start, "frequency", "--from")
-        hi = _si(args.stop, "frequency", "--to")
-        if not 0 < lo < hi:
-            raise PremoError(
-                f"--from/--to: expected 0 < A < B, got {args.start!r} and {args.stop!r}"
-            )
+        lo, hi = _frequency_range(args)
         fc = crossover_frequency(agent, lo, hi)
         _emit(
             args,
@@ -474,12 +478,7 @@ def run_peak(args: argparse.Namespace) -> int:
 
     def work() -> int:
         agent = _agent(args)
-        lo = _si(args.start, "frequency", "--from")
-        hi = _si(args.stop, "frequency", "--to")
-        if not 0 < lo < hi:
-            raise PremoError(
-                f"--from/--to: expected 0 < A < B, got {args.start!r} and {args.stop!r}"
-            )
+        lo, hi = _frequency_range(args)
         fp = peak_frequency(agent, lo, hi)
         v, w = agent.with_drive(frequency=fp).steady_velocity()
         _emit(

@@ -17,15 +17,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from premo.design.paving import (
-    MODES,
     ChunkClassifier,
     ChunkResult,
     InclusionFunction,
     Mode,
     Paving,
     Separator,
-    check_box,
-    check_eps,
+    classifier,
     run_frontier,
 )
 from premo.errors import PremoError
@@ -87,18 +85,7 @@ def pave_distributed(
         Equal to the single-process result; a Ctrl-C cancels the chunks in flight and keeps
         the partial paving (``interrupted``).
     """
-    x0 = check_box(search_box, "search_box")
-    y = check_box(target, "target")
-    e = check_eps(eps, x0.shape[0])
-    if mode not in MODES:
-        raise PremoError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
-    if mode == "contract" and contractor is None:
-        raise PremoError("mode 'contract' needs a contractor (a separator function)")
-    if mode == "centered" and centered is None:
-        raise PremoError("mode 'centered' needs a centered inclusion function")
-    if max_boxes is not None and max_boxes < 1:
-        raise PremoError(f"max_boxes must be a positive number of boxes, got {max_boxes}")
-    step = ChunkClassifier(f, y, e, mode, contractor, centered)
+    x0, step = classifier(f, search_box, target, eps, mode, contractor, centered, max_boxes)
     owned: list[Any] = []
     if client is None:
         client, owned = _client(scheduler, workers)

@@ -367,10 +367,25 @@ def pave(
     Paving
         Also after Ctrl-C, with ``interrupted`` set (the partial paving is sound).
     """
+    x0, step = classifier(f, search_box, target, eps, mode, contractor, centered, max_boxes)
+    return run_frontier(step, x0, chunk=chunk, max_boxes=max_boxes, progress=progress)
+
+
+def classifier(
+    f: InclusionFunction,
+    search_box: Interval | ArrayLike,
+    target: Interval | ArrayLike,
+    eps: float | ArrayLike,
+    mode: Mode,
+    contractor: Separator | None,
+    centered: InclusionFunction | None,
+    max_boxes: int | None,
+) -> tuple[Interval, ChunkClassifier]:
+    """Check the arguments of a paving and build its chunk classifier (shared by
+    :func:`pave` and the Dask runner); raises PremoError naming the bad argument."""
     x0 = check_box(search_box, "search_box")
     y = check_box(target, "target")
-    n = x0.shape[0]
-    e = check_eps(eps, n)
+    e = check_eps(eps, x0.shape[0])
     if mode not in MODES:
         raise PremoError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
     if mode == "contract" and contractor is None:
@@ -379,9 +394,7 @@ def pave(
         raise PremoError("mode 'centered' needs a centered inclusion function")
     if max_boxes is not None and max_boxes < 1:
         raise PremoError(f"max_boxes must be a positive number of boxes, got {max_boxes}")
-
-    step = ChunkClassifier(f, y, e, mode, contractor, centered)
-    return run_frontier(step, x0, chunk=chunk, max_boxes=max_boxes, progress=progress)
+    return x0, ChunkClassifier(f, y, e, mode, contractor, centered)
 
 
 ChunkResult = tuple[Float, Float, Float, Float, Float, Float, Float, Float, int]
