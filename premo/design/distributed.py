@@ -7,10 +7,17 @@ together, gathered, and committed in frontier order, so with the same ``chunk`` 
 is identical box for box to the single-process run (and equal as a set of boxes for any
 ``chunk``). The inclusion function, separator and centered form must be picklable (the
 :class:`~premo.design.contractors.InverseProblem` methods are).
+
+Worker processes do not inherit the caller's process-wide settings: each task carries them
+(:class:`Settings`, captured when the work is submitted), so ``with rounding_mode("tight")``
+gives the same bits on a cluster as in one process.
 """
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -28,8 +35,43 @@ from premo.design.paving import (
 )
 from premo.errors import PremoError
 from premo.interval import Interval
+from premo.interval.rounding import Mode as RoundingMode
+from premo.interval.rounding import get_rounding, set_rounding
 
 Float = np.ndarray
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The caller's process-wide settings that decide the bits a task computes.
+
+    Attributes
+    ----------
+    rounding : {"fast", "tight"}
+        :func:`premo.interval.get_rounding`.
+    numpy_errors : dict
+        ``np.geterr()``: whether floating-point exceptions warn, raise or pass silently.
+    """
+
+    rounding: RoundingMode
+    numpy_errors: dict[str, str]
+
+    @classmethod
+    def capture(cls) -> Settings:
+        """The settings in force in the calling thread."""
+        return cls(get_rounding(), {k: str(v) for k, v in np.geterr().items()})
+
+    def run(self, func: Callable[..., Any], *args: Any) -> Any:
+        """``func(*args)`` under these settings (on a worker).
+
+        The rounding mode is set and left set, not restored afterwards: tasks of one run
+        share it, and on a worker with several threads a restore at the end of one task
+        would switch the mode under another task of the same run still computing. numpy's
+        error state is thread-local, so it is scoped to the call.
+        """
+        set_rounding(self.rounding)
+        with np.errstate(**self.numpy_errors):  # type: ignore[arg-type]
+            return func(*args)
 
 
 def _client(scheduler: str | None, workers: int | None) -> tuple[Any, list[Any]]:
@@ -92,9 +134,12 @@ def pave_distributed(
     try:
         n_workers = max(1, len(client.scheduler_info().get("workers", {})))
         remote_step = client.scatter(step, broadcast=True)
+        settings = Settings.capture()
 
         def submit(jobs: list[tuple[Float, Float]]) -> list[ChunkResult]:
-            futures = [client.submit(_run, remote_step, lo, hi, pure=False) for lo, hi in jobs]
+            futures = [
+                client.submit(_run, settings, remote_step, lo, hi, pure=False) for lo, hi in jobs
+            ]
             try:
                 return list(client.gather(futures))
             except KeyboardInterrupt:
@@ -115,8 +160,9 @@ def pave_distributed(
             obj.close()
 
 
-def _run(step: ChunkClassifier, lo: Float, hi: Float) -> ChunkResult:
-    return step(lo, hi)
+def _run(settings: Settings, step: ChunkClassifier, lo: Float, hi: Float) -> ChunkResult:
+    result: ChunkResult = settings.run(step, lo, hi)
+    return result
 
 
 def map_distributed(
@@ -128,12 +174,14 @@ def map_distributed(
     scheduler: str | None = None,
 ) -> list[Any]:
     """``[func(item) for item in items]`` on Dask workers, in order (a configuration
-    sweep spread over a cluster). ``func`` and the items must be picklable."""
+    sweep spread over a cluster). ``func`` and the items must be picklable; the caller's
+    :class:`Settings` go with every item."""
+    task = functools.partial(Settings.capture().run, func)
     owned: list[Any] = []
     if client is None:
         client, owned = _client(scheduler, workers)
     try:
-        futures = client.map(func, items, pure=False)
+        futures = client.map(task, items, pure=False)
         try:
             return list(client.gather(futures))
         except KeyboardInterrupt:

@@ -7,8 +7,9 @@ import sys
 import numpy as np
 import pytest
 
+import premo.interval as iv
 from premo.design import pave, planar_two_link
-from premo.interval import Interval
+from premo.interval import Interval, rounding_mode
 
 distributed = pytest.importorskip("distributed")
 
@@ -69,6 +70,58 @@ def test_budget_is_honoured_on_the_cluster(client) -> None:  # type: ignore[no-u
     )
     assert dist.budget_exhausted and dist.evaluated == 300 == single.evaluated
     np.testing.assert_array_equal(_rows(dist.boundary), _rows(single.boundary))
+
+
+def _bits(x: Interval) -> np.ndarray:
+    return np.stack([x.lo, x.hi]).view(np.uint64)
+
+
+# inexact squares: "tight" rounds them to the adjacent floats, "fast" one step further out
+SQUARES = Interval(np.array([[0.1], [0.7], [1 / 3], [2.2]]), np.array([[0.3], [0.9], [0.5], [3.1]]))
+
+
+def test_workers_compute_in_the_callers_rounding_mode(client) -> None:  # type: ignore[no-untyped-def]
+    from premo.design.distributed import map_distributed
+
+    items = [SQUARES[i] for i in range(SQUARES.shape[0])]
+    fast = [iv.sqr(x) for x in items]
+    with rounding_mode("tight"):
+        tight = [iv.sqr(x) for x in items]
+        spread = map_distributed(iv.sqr, items, client=client)
+    for t, s in zip(tight, spread, strict=True):
+        assert np.array_equal(_bits(s), _bits(t))
+    assert any(not np.array_equal(_bits(f), _bits(t)) for f, t in zip(fast, tight, strict=True))
+    # and the mode of the next call is again the caller's (fast), not what a worker last saw
+    again = map_distributed(iv.sqr, items, client=client)
+    assert all(np.array_equal(_bits(a), _bits(f)) for a, f in zip(again, fast, strict=True))
+
+
+def test_paving_on_workers_uses_the_callers_rounding_mode(client) -> None:  # type: ignore[no-untyped-def]
+    from premo.design.distributed import pave_distributed
+
+    # the target is the tight enclosure of x**2 on the search box: in tight mode the whole
+    # box is inner at once, in fast mode the one-ulp-wider images leave boundary boxes
+    box = SQUARES[0]
+    with rounding_mode("tight"):
+        target = iv.sqr(box)
+        single = pave(iv.sqr, box, target, 0.02, progress=False, chunk=4)
+        spread = pave_distributed(iv.sqr, box, target, 0.02, progress=False, chunk=4, client=client)
+    fast = pave(iv.sqr, box, target, 0.02, progress=False, chunk=4)
+    assert spread.evaluated == single.evaluated and spread.levels == single.levels
+    assert np.array_equal(_bits(spread.inner), _bits(single.inner))
+    assert np.array_equal(_bits(spread.boundary), _bits(single.boundary))
+    assert fast.evaluated != single.evaluated and fast.boundary.shape[0] > 0
+
+
+def test_workers_share_the_callers_numpy_error_state(client) -> None:  # type: ignore[no-untyped-def]
+    from premo.design.distributed import map_distributed
+
+    with np.errstate(over="raise"), pytest.raises(FloatingPointError):
+        np.exp(np.float64(1000.0))
+    with np.errstate(over="raise"), pytest.raises(FloatingPointError):
+        map_distributed(np.exp, [np.float64(1000.0)], client=client)
+    with np.errstate(over="ignore"):
+        assert map_distributed(np.exp, [np.float64(1000.0)], client=client) == [np.inf]
 
 
 def test_core_does_not_import_dask() -> None:
