@@ -95,8 +95,8 @@ def fit_time_constant(
         raise PremoError("on-times and deflections must be 1-D arrays of equal length")
     if np.unique(t).size < 3:
         raise PremoError("fit-tau needs at least 3 distinct on-times")
-    if np.any(t <= 0) or not np.all(np.isfinite(d)):
-        raise PremoError("on-times must be positive and deflections finite")
+    if not np.all(np.isfinite(t) & (t > 0)) or not np.all(np.isfinite(d)):
+        raise PremoError("on-times must be positive and finite, and deflections finite")
     if not 0 < level < 1:
         raise PremoError(f"the confidence level must lie in (0, 1), got {level}")
     # start: d_max from the largest reading, tau from where 63 % of it is first reached
@@ -144,12 +144,24 @@ def read_deflection_csv(path: str | Path) -> tuple[FloatArray, FloatArray]:
         text = Path(path).read_text(encoding="utf-8")
     except OSError as exc:
         raise ModelError(source, "(file)", f"a readable CSV file ({exc.strerror})") from None
-    rows = [
-        r
-        for r in csv.reader(
-            line for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")
+    except UnicodeDecodeError as exc:
+        raise ModelError(
+            source,
+            "(file)",
+            f"a UTF-8 text CSV file; byte {exc.object[exc.start]:#04x} at offset {exc.start} "
+            "is not UTF-8 (a binary file?)",
+        ) from None
+    if "\0" in text:
+        raise ModelError(
+            source, "(file)", f"a text CSV file; NUL byte at offset {text.index(chr(0))}"
         )
-    ]
+    lines = (
+        line for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")
+    )
+    try:
+        rows = list(csv.reader(lines))
+    except csv.Error as exc:
+        raise ModelError(source, "(file)", f"a CSV file ({exc})") from None
     if not rows:
         raise ModelError(source, "header", "expected 'on_time [ms],deflection [um]'")
     header = rows[0]
@@ -180,9 +192,16 @@ def read_deflection_csv(path: str | Path) -> tuple[FloatArray, FloatArray]:
         try:
             if len(row) != 2:
                 raise ValueError
-            values.append((float(row[0]), float(row[1])))
+            on, dev = float(row[0]), float(row[1])
         except ValueError:
             raise ModelError(source, f"row {i}", f"expected two numbers, got {row!r}") from None
+        if not (math.isfinite(on) and on > 0 and math.isfinite(dev)):
+            raise ModelError(
+                source,
+                f"row {i}",
+                f"expected a positive finite on-time and a finite deflection, got {row!r}",
+            )
+        values.append((on, dev))
     if not values:
         raise ModelError(source, "rows", "expected at least one data row")
     arr = np.array(values)

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+import refdata
 import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -28,7 +29,6 @@ from premo.kinematics.model import (
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLES = REPO / "examples"
-THESIS_CASES = REPO / ".." / "shared" / "reference" / "thesis_cases.yaml"
 FORWARD_CASES = (
     "revolute_angle_error",
     "two_link_length_error",
@@ -41,10 +41,7 @@ FORWARD_CASES = (
 
 
 def thesis_cases(section: str = "forward") -> dict[str, Any]:
-    if not THESIS_CASES.is_file():
-        pytest.skip("shared/reference/thesis_cases.yaml not available")
-    with THESIS_CASES.open(encoding="utf-8") as fh:
-        return dict(yaml.safe_load(fh)[section])
+    return refdata.thesis_cases(section)
 
 
 def base_spec() -> dict[str, Any]:

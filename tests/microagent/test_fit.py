@@ -78,3 +78,21 @@ def test_fit_errors() -> None:
         fit_time_constant([1e-3, 1e-3, 2e-3], [1.0, 1.0, 2.0])
     with pytest.raises(PremoError, match="confidence level"):
         fit_time_constant(ON_TIMES, ON_TIMES, level=1.5)
+
+
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        (b"\x00\xff\xfe\x01binary", r"\(file\): a UTF-8 text CSV file; byte 0xff at offset 1"),
+        (b"on_time [ms],deflection [um]\n1,2\x00\n", r"\(file\): a text CSV file; NUL byte"),
+        (b'on_time [ms],deflection [um]\n"' + b"1" * 200_000 + b'",2\n', r"\(file\): a CSV"),
+        (b"on_time [ms],deflection [um]\n1,2\nnan,3\n", r"row 3: expected a positive finite"),
+        (b"on_time [ms],deflection [um]\n-1,2\n", r"row 2: expected a positive finite"),
+        (b"on_time [ms],deflection [um]\n1,1e999\n", r"row 2: expected a positive finite"),
+    ],
+)
+def test_csv_unreadable_or_bad_values(tmp_path: Path, data: bytes, message: str) -> None:
+    path = tmp_path / "d.csv"
+    path.write_bytes(data)
+    with pytest.raises(ModelError, match=message):
+        read_deflection_csv(path)
