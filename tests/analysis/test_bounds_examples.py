@@ -1,6 +1,6 @@
 """Every example model is a test: containment, the thesis's reference bounds, tightness.
 
-Reference values come from the thesis (``shared/reference/thesis_cases.yaml``) or from
+Reference values come from the thesis (``tests/data/thesis_cases.yaml``) or from
 independent computations written here (a Modern-Robotics style product of exponentials
 with scipy's matrix exponential).
 """
@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-import yaml
+import refdata
 from scipy.linalg import expm
 
 import premo
@@ -21,7 +21,6 @@ from premo.interval import sets
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLES = REPO / "examples"
-THESIS_CASES = REPO / ".." / "shared" / "reference" / "thesis_cases.yaml"
 FORWARD_EXAMPLES = sorted(p.stem for p in EXAMPLES.glob("*.yaml") if not p.stem.startswith("agent"))
 MC_SAMPLES = 1500
 
@@ -37,10 +36,7 @@ def clouds(chains: dict[str, premo.Chain]) -> dict[str, Any]:
 
 
 def thesis() -> dict[str, Any]:
-    if not THESIS_CASES.is_file():
-        pytest.skip("shared/reference/thesis_cases.yaml not available")
-    data: dict[str, Any] = yaml.safe_load(THESIS_CASES.read_text())
-    return data
+    return refdata.thesis_cases()
 
 
 def test_every_forward_case_has_an_example() -> None:

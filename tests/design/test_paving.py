@@ -9,13 +9,11 @@ areas are compared with codac's C++ ``sivia`` / ``SepInverse`` measured on the s
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
-import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from refdata import thesis_cases
 
 from premo.design import (
     Function,
@@ -30,28 +28,12 @@ from premo.design.contractors import InverseProblem, cos, sin, sqr
 from premo.errors import PremoError
 from premo.interval import Interval
 
-CASES = Path(__file__).resolve().parents[2] / ".." / "shared" / "reference" / "thesis_cases.yaml"
-
 # codac 4 on this machine's case (issue 5): plain sivia, and pave with SepInverse
 CODAC_SIVIA = {"nodes": 2159, "inner_area": 5.816e-4}
 CODAC_SEP = {"nodes": 1169, "inner_area": 7.751e-4}
 
 
-def _case() -> dict:
-    if CASES.exists():
-        return yaml.safe_load(CASES.read_text())["inverse"]["two_link_sivia"]
-    # the table 6.1 numbers, for a checkout without the shared data
-    return {
-        "link_lengths": [1, 1],
-        "length_error": 0.001,
-        "theta1_search": [0, np.pi / 2],
-        "theta2_search": [-np.pi / 2, np.pi / 2],
-        "target": {"x": [1.39, 1.41], "y": [1.19, 1.21]},
-        "runs": [{"epsilon": "pi/1800", "reported_boxes": 7018}],
-    }
-
-
-CASE = _case()
+CASE = thesis_cases("inverse")["two_link_sivia"]
 L = np.array(CASE["link_lengths"], dtype=float)
 DL = float(CASE["length_error"])
 X0 = Interval(

@@ -221,8 +221,15 @@ def parse_itl(text: str, file: str = "<itl>") -> list[ItlCase]:
 
 
 def load_dir(directory: Path) -> list[ItlCase]:
-    """Every case of every ``*.itl`` file of ``directory`` (sorted by file name)."""
+    """Every case of every ``*.itl`` file of ``directory`` (sorted by file name).
+
+    Raises ``FileNotFoundError`` when the folder holds no ITL file: an empty result would
+    let the conformance tests pass on nothing.
+    """
+    paths = sorted(directory.glob("*.itl"))
+    if not paths:
+        raise FileNotFoundError(f"no ITF1788 *.itl files in {directory} (see tests/data/README.md)")
     cases: list[ItlCase] = []
-    for path in sorted(directory.glob("*.itl")):
+    for path in paths:
         cases.extend(parse_itl(path.read_text(encoding="utf-8"), path.name))
     return cases

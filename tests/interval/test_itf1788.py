@@ -1,7 +1,7 @@
 """IEEE 1788 conformance: every bare-interval ITF1788 case of the operations premo provides.
 
-The ITL files live in ``shared/itf1788`` beside the repository (the module is skipped if they
-are absent). Each case is run on 0-d intervals, in both rounding modes, and again as one batch
+The ITL files are the project's copy in ``tests/data/itf1788`` (collection fails if they are
+absent). Each case is run on 0-d intervals, in both rounding modes, and again as one batch
 per operation (the batch must give the same endpoints as the scalars). Interval results must
 contain the expected (tightest binary64) result: soundness on every case. Numeric functions and
 predicates that the standard defines exactly must agree exactly. The counts of cases run, sound
@@ -15,19 +15,15 @@ import math
 from collections import Counter
 from collections.abc import Callable
 from fractions import Fraction
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 from itl import ItlCase, ItlInterval, load_dir, to_float
+from refdata import ITF1788_DIR, require
 
 import premo.interval as iv
 from premo.interval import Interval
-
-ITF_DIR = Path(__file__).resolve().parents[2].parent / "shared" / "itf1788"
-if not ITF_DIR.is_dir():
-    pytest.skip(f"ITF1788 data not found at {ITF_DIR}", allow_module_level=True)
 
 MODES = ("fast", "tight")
 
@@ -87,7 +83,7 @@ TIGHT_MIN_FRACTION = 0.99
 def _select() -> tuple[dict[str, list[ItlCase]], Counter[str]]:
     by_op: dict[str, list[ItlCase]] = {}
     skips: Counter[str] = Counter()
-    for case in load_dir(ITF_DIR):
+    for case in load_dir(require(ITF1788_DIR)):
         if case.decorated:
             skips["decorated (_xxx) case"] += 1
         elif case.op not in ALL_OPS:

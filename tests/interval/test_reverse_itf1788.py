@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from refdata import ITF1788_DIR, require
 
 from premo.interval import Interval, rounding_mode
 from premo.interval.reverse import (
@@ -32,7 +33,6 @@ from premo.interval.reverse import (
 )
 from premo.interval.rounding import Mode
 
-ITF_DIR = Path(__file__).resolve().parents[2] / ".." / "shared" / "itf1788"
 FILES = ["libieeep1788_tests_rev.itl", "libieeep1788_tests_mul_rev.itl", "abs_rev.itl"]
 
 Bounds = tuple[float, float]
@@ -142,10 +142,7 @@ def _equal(got: Interval, want: Interval) -> np.ndarray:
 def test_reverse_operations_are_sound(
     file: str, mode: Mode, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    path = ITF_DIR / file
-    if not path.exists():
-        pytest.skip(f"ITF1788 data not found at {path}")
-    cases, skips = read_cases(path)
+    cases, skips = read_cases(require(ITF1788_DIR / file))
     lines = [f"ITF1788 {file}, rounding {mode!r}: operation  run  sound  tight"]
     failures: list[str] = []
     total_run = 0

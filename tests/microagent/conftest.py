@@ -2,25 +2,19 @@
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Any
 
 import pytest
-import yaml
+import refdata
 
 from premo.microagent.agent import Agent
 from premo.microagent.agentfile import load_agent
 
-SHARED = Path(__file__).resolve().parents[2] / ".." / "shared"
-
 
 @pytest.fixture(scope="session")
 def thesis_cases() -> dict[str, Any]:
-    """The ``microagent`` block of the shared thesis reference file (skip when absent)."""
-    path = SHARED / "reference" / "thesis_cases.yaml"
-    if not path.exists():
-        pytest.skip("shared/reference/thesis_cases.yaml not available")
-    return dict(yaml.safe_load(path.read_text())["microagent"])
+    """The ``microagent`` block of the thesis reference values (``tests/data``)."""
+    return refdata.thesis_cases("microagent")
 
 
 @pytest.fixture(scope="session")

@@ -103,7 +103,7 @@ def test_no_geometry_beats_the_thin_film_bound(
 def test_thesis_constants_cap_the_speed_below_mm_per_s(
     default_agent: Agent, thesis_cases: dict[str, Any]
 ) -> None:
-    # the bound from the table 7.5 constants of the shared reference, at the thesis drive
+    # the bound from the table 7.5 constants of the thesis reference values, at the thesis drive
     # PyYAML reads "1.0e5" (no exponent sign) as a string: convert every value
     c = {k: float(v) for k, v in thesis_cases["constants"].items() if k != "note"}
     drive = {k: float(v) for k, v in thesis_cases["reported_behaviour"]["base_drive"].items()}
