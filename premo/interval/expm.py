@@ -23,7 +23,9 @@ The condition ``k + 2 > ||[S]||_inf`` (thesis eq. 4.27) is enforced: with ``squa
 given explicitly and the condition violated, :func:`expm` raises ``ValueError``; with
 ``squarings=None`` (the default) it picks the number of squarings itself, the smallest
 ``alpha`` for which the scaled norm satisfies the condition and ``rho`` is below
-``2**-53`` (so that the truncation error is at the level of float rounding).
+``2**-53`` (so that the truncation error is at the level of float rounding). It chooses
+for each matrix of a batch on its own: a member's enclosure is the same bits alone and in
+any batch.
 
 Width. Each squaring roughly doubles the radius accumulated so far, and the Horner
 evaluation of an interval matrix overestimates more the higher its order (dependency
@@ -38,6 +40,8 @@ matrices with 200-bit mpmath and use scipy at the corners of matrices with real 
 """
 
 from __future__ import annotations
+
+import functools
 
 import numpy as np
 from numpy.typing import NDArray
@@ -107,12 +111,78 @@ def _add_identity(x: Interval) -> Interval:
     return Interval(lo, hi)
 
 
-def _auto_squarings(norm: float, order: int) -> int:
-    for alpha in range(_MAX_AUTO_SQUARINGS):
-        s = float(r.mul_up(_c(norm), _c(2.0**-alpha)))
-        if s < order + 2 and float(remainder_bound(s, order)) <= RHO_TARGET:
-            return alpha
-    raise ValueError(f"expm: no scaling found for norm {norm!r}")  # pragma: no cover
+def _scaled_ok(s: Float, order: int) -> NDArray[np.bool_]:
+    """Where a scaled norm bound ``s`` meets the automatic choice's conditions."""
+    return (s < order + 2) & (remainder_bound(s, order) <= RHO_TARGET)
+
+
+@functools.lru_cache(maxsize=64)
+def _largest_ok_norm(order: int, mode: str) -> float:
+    """The largest float ``s`` with ``s < k + 2`` and ``rho(s, k) <= RHO_TARGET``.
+
+    Both conditions are monotone in ``s`` (the bound is a product and quotient of
+    rounded-up factors, and rounding is monotone), so they hold exactly for the floats up
+    to this one; bisection on the bit patterns of the positive floats finds it. ``mode``
+    keys the cache by the rounding mode, which the upward kernels depend on.
+    """
+    lo, hi = 0, int(np.float64(order + 2).view(np.int64))  # ok(0) holds, ok(k + 2) fails
+    while hi - lo > 1:
+        m = (lo + hi) // 2
+        if bool(_scaled_ok(np.asarray(m, dtype=np.int64).view(np.float64), order)):
+            lo = m
+        else:
+            hi = m
+    return float(np.asarray(lo, dtype=np.int64).view(np.float64))
+
+
+def _auto_squarings(norm: Float, order: int) -> NDArray[np.int64]:
+    """Per matrix, the smallest ``alpha`` whose scaled norm ``norm * 2**-alpha`` (rounded
+    up) meets the conditions of :func:`_largest_ok_norm`.
+
+    Chosen matrix by matrix, so that a member's enclosure does not depend on the other
+    members of its batch. A first guess from the binary exponents is corrected by at
+    most a step or two each way (the test is monotone in ``alpha``).
+    """
+    s_max = _largest_ok_norm(order, r.get_rounding())
+    nrm = np.asarray(norm, dtype=np.float64)
+    guess = np.ceil(np.log2(np.where(nrm > 0, nrm, 1.0)) - np.log2(s_max))
+    alpha = np.clip(guess, 0, _MAX_AUTO_SQUARINGS).astype(np.int64)
+
+    def fits(a: NDArray[np.int64]) -> NDArray[np.bool_]:
+        return np.asarray(r.mul_up(nrm, np.ldexp(1.0, -a)) <= s_max)
+
+    for _ in range(_MAX_AUTO_SQUARINGS):
+        short = ~fits(alpha)
+        if not short.any():
+            break
+        alpha = np.where(short, alpha + 1, alpha)
+    for _ in range(_MAX_AUTO_SQUARINGS):
+        less = np.maximum(alpha - 1, 0)
+        over = (alpha > 0) & fits(less)
+        if not over.any():
+            break
+        alpha = np.where(over, less, alpha)
+    return alpha
+
+
+def _square_each(x: Interval, alpha: NDArray[np.int64]) -> Interval:
+    """Square each matrix of the batch ``alpha`` times (its own count).
+
+    Round ``j`` squares only the members with ``alpha > j``: the others are final, and a
+    member's result is that of the same squarings run on it alone.
+    """
+    lo, hi = x.lo, x.hi
+    for j in range(int(alpha.max()) if alpha.size else 0):
+        need = alpha > j
+        if need.all():
+            y = matmul(Interval(lo, hi), Interval(lo, hi))
+            lo, hi = y.lo, y.hi
+            continue
+        sub = Interval(lo[need], hi[need])
+        y = matmul(sub, sub)
+        lo, hi = lo.copy(), hi.copy()
+        lo[need], hi[need] = y.lo, y.hi
+    return Interval(lo, hi)
 
 
 def expm(a: IntervalLike, order: int = DEFAULT_ORDER, squarings: int | None = None) -> Interval:
@@ -128,7 +198,8 @@ def expm(a: IntervalLike, order: int = DEFAULT_ORDER, squarings: int | None = No
     squarings : int or None, default None
         Number of squarings ``alpha >= 0`` (the matrix is scaled by ``2**-alpha``). ``None``
         chooses the smallest ``alpha`` with ``k + 2 > ||a||_inf / 2**alpha`` and a remainder
-        bound ``rho <= 2**-53``, one ``alpha`` for the whole batch (its largest norm).
+        bound ``rho <= 2**-53``, for each matrix of the batch on its own (so a member's
+        enclosure does not depend on the others in its batch).
 
     Returns
     -------
@@ -162,31 +233,34 @@ def expm(a: IntervalLike, order: int = DEFAULT_ORDER, squarings: int | None = No
             np.where(empty[..., None, None], 0.0, ai.hi),
         )
         norm = np.where(empty, 0.0, norm)
-    worst = float(np.max(norm)) if norm.size else 0.0
     if squarings is None:
-        alpha = _auto_squarings(worst, order)
+        alpha = _auto_squarings(norm, order)
     else:
-        alpha = int(squarings)
-    scale = _c(2.0**-alpha)
+        alpha = np.full(norm.shape, int(squarings), dtype=np.int64)
+    scale = np.ldexp(1.0, -alpha)  # exact powers of two (0 beyond 2**-1074)
     s_norm = r.mul_up(norm, scale)
     bad = ~(s_norm < order + 2)
     if bad.any():
         idx = tuple(int(i) for i in np.argwhere(bad)[0]) if bad.ndim else ()
         raise ValueError(
             f"expm: the condition (k+2) > ||S||_inf of the remainder bound fails: "
-            f"k={order}, ||S||_inf <= {float(s_norm[idx])!r} after {alpha} squarings "
-            f"(batch index {idx}); raise order or squarings, or pass squarings=None"
+            f"k={order}, ||S||_inf <= {float(s_norm[idx])!r} after {int(alpha[idx])} "
+            f"squarings (batch index {idx}); raise order or squarings, or pass squarings=None"
         )
-    # scale > 0, so endpoint by endpoint (exact unless the result underflows)
-    s = ai if alpha == 0 else Interval(r.mul_down(ai.lo, scale), r.mul_up(ai.hi, scale))
+    # scale > 0, so endpoint by endpoint (exact unless the result underflows); members
+    # that need no scaling keep their entries as they are
+    sc = scale[..., None, None]
+    unscaled = (alpha == 0)[..., None, None]
+    s = Interval(
+        np.where(unscaled, ai.lo, r.mul_down(ai.lo, sc)),
+        np.where(unscaled, ai.hi, r.mul_up(ai.hi, sc)),
+    )
     # Horner: H = I + S/k, then H = I + (S/j) H for j = k-1, ..., 1 (eq. 4.29)
     h = _add_identity(_div_pos(s, order))
     for j in range(order - 1, 0, -1):
         h = _add_identity(matmul(_div_pos(s, j), h))
     rho = remainder_bound(s_norm, order)[..., None, None]
-    x = Interval(r.sub_down(h.lo, rho), r.add_up(h.hi, rho))
-    for _ in range(alpha):
-        x = matmul(x, x)
+    x = _square_each(Interval(r.sub_down(h.lo, rho), r.add_up(h.hi, rho)), alpha)
     if empty.any():
         e = empty[..., None, None]
         x = Interval(np.where(e, np.nan, x.lo), np.where(e, np.nan, x.hi))

@@ -185,10 +185,6 @@ def _matmul_careful(a: Interval, b: Interval) -> Interval:
     return acc
 
 
-def _all_finite(*xs: Float) -> bool:
-    return builtins.all(bool(np.isfinite(x).all()) for x in xs)
-
-
 def _float_matmul(x: Float, y: Float) -> Float:
     """Float matrix product in round-to-nearest (batch-last; classical algorithm)."""
     if x.ndim == 2 and y.ndim == 2:
@@ -234,15 +230,24 @@ def _matmul_fast(a: Interval, b: Interval) -> Interval:
             s_hi += p1
             np.multiply(a_mag[:, j, None], b_mag[None, j], out=t1)
             mag_sum += t1
-        if not _all_finite(s_lo, s_hi, mag_sum):
-            # infinities, 0 * inf, empties or overflow: the a priori bound does not apply
-            return _matmul_careful(a, b)
         err = _sum_error_bound(mag_sum, k)
         lo = r.sub_down(s_lo, err)
         hi = r.add_up(s_hi, err)
-    if not _all_finite(lo, hi):
-        return _matmul_careful(a, b)
-    return Interval(lo, hi)
+    return _careful_where_needed(a, b, lo, hi, mag_sum)
+
+
+def _careful_where_needed(a: Interval, b: Interval, lo: Float, hi: Float, mag: Float) -> Interval:
+    """Keep the entries of the fast product that are finite, with a finite magnitude sum;
+    redo the others (infinities, ``0 * inf``, empties, overflow) term by term.
+
+    The a priori bound is one entry's own (its terms and their magnitude sum), so entries
+    may mix; deciding entry by entry keeps each matrix of a batch independent of the others.
+    """
+    ok = np.isfinite(lo) & np.isfinite(hi) & np.isfinite(mag)
+    if ok.all():
+        return Interval(lo, hi)
+    careful = _matmul_careful(a, b)
+    return Interval(np.where(ok, lo, careful.lo), np.where(ok, hi, careful.hi))
 
 
 def _sum_error_bound(mag_sum: Float, k: int) -> Float:
@@ -307,8 +312,6 @@ def _mid_rad(x: Interval) -> tuple[Float, Float]:
 
 
 def _midrad_core(a: Interval, b: Interval) -> Interval:
-    if not _all_finite(a.lo, a.hi, b.lo, b.hi):
-        return _matmul_careful(a, b)
     k = a.shape[1]
     with np.errstate(invalid="ignore", over="ignore", under="ignore"):
         ma, ra = _mid_rad(a)
@@ -326,9 +329,16 @@ def _midrad_core(a: Interval, b: Interval) -> Interval:
         rad_c = r.add_up(r.mul_up(_c(c), r.add_up(p, q)), _c(const))
         lo = r.sub_down(m, rad_c)
         hi = r.add_up(m, rad_c)
-    if not _all_finite(lo, hi):
-        return _matmul_careful(a, b)  # overflow somewhere
-    return Interval(lo, hi)
+    # entry (i, j) rests on row i of a and column j of b only: where those hold an
+    # infinity or an empty entry, or the result overflows, it is redone term by term
+    # (entry by entry, so that a batch member does not depend on the others)
+    rows = np.all(np.isfinite(a.lo) & np.isfinite(a.hi), axis=1, keepdims=True)
+    cols = np.all(np.isfinite(b.lo) & np.isfinite(b.hi), axis=0, keepdims=True)
+    ok = rows & cols & np.isfinite(lo) & np.isfinite(hi)
+    if ok.all():
+        return Interval(lo, hi)
+    careful = _matmul_careful(a, b)
+    return Interval(np.where(ok, lo, careful.lo), np.where(ok, hi, careful.hi))
 
 
 def matmul_midrad(a: IntervalLike, b: IntervalLike) -> Interval:

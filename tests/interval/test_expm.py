@@ -20,7 +20,14 @@ U = 2.0**-53
 
 
 def mp_expm(a: np.ndarray) -> mpmath.matrix:
-    mpmath.mp.prec = 200
+    """exp(a) to 200 bits relative to its smallest entries, not just to its norm.
+
+    mpmath's error is absolute, about 2**-prec times the norm, so an entry of size
+    ``c**2`` for a tiny entry ``c`` of ``a`` needs that many more bits.
+    """
+    tiny = np.abs(a[a != 0])
+    extra = int(-3 * np.log2(tiny.min())) if tiny.size and tiny.min() < 1 else 0
+    mpmath.mp.prec = 200 + extra
     return mpmath.expm(mpmath.matrix(a.tolist()))
 
 
@@ -222,3 +229,41 @@ def test_empty_member_gives_empty_matrix_and_leaves_others():
     e = expm(iv.Interval(lo, lo))
     assert np.isnan(e.lo[1]).all() and np.isnan(e.hi[1]).all()
     assert iv.contains(e[0], np.eye(2)).all()
+
+
+# ------------------------------------------------------------------ batch independence
+def test_squarings_are_chosen_per_matrix_so_members_do_not_depend_on_their_batch():
+    """Matrices of norms from 1e-8 to 1e3 in one batch: each member is the same bits as
+    alone, and as in a batch of one other (so one large norm cannot widen a small one)."""
+    rng = np.random.default_rng(11)
+    n = 24
+    a = rng.uniform(-1, 1, (n, 4, 4)) * (10.0 ** rng.uniform(-8, 3, n))[:, None, None]
+    r = np.abs(a) * 10.0 ** rng.uniform(-12, -3, (n, 1, 1))
+    x = iv.Interval(a - r, a + r)
+    e = expm(x)
+    for i in range(n):
+        alone = expm(x[i])
+        assert np.array_equal(alone.lo, e.lo[i]) and np.array_equal(alone.hi, e.hi[i])
+        j = (i + 7) % n
+        pair = expm(iv.stack([x[j], x[i]], axis=0))
+        assert np.array_equal(pair.lo[1], e.lo[i]) and np.array_equal(pair.hi[1], e.hi[i])
+    # each still encloses its exponential (the small ones need no squaring at all)
+    for i in (0, 5, 23):
+        assert contains_mp(e[i], mp_expm(a[i]))
+
+
+@settings(max_examples=10, deadline=None)
+@given(
+    st.lists(st.floats(-9, 4), min_size=2, max_size=6),
+    st.integers(0, 2**32 - 1),
+    st.sampled_from([4, 10]),
+)
+def test_batch_members_equal_single_matrices(log_norms, seed, order):
+    rng = np.random.default_rng(seed)
+    k = len(log_norms)
+    a = rng.standard_normal((k, 3, 3)) * (10.0 ** np.array(log_norms))[:, None, None]
+    x = iv.Interval(a - 1e-9 * np.abs(a), a + 1e-9 * np.abs(a))
+    e = expm(x, order=order)
+    for i in range(k):
+        one = expm(x[i], order=order)
+        assert np.array_equal(one.lo, e.lo[i]) and np.array_equal(one.hi, e.hi[i])

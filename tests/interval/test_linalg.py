@@ -360,3 +360,25 @@ def test_eye_and_norm_inf():
     assert e.shape == (2, 3, 3) and np.array_equal(e.lo, np.broadcast_to(np.eye(3), (2, 3, 3)))
     a = iv.interval([[-3.0, 1.0], [0.5, 0.5]], [[2.0, 1.0], [0.5, 0.75]])
     assert 4.0 <= norm_inf_upper(a) < 4.0 + 1e-14
+
+
+@pytest.mark.parametrize("f", PRODUCTS)
+def test_an_infinite_or_empty_member_leaves_the_other_members_bits(f):
+    """The careful (term by term) product is taken entry by entry where it is needed, so a
+    member's result is the same bits alone and next to a member with infinities."""
+    rng = np.random.default_rng(4)
+    a = rng.standard_normal((6, 3, 3))
+    b = rng.standard_normal((6, 3, 3))
+    lo, hi = a - 0.01, a + 0.01
+    lo[2, 0, 1] = -np.inf  # one infinite entry in member 2
+    lo[4, 1, 1] = hi[4, 1, 1] = np.nan  # an empty entry in member 4
+    ia, ib = iv.Interval(lo, hi), iv.Interval(b, b + 0.01)
+    c = f(ia, ib)
+    for i in range(6):
+        one = f(ia[i : i + 1], ib[i : i + 1])
+        assert np.array_equal(c.lo[i], one.lo[0], equal_nan=True)
+        assert np.array_equal(c.hi[i], one.hi[0], equal_nan=True)
+    # the rows of member 2 without the infinity keep finite bounds; row 0 is unbounded
+    assert np.isfinite(c.lo[2, 1:]).all() and np.isfinite(c.hi[2, 1:]).all()
+    assert not np.isfinite(c.lo[2, 0]).all() or not np.isfinite(c.hi[2, 0]).all()
+    assert np.isnan(c.lo[4, 1]).all() and np.isfinite(c.lo[4, 0]).all()
