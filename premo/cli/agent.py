@@ -271,11 +271,14 @@ def _emit(args: argparse.Namespace, payload: dict[str, Any], lines: list[str]) -
         print("\n".join(lines))
 
 
-def _plot(args: argparse.Namespace, name: str, *data: Any) -> None:
+def _plot(args: argparse.Namespace, figure: str, *data: Any, **options: Any) -> None:
     if args.plot:
+        from premo.cli.plotting import use_backend
+
+        use_backend()
         from premo.viz import agent as viz
 
-        getattr(viz, name)(*data, path=args.plot)
+        getattr(viz, figure)(*data, args.plot, **options)
         if not args.json:
             print(f"figure written to {args.plot}")
 
@@ -284,7 +287,7 @@ def _drive_line(agent: Any) -> str:
     d = agent.model.drive
     return (
         f"drive: {d.frequency:.6g} Hz, duty {d.duty:.3g}, "
-        f"{d.irradiance * 1e-6:.6g} W/mm^2 ({agent.model.name})"
+        f"{d.irradiance * IRRADIANCE_SCALE:.6g} W/mm^2 ({agent.model.name})"
     )
 
 
@@ -315,8 +318,8 @@ def run_simulate(args: argparse.Namespace) -> int:
             "model": args.model,
             "frequency": agent.model.drive.frequency,
             "duty": agent.model.drive.duty,
-            "irradiance": agent.model.drive.irradiance,
-            "irradiance_unit": "W/m^2",
+            "irradiance": agent.model.drive.irradiance * IRRADIANCE_SCALE,
+            "irradiance_unit": "W/mm^2",
             "duration": float(sim.times[-1]),
             "time_unit": "s",
             "mean_forward_velocity": v_mean,
@@ -384,7 +387,11 @@ _SWEEP_DEFAULTS = {
     "duty": ("0.05", "0.95"),
     "irradiance": ("0.05", "2"),
 }
-_SWEEP_UNITS = {"frequency": "Hz", "duty": "", "irradiance": "W/m^2"}
+_SWEEP_UNITS = {"frequency": "Hz", "duty": "", "irradiance": "W/mm^2"}
+#: W/mm^2 per W/m^2: irradiance is printed in the unit the options read
+IRRADIANCE_SCALE = 1e-6
+#: factor from SI to the printed unit of each swept parameter
+_SWEEP_SCALES = {"frequency": 1.0, "duty": 1.0, "irradiance": IRRADIANCE_SCALE}
 
 
 def run_sweep(args: argparse.Namespace) -> int:
@@ -412,10 +419,11 @@ def run_sweep(args: argparse.Namespace) -> int:
                 agent, kind, values, model=args.model, progress=lambda k: bar.advance(task, k)
             )
         unit = _SWEEP_UNITS[kind]
+        shown = result.values * _SWEEP_SCALES[kind]
         payload = {
             "param": kind,
             "unit": unit,
-            "values": result.values.tolist(),
+            "values": shown.tolist(),
             "forward_velocity": result.forward_velocity.tolist(),
             "angular_velocity": result.angular_velocity.tolist(),
             "velocity_unit": "m/s",
@@ -423,17 +431,15 @@ def run_sweep(args: argparse.Namespace) -> int:
         }
         i = int(np.argmax(result.forward_velocity))
         label = f"{kind} [{unit}]" if unit else kind
-        lines = [_drive_line(agent), f"{label:>18} {'forward [um/s]':>15} {'angular [mrad/s]':>17}"]
-        for val, v, w in zip(
-            result.values, result.forward_velocity, result.angular_velocity, strict=True
-        ):
-            lines.append(f"{val:18.6g} {v * 1e6:15.5f} {w * 1e3:17.5f}")
+        lines = [_drive_line(agent), f"{label:>20} {'forward [um/s]':>15} {'angular [mrad/s]':>17}"]
+        for val, v, w in zip(shown, result.forward_velocity, result.angular_velocity, strict=True):
+            lines.append(f"{val:20.6g} {v * 1e6:15.5f} {w * 1e3:17.5f}")
         lines.append(
             f"largest forward velocity {result.forward_velocity[i] * 1e6:.5f} um/s "
-            f"at {kind} {result.values[i]:.6g} {unit}".rstrip()
+            f"at {kind} {shown[i]:.6g} {unit}".rstrip()
         )
         _emit(args, payload, lines)
-        _plot(args, "plot_sweep", result)
+        _plot(args, "plot_sweep", result, drive=agent.model.drive, name=agent.model.name)
         return 0
 
     return _run_with_warnings(work)
@@ -466,7 +472,14 @@ def run_crossover(args: argparse.Namespace) -> int:
         )
         if args.plot:
             curve = sweep(agent, "frequency", np.geomspace(lo, hi, 80))
-            _plot(args, "plot_angular_velocity", curve, fc)
+            _plot(
+                args,
+                "plot_angular_velocity",
+                curve,
+                fc,
+                drive=agent.model.drive,
+                name=agent.model.name,
+            )
         return 0
 
     return _run_with_warnings(work)
@@ -498,7 +511,14 @@ def run_peak(args: argparse.Namespace) -> int:
             ],
         )
         if args.plot:
-            _plot(args, "plot_sweep", sweep(agent, "frequency", np.geomspace(lo, hi, 80)))
+            _plot(
+                args,
+                "plot_sweep",
+                sweep(agent, "frequency", np.geomspace(lo, hi, 80)),
+                drive=agent.model.drive,
+                name=agent.model.name,
+                peak=(fp, v),
+            )
         return 0
 
     return _run_with_warnings(work)
@@ -549,7 +569,7 @@ def run_trajectory(args: argparse.Namespace) -> int:
                 f"{p.poses[-1, 1] * 1e6:11.3f}"
             )
         _emit(args, payload, lines)
-        _plot(args, "plot_trajectories", paths)
+        _plot(args, "plot_trajectories", paths, drive=agent.model.drive, name=agent.model.name)
         return 0
 
     return _run_with_warnings(work)

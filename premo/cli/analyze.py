@@ -246,6 +246,9 @@ def run_analyze(args: argparse.Namespace) -> int:
 
         sens = sensitivity(chain, b.configs, k=split)
     if args.plot:
+        from premo.cli.plotting import use_backend
+
+        use_backend()
         from premo.viz.forward import plot_analysis
 
         plot_analysis(

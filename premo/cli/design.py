@@ -270,6 +270,9 @@ def run_tolerances(args: argparse.Namespace) -> int:
         "verified": alloc.verified,
     }
     if args.plot:
+        from premo.cli.plotting import use_backend
+
+        use_backend()
         from premo.viz.design import plot_tolerances
 
         plot_tolerances(alloc, args.plot)
@@ -312,6 +315,7 @@ def _print_resolution(args: argparse.Namespace, model: Any, accuracy: float, res
     tol = result.tolerance()
     up = result.sampled_tolerance()
     counts = result.counts_per_revolution()
+    bits = result.bits()
     cfgs = (
         np.stack([result.configs.lo, result.configs.hi], axis=-1)
         if isinstance(result.configs, Interval)
@@ -330,6 +334,10 @@ def _print_resolution(args: argparse.Namespace, model: Any, accuracy: float, res
                     j: (None if np.isnan(counts[k, i]) else int(counts[k, i]))
                     for i, j in enumerate(result.joints)
                 },
+                "bits": {
+                    j: (None if np.isnan(bits[k, i]) else int(bits[k, i]))
+                    for i, j in enumerate(result.joints)
+                },
                 "sampled_upper_bound": {
                     j: (None if not np.isfinite(up[k, i]) else float(up[k, i]))
                     for i, j in enumerate(result.joints)
@@ -339,35 +347,21 @@ def _print_resolution(args: argparse.Namespace, model: Any, accuracy: float, res
         ],
     }
     if args.plot:
+        from premo.cli.plotting import use_backend
+
+        use_backend()
         from premo.viz.design import plot_resolution
 
-        plot_resolution(result, args.plot)
+        plot_resolution(result, args.plot, units=model.units, title=model.name)
     if args.json:
         json.dump(report, sys.stdout)
         sys.stdout.write("\n")
         return 0
     from rich.console import Console
-    from rich.table import Table
 
-    table = Table(
-        title=f"{model.name}: guaranteed joint tolerances for +/- {accuracy:g} "
-        f"{model.length_unit} on each axis"
-    )
-    table.add_column("config")
-    for j in result.joints:
-        table.add_column(f"{j} tol [{result.unit}]", justify="right")
-        table.add_column(f"{j} counts/rev", justify="right")
-    table.add_column("guaranteed / sampled", justify="right")
-    result_rows: list[dict[str, Any]] = report["results"]
-    for k, row in enumerate(result_rows):
-        cells = [", ".join(f"{v:g}" for v in np.ravel(row["config"]))]
-        for i, j in enumerate(result.joints):
-            cells.append(f"{tol[k, i]:.5g}")
-            c = row["counts_per_revolution"][j]
-            cells.append("-" if c is None else str(c))
-        ratio = result.scale[k] / result.sampled_upper[k]
-        cells.append(f"{ratio:.4f}" if np.isfinite(ratio) else "-")
-        table.add_row(*cells)
+    from premo.cli.tables import resolution_table
+
+    table = resolution_table(model, accuracy, result)
     Console().print(table)
     return 0
 
@@ -451,12 +445,15 @@ def run_inverse(args: argparse.Namespace) -> int:
         scheduler=args.scheduler,
     )
     if args.plot:
+        from premo.cli.plotting import use_backend
         from premo.design.inverse import setup_inverse
+
+        use_backend()
         from premo.viz.design import plot_paving
 
         setup = setup_inverse(chain, unknowns, target, config)
         points = setup.sample(200_000, np.random.default_rng(0))
-        plot_paving(paving, names, args.plot, points)
+        plot_paving(paving, names, args.plot, points, units=setup.units)
     report = paving.to_dict()
     if args.json:
         json.dump(report, sys.stdout)

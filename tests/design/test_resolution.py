@@ -125,6 +125,7 @@ def test_cli_json_contract(capsys: pytest.CaptureFixture[str]) -> None:
         "tolerance",
         "unit",
         "counts_per_revolution",
+        "bits",
         "sampled_upper_bound",
     }
     assert row["unit"] == "rad"

@@ -89,7 +89,7 @@ def test_sweep_duty_and_irradiance_table(capsys: pytest.CaptureFixture[str]) -> 
             "--json",
         ],
     )
-    assert out["unit"] == "W/m^2" and out["values"] == pytest.approx([2e5, 8e5])
+    assert out["unit"] == "W/mm^2" and out["values"] == pytest.approx([0.2, 0.8])
     assert out["angular_velocity"] == [0.0, 0.0]
 
 
@@ -156,7 +156,8 @@ def test_simulate(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
             "--json",
         ],
     )
-    assert out["frequency"] == pytest.approx(1000.0) and out["irradiance"] == pytest.approx(4e5)
+    assert out["frequency"] == pytest.approx(1000.0) and out["irradiance"] == pytest.approx(0.4)
+    assert out["irradiance_unit"] == "W/mm^2"
     assert out["duration"] == pytest.approx(2e-3) and out["velocity_unit"] == "m/s"
     assert out["mean_forward_velocity"] > 0
     assert {e[1] for e in out["events"]} == {"left", "right"}
