@@ -13,11 +13,16 @@ way. ``s`` is then
 found by bisection. A sampled upper bound, the smallest ``s`` at which corner and random
 samples of the joint errors violate the accuracy, shows how close the guarantee is to the
 truth.
+
+Two answers are not numbers. A revolute joint whose full-circle error moves the tool by at
+most :data:`UNCONSTRAINED` times the accuracy (a wrist joint about the wrist centre) is
+*unconstrained* there: it is held at +/- pi (any angle) in every test and needs no encoder.
+A configuration is *infeasible* when the accuracy fails with the chosen joints exact: the
+other tolerances of the model use up the whole budget, and no encoder helps.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -25,11 +30,13 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from premo.design.guarantee import within
+from premo.design.guarantee import position_error
+from premo.design.joint_search import UNCONSTRAINED, joint_box, loose_joints, search, verify
 from premo.errors import PremoError
 from premo.interval import Interval
-from premo.interval.ctx import fp
 from premo.kinematics.chain import Chain
+
+__all__ = ["UNCONSTRAINED", "Resolution", "synthesize_resolution", "verify"]
 
 
 @dataclass(frozen=True)
@@ -53,6 +60,15 @@ class Resolution:
     scales_to_model : ndarray, shape (J,)
         Factor from internal units (rad / length) to model units per chosen joint.
     angular : ndarray of bool, shape (J,)
+    unconstrained : ndarray of bool, shape (N, J)
+        Joints free at a configuration: any error keeps the accuracy (they were held at
+        +/- pi in the verification).
+    feasible : ndarray of bool, shape (N,)
+        False where the accuracy fails even with the chosen joints exact.
+    committed : ndarray, shape (N,)
+        Guaranteed bound of the largest position error on any axis with the chosen joints
+        exact (the model's other tolerances), model length unit: the part of the accuracy
+        budget already used.
     """
 
     joints: tuple[str, ...]
@@ -64,22 +80,34 @@ class Resolution:
     unit: str
     scales_to_model: npt.NDArray[np.float64]
     angular: npt.NDArray[np.bool_]
+    unconstrained: npt.NDArray[np.bool_]
+    feasible: npt.NDArray[np.bool_]
+    committed: npt.NDArray[np.float64]
+
+    def _per_joint(self, scale: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        with np.errstate(invalid="ignore"):  # inf * 0 cannot occur: weights are positive
+            tol = scale[:, None] * self.weights[None, :] * self.scales_to_model[None, :]
+        tol = np.where(self.unconstrained, np.inf, tol)
+        return np.where(self.feasible[:, None], tol, np.nan)
 
     def tolerance(self) -> npt.NDArray[np.float64]:
-        """Guaranteed tolerance per configuration and joint, model units, (N, J)."""
-        return self.scale[:, None] * self.weights[None, :] * self.scales_to_model[None, :]
+        """Guaranteed tolerance per configuration and joint, model units, (N, J): ``inf``
+        where the joint is unconstrained, NaN where the configuration is infeasible."""
+        return self._per_joint(self.scale)
 
     def sampled_tolerance(self) -> npt.NDArray[np.float64]:
-        """Sampled upper bound of the tolerance, model units, (N, J)."""
-        return self.sampled_upper[:, None] * self.weights[None, :] * self.scales_to_model[None, :]
+        """Sampled upper bound of the tolerance, model units, (N, J); ``inf`` where no
+        violation was found (unconstrained joints), NaN where infeasible."""
+        return self._per_joint(self.sampled_upper)
 
     def counts_per_revolution(self) -> npt.NDArray[np.float64]:
         """Encoder counts per revolution for resolution ``2 * tolerance`` (angular joints;
-        NaN for prismatic joints), (N, J)."""
+        NaN for prismatic and unconstrained joints and infeasible configurations), (N, J)."""
         tol_rad = self.scale[:, None] * self.weights[None, :]
         with np.errstate(divide="ignore"):
             counts = np.ceil(2 * np.pi / (2 * tol_rad))
-        return np.where(self.angular[None, :], counts, np.nan)
+        usable = self.angular[None, :] & ~self.unconstrained & self.feasible[:, None]
+        return np.where(usable, counts, np.nan)
 
     def bits(self) -> npt.NDArray[np.float64]:
         """Encoder bits ``ceil(log2(counts))``, (N, J)."""
@@ -97,52 +125,6 @@ def _joint_indices(chain: Chain, joints: Sequence[str] | None) -> list[int]:
             raise PremoError(f"unknown joint {j!r}; joints are: {', '.join(names)}")
         out.append(names.index(j))
     return out
-
-
-def _value_param(chain: Chain, joint: int) -> int:
-    return chain.names.index(f"{chain.model.joint_names[joint]}.value")
-
-
-def verify(
-    chain: Chain,
-    Q: npt.NDArray[np.float64] | Interval,
-    joints: Sequence[int],
-    weights: npt.NDArray[np.float64],
-    s: npt.NDArray[np.float64],
-    accuracy: float,
-) -> npt.NDArray[np.bool_]:
-    """Whether tolerance ``weights * s[k]`` is guaranteed at each configuration k."""
-    n = Q.shape[0]
-    lo = np.repeat(chain.lo[None, :], n, axis=0)
-    hi = np.repeat(chain.hi[None, :], n, axis=0)
-    for j, w in zip(joints, weights, strict=True):
-        k = _value_param(chain, j)
-        off = chain.nominal_parameters[k]
-        lo[:, k] = off - w * s
-        hi[:, k] = off + w * s
-    return within(chain, Interval(lo, hi), Q, accuracy)
-
-
-def _violated_by_sampling(
-    chain: Chain,
-    Q: npt.NDArray[np.float64],
-    joints: Sequence[int],
-    weights: npt.NDArray[np.float64],
-    s: npt.NDArray[np.float64],
-    accuracy: float,
-    unit: npt.NDArray[np.float64],
-) -> npt.NDArray[np.bool_]:
-    """Whether the sampled unit joint errors ``unit`` (S, m), scaled to ``weights * s[k]``
-    (other parameters at their nominal values), break the accuracy at configuration k."""
-    P = np.repeat(chain.nominal_parameters[None, None, :], len(unit), axis=1)
-    P = np.repeat(P, Q.shape[0], axis=0)  # (N, S, n)
-    for col, (j, w) in enumerate(zip(joints, weights, strict=True)):
-        k = _value_param(chain, j)
-        P[:, :, k] += unit[None, :, col] * w * s[:, None]
-    p = np.stack(np.broadcast_arrays(*chain.position(fp, P, Q[:, None, :])), axis=-1)
-    p0 = np.stack(np.broadcast_arrays(*chain.position(fp, chain.nominal_parameters, Q)), axis=-1)
-    err = np.abs(p - p0[:, None, :])
-    return np.any(err > accuracy, axis=(1, 2))
 
 
 def synthesize_resolution(
@@ -207,51 +189,41 @@ def synthesize_resolution(
         Q = Qf
         Qmid = Qf
         cfg_out = chain.model.config_from_internal(Qf)
-    n = Q.shape[0]
-    # one fixed set of unit joint errors (box corners and uniform draws) for every test,
-    # and per-configuration iterations only, so that a configuration's answer does not
-    # depend on the others (a chunked or distributed run gives the same numbers)
-    import itertools
-
-    gen = np.random.default_rng(rng)
-    corners = np.array(list(itertools.product((-1.0, 1.0), repeat=len(idx))))
-    unit_err = np.concatenate([corners, gen.uniform(-1.0, 1.0, (samples, len(idx)))])
-    # bracket the sampled violation: grow s until sampling breaks the accuracy
-    s_hi = accuracy * 1e-3 / (1.0 + np.max(np.abs(Qmid), axis=1))
-    found = np.zeros(n, dtype=bool)
-    for _ in range(80):
-        bad = _violated_by_sampling(chain, Qmid, idx, w, s_hi, accuracy, unit_err)
-        found |= bad
-        if found.all():
-            break
-        s_hi = np.where(found, s_hi, s_hi * 2.0)
-    n_iter = math.ceil(math.log2(1 / rel_tol)) + 1
-    # sampled upper bound: bisect between the last clean and the first violating s
-    up_lo, up_hi = np.where(found, s_hi / 2, s_hi), s_hi.copy()
-    for _ in range(n_iter):
-        mid = 0.5 * (up_lo + up_hi)
-        bad = _violated_by_sampling(chain, Qmid, idx, w, mid, accuracy, unit_err)
-        up_hi = np.where(found & bad, mid, up_hi)
-        up_lo = np.where(found & ~bad, mid, up_lo)
-    sampled = np.where(found, up_hi, np.inf)
-    # guaranteed s: bisection below the sampled bound, to rel_tol of it
-    g_hi = np.where(found, up_hi, s_hi)
-    ok0 = verify(chain, Q, idx, w, g_hi, accuracy)
-    g_lo = np.where(ok0, g_hi, 0.0)
-    for _ in range(n_iter):
-        if np.all(ok0):
-            break
-        mid = np.where(ok0, g_hi, 0.5 * (g_lo + g_hi))
-        ok = verify(chain, Q, idx, w, mid, accuracy)
-        g_lo = np.where(ok, mid, g_lo)
-        g_hi = np.where(ok | ok0, g_hi, mid)
+    loose = loose_joints(chain, Q, idx, accuracy)
+    free = loose.all(axis=1)
+    # the budget the rest of the model uses: the error with the chosen joints exact
+    exact = np.zeros(Q.shape[0])
+    err = position_error(chain, joint_box(chain, Q.shape[0], idx, w, exact, loose), Q)
+    committed = np.maximum(np.abs(err.lo), np.abs(err.hi)).max(axis=-1)
+    g_lo, sampled = search(
+        chain, Q, Qmid, idx, w, accuracy, loose, committed <= accuracy, rel_tol, samples, rng
+    )
+    g_lo = np.where(free, np.inf, g_lo)
+    sampled = np.where(free, np.inf, sampled)
+    feasible = (committed <= accuracy) & (free | (g_lo > 0))
+    # a verified tolerance of half a turn or more admits any angle
+    with np.errstate(invalid="ignore"):
+        loose = loose | (angular[None, :] & (g_lo[:, None] * w[None, :] >= np.pi))
     unit = (
         chain.model.angle_unit
         if angular.all()
         else (chain.model.length_unit if not angular.any() else "model units")
     )
     to_model = np.array([1 / scale if a else 1.0 for a in angular])
-    return Resolution(names, w, g_lo, sampled, cfg_out, accuracy, unit, to_model, angular)
+    return Resolution(
+        names,
+        w,
+        g_lo,
+        sampled,
+        cfg_out,
+        accuracy,
+        unit,
+        to_model,
+        angular,
+        loose,
+        feasible,
+        committed,
+    )
 
 
 def _one_chunk(args: tuple[Any, ...]) -> Resolution:
@@ -294,4 +266,7 @@ def _distributed(
         first.unit,
         first.scales_to_model,
         first.angular,
+        np.concatenate([p.unconstrained for p in parts]),
+        np.concatenate([p.feasible for p in parts]),
+        np.concatenate([p.committed for p in parts]),
     )

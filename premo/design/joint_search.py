@@ -1,0 +1,207 @@
+"""The searches behind :func:`premo.design.resolution.synthesize_resolution`.
+
+Per configuration, the largest scale ``s`` of the chosen joints' tolerances ``w_j * s``
+that is guaranteed (interval verification) and the smallest one that sampling breaks;
+which revolute joints are free (their full-circle error does not move the tool). Every
+loop is batched over the configurations but decides each one alone, so that a chunked or
+distributed run gives the same numbers.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+from premo.design.guarantee import position_error, within
+from premo.interval import Interval
+from premo.interval.ctx import fp
+from premo.kinematics.chain import Chain
+
+#: a revolute joint whose full-circle error moves the tool by at most this fraction of the
+#: accuracy does not constrain its encoder
+UNCONSTRAINED = 1e-6
+#: halvings of the guaranteed scale tried below the bisection's bracket before giving up
+#: (down to subnormal scales: a nearly used-up budget still gets its tiny tolerance)
+DESCENT_STEPS = 1100
+
+
+def _value_param(chain: Chain, joint: int) -> int:
+    return chain.names.index(f"{chain.model.joint_names[joint]}.value")
+
+
+def verify(
+    chain: Chain,
+    Q: npt.NDArray[np.float64] | Interval,
+    joints: Sequence[int],
+    weights: npt.NDArray[np.float64],
+    s: npt.NDArray[np.float64],
+    accuracy: float,
+    loose: npt.NDArray[np.bool_] | None = None,
+) -> npt.NDArray[np.bool_]:
+    """Whether tolerance ``weights * s[k]`` is guaranteed at each configuration k; joints
+    marked in ``loose`` (N, J) get +/- pi instead."""
+    return within(chain, joint_box(chain, Q.shape[0], joints, weights, s, loose), Q, accuracy)
+
+
+def joint_box(
+    chain: Chain,
+    n: int,
+    joints: Sequence[int],
+    weights: npt.NDArray[np.float64],
+    s: npt.NDArray[np.float64],
+    loose: npt.NDArray[np.bool_] | None,
+) -> Interval:
+    """The parameter boxes (n, n_parameters): the chosen joints at ``+/- weights * s``
+    (``+/- pi`` where loose), every other parameter over its model box."""
+    lo = np.repeat(chain.lo[None, :], n, axis=0)
+    hi = np.repeat(chain.hi[None, :], n, axis=0)
+    s = np.broadcast_to(np.asarray(s, dtype=float), (n,))
+    for col, (j, w) in enumerate(zip(joints, weights, strict=True)):
+        k = _value_param(chain, j)
+        off = chain.nominal_parameters[k]
+        half = w * s if loose is None else np.where(loose[:, col], np.pi, w * s)
+        lo[:, k] = off - half
+        hi[:, k] = off + half
+    return Interval(lo, hi)
+
+
+def loose_joints(
+    chain: Chain, Q: npt.NDArray[np.float64] | Interval, joints: Sequence[int], accuracy: float
+) -> npt.NDArray[np.bool_]:
+    """(N, J): the revolute joints whose full-circle error alone (every other parameter at
+    its nominal value) is guaranteed to move the tool by at most ``UNCONSTRAINED *
+    accuracy``."""
+    n = Q.shape[0]
+    out = np.zeros((n, len(joints)), dtype=bool)
+    nominal = Interval(chain.nominal_parameters, chain.nominal_parameters.copy())
+    for col, j in enumerate(joints):
+        if not chain.model.joints[j].is_angular:
+            continue
+        k = _value_param(chain, j)
+        lo = np.repeat(nominal.lo[None, :], n, axis=0)
+        hi = lo.copy()
+        lo[:, k] -= np.pi
+        hi[:, k] += np.pi
+        err = position_error(chain, Interval(lo, hi), Q)
+        reach = np.maximum(np.abs(err.lo), np.abs(err.hi)).max(axis=-1)
+        out[:, col] = reach <= UNCONSTRAINED * accuracy
+    return out
+
+
+def _violated_by_sampling(
+    chain: Chain,
+    Q: npt.NDArray[np.float64],
+    joints: Sequence[int],
+    weights: npt.NDArray[np.float64],
+    s: npt.NDArray[np.float64],
+    accuracy: float,
+    unit: npt.NDArray[np.float64],
+    loose: npt.NDArray[np.bool_],
+) -> npt.NDArray[np.bool_]:
+    """Whether the sampled unit joint errors ``unit`` (S, m), scaled to ``weights * s[k]``
+    (``pi`` where ``loose``; other parameters at their nominal values), break the accuracy
+    at configuration k."""
+    P = np.repeat(chain.nominal_parameters[None, None, :], len(unit), axis=1)
+    P = np.repeat(P, Q.shape[0], axis=0)  # (N, S, n)
+    for col, (j, w) in enumerate(zip(joints, weights, strict=True)):
+        k = _value_param(chain, j)
+        half = np.where(loose[:, col], np.pi, w * s)
+        P[:, :, k] += unit[None, :, col] * half[:, None]
+    p = np.stack(np.broadcast_arrays(*chain.position(fp, P, Q[:, None, :])), axis=-1)
+    p0 = np.stack(np.broadcast_arrays(*chain.position(fp, chain.nominal_parameters, Q)), axis=-1)
+    err = np.abs(p - p0[:, None, :])
+    return np.any(err > accuracy, axis=(1, 2))
+
+
+def search(
+    chain: Chain,
+    Q: npt.NDArray[np.float64] | Interval,
+    Qmid: npt.NDArray[np.float64],
+    idx: Sequence[int],
+    w: npt.NDArray[np.float64],
+    accuracy: float,
+    loose: npt.NDArray[np.bool_],
+    possible: npt.NDArray[np.bool_],
+    rel_tol: float,
+    samples: int,
+    rng: int,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Guaranteed and sampled scale per configuration (0 where ``possible`` is False or
+    nothing could be verified)."""
+    n = Q.shape[0]
+    free = loose.all(axis=1)
+    # one fixed set of unit joint errors (box corners and uniform draws) for every test,
+    # and per-configuration iterations only, so that a configuration's answer does not
+    # depend on the others (a chunked or distributed run gives the same numbers)
+    import itertools
+
+    gen = np.random.default_rng(rng)
+    corners = np.array(list(itertools.product((-1.0, 1.0), repeat=len(idx))))
+    unit_err = np.concatenate([corners, gen.uniform(-1.0, 1.0, (samples, len(idx)))])
+    # bracket the sampled violation: grow s until sampling breaks the accuracy
+    s_hi = accuracy * 1e-3 / (1.0 + np.max(np.abs(Qmid), axis=1))
+    found = np.zeros(n, dtype=bool)
+    for _ in range(80):
+        bad = _violated_by_sampling(chain, Qmid, idx, w, s_hi, accuracy, unit_err, loose)
+        found |= bad
+        if (found | free).all():
+            break
+        s_hi = np.where(found, s_hi, s_hi * 2.0)
+    n_iter = math.ceil(math.log2(1 / rel_tol)) + 1
+    # sampled upper bound: bisect between the last clean and the first violating s
+    up_lo, up_hi = np.where(found, s_hi / 2, s_hi), s_hi.copy()
+    for _ in range(n_iter):
+        mid = 0.5 * (up_lo + up_hi)
+        bad = _violated_by_sampling(chain, Qmid, idx, w, mid, accuracy, unit_err, loose)
+        up_hi = np.where(found & bad, mid, up_hi)
+        up_lo = np.where(found & ~bad, mid, up_lo)
+    sampled = np.where(found, up_hi, np.inf)
+    # guaranteed s: bisection below the sampled bound, to rel_tol of it
+    g_hi = np.where(found, up_hi, s_hi)
+    ok0 = verify(chain, Q, idx, w, g_hi, accuracy, loose) | ~possible
+    g_lo = np.where(ok0 & possible, g_hi, 0.0)
+    for _ in range(n_iter):
+        if np.all(ok0):
+            break
+        mid = np.where(ok0, g_hi, 0.5 * (g_lo + g_hi))
+        ok = verify(chain, Q, idx, w, mid, accuracy, loose)
+        g_lo = np.where(ok & possible, mid, g_lo)
+        g_hi = np.where(ok | ok0, g_hi, mid)
+    rows = np.flatnonzero(possible & ~free & (g_lo == 0))
+    if rows.size:
+        g_lo[rows] = _descend(chain, Q[rows], idx, w, accuracy, loose[rows], g_hi[rows], n_iter)
+    return g_lo, sampled
+
+
+def _descend(
+    chain: Chain,
+    Q: npt.NDArray[np.float64] | Interval,
+    idx: Sequence[int],
+    w: npt.NDArray[np.float64],
+    accuracy: float,
+    loose: npt.NDArray[np.bool_],
+    s_bad: npt.NDArray[np.float64],
+    n_iter: int,
+) -> npt.NDArray[np.float64]:
+    """The guaranteed scale below ``s_bad`` (which fails) where the accuracy holds with the
+    joints exact: halve until verified, then bisect that octave (0 if it underflows)."""
+    lo = np.zeros_like(s_bad)
+    hi = s_bad.copy()
+    todo = np.ones(len(s_bad), dtype=bool)
+    for _ in range(DESCENT_STEPS):
+        if not todo.any():
+            break
+        probe = np.where(todo, hi / 2, hi)
+        ok = verify(chain, Q, idx, w, probe, accuracy, loose)
+        lo = np.where(todo & ok, probe, lo)
+        hi = np.where(todo & ~ok, probe, hi)
+        todo &= ~ok & (probe > 0)
+    for _ in range(n_iter):
+        mid = 0.5 * (lo + hi)
+        ok = verify(chain, Q, idx, w, mid, accuracy, loose) & (lo > 0)
+        lo = np.where(ok, mid, lo)
+        hi = np.where(ok, hi, mid)
+    return lo
