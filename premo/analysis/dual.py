@@ -108,6 +108,11 @@ class DualContext:
     name = "dual"
 
     @staticmethod
+    def constant(nominal: float, lo: float, hi: float) -> Any:
+        """A fixed quantity in ``[lo, hi]``: an interval without gradient."""
+        return iv.constant(nominal, lo, hi)
+
+    @staticmethod
     def sin(d: Dual) -> Dual:
         return d.chain(el.sin(d.x), el.cos(d.x))
 

@@ -124,7 +124,8 @@ def source_groups(chain: Chain, by: str = "group") -> dict[str, list[int]]:
     chain : Chain
     by : {"group", "parameter"}
         ``"group"``: one source per element and field (a joint's axis, point, pitch or
-        value; the tool point; a fixture's translation ``d`` or rotation ``theta``).
+        value; the tool point; a fixture's translation ``d`` or rotation ``theta``; each
+        shared parameter of the ``parameters:`` section, by its name).
         ``"parameter"``: one source per scalar parameter.
 
     Returns
@@ -136,10 +137,10 @@ def source_groups(chain: Chain, by: str = "group") -> dict[str, list[int]]:
         raise PremoError(f"unknown sensitivity grouping {by!r}; choose 'group' or 'parameter'")
     groups: dict[str, list[int]] = {}
     for i, p in enumerate(chain.parameters):
-        if not chain.hi[i] > chain.lo[i]:
-            continue
-        if by == "parameter":
-            key = p.name
+        if not chain.toleranced[i]:
+            continue  # a fixed number: its thin enclosure is no source of error
+        if by == "parameter" or not p.name.startswith(f"{p.element}."):
+            key = p.name  # a shared parameter of the parameters: section is its own source
         else:
             field = p.name[len(p.element) + 1 :].split(".")[0]
             key = f"{p.element}.{field}"
@@ -149,7 +150,11 @@ def source_groups(chain: Chain, by: str = "group") -> dict[str, list[int]]:
 
 def _size(position: Interval, axes: Sequence[int]) -> npt.NDArray[np.float64]:
     w = sets.wid(position)[..., list(axes)]
-    return np.prod(w, axis=-1) if len(axes) else np.zeros(w.shape[:-1])
+    if not len(axes):
+        return np.zeros(w.shape[:-1])
+    # a box too large for a float volume (joint values near 1e200) has volume inf
+    with np.errstate(over="ignore"):
+        return np.prod(w, axis=-1)
 
 
 def sensitivity(

@@ -21,7 +21,7 @@ import json
 import math
 import sys
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -89,30 +89,12 @@ def register(subparsers: Any) -> None:
 
 
 # ----------------------------------------------------------------------------- parsing
-def parse_configs(chain: Any, texts: list[str] | None) -> npt.NDArray[np.float64] | None:
-    """``--config`` strings to an (N, n_joints) array in model units (``None``: none given)."""
-    if not texts:
-        return None
-    from premo.kinematics.units import QuantityError, parse_quantity
+def parse_configs(chain: Any, texts: list[str] | None) -> Any:
+    """``--config`` strings to configurations (``None``: none given); see
+    :func:`premo.cli.configs.parse_configs`."""
+    from premo.cli.configs import parse_configs as parse
 
-    model = chain.model
-    rows = []
-    for text in texts:
-        parts = [p.strip() for p in text.split(",")]
-        if len(parts) != model.n_joints or any(p == "" for p in parts):
-            raise PremoError(
-                f"--config {text!r}: model {model.name!r} needs {model.n_joints} comma-separated "
-                f"joint values ({', '.join(model.joint_names)}), got {len(parts)}"
-            )
-        row = []
-        for part, joint in zip(parts, model.joints, strict=True):
-            kind: Literal["angle", "length"] = "angle" if joint.is_angular else "length"
-            try:
-                row.append(parse_quantity(part, kind, model.length_unit, model.angle_unit))
-            except QuantityError as exc:
-                raise PremoError(f"--config {text!r}: joint {joint.name!r}: {exc}") from None
-        rows.append(row)
-    return np.array(rows, dtype=np.float64)
+    return parse(chain, texts)
 
 
 def parse_subdivide(texts: list[str] | None) -> dict[str, int] | None:
@@ -350,12 +332,14 @@ def _print_report(
         f"[bold]{model.name}[/bold] ({path}): method {b.method}, {b.configs.shape[0]} "
         f"configuration(s), {chain.n_parameters} parameters, {b.seconds * 1e3:.1f} ms"
     )
-    cfg_head = f"config ({', '.join(model.joint_names)})"
+    cfg_head = f"config ({', '.join(model.joint_names)})" if model.joints else "config"
     joint_units = [angle if j.is_angular else length for j in model.joints]
-    console.print(f"configurations in {', '.join(joint_units)}")
+    if joint_units:
+        console.print(f"configurations in {', '.join(joint_units)}")
 
     def cfg(i: int) -> str:
-        return ", ".join(_g(v) for v in b.configs[i])
+        # a model of fixtures alone has one configuration, the empty one
+        return ", ".join(_g(v) for v in b.configs[i]) or "(no joints)"
 
     pos = Table(title=f"Guaranteed position bounds ({length})")
     pos.add_column(cfg_head)

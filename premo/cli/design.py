@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from premo.cli.configs import parse_configs
 from premo.errors import PremoError
 
 
@@ -176,17 +177,17 @@ def run_resolution(args: argparse.Namespace) -> int:
 
     chain = load_model(args.model)
     model = chain.model
+    if not model.joints:
+        raise PremoError(
+            f"{args.model}: joints: a model with joints (this one has none, so there are no "
+            "joint sensors to size)"
+        )
     accuracy = _length(args.accuracy, model, "--accuracy")
     configs: Any = None
     if args.config and args.config_box:
         raise PremoError("give either --config or --config-box, not both")
     if args.config:
-        rows = [_floats(c, "--config") for c in args.config]
-        if any(len(r) != model.n_joints for r in rows):
-            raise PremoError(
-                f"--config: expected {model.n_joints} values ({', '.join(model.joint_names)})"
-            )
-        configs = np.array(rows)
+        configs = parse_configs(chain, args.config)
     if args.config_box:
         lo = np.zeros(model.n_joints)
         hi = np.zeros(model.n_joints)
@@ -223,24 +224,20 @@ def run_resolution(args: argparse.Namespace) -> int:
     return _print_resolution(args, model, accuracy, result)
 
 
-def _configs(args: argparse.Namespace, model: Any) -> Any:
-    if not args.config:
-        return None
-    rows = [_floats(c, "--config") for c in args.config]
-    if any(len(r) != model.n_joints for r in rows):
-        raise PremoError(
-            f"--config: expected {model.n_joints} values ({', '.join(model.joint_names)})"
-        )
-    return np.array(rows)
+def _configs(args: argparse.Namespace, chain: Any) -> Any:
+    return parse_configs(chain, args.config)
 
 
 def _length(text: str, model: Any, option: str) -> float:
     from premo.kinematics.units import QuantityError, parse_quantity
 
     try:
-        return parse_quantity(text, "length", model.length_unit, model.angle_unit)
+        value = parse_quantity(text, "length", model.length_unit, model.angle_unit)
     except QuantityError as exc:
         raise PremoError(f"{option}: expected {exc}") from None
+    if not value > 0:
+        raise PremoError(f"{option}: expected a positive length, got {text!r}")
+    return value
 
 
 def run_tolerances(args: argparse.Namespace) -> int:
@@ -262,7 +259,7 @@ def run_tolerances(args: argparse.Namespace) -> int:
         if args.weights
         else None
     )
-    alloc = allocate_tolerances(chain, target, params, _configs(args, model), cost, weights)
+    alloc = allocate_tolerances(chain, target, params, _configs(args, chain), cost, weights)
     report = {
         "tolerances": {n: float(t) for n, t in zip(alloc.names, alloc.tolerances, strict=True)},
         "unit": dict(zip(alloc.names, alloc.units, strict=True)),
@@ -425,11 +422,7 @@ def run_inverse(args: argparse.Namespace) -> int:
                 f"({', '.join(f'{n}=...' for n in names)})"
             )
         eps = [_quantity(args.eps, kinds.pop(), model, "--eps")] * len(names)
-    config = _floats(args.config, "--config") if args.config else None
-    if config is not None and len(config) != model.n_joints:
-        raise PremoError(
-            f"--config: expected {model.n_joints} values ({', '.join(model.joint_names)})"
-        )
+    config = parse_configs(chain, [args.config]) if args.config else None
     if args.workers is not None and args.workers < 1:
         raise PremoError(f"--workers: expected a positive number, got {args.workers}")
     paving = solve_inverse(

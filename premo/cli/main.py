@@ -42,15 +42,61 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _options(parser: argparse.ArgumentParser) -> tuple[set[str], set[str]]:
+    """Every option string of the parser and its subparsers, and those that take a value."""
+    every: set[str] = set()
+    valued: set[str] = set()
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for sub in action.choices.values():
+                e, v = _options(sub)
+                every |= e
+                valued |= v
+            continue
+        every.update(action.option_strings)
+        if action.option_strings and action.nargs != 0:
+            valued.update(action.option_strings)
+    return every, valued
+
+
+def join_negative_values(parser: argparse.ArgumentParser, argv: Sequence[str]) -> list[str]:
+    """Attach a value that begins with a minus sign to its option (``--config -10,20`` to
+    ``--config=-10,20``): argparse would take it for an option and refuse the command."""
+    every, valued = _options(parser)
+    out: list[str] = []
+    i = 0
+    while i < len(argv):
+        token = argv[i]
+        nxt = argv[i + 1] if i + 1 < len(argv) else None
+        if (
+            token in valued
+            and nxt is not None
+            and nxt.startswith("-")
+            and nxt.split("=", 1)[0] not in every
+        ):
+            out.append(f"{token}={nxt}")
+            i += 2
+            continue
+        out.append(token)
+        i += 1
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the premo command line; return the exit status."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    raw = list(sys.argv[1:] if argv is None else argv)
+    args = parser.parse_args(join_negative_values(parser, raw))
     func = getattr(args, "func", None)
     if func is None:
         parser.print_help()
         return 0
     try:
+        plot = getattr(args, "plot", None)
+        if plot is not None:
+            from premo.cli.plotfile import check_plot_path
+
+            check_plot_path(plot)
         return int(func(args) or 0)
     except PremoError as exc:
         print(f"premo: error: {exc}", file=sys.stderr)

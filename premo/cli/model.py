@@ -40,7 +40,8 @@ def model_report(model: Model) -> dict[str, Any]:
     """The JSON form of ``premo model check``: units, joints, tool, fixtures, parameters.
 
     Values are in the model's units (``units``); ``parameters`` holds the rows of
-    :meth:`premo.kinematics.model.Model.parameter_table`.
+    :meth:`premo.kinematics.model.Model.parameter_table` (``expression``: the text of a
+    field written over the shared parameters, else null).
     """
     scale = model.angle_scale()
     fixtures = [
@@ -79,6 +80,7 @@ def model_report(model: Model) -> dict[str, Any]:
                 "hi": r.hi,
                 "tol": r.tol,
                 "unit": r.unit,
+                "expression": r.expression or None,
             }
             for r in model.parameter_table()
         ],
@@ -104,6 +106,7 @@ def _fmt(value: float) -> str:
 
 def _print_table(model: Model, report: dict[str, Any]) -> None:
     from rich.console import Console
+    from rich.markup import escape
     from rich.table import Table
 
     units = report["units"]
@@ -121,10 +124,11 @@ def _print_table(model: Model, report: dict[str, Any]) -> None:
         table.add_column(column, justify="right", overflow="fold")
     table.add_column("unit", overflow="fold")
     for row in report["parameters"]:
+        field = row["field"] if not row["expression"] else f"{row['field']} = {row['expression']}"
         table.add_row(
-            row["name"],
+            escape(row["name"]),
             row["type"],
-            row["field"],
+            escape(field),
             _fmt(row["nominal"]),
             _fmt(row["lo"]),
             _fmt(row["hi"]),

@@ -50,6 +50,13 @@ class DagContext:
     name = "dag"
 
     @staticmethod
+    def constant(nominal: float, lo: float, hi: float) -> Any:
+        """A fixed quantity in ``[lo, hi]``: a float, or a constant node of its interval."""
+        if lo == hi:
+            return float(lo)
+        return dag.constant(Interval(np.array(lo), np.array(hi)))
+
+    @staticmethod
     def sin(x: Any) -> Any:
         return dag.sin(dag._wrap(x))
 
@@ -76,19 +83,15 @@ class DagContext:
 
     @staticmethod
     def normalize(v: _DagVector) -> _DagVector:
-        comps = v.items
-        if not all(
-            isinstance(c, dag.Expr)
-            and c.op == "const"
-            and c.value is not None
-            and float(c.value.lo) == float(c.value.hi)
-            for c in comps
-        ):
+        values = [dag._wrap(c).value for c in v.items]
+        if any(c.op != "const" for c in map(dag._wrap, v.items)) or None in values:
             raise _NotTraceable("uncertain joint axis")
         from premo.interval.ctx import iv
 
-        w = np.array([float(c.value.lo) for c in comps])
-        e = iv.normalize(Interval(w, w.copy()))
+        known = [x for x in values if x is not None]
+        lo = np.array([float(x.lo) for x in known])
+        hi = np.array([float(x.hi) for x in known])
+        e = iv.normalize(Interval(lo, hi))
         return _DagVector([dag.constant(e[i]) for i in range(3)])
 
 
@@ -170,14 +173,17 @@ def setup_inverse(
     t_hi = np.array([target[AXES[a]][1] for a in axes], dtype=float)
     if np.any(t_lo > t_hi):
         raise PremoError("target: LO exceeds HI")
-    q0 = np.zeros(chain.n_joints) if config is None else np.asarray(config, dtype=float)
-    Q0 = chain.configs_internal(q0)[0]
+    cs = chain.configurations(np.zeros((1, chain.n_joints)) if config is None else config)
+    if len(cs) != 1:
+        raise PremoError(f"give one configuration for the other joints, got {len(cs)}")
+    Q0, q_lo, q_hi = (np.array(a[0], dtype=float) for a in (cs.internal, cs.lo, cs.hi))
     for kind, col, _, _ in cols:
         if kind == "joint":
             k = [f"{n}.value" for n in chain.model.joint_names].index(chain.names[col])
-            Q0[k] = 0.0
-    fns = ChainInverse(chain, tuple(cols), axes, Q0, lo, hi, t_lo, t_hi)
-    separate = _traced_separator(chain, cols, axes, Q0)
+            Q0[k] = q_lo[k] = q_hi[k] = 0.0
+    Q0e = Interval(q_lo, q_hi)
+    fns = ChainInverse(chain, tuple(cols), axes, Q0, Q0e, lo, hi, t_lo, t_hi)
+    separate = _traced_separator(chain, cols, axes, Q0e)
     units = tuple(c[3] for c in cols)
     return InverseSetup(
         names,
@@ -192,16 +198,13 @@ def setup_inverse(
     )
 
 
-def _scale_interval(scale: float) -> Interval:
-    """An enclosure of the exact unit factor (deg -> rad is pi/180, itself rounded)."""
-    from premo.interval import rounding
+def _scale_interval(chain: Chain, angular: bool) -> Interval:
+    """The certified enclosure of the unit factor of a joint value (model unit to
+    internal: ``pi/180`` for degrees, 1 for lengths and radians)."""
+    from premo.kinematics.units import angle_factor
 
-    s = np.array(scale)
-    if scale == 1.0:
-        return Interval(s, s.copy())
-    return Interval(
-        rounding.next_down(rounding.next_down(s)), rounding.next_up(rounding.next_up(s))
-    )
+    lo, hi = angle_factor(chain.model.angle_unit).enclose() if angular else (1.0, 1.0)
+    return Interval(np.array(lo), np.array(hi))
 
 
 class ChainInverse:
@@ -213,18 +216,17 @@ class ChainInverse:
         cols: tuple[tuple[str, int, float, str], ...],
         axes: tuple[int, ...],
         Q0: npt.NDArray[np.float64],
+        Q0e: Interval,
         lo: npt.NDArray[np.float64],
         hi: npt.NDArray[np.float64],
         t_lo: npt.NDArray[np.float64],
         t_hi: npt.NDArray[np.float64],
     ) -> None:
-        from premo.analysis.bounds import config_enclosure
-
         self.chain, self.cols, self.axes, self.Q0 = chain, cols, axes, Q0
-        # the interval evaluations take the exact joint values behind the rounded floats
-        self.Q0e = config_enclosure(Q0)
+        # the interval evaluations take the exact joint values given, not their floats
+        self.Q0e = Q0e
         self.lo, self.hi, self.t_lo, self.t_hi = lo, hi, t_lo, t_hi
-        self.scales = [_scale_interval(c[2]) for c in cols]
+        self.scales = [_scale_interval(chain, c[2] != 1.0) for c in cols]
 
     def full_box(self, boxes: Interval) -> Interval:
         """Parameter boxes (B, n) for unknown boxes (B, k), model units to internal."""
@@ -260,11 +262,11 @@ class ChainInverse:
 
         chain = self.chain
         P = self.full_box(boxes)
-        free = [i for i in range(chain.n_parameters) if np.any(P.hi[:, i] > P.lo[:, i])]
-        c = sets.mid(P)
-        fc = chain.position(iv, Interval(c, c.copy()), self.Q0e)
+        free = chain.free_columns(P)
+        centre = chain.centres(P, free)
+        fc = chain.position(iv, centre, self.Q0e)
         d = chain.position(dual_ctx, seed(P, free), self.Q0e)
-        delta = ar.sub(P[:, free], Interval(c[:, free], c[:, free].copy())).T
+        delta = ar.sub(P[:, free], centre[:, free]).T
         outs = []
         for a in self.axes:
             dx = getattr(d[a], "dx", None)
@@ -297,7 +299,7 @@ def _traced_separator(
     chain: Chain,
     cols: Sequence[tuple[str, int, float, str]],
     axes: Sequence[int],
-    Q0: npt.NDArray[np.float64],
+    Q0e: Interval,
 ) -> Any | None:
     """The forward-backward separator of the traced chain, or None if not traceable."""
     n_u = len(cols)
@@ -305,15 +307,20 @@ def _traced_separator(
     items: list[Any] = []
     for i in range(chain.n_parameters):
         lo, hi = chain.lo[i], chain.hi[i]
-        items.append(dag.constant(float(lo)) if lo == hi else var[n_u + i])
+        if lo == hi:
+            items.append(dag.constant(float(lo)))
+        elif not chain.toleranced[i]:
+            # a fixed number written in decimal: a constant node of its thin enclosure
+            items.append(dag.constant(Interval(np.array(lo), np.array(hi))))
+        else:
+            items.append(var[n_u + i])
     for u, (kind, col, scale, _) in enumerate(cols):
         # the unit factor (e.g. pi/180) is enclosed, not rounded
-        unknown = var[u] if scale == 1.0 else dag.constant(_scale_interval(scale)) * var[u]
+        unknown = var[u] if scale == 1.0 else dag.constant(_scale_interval(chain, True)) * var[u]
         items[col] = unknown if kind == "parameter" else items[col] + unknown
-    from premo.analysis.bounds import config_enclosure
 
     try:
-        p = chain.position(dag_ctx, _DagVector(items), config_enclosure(Q0))
+        p = chain.position(dag_ctx, _DagVector(items), Q0e)
     except _NotTraceable:
         return None
     outputs = [dag._wrap(p[a]) for a in axes]

@@ -59,6 +59,11 @@ class FloatContext:
     def zeros_like(x: Any) -> Any:
         return np.zeros(np.shape(x))
 
+    @staticmethod
+    def constant(nominal: float, lo: float, hi: float) -> Any:
+        """A fixed quantity known to lie in ``[lo, hi]``: its nominal float."""
+        return nominal
+
 
 class IntervalContext:
     """Interval evaluation: every result encloses the float algorithm's exact real result."""
@@ -124,6 +129,14 @@ class IntervalContext:
     def zeros_like(x: Any) -> Interval:
         z = np.zeros(np.shape(x.lo) if isinstance(x, Interval) else np.shape(x))
         return Interval(z, z)
+
+    @staticmethod
+    def constant(nominal: float, lo: float, hi: float) -> Any:
+        """A fixed quantity known to lie in ``[lo, hi]``: that interval (an exact float
+        when it is one number, so that structural 0 and 1 still fold)."""
+        if lo == hi:
+            return float(lo)
+        return Interval(np.array(lo), np.array(hi))
 
 
 def _unit_component(a: np.ndarray, s: np.ndarray) -> Interval:

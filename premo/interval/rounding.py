@@ -49,7 +49,9 @@ premo never changes); no flush-to-zero of subnormals; the libm error bound above
 from __future__ import annotations
 
 import contextlib
+import math
 from collections.abc import Callable, Iterator
+from fractions import Fraction
 from typing import Any, Literal
 
 import numpy as np
@@ -508,6 +510,36 @@ def libm_bounds_scalar(y: float) -> tuple[float, float]:
     """:func:`libm_bounds` of one finite Python float, bit for bit, without numpy overhead."""
     w = abs(y) * _LIBM_REL + LIBM_ABS
     return y - w, y + w
+
+
+def fraction_down(q: Fraction) -> float:
+    """The largest float <= the rational ``q`` (``-inf`` below ``-MAX``, ``MAX`` above it)."""
+    try:
+        f = float(q)  # int/int true division: correctly rounded to nearest
+    except OverflowError:
+        return MAX if q > 0 else -INF
+    if Fraction(f) > q:
+        f = math.nextafter(f, -INF)
+    return f
+
+
+def fraction_up(q: Fraction) -> float:
+    """The smallest float >= the rational ``q`` (``+inf`` above ``MAX``, ``-MAX`` below)."""
+    try:
+        f = float(q)
+    except OverflowError:
+        return INF if q > 0 else -MAX
+    if Fraction(f) < q:
+        f = math.nextafter(f, INF)
+    return f
+
+
+def fraction_nearest(q: Fraction) -> float:
+    """The float nearest the rational ``q`` (ties to even; ``+-inf`` beyond the range)."""
+    try:
+        return float(q)
+    except OverflowError:
+        return INF if q > 0 else -INF
 
 
 # constants enclosed by two floats

@@ -21,10 +21,10 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from premo.interval import Interval
+from premo.interval import Interval, sets
 from premo.interval.ctx import fp, iv
 from premo.kinematics import joints as J
-from premo.kinematics.model import Model
+from premo.kinematics.model import Configurations, Model
 
 Mat = J.Mat
 Vec = J.Vec
@@ -53,7 +53,12 @@ class Parameter:
         ``"direction"``, ``"length"``, ``"angle"`` or ``"pitch"`` (length per rad).
     lo, hi : float
         The box, internal units (rad for angles; joint values are deviations from the
-        commanded configuration).
+        commanded configuration): an outward enclosure of the exact values written.
+    nominal : float
+        The float nearest the value written (the midpoint of a ``[lo, hi]`` pair).
+    fixed : bool
+        Whether the exact value written is one number: the box is then only its binary64
+        enclosure, and the parameter is not one a user varies (no tolerance).
     """
 
     name: str
@@ -61,11 +66,8 @@ class Parameter:
     kind: str
     lo: float
     hi: float
-
-    @property
-    def nominal(self) -> float:
-        """Midpoint."""
-        return 0.5 * self.lo + 0.5 * self.hi
+    nominal: float
+    fixed: bool = False
 
 
 class Chain:
@@ -87,7 +89,10 @@ class Chain:
         self._named: dict[str, int] = {}
         for npar in model.parameters:
             self._named[npar.name] = len(params)
-            params.append(Parameter(npar.name, "parameters", npar.kind, npar.lo, npar.hi))
+            nominal = 0.5 * npar.lo + 0.5 * npar.hi if npar.nominal is None else npar.nominal
+            params.append(
+                Parameter(npar.name, "parameters", npar.kind, npar.lo, npar.hi, nominal, npar.fixed)
+            )
 
         def add_vec(element: str, field: str, kind: str, box: Any) -> Field:
             out = []
@@ -95,14 +100,30 @@ class Chain:
                 out.append(len(params))
                 params.append(
                     Parameter(
-                        f"{element}.{field}.{c}", element, kind, float(box.lo[i]), float(box.hi[i])
+                        f"{element}.{field}.{c}",
+                        element,
+                        kind,
+                        float(box.lo[i]),
+                        float(box.hi[i]),
+                        float(box.nominal[i]),
+                        bool(box.fixed[i]),
                     )
                 )
             exprs = tuple(box.exprs) if box.exprs else (None, None, None)
             return Field(tuple(out), exprs)
 
-        def add_scalar(element: str, field: str, kind: str, lo: float, hi: float) -> int:
-            params.append(Parameter(f"{element}.{field}", element, kind, float(lo), float(hi)))
+        def add_scalar(
+            element: str,
+            field: str,
+            kind: str,
+            lo: float,
+            hi: float,
+            nominal: float = 0.0,
+            fixed: bool = False,
+        ) -> int:
+            params.append(
+                Parameter(f"{element}.{field}", element, kind, float(lo), float(hi), nominal, fixed)
+            )
             return len(params) - 1
 
         for j in model.joints:
@@ -111,11 +132,26 @@ class Chain:
             if j.type != "prismatic":
                 entry["point"] = add_vec(j.name, "point", "length", j.point)
             if j.type == "helical":
-                k_pitch = add_scalar(j.name, "pitch", "pitch", float(j.pitch.lo), float(j.pitch.hi))
+                k_pitch = add_scalar(
+                    j.name,
+                    "pitch",
+                    "pitch",
+                    float(j.pitch.lo),
+                    float(j.pitch.hi),
+                    float(j.pitch.nominal),
+                    bool(j.pitch.fixed),
+                )
                 entry["pitch"] = Field((k_pitch,), tuple(j.pitch.exprs) or (None,))
             kind = "angle" if j.type != "prismatic" else "length"
+            assert j.value is not None
             entry["value"] = add_scalar(
-                j.name, "value", kind, j.value_offset - j.value_tol, j.value_offset + j.value_tol
+                j.name,
+                "value",
+                kind,
+                float(j.value.lo),
+                float(j.value.hi),
+                float(j.value.nominal),
+                bool(j.value.fixed),
             )
             self._joint_index.append(entry)
         self._tool = add_vec("tool", "point", "length", model.tool.point)
@@ -132,6 +168,10 @@ class Chain:
         self.parameters: tuple[Parameter, ...] = tuple(params)
         self.lo = np.array([p.lo for p in params])
         self.hi = np.array([p.hi for p in params])
+        self._nominal = np.array([p.nominal for p in params])
+        #: parameters a user gave a tolerance or an interval (the others are fixed numbers,
+        #: enclosed to an ulp or two)
+        self.toleranced = np.array([not p.fixed and p.hi > p.lo for p in params], dtype=bool)
         self.names: tuple[str, ...] = tuple(p.name for p in params)
 
     # ------------------------------------------------------------------ basics
@@ -147,8 +187,31 @@ class Chain:
 
     @property
     def nominal_parameters(self) -> npt.NDArray[np.float64]:
-        """Midpoints of the parameter box, shape (n_parameters,)."""
-        return 0.5 * self.lo + 0.5 * self.hi
+        """The nominal parameter vector, shape (n_parameters,): the floats nearest the
+        values written (midpoints of intervals written as pairs)."""
+        return self._nominal.copy()
+
+    def free_columns(self, boxes: Interval) -> list[int]:
+        """Columns of parameter boxes ``(..., n_parameters)`` that vary: wider than a point
+        in some box, and toleranced in the model or moved beyond its enclosure. The mean-value
+        form differentiates along these only; the fixed ones keep their thin enclosures
+        (:meth:`centres`)."""
+        lo = boxes.lo.reshape(-1, self.n_parameters)
+        hi = boxes.hi.reshape(-1, self.n_parameters)
+        wide = np.any(hi > lo, axis=0)
+        # a fixed number stays fixed while the boxes keep within its own thin enclosure (a
+        # design unknown added to it makes it vary)
+        within = np.all((lo >= self.lo) & (hi <= self.hi), axis=0)
+        return [int(i) for i in np.flatnonzero(wide & (self.toleranced | ~within))]
+
+    def centres(self, boxes: Interval, free: Sequence[int]) -> Interval:
+        """Boxes with the ``free`` columns at their midpoints and the others as they are:
+        the expansion point of the mean-value form (a box, so that the form encloses the
+        fixed parameters' thin enclosures too)."""
+        mask = np.zeros(self.n_parameters, dtype=bool)
+        mask[list(free)] = True
+        c = sets.mid(boxes)
+        return Interval(np.where(mask, c, boxes.lo), np.where(mask, c, boxes.hi))
 
     def parameter_box(self) -> Interval:
         """The parameter box as an interval vector, shape (n_parameters,)."""
@@ -177,12 +240,15 @@ class Chain:
             out.extend(h for h in hits if h not in out)
         return out
 
-    def configs_internal(self, configs: npt.ArrayLike | None) -> npt.NDArray[np.float64]:
+    def configs_internal(self, configs: Any) -> npt.NDArray[np.float64]:
         """Configurations (model units, (N, n_joints)) to internal units; the model's own
         ``configs`` (or the zero configuration) when ``None``."""
-        if configs is None:
-            configs = self.model.configs if len(self.model.configs) else np.zeros(self.n_joints)
-        return self.model.config_to_internal(configs)
+        return self.configurations(configs).internal
+
+    def configurations(self, configs: Any = None, option: str = "configs") -> Configurations:
+        """Configurations with enclosures of their exact values: see
+        :meth:`premo.kinematics.model.Model.configurations`."""
+        return self.model.configurations(configs, option)
 
     # ------------------------------------------------------------------ the chain, once
     def _elements(self, ctx: Any, P: Any, Q: Any) -> list[tuple[str, Any]]:
@@ -210,7 +276,10 @@ class Chain:
                 # the expression value first, so that a Dual drives the sum
                 c = e.evaluate(ctx, env) + c
             out.append(c)
-        return out
+        # folded here, where an entry depends on the parameters only: the same decision
+        # for every configuration of a batch (joints.py folds no configuration-dependent
+        # entry, so one configuration's bits never depend on the others)
+        return J.fold_vec(out)
 
     def _joint_parts(
         self, ctx: Any, P: Any, Q: Any, k: int, entry: dict[str, Any]
@@ -233,7 +302,7 @@ class Chain:
         self, ctx: Any, P: Any, Q: Any, kind: str, item: Any, method: str = "rodrigues"
     ) -> tuple[Mat, Vec]:
         if kind == "fixture":
-            c = [float(x) for x in item["spec"].center]
+            c = _constants(ctx, item["spec"].center_box)
             return J.fixture(ctx, P[..., item["dx"]], P[..., item["dy"]], P[..., item["phi"]], c)
         k, entry = item
         jtype, w, q, theta, pitch = self._joint_parts(ctx, P, Q, k, entry)
@@ -259,11 +328,18 @@ class Chain:
         """
         g: tuple[Mat, Vec] | None = None
         for kind, item in self._elements(ctx, P, Q):
-            t = self._element_transform(ctx, P, Q, kind, item, method)
-            g = t if g is None else J.compose(g, t)
-        tool_rot = [[float(x) for x in row] for row in self.model.tool.rotation]
+            element = self._element_transform(ctx, P, Q, kind, item, method)
+            g = element if g is None else J.compose(g, element)
+        box = self.model.tool.rotation_box
+        assert box is not None
+        entries = _constants(ctx, box)
+        tool_rot = [entries[3 * i : 3 * i + 3] for i in range(3)]
         g0 = (tool_rot, self._vec(ctx, P, self._tool))
-        return g0 if g is None else J.compose(g, g0)
+        rot, trans = g0 if g is None else J.compose(g, g0)
+        if not self._joint_index and ctx is fp:
+            rot = [[_batched(x, Q) for x in row] for row in rot]
+            trans = [_batched(x, Q) for x in trans]
+        return rot, trans
 
     def position(self, ctx: Any, P: Any, Q: Any) -> Vec:
         """End-effector point, propagated tool to base (tighter on intervals than
@@ -280,6 +356,8 @@ class Chain:
             else:
                 assert q is not None
                 p = J.revolute_apply(ctx, w, q, theta, p, pitch)
+        if not self._joint_index and ctx is fp:
+            p = [_batched(x, Q) for x in p]
         return p
 
     # ------------------------------------------------------------------ float front end
@@ -317,12 +395,13 @@ class Chain:
         configs: npt.ArrayLike | None = None,
         method: str = "auto",
         subdivide: Any = None,
-        budget: float = 0.01,
+        budget: float | None = None,
+        work: int | None = None,
     ) -> Any:
         """Guaranteed pose bounds: see :func:`premo.analysis.bounds.bounds`."""
         from premo.analysis.bounds import bounds
 
-        return bounds(self, configs, method=method, subdivide=subdivide, budget=budget)
+        return bounds(self, configs, method=method, subdivide=subdivide, budget=budget, work=work)
 
     def monte_carlo(
         self,
@@ -335,6 +414,25 @@ class Chain:
         from premo.analysis.montecarlo import monte_carlo
 
         return monte_carlo(self, configs, samples=samples, rng=rng, parameters=parameters)
+
+
+def _constants(ctx: Any, box: Any) -> list[Any]:
+    """The entries of a fixed model box (flattened) as constants of ``ctx``: the nominal
+    floats for float evaluation, the enclosures for interval evaluation."""
+    lo, hi, mid = (
+        np.asarray(a, dtype=np.float64).reshape(-1) for a in (box.lo, box.hi, box.nominal)
+    )
+    return [ctx.constant(float(m), float(a), float(b)) for m, a, b in zip(mid, lo, hi, strict=True)]
+
+
+def _batched(x: Any, Q: Any) -> np.ndarray:
+    """Float entry ``x`` broadcast over the batch axes of the configurations ``Q``.
+
+    A chain without joints (fixtures alone) does not depend on ``Q``, but its callers index
+    the result per configuration as for any other chain.
+    """
+    shape = np.broadcast_shapes(np.shape(x), np.shape(Q)[:-1])
+    return np.broadcast_to(np.asarray(x, dtype=np.float64), shape).copy()
 
 
 def homogeneous(ctx: Any, rot: Mat, t: Vec) -> Any:

@@ -15,20 +15,30 @@ import math
 from dataclasses import dataclass
 from typing import Any, cast
 
+from premo.interval.exact import PI, Exact, parse_decimal
+
 FUNCTIONS = ("sin", "cos", "sqrt")
 CONSTANTS = {"pi": math.pi}
+_PI = (math.pi, *PI.enclose())
 
 
 class ExpressionError(ValueError):
     """An expression that premo cannot accept; the message says why."""
 
 
+Literal = tuple[float, float, float]  # nominal, lo, hi of a decimal constant
+
+
 @dataclass(frozen=True)
 class Expr:
-    """A parsed expression: its source text and its syntax tree."""
+    """A parsed expression: its source text, its syntax tree, and the enclosures of its
+    decimal constants (keyed by their column span), read exactly from the text."""
 
     text: str
     tree: ast.expr = dataclasses.field(compare=False, hash=False)
+    literals: dict[tuple[int, int], Literal] = dataclasses.field(
+        default_factory=dict, compare=False, hash=False
+    )
 
     @property
     def names(self) -> frozenset[str]:
@@ -41,8 +51,9 @@ class Expr:
 
     def evaluate(self, ctx: Any, env: dict[str, Any]) -> Any:
         """Evaluate with ``ctx`` (``fp``, ``iv`` or the dual context); ``env`` maps names
-        to values of that context."""
-        return _eval(self.tree, ctx, env)
+        to values of that context. Constants enter through ``ctx.constant``: the nearest
+        float on floats, the enclosure of the decimal written on intervals."""
+        return _eval(self.tree, ctx, env, self.literals)
 
 
 def parse(text: str) -> Expr:
@@ -50,9 +61,35 @@ def parse(text: str) -> Expr:
     try:
         tree = ast.parse(text.strip(), mode="eval").body
     except SyntaxError as exc:
+        body = text.strip()
+        if not body:
+            raise ExpressionError("an empty expression") from None
+        if body.endswith(("+", "-", "*", "/", "(")) or body.count("(") > body.count(")"):
+            raise ExpressionError(
+                f"{text!r} is incomplete: an operand or a ')' is missing at its end"
+            ) from None
         raise ExpressionError(f"cannot parse expression {text!r}: {exc.msg}") from None
     _check(tree, text)
-    return Expr(text, tree)
+    return Expr(text, tree, _literals(tree, text.strip()))
+
+
+def _literals(tree: ast.AST, source: str) -> dict[tuple[int, int], Literal]:
+    """The exact enclosure of every number written in ``source`` (not the float Python
+    parsed it to: ``0.1`` is 1/10)."""
+    out: dict[tuple[int, int], Literal] = {}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Constant):
+            segment = ast.get_source_segment(source, node) or repr(node.value)
+            try:
+                exact = parse_decimal(segment)
+            except (ValueError, OverflowError):
+                exact = Exact.of(cast(float, node.value))
+            out[_span(node)] = (exact.nearest(), *exact.enclose())
+    return out
+
+
+def _span(node: ast.expr) -> tuple[int, int]:
+    return node.col_offset, node.end_col_offset or node.col_offset
 
 
 def _check(node: ast.AST, text: str) -> None:
@@ -85,14 +122,19 @@ def _check(node: ast.AST, text: str) -> None:
         return
     if isinstance(node, ast.Call):
         if not (isinstance(node.func, ast.Name) and node.func.id in FUNCTIONS):
-            raise ExpressionError(f"unknown function in {text!r}; allowed: {', '.join(FUNCTIONS)}")
+            called = node.func.id if isinstance(node.func, ast.Name) else ast.unparse(node.func)
+            raise ExpressionError(
+                f"calling {called!r} is not allowed in {text!r}: the only functions are "
+                f"{', '.join(FUNCTIONS)}"
+            )
         if len(node.args) != 1 or node.keywords:
             raise ExpressionError(f"{node.func.id}() takes one argument in {text!r}")
         _check(node.args[0], text)
         return
+    part = ast.unparse(node) if isinstance(node, ast.expr) else type(node).__name__
     raise ExpressionError(
-        f"{text!r} is not an arithmetic expression (allowed: numbers, parameter names, "
-        f"+ - * / ** (integer), parentheses, {', '.join(FUNCTIONS)})"
+        f"{text!r} is not an arithmetic expression: {part!r} is not allowed (allowed: numbers, "
+        f"parameter names, + - * / ** (integer), parentheses, {', '.join(FUNCTIONS)})"
     )
 
 
@@ -109,27 +151,27 @@ def _int_power(ctx: Any, x: Any, n: int) -> Any:
     return result
 
 
-def _eval(node: ast.AST, ctx: Any, env: dict[str, Any]) -> Any:
+def _eval(node: ast.AST, ctx: Any, env: dict[str, Any], lits: dict[Any, Literal]) -> Any:
     if isinstance(node, ast.Constant):
-        return float(cast(float, node.value))
+        span = _span(node)
+        if span not in lits:  # a tree built by hand, not by parse()
+            e = Exact.of(cast(float, node.value))
+            lits[span] = (e.nearest(), *e.enclose())
+        return ctx.constant(*lits[span])
     if isinstance(node, ast.Name):
         if node.id in CONSTANTS:
-            if ctx.name == "fp":
-                return CONSTANTS[node.id]
-            from premo.interval import Interval, rounding
-
-            return Interval(rounding.PI_LO, rounding.PI_HI)
+            return ctx.constant(*_PI)
         return env[node.id]
     if isinstance(node, ast.UnaryOp):
-        v = _eval(node.operand, ctx, env)
+        v = _eval(node.operand, ctx, env, lits)
         return -v if isinstance(node.op, ast.USub) else v
     if isinstance(node, ast.BinOp):
-        a = _eval(node.left, ctx, env)
+        a = _eval(node.left, ctx, env, lits)
         if isinstance(node.op, ast.Pow):
             r: Any = node.right  # checked by _check: an int constant, maybe negated
             n = -cast(Any, r.operand).value if isinstance(r, ast.UnaryOp) else r.value
             return _int_power(ctx, a, int(n))
-        b = _eval(node.right, ctx, env)
+        b = _eval(node.right, ctx, env, lits)
         if isinstance(node.op, ast.Add):
             return a + b
         if isinstance(node.op, ast.Sub):
@@ -138,6 +180,6 @@ def _eval(node: ast.AST, ctx: Any, env: dict[str, Any]) -> Any:
             return a * b
         return a / b
     if isinstance(node, ast.Call):
-        arg = _eval(node.args[0], ctx, env)
+        arg = _eval(node.args[0], ctx, env, lits)
         return getattr(ctx, node.func.id)(arg)  # type: ignore[attr-defined]
     raise ExpressionError("unreachable: unchecked expression node")

@@ -13,7 +13,7 @@ File format
     name: XY-theta sample stage        # required, a string
     description: ...                   # optional, a string
     units: {length: mm, angle: deg}    # required; length: m|mm|um|nm|unit, angle: rad|deg|mrad|urad
-    joints:                            # required, base to tool, at least one
+    joints:                            # required, base to tool; [] for fixtures alone
       - name: x                        # unique among joints and fixtures
         type: prismatic                # revolute | prismatic | helical
         axis: [1, 0, 0]                # direction, 3 components (plain numbers)
@@ -84,28 +84,36 @@ Joint configurations are converted by :meth:`Model.config_to_internal`.
 
 Rigour
 ------
-Entries that are intervals (non-zero width) are widened outward by a few units in the last
-place after tolerances are added and units converted, so each box contains the decimal
-interval written in the file; ``value_tol``, ``d_max`` and ``theta_max`` are rounded up the
-same way. Exact entries (zero width) are the nearest floats to what is written.
+Every number is the decimal it is written as, in its unit: premo reads it exactly (a
+rational, with pi enclosed to 80 digits for angle units), computes ``value +- tol``,
+``[lo, hi] +- tol``, fixture plays and configurations exactly, and rounds each result
+outward once to floats (IEEE 1788 text-to-interval; :mod:`premo.interval.exact`). So every
+box contains the exact set written, a tolerance however small widens it, and an entry
+written as one decimal that is not a binary number (``0.1``) is the tightest interval
+around it. Nominal values (Monte Carlo centres, plots, tables) are the nearest floats. A
+tool rotation is enclosed entrywise and widened by a radius proven from its orthogonality
+defect, so that the box holds the nearest rotation of every matrix in it
+(:func:`premo.interval.polar.polar_enclosure`). Parameter expressions are evaluated in
+interval arithmetic over these enclosures, their decimal constants enclosed the same way.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 import os
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from fractions import Fraction
 from importlib import resources
 from pathlib import Path
 from typing import Any, Literal, cast
 
 import numpy as np
 import numpy.typing as npt
-import yaml
 
 from premo.errors import ModelError, PremoError
+from premo.interval.exact import Exact
 from premo.kinematics.expr import Expr, ExpressionError, parse
 from premo.kinematics.units import (
     ANGLE_SCALES,
@@ -113,13 +121,17 @@ from premo.kinematics.units import (
     LENGTH_UNITS,
     Kind,
     QuantityError,
-    parse_quantity,
+    angle_factor,
+    parse_exact,
+    quantity_kind,
     unit_label,
 )
+from premo.yamlfile import check_keys, read_yaml
 
 __all__ = [
     "BUNDLED_MODELS",
     "Box",
+    "Configurations",
     "FixtureSpec",
     "JointSpec",
     "Model",
@@ -135,10 +147,14 @@ JOINT_TYPES: tuple[str, ...] = ("revolute", "prismatic", "helical")
 #: names of the models shipped in premo/data/models (``xy_theta_stage`` is the default)
 BUNDLED_MODELS: tuple[str, ...] = ("xy_theta_stage",)
 
-#: outward widening of interval entries, in units in the last place of their magnitude
-_ULPS = 4.0
 #: how far from orthonormal a tool rotation may be before it is rejected
 _ROTATION_TOL = 1e-6
+
+
+def _readonly_bool(values: npt.ArrayLike) -> np.ndarray:
+    array = np.array(values, dtype=bool)
+    array.setflags(write=False)
+    return array
 
 
 def _readonly(values: npt.ArrayLike) -> np.ndarray:
@@ -187,6 +203,12 @@ class Box(_ArrayFields):
     #: is given the component is ``expression + [lo, hi]`` (``[lo, hi]`` is then its
     #: tolerance box around 0)
     exprs: tuple[Expr | None, ...] = ()
+    #: the nominal value (the float nearest what was written), same shape; the midpoint
+    #: when not given
+    mid: np.ndarray | None = None
+    #: per component, whether the exact value written is one number (then the box is only
+    #: its binary64 enclosure, at most an ulp or two wide); ``lo == hi`` when not given
+    fixed: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         lo, hi = _readonly(self.lo), _readonly(self.hi)
@@ -198,6 +220,10 @@ class Box(_ArrayFields):
             raise ValueError(f"Box needs lo <= hi, got lo={lo}, hi={hi}")
         object.__setattr__(self, "lo", lo)
         object.__setattr__(self, "hi", hi)
+        mid = 0.5 * lo + 0.5 * hi if self.mid is None else _readonly(self.mid)
+        object.__setattr__(self, "mid", _readonly(np.clip(mid, lo, hi)))
+        fixed = lo == hi if self.fixed is None else np.asarray(self.fixed, dtype=bool)
+        object.__setattr__(self, "fixed", _readonly_bool(fixed.reshape(lo.shape)))
 
     @classmethod
     def point(cls, value: npt.ArrayLike) -> Box:
@@ -206,8 +232,9 @@ class Box(_ArrayFields):
 
     @property
     def nominal(self) -> np.ndarray:
-        """Midpoint, same shape as the endpoints."""
-        return cast(np.ndarray, 0.5 * self.lo + 0.5 * self.hi)
+        """The nominal value: the float nearest what was written (an interval written as
+        ``[lo, hi]`` has its midpoint), same shape as the endpoints."""
+        return cast(np.ndarray, self.mid)
 
     @property
     def tol(self) -> np.ndarray:
@@ -246,9 +273,13 @@ class JointSpec(_ArrayFields):
         ``()`` advance per radian, model length unit per rad (zero unless helical).
     value_tol : float
         +/- error on the joint value: rad for revolute and helical joints, model length unit
-        for prismatic joints.
+        for prismatic joints (an upper bound of the exact tolerance written).
     value_offset : float
-        Nominal offset added to the commanded joint value, same unit as `value_tol`.
+        Nominal offset added to the commanded joint value, same unit as `value_tol` (the
+        float nearest the exact offset).
+    value : Box
+        ``()`` the enclosure of the exact ``value_offset +- value_tol``; by default the
+        box of the two floats above.
     """
 
     name: str
@@ -258,6 +289,16 @@ class JointSpec(_ArrayFields):
     pitch: Box
     value_tol: float
     value_offset: float = 0.0
+    value: Box | None = None
+
+    def __post_init__(self) -> None:
+        if self.value is None:
+            box = Box(
+                np.array(self.value_offset - self.value_tol),
+                np.array(self.value_offset + self.value_tol),
+                mid=np.array(self.value_offset),
+            )
+            object.__setattr__(self, "value", box)
 
     @property
     def is_angular(self) -> bool:
@@ -281,7 +322,7 @@ class FixtureSpec(_ArrayFields):
         Clearance hole and screw diameters, tolerance of the threaded hole and the distance
         between the two fastening holes; model length unit.
     center : numpy.ndarray
-        ``(3,)`` centre q of the rotational play, model length unit.
+        ``(3,)`` centre q of the rotational play, model length unit (nominal floats).
     d_max : float
         ``(hole_diameter - screw_diameter)/2 + thread_tol``, model length unit (rounded up).
     theta_max : float
@@ -297,6 +338,12 @@ class FixtureSpec(_ArrayFields):
     center: np.ndarray
     d_max: float
     theta_max: float
+    #: ``(3,)`` enclosure of the exact centre written; the point box of `center` by default
+    center_box: Box | None = None
+
+    def __post_init__(self) -> None:
+        if self.center_box is None:
+            object.__setattr__(self, "center_box", Box.point(self.center))
 
     @property
     def after_joint(self) -> str | None:
@@ -314,17 +361,29 @@ class ToolSpec(_ArrayFields):
         ``(3,)`` tool point, model length unit.
     rotation : numpy.ndarray
         ``(3, 3)`` nominal orientation, a rotation matrix (orthonormal, det +1).
+    rotation_box : Box
+        ``(3, 3)`` entrywise enclosure of the exact rotation meant (the nearest rotation of
+        the matrix written); the point box of `rotation` by default.
     """
 
     point: Box
     rotation: np.ndarray
+    rotation_box: Box | None = None
+
+    def __post_init__(self) -> None:
+        if self.rotation_box is None:
+            object.__setattr__(self, "rotation_box", Box.point(self.rotation))
 
 
 @dataclass(frozen=True)
 class ParameterRow:
     """One line of a model's parameter table, in the model's units.
 
-    ``key`` (``"<name>.<field>"``) names the parameter uniquely within the model.
+    ``key`` (``"<name>.<field>"``) names the parameter uniquely within the model. A field
+    written as an expression over the shared parameters has its text in ``expression``;
+    ``nominal`` is then its value at the parameters' nominal values, ``[lo, hi]`` an
+    enclosure over the parameter box plus the field's own tolerance, and ``tol`` that
+    tolerance alone.
     """
 
     name: str
@@ -335,6 +394,7 @@ class ParameterRow:
     hi: float
     tol: float
     unit: str
+    expression: str = ""
 
     @property
     def key(self) -> str:
@@ -360,6 +420,41 @@ class NamedParameter(_ArrayFields):
     lo: float
     hi: float
     kind: str = "number"
+    #: the float nearest the value written (the midpoint of an interval written as a pair)
+    nominal: float | None = None
+    #: whether the exact value written is one number (no tolerance)
+    fixed: bool = False
+
+
+@dataclass(frozen=True, eq=False)
+class Configurations(_ArrayFields):
+    """Joint configurations with the enclosures of their exact values.
+
+    Attributes
+    ----------
+    model : numpy.ndarray
+        ``(N, n_joints)`` model units (the model's angle unit for angular joints): the
+        floats nearest the values given, for reports and plots.
+    internal : numpy.ndarray
+        ``(N, n_joints)`` internal units (rad): nominal floats, for float evaluation.
+    lo, hi : numpy.ndarray
+        ``(N, n_joints)`` internal units: an outward enclosure of the exact values given
+        (a decimal string exactly, a float as the binary number it is, times the exact unit
+        factor), for interval evaluation.
+    """
+
+    model: np.ndarray
+    internal: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.model.shape[0])
+
+    def __getitem__(self, index: Any) -> Configurations:
+        """The configurations ``index`` (an int keeps the leading axis)."""
+        key: Any = [index] if isinstance(index, int | np.integer) else index
+        return Configurations(self.model[key], self.internal[key], self.lo[key], self.hi[key])
 
 
 @dataclass(frozen=True, eq=False)
@@ -381,8 +476,12 @@ class Model(_ArrayFields):
     tool : ToolSpec
     fixtures : tuple of FixtureSpec
     configs : numpy.ndarray
-        ``(M, n_joints)`` configurations listed in the file, model units (``M`` may be 0).
+        ``(M, n_joints)`` configurations listed in the file, model units (``M`` may be 0):
+        the floats nearest the values written.
     description : str
+    config_box : Box
+        ``(M, n_joints)`` enclosures of the exact configurations written, internal units
+        (rad for angular joints); by default the enclosure of the floats `configs`.
     """
 
     name: str
@@ -395,6 +494,19 @@ class Model(_ArrayFields):
     configs: np.ndarray = dataclasses.field(default_factory=lambda: _readonly(np.zeros((0, 0))))
     description: str = ""
     parameters: tuple[NamedParameter, ...] = ()
+    config_box: Box | None = None
+
+    def __post_init__(self) -> None:
+        if self.config_box is None:
+            lo, hi = (
+                self.config_enclosure(self.configs)
+                if self.configs.size
+                else (
+                    self.configs,
+                    self.configs,
+                )
+            )
+            object.__setattr__(self, "config_box", Box(lo, hi))
 
     @property
     def n_joints(self) -> int:
@@ -437,6 +549,38 @@ class Model(_ArrayFields):
             raise PremoError("configurations must be finite numbers")
         return array
 
+    def configurations(self, configs: Any = None, option: str = "configs") -> Configurations:
+        """Configurations with the enclosures of their exact values.
+
+        Parameters
+        ----------
+        configs : None, Configurations, array_like or rows of strings
+            ``None``: the model's own configurations (enclosing what the file says), or the
+            zero configuration. Numbers: model units, each float the exact binary number it
+            is. Rows containing strings (``"90 deg"``, ``"pi/4"``, ``"7.3"``): read exactly,
+            as in a model file; errors name `option`.
+        option : str
+            How errors name the source (``"--config"``).
+        """
+        if isinstance(configs, Configurations):
+            return configs
+        if configs is None:
+            if len(self.configs):
+                box = self.config_box
+                assert box is not None
+                model = self.configs
+                return Configurations(model, self.config_to_internal(model), box.lo, box.hi)
+            configs = np.zeros((1, self.n_joints))
+        if _has_text(configs):
+            reader = _Reader(option)
+            reader.length_unit, reader.angle_unit = self.length_unit, self.angle_unit
+            rows = [configs] if configs and not isinstance(configs[0], list | tuple) else configs
+            model, box = reader.configs(list(rows), self.joints, where=option)
+            return Configurations(model, self.config_to_internal(model), box.lo, box.hi)
+        array = self._check_configs(configs)
+        lo, hi = self.config_enclosure(array)
+        return Configurations(_readonly(array), self.config_to_internal(array), lo, hi)
+
     def config_to_internal(self, configs: npt.ArrayLike) -> np.ndarray:
         """Convert joint configurations from model units to internal units.
 
@@ -459,9 +603,42 @@ class Model(_ArrayFields):
         """
         return self._check_configs(configs) * self._column_scales()
 
+    def config_enclosure(self, configs: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """Enclosures, internal units, of the exact joint values of configurations given as
+        floats in model units (each float is taken as the exact binary number it is).
+
+        The unit factor (``pi/180`` for degrees) is applied as a certified enclosure and the
+        product rounded outward, so the exact value ``q * pi/180`` lies inside.
+
+        Returns
+        -------
+        lo, hi : numpy.ndarray
+            ``(N, n_joints)`` float64, ``lo <= hi``.
+        """
+        from premo.interval import Interval
+        from premo.interval import arithmetic as ar
+
+        array = self._check_configs(configs)
+        factor = angle_factor(self.angle_unit).enclose()
+        angular = np.array([j.is_angular for j in self.joints])
+        scale = Interval(np.where(angular, factor[0], 1.0), np.where(angular, factor[1], 1.0))
+        box = ar.mul(Interval(array, array.copy()), scale)
+        return np.asarray(box.lo), np.asarray(box.hi)
+
     def config_from_internal(self, configs: npt.ArrayLike) -> np.ndarray:
         """Inverse of :meth:`config_to_internal`: ``(N, n_joints)`` in model units."""
         return self._check_configs(configs) / self._column_scales()
+
+    def _expression_range(self, expr: Expr) -> tuple[float, float, float]:
+        """An expression's value at the shared parameters' nominal values and an
+        enclosure of its values over their box, internal units."""
+        from premo.interval import Interval
+        from premo.interval.ctx import fp, iv
+
+        at = expr.evaluate(fp, {p.name: 0.5 * (p.lo + p.hi) for p in self.parameters})
+        box = expr.evaluate(iv, {p.name: Interval(p.lo, p.hi) for p in self.parameters})
+        box = box if isinstance(box, Interval) else Interval(box, box)
+        return float(at), float(box.lo), float(box.hi)
 
     def parameter_table(self) -> tuple[ParameterRow, ...]:
         """Every parameter with its interval, in the model's units.
@@ -484,12 +661,14 @@ class Model(_ArrayFields):
                 ]
             exprs = box.exprs or (None,) * len(comps)
             for (label, lo, hi), expr in zip(comps, exprs, strict=True):
+                tol = 0.5 * (hi - lo) / div
+                mid, lo, hi = 0.5 * (lo + hi) / div, lo / div, hi / div
+                text = ""
                 if expr is not None:
-                    label = f"{label} = {expr.text} +"
-                lo, hi = lo / div, hi / div
-                rows.append(
-                    ParameterRow(name, kind, label, 0.5 * (lo + hi), lo, hi, 0.5 * (hi - lo), unit)
-                )
+                    # [lo, hi] is the tolerance box around the expression's value
+                    at, e_lo, e_hi = self._expression_range(expr)
+                    mid, lo, hi, text = mid + at / div, lo + e_lo / div, hi + e_hi / div, expr.text
+                rows.append(ParameterRow(name, kind, label, mid, lo, hi, tol, unit, text))
 
         for p in self.parameters:
             div_p = scale if p.kind == "angle" else 1.0
@@ -537,32 +716,13 @@ class Model(_ArrayFields):
                 )
             theta = f.theta_max / scale
             rows.append(ParameterRow(f.name, "fixture", "theta", 0.0, -theta, theta, theta, angle))
-            add_box(f.name, "fixture", "center", Box.point(f.center), length)
+            assert f.center_box is not None
+            add_box(f.name, "fixture", "center", f.center_box, length)
         return tuple(rows)
 
 
 # ---------------------------------------------------------------------------------------
 # loading
-
-
-class _StrictLoader(yaml.SafeLoader):
-    """The YAML safe loader, refusing duplicate keys (PyYAML keeps the last one silently)."""
-
-    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
-        seen: set[Any] = set()
-        for key_node, _ in node.value:
-            key = self.construct_object(key_node, deep=deep)
-            try:
-                duplicate = key in seen
-            except TypeError:
-                duplicate = False
-            if duplicate:
-                raise yaml.constructor.ConstructorError(
-                    None, None, f"duplicate key {key!r}", key_node.start_mark
-                )
-            if not isinstance(key, list | dict):
-                seen.add(key)
-        return super().construct_mapping(node, deep=deep)
 
 
 def bundled_model_path(name: str = "xy_theta_stage") -> Path:
@@ -573,28 +733,6 @@ def bundled_model_path(name: str = "xy_theta_stage") -> Path:
     if name not in BUNDLED_MODELS:
         raise PremoError(f"no bundled model {name!r}; bundled: {', '.join(BUNDLED_MODELS)}")
     return Path(str(resources.files("premo").joinpath("data", "models", f"{name}.yaml")))
-
-
-def _read_yaml(path: Path, source: str) -> Any:
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ModelError(source, "(file)", "an existing model file (not found)") from None
-    except IsADirectoryError:
-        raise ModelError(source, "(file)", "a model file, not a directory") from None
-    except UnicodeDecodeError:
-        raise ModelError(source, "(file)", "UTF-8 text") from None
-    except OSError as exc:
-        raise ModelError(source, "(file)", f"a readable file ({exc.strerror})") from None
-    try:
-        return yaml.load(text, Loader=_StrictLoader)  # a SafeLoader subclass
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "(file)"
-        problem = exc.problem or exc.context or "syntax error"
-        raise ModelError(source, where, f"well-formed YAML ({problem})") from None
-    except yaml.YAMLError as exc:
-        raise ModelError(source, "(file)", f"well-formed YAML ({exc})") from None
 
 
 def load_model_spec(source: str | os.PathLike[str] | Mapping[str, Any]) -> Model:
@@ -619,7 +757,7 @@ def load_model_spec(source: str | os.PathLike[str] | Mapping[str, Any]) -> Model
         return _Reader("<dict>").model(source)
     if isinstance(source, str | os.PathLike):
         name = os.fspath(source)
-        return _Reader(name).model(_read_yaml(Path(name), name))
+        return _Reader(name).model(read_yaml(name, "model file"))
     raise ModelError(str(type(source).__name__), "(source)", "a file path or a mapping")
 
 
@@ -628,17 +766,49 @@ def _describe(value: Any) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def _widen(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Widen the non-degenerate components of [lo, hi] outward by a few ulps of their size."""
-    lo, hi = np.array(lo, dtype=np.float64), np.array(hi, dtype=np.float64)
-    wide = lo < hi
-    magnitude = np.maximum(np.abs(lo), np.abs(hi))
-    eps = _ULPS * np.spacing(magnitude)
-    return np.where(wide, lo - eps, lo), np.where(wide, hi + eps, hi)
+def _has_text(configs: Any) -> bool:
+    """Whether configurations given as nested sequences contain a string anywhere."""
+    if isinstance(configs, str):
+        return True
+    if isinstance(configs, list | tuple):
+        return any(_has_text(c) for c in configs)
+    return False
 
 
-def _round_up(value: float) -> float:
-    return value + _ULPS * math.ulp(value) if value > 0 else value
+def _tol_box(value: Exact, tol: Exact) -> Exact:
+    """``value +- tol`` (``tol >= 0``), exactly."""
+    return value + Exact(-tol.hi, tol.hi)
+
+
+_ZERO = Exact(Fraction(0), Fraction(0))
+
+
+def _exact_box(
+    values: Sequence[Exact], nominals: Sequence[Exact]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Outward enclosures ``(lo, hi)`` of exact values and the nearest floats of their
+    nominals, as flat float64 arrays."""
+    bounds = [v.enclose() for v in values]
+    lo = np.array([b[0] for b in bounds], dtype=np.float64)
+    hi = np.array([b[1] for b in bounds], dtype=np.float64)
+    mid = np.array([v.nearest() for v in nominals], dtype=np.float64)
+    return lo, hi, mid
+
+
+def _fixed(values: Sequence[Exact]) -> np.ndarray:
+    """Whether each exact value is one number: a rational, or a multiple of pi known to
+    80 digits (its width is then far below any tolerance)."""
+    return np.array([v.hi - v.lo <= Fraction(1, 2**200) * abs(v.hi) for v in values])
+
+
+def _asin_up(x: float) -> float:
+    """An upper bound of ``asin(x)`` for ``0 <= x``, ``pi/2`` (rounded up) beyond 1."""
+    from premo.interval import Interval
+    from premo.interval import elementary as el
+
+    if x >= 1.0:
+        return float(el.asin(Interval(1.0, 1.0)).hi)
+    return float(el.asin(Interval(x, x)).hi)
 
 
 class _Reader:
@@ -663,13 +833,8 @@ class _Reader:
             raise self.fail(
                 what, f"a mapping with keys {', '.join(required)} (got {_describe(obj)})"
             )
-        allowed = (*required, *optional)
+        check_keys(obj, (*required, *optional), self.source, path)
         prefix = f"{path}." if path else ""
-        for key in obj:
-            if not isinstance(key, str):
-                raise self.fail(what, f"string keys (got key {key!r})")
-            if key not in allowed:
-                raise self.fail(f"{prefix}{key}", f"a known key: one of {', '.join(allowed)}")
         for key in required:
             if key not in obj:
                 raise self.fail(f"{prefix}{key}", "a required entry (missing)")
@@ -687,31 +852,34 @@ class _Reader:
 
     # -- numbers ------------------------------------------------------------------------
 
-    def number(self, obj: Any, path: str, kind: Kind) -> float:
-        """A single value: a number or a quantity string, in model units."""
-        if isinstance(obj, bool):
-            raise self.fail(path, f"a number (got {obj!r})")
-        if isinstance(obj, int | float):
-            value = float(obj)
-            if not math.isfinite(value):
-                raise self.fail(path, f"a finite number (got {obj!r})")
-            return value
-        if isinstance(obj, str):
-            try:
-                return parse_quantity(obj, kind, self.length_unit, self.angle_unit)
-            except QuantityError as exc:
-                raise self.fail(path, str(exc)) from None
-        raise self.fail(path, f"a number or a quantity string (got {_describe(obj)})")
+    def exact(self, obj: Any, path: str, kind: Kind) -> Exact:
+        """A single value, a number or a quantity string: its exact value in internal units
+        (angles in rad)."""
+        try:
+            return parse_exact(obj, kind, self.length_unit, self.angle_unit)
+        except QuantityError as exc:
+            raise self.fail(path, str(exc)) from None
+
+    def model_units(self, value: Exact, kind: Kind) -> float:
+        """The float nearest an exact internal value, in the model's units (for display)."""
+        return (value / angle_factor(self.angle_unit) if kind == "angle" else value).nearest()
 
     def expression(self, obj: Any, path: str) -> Expr | None:
         """An expression over the named parameters, or None if ``obj`` is not one."""
-        if not isinstance(obj, str) or not self.params:
+        if not isinstance(obj, str):
             return None
         try:
             expr = parse(obj)
-        except ExpressionError:
+        except ExpressionError as exc:
+            # a text naming a parameter, or a dunder name, was meant as an expression: say
+            # what is wrong with it rather than that it is no quantity
+            names = set(re.findall(r"[^\W\d]\w*", obj))
+            if names & set(self.params) or any(n.startswith("__") for n in names):
+                raise self.fail(
+                    path, f"a number, a quantity or an arithmetic expression ({exc})"
+                ) from None
             return None
-        if not expr.names:
+        if not expr.names or not self.params:
             return None
         unknown = sorted(expr.names - set(self.params))
         if unknown:
@@ -734,80 +902,75 @@ class _Reader:
         v = v if isinstance(v, Interval) else Interval(v, v)
         return float(v.lo), float(v.hi)
 
-    def interval(self, obj: Any, path: str, kind: Kind) -> tuple[float, float]:
-        """A number, a quantity string or a [lo, hi] pair of them, in model units."""
+    def interval(self, obj: Any, path: str, kind: Kind) -> Exact:
+        """A number, a quantity string or a [lo, hi] pair of them, exactly, internal units."""
         if isinstance(obj, list | tuple):
             if len(obj) != 2:
                 raise self.fail(
                     path, f"a number, a quantity string or a [lo, hi] pair (got {_describe(obj)})"
                 )
-            lo = self.number(obj[0], f"{path}[0]", kind)
-            hi = self.number(obj[1], f"{path}[1]", kind)
-            if lo > hi:
-                raise self.fail(path, f"an interval [lo, hi] with lo <= hi (got [{lo}, {hi}])")
-            return lo, hi
-        value = self.number(obj, path, kind)
-        return value, value
+            lo = self.exact(obj[0], f"{path}[0]", kind)
+            hi = self.exact(obj[1], f"{path}[1]", kind)
+            if lo.lo > hi.hi:
+                a, b = self.model_units(lo, kind), self.model_units(hi, kind)
+                raise self.fail(path, f"an interval [lo, hi] with lo <= hi (got [{a}, {b}])")
+            return Exact.hull(lo, hi)
+        return self.exact(obj, path, kind)
 
-    def tolerance(self, obj: Any, path: str, kind: Kind) -> float:
+    def tolerance(self, obj: Any, path: str, kind: Kind) -> Exact:
         if isinstance(obj, list | tuple):
             raise self.fail(path, f"a single half-width >= 0, not a list (got {_describe(obj)})")
-        value = self.number(obj, path, kind)
-        if value < 0:
-            raise self.fail(path, f"a tolerance >= 0 (got {value})")
+        value = self.exact(obj, path, kind)
+        if value.lo < 0:
+            raise self.fail(path, f"a tolerance >= 0 (got {self.model_units(value, kind)})")
         return value
-
-    def vector(self, obj: Any, path: str, kind: Kind) -> tuple[np.ndarray, np.ndarray]:
-        lo, hi, _ = self.vector_exprs(obj, path, kind)
-        return lo, hi
 
     def vector_exprs(
         self, obj: Any, path: str, kind: Kind
-    ) -> tuple[np.ndarray, np.ndarray, tuple[Expr | None, ...]]:
+    ) -> tuple[list[Exact], tuple[Expr | None, ...]]:
         """3 components; a component may be an expression (its box is then [0, 0])."""
         items = self.sequence(obj, path, "a list of 3 components")
         if len(items) != 3:
             raise self.fail(path, f"a list of 3 components (got {len(items)})")
-        lo, hi, exprs = np.zeros(3), np.zeros(3), []
+        values, exprs = [], []
         for i, item in enumerate(items):
             expr = self.expression(item, f"{path}[{i}]")
             exprs.append(expr)
-            if expr is None:
-                lo[i], hi[i] = self.interval(item, f"{path}[{i}]", kind)
-        return lo, hi, tuple(exprs)
+            values.append(_ZERO if expr is not None else self.interval(item, f"{path}[{i}]", kind))
+        return values, tuple(exprs)
 
-    def vector_tolerance(self, obj: Any, path: str, kind: Kind) -> np.ndarray:
+    def vector_tolerance(self, obj: Any, path: str, kind: Kind) -> list[Exact]:
         if isinstance(obj, list | tuple):
             if len(obj) != 3:
                 raise self.fail(path, f"one half-width or a list of 3 (got {len(obj)})")
-            return np.array([self.tolerance(v, f"{path}[{i}]", kind) for i, v in enumerate(obj)])
-        return np.full(3, self.tolerance(obj, path, kind))
+            return [self.tolerance(v, f"{path}[{i}]", kind) for i, v in enumerate(obj)]
+        return [self.tolerance(obj, path, kind)] * 3
 
     def box(self, spec: Mapping[str, Any], key: str, path: str, kind: Kind, vector: bool) -> Box:
-        """Entry `key` of `spec` widened by ``<key>_tol``, converted to internal units."""
+        """Entry `key` of `spec` widened by ``<key>_tol``, enclosed in internal units."""
         where = f"{path}.{key}"
-        exprs: tuple[Expr | None, ...] = ()
+        tol_key = f"{key}_tol"
         if vector:
-            lo, hi, exprs = self.vector_exprs(spec[key], where, kind)
-            tol = (
-                self.vector_tolerance(spec[f"{key}_tol"], f"{where}_tol", kind)
-                if f"{key}_tol" in spec
-                else np.zeros(3)
+            values, exprs = self.vector_exprs(spec[key], where, kind)
+            tols = (
+                self.vector_tolerance(spec[tol_key], f"{where}_tol", kind)
+                if tol_key in spec
+                else [_ZERO] * 3
             )
         else:
             expr = self.expression(spec[key], where)
             exprs = (expr,)
-            lo0, hi0 = (0.0, 0.0) if expr is not None else self.interval(spec[key], where, kind)
-            lo, hi = np.array(lo0), np.array(hi0)
-            tol = (
-                np.array(self.tolerance(spec[f"{key}_tol"], f"{where}_tol", kind))
-                if f"{key}_tol" in spec
-                else np.zeros(())
+            values = [_ZERO if expr is not None else self.interval(spec[key], where, kind)]
+            tols = (
+                [self.tolerance(spec[tol_key], f"{where}_tol", kind)]
+                if tol_key in spec
+                else [_ZERO]
             )
-        lo, hi = _widen(lo - tol, hi + tol)
-        if all(e is None for e in exprs):
-            exprs = ()
-        return Box(lo, hi, exprs)
+        widened = [_tol_box(v, t) for v, t in zip(values, tols, strict=True)]
+        shape = (3,) if vector else ()
+        lo, hi, mid = (a.reshape(shape) for a in _exact_box(widened, values))
+        exprs_or_none = () if all(e is None for e in exprs) else exprs
+        return Box(lo, hi, exprs_or_none, mid=mid, fixed=_fixed(widened).reshape(shape))
 
     def enclosure(self, box: Box) -> tuple[np.ndarray, np.ndarray]:
         """Range of a box's components with their expressions evaluated over the params."""
@@ -837,20 +1000,17 @@ class _Reader:
             kind = self._param_kind(value)
             if isinstance(value, Mapping):
                 spec = self.mapping(value, path, ("nominal",), ("tol",))
-                nom = self.number(spec["nominal"], f"{path}.nominal", kind)
-                tol = self.tolerance(spec["tol"], f"{path}.tol", kind) if "tol" in spec else 0.0
-                lo, hi = nom - tol, nom + tol
+                nom = self.exact(spec["nominal"], f"{path}.nominal", kind)
+                tol = self.tolerance(spec["tol"], f"{path}.tol", kind) if "tol" in spec else _ZERO
+                exact = _tol_box(nom, tol)
             else:
-                lo, hi = self.interval(value, path, kind)
-            if kind == "angle":
-                scale = ANGLE_SCALES[self.angle_unit]
-                lo, hi = lo * scale, hi * scale
-            wl, wh = _widen(np.array(lo), np.array(hi))
-            self.params[name] = NamedParameter(name, float(wl), float(wh), kind)
+                nom = exact = self.interval(value, path, kind)
+            lo, hi = exact.enclose()
+            fixed = bool(_fixed([exact])[0])
+            self.params[name] = NamedParameter(name, lo, hi, kind, nom.nearest(), fixed)
 
     def _param_kind(self, value: Any) -> Kind:
         """Length if written with a length unit, angle with an angle unit, else a number."""
-        texts: list[Any] = []
         if isinstance(value, Mapping):
             texts = list(value.values())
         elif isinstance(value, list | tuple):
@@ -858,14 +1018,8 @@ class _Reader:
         else:
             texts = [value]
         for t in texts:
-            if isinstance(t, str):
-                for kind in ("length", "angle"):
-                    try:
-                        parse_quantity(t, cast(Kind, kind), self.length_unit, "rad")
-                    except QuantityError:
-                        continue
-                    if any(ch.isalpha() for ch in t.replace("e", "").replace("pi", "")):
-                        return cast(Kind, kind)
+            if isinstance(t, str) and quantity_kind(t) in ("length", "angle"):
+                return cast(Kind, quantity_kind(t))
         return "number"
 
     # -- parts --------------------------------------------------------------------------
@@ -904,6 +1058,11 @@ class _Reader:
         if jtype == "helical":
             required = (*required, "pitch")
             optional.append("pitch_tol")
+        for key in ("point", "point_tol", "pitch", "pitch_tol"):
+            if key in obj and key not in (*required, *optional):
+                raise self.fail(
+                    f"{path}.{key}", f"unknown key {key!r} for a {jtype} joint (it has no {key})"
+                )
         spec = self.mapping(obj, path, required, optional)
         name = self.string(spec["name"], f"{path}.name")
         axis = self.box(spec, "axis", path, "number", vector=True)
@@ -925,37 +1084,48 @@ class _Reader:
             else Box.point(0.0)
         )
         value_kind: Kind = "length" if jtype == "prismatic" else "angle"
-        scale = 1.0 if jtype == "prismatic" else ANGLE_SCALES[self.angle_unit]
-        value_tol = (
-            _round_up(self.tolerance(spec["value_tol"], f"{path}.value_tol", value_kind) * scale)
+        tol = (
+            self.tolerance(spec["value_tol"], f"{path}.value_tol", value_kind)
             if "value_tol" in spec
-            else 0.0
+            else _ZERO
         )
-        value_offset = (
-            self.number(spec["value_offset"], f"{path}.value_offset", value_kind) * scale
+        offset = (
+            self.exact(spec["value_offset"], f"{path}.value_offset", value_kind)
             if "value_offset" in spec
-            else 0.0
+            else _ZERO
         )
-        return JointSpec(name, jtype, axis, point, pitch, value_tol, value_offset)
+        widened = _tol_box(offset, tol)
+        lo, hi, mid = _exact_box([widened], [offset])
+        fixed = _fixed([widened]).reshape(())
+        value = Box(lo.reshape(()), hi.reshape(()), mid=mid.reshape(()), fixed=fixed)
+        value_tol = tol.enclose()[1]
+        return JointSpec(name, jtype, axis, point, pitch, value_tol, float(mid[0]), value)
 
     def tool(self, obj: Any) -> ToolSpec:
         spec = self.mapping(obj, "tool", ("point",), ("point_tol", "rotation"))
         point = self.box(spec, "point", "tool", "length", vector=True)
-        rotation = self.rotation(spec["rotation"]) if "rotation" in spec else np.eye(3)
-        return ToolSpec(point, _readonly(rotation))
+        if "rotation" not in spec:
+            return ToolSpec(point, _readonly(np.eye(3)))
+        nominal, box = self.rotation(spec["rotation"])
+        return ToolSpec(point, _readonly(nominal), box)
 
-    def rotation(self, obj: Any) -> np.ndarray:
+    def rotation(self, obj: Any) -> tuple[np.ndarray, Box]:
+        """The nominal rotation and an enclosure of the nearest rotation of every matrix
+        in the entrywise enclosure of what is written (a certified polar factor)."""
         path = "tool.rotation"
         rows = self.sequence(obj, path, "a 3x3 rotation matrix (a list of 3 rows)")
         if len(rows) != 3:
             raise self.fail(path, f"a 3x3 rotation matrix (got {len(rows)} rows)")
-        matrix = np.zeros((3, 3))
+        entries: list[Exact] = []
         for i, row in enumerate(rows):
             items = self.sequence(row, f"{path}[{i}]", "a row of 3 numbers")
             if len(items) != 3:
                 raise self.fail(f"{path}[{i}]", f"a row of 3 numbers (got {len(items)})")
-            for k, item in enumerate(items):
-                matrix[i, k] = self.number(item, f"{path}[{i}][{k}]", "number")
+            entries.extend(
+                self.exact(item, f"{path}[{i}][{k}]", "number") for k, item in enumerate(items)
+            )
+        lo, hi, mid = (a.reshape(3, 3) for a in _exact_box(entries, entries))
+        matrix = mid
         error = float(np.max(np.abs(matrix.T @ matrix - np.eye(3))))
         if error > _ROTATION_TOL or np.linalg.det(matrix) <= 0:
             raise self.fail(
@@ -963,9 +1133,14 @@ class _Reader:
                 f"a rotation matrix: orthonormal to {_ROTATION_TOL:g} with determinant +1 "
                 f"(got |R^T R - I| = {error:.3g}, det = {np.linalg.det(matrix):.6g})",
             )
-        # the nearest rotation, so that entries rounded to a few digits give an exact one
+        from premo.interval import Interval
+        from premo.interval.polar import polar_enclosure
+
+        enclosure = polar_enclosure(Interval(lo, hi))
+        # the nominal: the nearest rotation, so that entries rounded to a few digits give one
         u, _, vt = np.linalg.svd(matrix)
-        return cast(np.ndarray, u @ vt)
+        nominal = np.clip(u @ vt, enclosure.lo, enclosure.hi)
+        return nominal, Box(enclosure.lo, enclosure.hi, mid=nominal)
 
     def fixture(self, obj: Any, path: str, joint_names: Sequence[str]) -> FixtureSpec:
         keys = ("name", "at", "hole_diameter", "screw_diameter", "thread_tol", "span", "center")
@@ -982,58 +1157,81 @@ class _Reader:
                 f"'base', 'tool' or 'after:<joint name>' with one of the joints "
                 f"{', '.join(joint_names)} (got {_describe(at)})",
             )
-        dims = {}
+        dims: dict[str, Exact] = {}
         for key in ("hole_diameter", "screw_diameter", "thread_tol", "span"):
             if isinstance(spec[key], list | tuple):
                 raise self.fail(
                     f"{path}.{key}",
                     f"a single length, not an interval (got {_describe(spec[key])})",
                 )
-            dims[key] = self.number(spec[key], f"{path}.{key}", "length")
+            dims[key] = self.exact(spec[key], f"{path}.{key}", "length")
         hole, screw = dims["hole_diameter"], dims["screw_diameter"]
         thread, span = dims["thread_tol"], dims["span"]
-        if screw <= 0:
-            raise self.fail(f"{path}.screw_diameter", f"a diameter > 0 (got {screw})")
-        if hole <= screw:
+        shown = {k: v.nearest() for k, v in dims.items()}
+        if screw.lo <= 0:
+            raise self.fail(
+                f"{path}.screw_diameter", f"a diameter > 0 (got {shown['screw_diameter']})"
+            )
+        if hole.lo <= screw.hi:
             raise self.fail(
                 f"{path}.hole_diameter",
-                f"a clearance hole wider than the screw (hole {hole} <= screw {screw})",
+                f"a clearance hole wider than the screw (hole {shown['hole_diameter']} <= "
+                f"screw {shown['screw_diameter']})",
             )
-        if thread < 0:
-            raise self.fail(f"{path}.thread_tol", f"a tolerance >= 0 (got {thread})")
-        d_max = 0.5 * (hole - screw) + thread
-        if span <= d_max:
+        if thread.lo < 0:
+            raise self.fail(f"{path}.thread_tol", f"a tolerance >= 0 (got {shown['thread_tol']})")
+        play = (hole - screw) / Exact.of(2) + thread
+        if span.lo <= play.hi:
             raise self.fail(
                 f"{path}.span",
-                f"a span longer than the play d_max = (hole - screw)/2 + thread_tol = {d_max:g} "
-                f"(got span {span})",
+                f"a span longer than the play d_max = (hole - screw)/2 + thread_tol = "
+                f"{play.nearest():g} (got span {shown['span']})",
             )
-        # the subtraction of the diameters is exact only to an ulp of the larger one
-        d_max = d_max + _ULPS * math.ulp(max(hole, thread))
-        theta_max = _round_up(2.0 * math.asin(min(d_max / span, 1.0)))
+        d_max = play.enclose()[1]
+        theta_max = _asin_up((play / span).enclose()[1]) * 2.0  # doubling is exact
         items = self.sequence(spec["center"], f"{path}.center", "a list of 3 coordinates")
         if len(items) != 3:
             raise self.fail(f"{path}.center", f"a list of 3 coordinates (got {len(items)})")
-        center = np.array(
-            [self.number(v, f"{path}.center[{i}]", "length") for i, v in enumerate(items)]
+        coords = [self.exact(v, f"{path}.center[{i}]", "length") for i, v in enumerate(items)]
+        lo, hi, mid = _exact_box(coords, coords)
+        return FixtureSpec(
+            name,
+            at,
+            shown["hole_diameter"],
+            shown["screw_diameter"],
+            shown["thread_tol"],
+            shown["span"],
+            _readonly(mid),
+            d_max,
+            theta_max,
+            Box(lo, hi, mid=mid),
         )
-        return FixtureSpec(name, at, hole, screw, thread, span, _readonly(center), d_max, theta_max)
 
-    def configs(self, obj: Any, joints: Sequence[JointSpec]) -> np.ndarray:
+    def configs(
+        self, obj: Any, joints: Sequence[JointSpec], where: str = "configs"
+    ) -> tuple[np.ndarray, Box]:
+        """Configurations: the nearest floats in model units, and the enclosures of the
+        exact values in internal units."""
         n = len(joints)
-        rows = self.sequence(obj, "configs", f"a list of configurations, each {n} joint values")
+        rows = self.sequence(obj, where, f"a list of configurations, each {n} joint values")
         out = np.zeros((len(rows), n))
+        exact: list[Exact] = []
         for i, row in enumerate(rows):
-            values = self.sequence(row, f"configs[{i}]", f"a list of {n} joint values")
+            values = self.sequence(row, f"{where}[{i}]", f"a list of {n} joint values")
             if len(values) != n:
                 raise self.fail(
-                    f"configs[{i}]",
+                    f"{where}[{i}]",
                     f"{n} joint values ({', '.join(j.name for j in joints)}), got {len(values)}",
                 )
             for k, (value, joint) in enumerate(zip(values, joints, strict=True)):
                 kind: Kind = "angle" if joint.is_angular else "length"
-                out[i, k] = self.number(value, f"configs[{i}][{k}]", kind)
-        return _readonly(out)
+                if isinstance(value, str) and not value.strip():
+                    raise self.fail(f"{where}[{i}][{k}]", f"a value for joint {joint.name!r}")
+                e = self.exact(value, f"{where}[{i}][{k}]", kind)
+                exact.append(e)
+                out[i, k] = self.model_units(e, kind)
+        lo, hi, _ = _exact_box(exact, exact)
+        return _readonly(out), Box(lo.reshape(out.shape), hi.reshape(out.shape))
 
     def model(self, obj: Any) -> Model:
         spec = self.mapping(
@@ -1049,9 +1247,8 @@ class _Reader:
         self.units(spec["units"])
         if "parameters" in spec:
             self.parameters(spec["parameters"])
-        items = self.sequence(spec["joints"], "joints", "a list of joints")
-        if not items:
-            raise self.fail("joints", "at least one joint")
+        # no joints is a valid model: a stack-up of fastened plates (thesis 5.5)
+        items = self.sequence(spec["joints"], "joints", "a list of joints (may be empty)")
         joints: list[JointSpec] = []
         names: dict[str, str] = {}
         for i, item in enumerate(items):
@@ -1067,10 +1264,10 @@ class _Reader:
                 fixture = self.fixture(item, f"fixtures[{i}]", joint_names)
                 self.unique(fixture.name, f"fixtures[{i}]", names)
                 fixtures.append(fixture)
-        configs = (
+        configs, config_box = (
             self.configs(spec["configs"], joints)
             if "configs" in spec
-            else _readonly(np.zeros((0, len(joints))))
+            else (_readonly(np.zeros((0, len(joints)))), None)
         )
         return Model(
             name=name,
@@ -1083,6 +1280,7 @@ class _Reader:
             configs=configs,
             description=description,
             parameters=tuple(self.params.values()),
+            config_box=config_box,
         )
 
     def unique(self, name: str, path: str, names: dict[str, str]) -> None:

@@ -82,8 +82,9 @@ def test_fixture_stackup_contains_corners_and_is_within_thesis_bound(
     ref = thesis()["forward"]["fixture_stackup"]
     c = chains["fixture_stackup"]
     b = c.bounds(None, method="auto")
-    free = np.flatnonzero(c.hi > c.lo)
-    # the error box is the three fixtures' (d_x, d_y, theta): 9 parameters
+    free = np.flatnonzero(c.toleranced)
+    # the error box is the three fixtures' (d_x, d_y, theta): 9 parameters (the others are
+    # fixed numbers, enclosed to an ulp)
     assert len(free) == 9
     corners = np.repeat(c.nominal_parameters[None], 2 ** len(free), axis=0)
     bits = np.array(list(itertools.product((0, 1), repeat=len(free))), dtype=bool)

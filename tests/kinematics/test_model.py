@@ -36,6 +36,7 @@ FORWARD_CASES = (
     "microassembly_5dof",
     "screw_joint",
     "fixture_stackup",
+    "plate_stackup",
     "puma560",
 )
 
@@ -165,28 +166,32 @@ decimals = st.decimals(min_value=-1000, max_value=1000, places=6, allow_nan=Fals
 tolerances = st.decimals(min_value=0, max_value=100, places=6, allow_nan=False)
 
 
+def _tightest(q: Fraction) -> tuple[float, float]:
+    """The tightest binary64 interval around the rational ``q`` (an independent rounding:
+    nearest float, then one step where it lies on the wrong side)."""
+    f = float(q)
+    lo = f if Fraction(f) <= q else math.nextafter(f, -math.inf)
+    hi = f if Fraction(f) >= q else math.nextafter(f, math.inf)
+    return lo, hi
+
+
 @settings(max_examples=60, deadline=None)
 @given(nominal=decimals, tol=tolerances, in_um=st.booleans())
-def test_boxes_contain_the_decimal_interval_written(nominal: Any, tol: Any, in_um: bool) -> None:
-    # premo keeps the exact decimal interval inside its float box, units converted or not
+def test_boxes_are_the_tightest_around_the_decimal_interval_written(
+    nominal: Any, tol: Any, in_um: bool
+) -> None:
+    # IEEE 1788 text-to-interval: the box is the tightest binary64 interval containing the
+    # exact decimal interval written, units converted or not; the nominal is the nearest
     text_nom = f"{nominal} um" if in_um else str(nominal)
     text_tol = f"{tol} um" if in_um else str(tol)
     spec = mutated(lambda s: s["tool"].update(point=[text_nom, 0, 0], point_tol=[text_tol, 0, 0]))
     box = load_model_spec(spec).tool.point
     factor = Fraction(1, 1000) if in_um else Fraction(1)
-    if tol == 0:  # exact entries are the nearest float to what is written, not widened
-        assert box.lo[0] == box.hi[0] == pytest.approx(float(Fraction(nominal) * factor))
-        return
     lo_exact = (Fraction(nominal) - Fraction(tol)) * factor
     hi_exact = (Fraction(nominal) + Fraction(tol)) * factor
-    assert Fraction(float(box.lo[0])) <= lo_exact
-    assert Fraction(float(box.hi[0])) >= hi_exact
-    # and only a few ulps wider
-    assert (
-        float(hi_exact - lo_exact)
-        <= float(box.hi[0] - box.lo[0])
-        <= float(hi_exact - lo_exact) + 1e-12 * max(1.0, float(abs(hi_exact) + abs(lo_exact)))
-    )
+    assert float(box.lo[0]) == _tightest(lo_exact)[0]
+    assert float(box.hi[0]) == _tightest(hi_exact)[1]
+    assert float(box.nominal[0]) == float(Fraction(nominal) * factor)
 
 
 # -- units ------------------------------------------------------------------------------
@@ -283,21 +288,35 @@ def test_near_rotation_is_accepted_and_made_exact() -> None:
 ERRORS: list[tuple[str, Callable[[dict[str, Any]], object], str]] = [
     ("missing key", lambda s: s.pop("name"), r"^<dict>: name: a required entry \(missing\)$"),
     ("missing tool point", lambda s: s["tool"].pop("point"), r"tool\.point: a required entry"),
-    ("unknown top key", lambda s: s.update(nmae="x"), r"nmae: a known key: one of name, units"),
+    (
+        "unknown top key",
+        lambda s: s.update(nmae="x"),
+        r"^<dict>: nmae: unknown key 'nmae' \(did you mean 'name'\?\)$",
+    ),
     (
         "unknown joint key",
         lambda s: s["joints"][0].update(axsi=[1, 0, 0]),
-        r"joints\[0\]\.axsi: a known key: one of name, type, axis",
+        r"joints\[0\]\.axsi: unknown key 'axsi' \(did you mean 'axis'\?\)$",
+    ),
+    (
+        "unknown key without a close one",
+        lambda s: s["tool"].update(colour="red"),
+        r"tool\.colour: unknown key 'colour' \(known keys: point, point_tol, rotation\)$",
+    ),
+    (
+        "misspelled optional key",
+        lambda s: s["joints"][1].update(value_tl=0.1),
+        r"joints\[1\]\.value_tl: unknown key 'value_tl' \(did you mean 'value_tol'\?\)$",
     ),
     (
         "point on a prismatic joint",
         lambda s: s["joints"][0].update(point=[0, 0, 0]),
-        r"joints\[0\]\.point: a known key",
+        r"joints\[0\]\.point: unknown key 'point' for a prismatic joint",
     ),
     (
         "pitch on a revolute joint",
         lambda s: s["joints"][1].update(pitch=0.1),
-        r"joints\[1\]\.pitch: a known key",
+        r"joints\[1\]\.pitch: unknown key 'pitch' for a revolute joint",
     ),
     (
         "helical without pitch",
@@ -312,7 +331,6 @@ ERRORS: list[tuple[str, Callable[[dict[str, Any]], object], str]] = [
     ),
     ("name not a string", lambda s: s.update(name=3), r"name: a non-empty string \(got 3\)"),
     ("joints not a list", lambda s: s.update(joints="x"), r"joints: a list of joints"),
-    ("no joints", lambda s: s.update(joints=[]), r"joints: at least one joint"),
     (
         "joint not a mapping",
         lambda s: s["joints"].append(5),
@@ -540,10 +558,12 @@ def test_error_names_the_file(tmp_path: Path) -> None:
 def test_malformed_yaml_reports_line(tmp_path: Path) -> None:
     path = tmp_path / "bad.yaml"
     path.write_text("name: x\nunits: {length: mm, angle: deg}\njoints: [\n  - a: 1\n", "utf-8")
-    with pytest.raises(ModelError, match=r"bad\.yaml: line [45], column \d+: well-formed YAML \("):
+    with pytest.raises(
+        ModelError, match=r"bad\.yaml: line [45], column \d+: expected well-formed YAML \("
+    ):
         load_model_spec(path)
     path.write_text("name: x\nunits:\n  length: mm\n   angle: deg\n", "utf-8")
-    with pytest.raises(ModelError, match=r"bad\.yaml: line 4, column \d+: well-formed YAML"):
+    with pytest.raises(ModelError, match=r"bad\.yaml: line 4, column 9: expected well-formed"):
         load_model_spec(path)
 
 
@@ -555,15 +575,20 @@ def test_duplicate_yaml_key_is_an_error(tmp_path: Path) -> None:
     lines = text.splitlines()
     tool = lines.index("tool:")
     line = lines.index("  point:", tool + 2) + 1  # the tool's second `point`
-    message = rf"dup\.yaml: line {line}, column 3: well-formed YAML \(duplicate key 'point'\)"
+    message = (
+        rf"dup\.yaml: line {line}, column 3: expected well-formed YAML "
+        rf"\(duplicate key 'tool\.point', first given at line {tool + 2}\)"
+    )
     with pytest.raises(ModelError, match=message):
         load_model_spec(path)
 
 
 def test_missing_file_and_top_level_list(tmp_path: Path) -> None:
-    with pytest.raises(ModelError, match=r"nope\.yaml: \(file\): an existing model file"):
+    with pytest.raises(
+        ModelError, match=r"nope\.yaml: \(file\): expected an existing model file \(not found\)"
+    ):
         load_model_spec(tmp_path / "nope.yaml")
-    with pytest.raises(ModelError, match=r"dir: \(file\): a model file, not a directory"):
+    with pytest.raises(ModelError, match=r"dir: \(file\): expected a model file, not a directory"):
         (tmp_path / "dir").mkdir()
         load_model_spec(tmp_path / "dir")
     (tmp_path / "list.yaml").write_text("- 1\n- 2\n", "utf-8")
@@ -683,10 +708,12 @@ def test_puma560_matches_table_6_2() -> None:
     model = load_model_spec(EXAMPLES / "puma560.yaml")
     assert model.units == cases["units"]
     for joint, table in zip(model.joints, cases["joints"], strict=True):
-        np.testing.assert_array_equal(joint.axis.lo, table["omega"])
-        np.testing.assert_array_equal(joint.point.lo, table["q"])
-        assert joint.axis.is_point and joint.point.is_point
-    np.testing.assert_array_equal(model.tool.point.lo, cases["tool_point_at_zero"])
+        np.testing.assert_array_equal(joint.axis.nominal, table["omega"])
+        np.testing.assert_array_equal(joint.point.nominal, table["q"])
+        # no tolerances: fixed numbers, each box the tightest around the decimal written
+        assert joint.axis.fixed.all() and joint.point.fixed.all()
+        assert np.all(joint.point.hi - joint.point.lo <= np.spacing(np.abs(joint.point.hi)))
+    np.testing.assert_array_equal(model.tool.point.nominal, cases["tool_point_at_zero"])
     assert model.configs.shape == (27, 6)
     np.testing.assert_allclose(model.configs[0], [0, -math.pi / 4, math.pi / 2, 0, 0, 0])
     first_three = {tuple(np.round(c[:3] / (math.pi / 4)).astype(int)) for c in model.configs}
