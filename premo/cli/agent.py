@@ -30,6 +30,8 @@ import numpy as np
 from premo.errors import PremoError
 
 _CLI_UNITS = {"frequency": "Hz", "duty": "", "irradiance": "W/mm^2", "time": "s"}
+#: the sub-commands of ``premo agent``, as its help lists them
+SUBCOMMANDS = ("simulate", "sweep", "crossover", "peak", "trajectory", "fit-tau")
 
 
 def _si(text: str, kind: str, option: str) -> float:
@@ -44,15 +46,20 @@ def _si(text: str, kind: str, option: str) -> float:
     except ValueError:
         number = None
     if number is not None:
-        return float(ureg.Quantity(number, unit).to_base_units().magnitude) if unit else number
-    try:
-        q: Any = ureg.Quantity(text)
-        target = ureg.Quantity(1.0, unit or "dimensionless")
-        if q.dimensionality != target.dimensionality:
-            raise ValueError
-        return float(q.to_base_units().magnitude)
-    except Exception:
-        raise PremoError(f"{option}: expected {expected}, got {text!r}") from None
+        value = float(ureg.Quantity(number, unit).to_base_units().magnitude) if unit else number
+    else:
+        try:
+            q: Any = ureg.Quantity(text)
+            target = ureg.Quantity(1.0, unit or "dimensionless")
+            if q.dimensionality != target.dimensionality:
+                raise ValueError
+            value = float(q.to_base_units().magnitude)
+        except Exception:
+            raise PremoError(f"{option}: expected {expected}, got {text!r}") from None
+    # 1e400 reads as inf: refused here, or a later check would blame another option
+    if not math.isfinite(value):
+        raise PremoError(f"{option}: expected a finite value, got {text!r}")
+    return value
 
 
 def _add_common(p: argparse.ArgumentParser, agent: bool = True, drive: bool = True) -> None:
@@ -80,8 +87,9 @@ def register(subparsers: Any) -> None:
     """Add the ``agent`` command and its sub-commands."""
     parser = subparsers.add_parser(
         "agent",
-        help="laser-driven micro-agents: simulate, sweep, crossover, trajectory",
-        description="Mobility analysis of laser-driven thermal micro-agents (thesis 7.4-7.5).",
+        help=f"laser-driven micro-agents: {', '.join(SUBCOMMANDS)}",
+        description="Mobility analysis of laser-driven thermal micro-agents (thesis 7.4-7.5): "
+        f"{', '.join(SUBCOMMANDS)}.",
     )
     sub = parser.add_subparsers(dest="agent_command", metavar="SUBCOMMAND", required=True)
 
@@ -461,7 +469,10 @@ def run_crossover(args: argparse.Namespace) -> int:
     def work() -> int:
         agent = _agent(args)
         lo, hi = _frequency_range(args)
-        fc = crossover_frequency(agent, lo, hi)
+        try:
+            fc = crossover_frequency(agent, lo, hi)
+        except PremoError as exc:  # no sign change within the range the options give
+            raise PremoError(f"--from/--to: {exc}") from None
         _emit(
             args,
             {"crossover_frequency": fc, "unit": "Hz"},
@@ -492,7 +503,10 @@ def run_peak(args: argparse.Namespace) -> int:
     def work() -> int:
         agent = _agent(args)
         lo, hi = _frequency_range(args)
-        fp = peak_frequency(agent, lo, hi)
+        try:
+            fp = peak_frequency(agent, lo, hi)
+        except PremoError as exc:  # no interior peak within the range the options give
+            raise PremoError(f"--from/--to: {exc}") from None
         v, w = agent.with_drive(frequency=fp).steady_velocity()
         _emit(
             args,
@@ -580,10 +594,19 @@ def run_fit_tau(args: argparse.Namespace) -> int:
     from premo.microagent.fit import fit_time_constant, read_deflection_csv
 
     def work() -> int:
+        if not 0 < args.level < 1:
+            raise PremoError(f"--level: expected a confidence level in (0, 1), got {args.level}")
         on_times, deflections = read_deflection_csv(args.data)
         period = math.inf if args.period is None else _si(args.period, "time", "--period")
         if not period > 0:
             raise PremoError(f"--period: expected a positive time, got {args.period!r}")
+        longest = float(np.max(on_times)) if on_times.size else 0.0
+        if period < longest:
+            # the laser cannot stay on longer than one pulse period
+            raise PremoError(
+                f"--period: expected at least the longest on-time in {args.data} "
+                f"({longest * 1e3:.6g} ms), got {args.period!r}"
+            )
         fit = fit_time_constant(on_times, deflections, period, args.level)
         payload = {
             "tau": fit.tau,

@@ -542,10 +542,12 @@ def crossover_frequency(
                     rtol=1e-6,
                 )
             )
-    raise PremoError(
-        f"the angular velocity does not change sign in [{low}, {high}] Hz "
-        "(a symmetric design never turns)"
+    why = (
+        "a mirror-symmetric design never turns"
+        if agent.mirror_symmetric
+        else "it keeps one sign over the whole range: try a wider one"
     )
+    raise PremoError(f"the angular velocity does not change sign in [{low:g}, {high:g}] Hz ({why})")
 
 
 @dataclass

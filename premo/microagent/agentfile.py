@@ -32,6 +32,10 @@ is accepted only where the value is dimensionless. The format (see
     laser: {irradiance: power/area, frequency: frequency | period: time, duty: number}
 
 Every error names the file and the field, e.g. ``agent.yaml: sections[2].air_gap: ...``.
+Files are read by :mod:`premo.yamlfile`, as model files are: a duplicate key or malformed YAML
+is reported with its line and column, and a key the format does not know is an error that
+suggests the closest known key (a misspelled optional key would otherwise leave its default
+in place without a word).
 """
 
 from __future__ import annotations
@@ -42,13 +46,34 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from premo.errors import ModelError
 from premo.microagent.units import parse_quantity
+from premo.yamlfile import check_keys, parse_yaml, read_text
 
 GROUPS = ("body", "beams", "foot")
 SIDES = ("left", "right", "center")
+
+#: the keys of every mapping of the format, by field path (``sections[]``: each section)
+KEYS: dict[str, tuple[str, ...]] = {
+    "": (
+        *("name", "thickness", "ambient", "max_temperature", "material", "sections"),
+        *("links", "air_links", "actuators", "contacts", "body", "laser"),
+    ),
+    "material": (
+        *("density", "specific_heat", "conductivity", "youngs_modulus", "thermal_expansion"),
+        *("reflectivity", "absorption", "gold_reflectivity", "air_conductivity"),
+    ),
+    "sections[]": (
+        *("name", "group", "side", "length", "width", "count", "air_gap", "h_scale"),
+        "gold_fraction",
+    ),
+    "air_links[]": ("between", "gap", "facing_length"),
+    "actuators": ("left", "right", "initial_angle"),
+    "contacts": ("dimple", "foot", "tilt_rest", "tilt_contracted"),
+    "contact": ("static_friction", "dynamic_friction", "adhesion"),
+    "body": ("track", "leg_length", "shuttle_width"),
+    "laser": ("irradiance", "frequency", "period", "duty"),
+}
 
 
 @dataclass(frozen=True)
@@ -220,9 +245,11 @@ class _Reader:
     def fail(self, field: str, expected: str) -> ModelError:
         return ModelError(self.source, field, expected)
 
-    def mapping(self, data: Any, field: str) -> dict[str, Any]:
+    def mapping(self, data: Any, field: str, keys: str) -> dict[str, Any]:
+        """``data`` as a mapping whose keys are all among ``KEYS[keys]``."""
         if not isinstance(data, dict):
             raise self.fail(field, f"expected a mapping, got {type(data).__name__}")
+        check_keys(data, KEYS[keys], self.source, "" if field == "(top level)" else field)
         return data
 
     def get(self, data: dict[str, Any], key: str, field: str) -> Any:
@@ -267,7 +294,7 @@ class _Reader:
 
 
 def _contact(r: _Reader, data: Any, field: str) -> ContactSpec:
-    d = r.mapping(data, field)
+    d = r.mapping(data, field, "contact")
     mus = r.quantity(d, "static_friction", "", field, positive=False, bounds=(0.0, 2.0))
     mud = r.quantity(d, "dynamic_friction", "", field, positive=False, bounds=(0.0, mus))
     adh = r.quantity(d, "adhesion", "N", field, default=0.0, positive=False)
@@ -285,7 +312,7 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
         Naming ``source``, the field and what was expected.
     """
     r = _Reader(source)
-    top = r.mapping(data, "(top level)")
+    top = r.mapping(data, "(top level)", "")
     name = str(top.get("name", Path(source).stem))
     thickness = r.quantity(top, "thickness", "m", "")
     ambient = r.quantity(top, "ambient", "K", "")
@@ -293,7 +320,7 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
     if max_t <= ambient:
         raise r.fail("max_temperature", "expected a temperature above the ambient")
 
-    m = r.mapping(r.get(top, "material", ""), "material")
+    m = r.mapping(r.get(top, "material", ""), "material", "material")
     material = Material(
         density=r.quantity(m, "density", "kg/m^3", "material"),
         specific_heat=r.quantity(m, "specific_heat", "J/(kg*K)", "material"),
@@ -317,7 +344,7 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
     seen: set[str] = set()
     for i, raw in enumerate(raw_sections):
         f = f"sections[{i}]"
-        d = r.mapping(raw, f)
+        d = r.mapping(raw, f, "sections[]")
         sname = r.string(d, "name", f)
         if sname in seen:
             raise r.fail(f"{f}.name", f"section names must be unique; {sname!r} repeats")
@@ -365,7 +392,7 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
     air_links: list[AirLink] = []
     for i, raw in enumerate(raw_air):
         f = f"air_links[{i}]"
-        d = r.mapping(raw, f)
+        d = r.mapping(raw, f, "air_links[]")
         pair = r.get(d, "between", f)
         if (
             not isinstance(pair, list)
@@ -383,7 +410,7 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
             )
         )
 
-    a = r.mapping(r.get(top, "actuators", ""), "actuators")
+    a = r.mapping(r.get(top, "actuators", ""), "actuators", "actuators")
     act = {}
     for key in ("left", "right"):
         sname = r.string(a, key, "actuators")
@@ -394,7 +421,7 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
         act[key] = sname
     angle = r.quantity(a, "initial_angle", "rad", "actuators", bounds=(0.0, 1.5))
 
-    c = r.mapping(r.get(top, "contacts", ""), "contacts")
+    c = r.mapping(r.get(top, "contacts", ""), "contacts", "contacts")
     dimple = _contact(r, r.get(c, "dimple", "contacts"), "contacts.dimple")
     foot = _contact(r, r.get(c, "foot", "contacts"), "contacts.foot")
     tilt0 = r.quantity(c, "tilt_rest", "rad", "contacts", positive=False, bounds=(0.0, 0.5))
@@ -402,8 +429,8 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
         c, "tilt_contracted", "rad", "contacts", default=tilt0, positive=False, bounds=(0.0, 0.5)
     )
 
-    b = r.mapping(r.get(top, "body", ""), "body")
-    lz = r.mapping(r.get(top, "laser", ""), "laser")
+    b = r.mapping(r.get(top, "body", ""), "body", "body")
+    lz = r.mapping(r.get(top, "laser", ""), "laser", "laser")
     if ("frequency" in lz) == ("period" in lz):
         raise r.fail("laser", "expected exactly one of 'frequency' and 'period'")
     freq = (
@@ -441,19 +468,17 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
 
 
 def load_agent(path: str | Path | None = None) -> AgentModel:
-    """Read and validate an agent file; ``None`` loads the bundled default agent."""
+    """Read and validate an agent file; ``None`` loads the bundled default agent.
+
+    Raises
+    ------
+    premo.errors.ModelError
+        One line naming the file and the field (or the line and column of a YAML error).
+    """
     if path is None:
         ref = importlib.resources.files("premo") / "data" / "agents" / "default.yaml"
         text, source = ref.read_text(encoding="utf-8"), "default.yaml (bundled)"
     else:
-        p = Path(path)
         source = str(path)
-        try:
-            text = p.read_text(encoding="utf-8")
-        except OSError as exc:
-            raise ModelError(source, "(file)", f"a readable agent file ({exc.strerror})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise ModelError(source, "(file)", f"valid YAML ({exc})".replace("\n", " ")) from None
-    return agent_from_dict(copy.deepcopy(data), source)
+        text = read_text(path, source, "agent file")
+    return agent_from_dict(copy.deepcopy(parse_yaml(text, source)), source)

@@ -105,7 +105,7 @@ def test_plot_writes_png(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> 
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["nope.yaml"], r"nope\.yaml: \(file\): an existing model file \(not found\)"),
+        (["nope.yaml"], r"nope\.yaml: \(file\): expected an existing model file \(not found\)"),
         ([TILT, "--config", "10,20"], r"--config '10,20': model .* needs 1 comma-separated"),
         (["--config", "1,2"], r"needs 3 comma-separated joint values \(x, y, theta\), got 2"),
         ([TILT, "--config", "10 mm"], r"--config '10 mm': joint 'theta': an angle"),

@@ -46,10 +46,13 @@ def test_parse_and_evaluate_on_floats_and_intervals() -> None:
 @pytest.mark.parametrize(
     ("text", "message"),
     [
-        ("__import__('os')", "unknown function"),
-        ("l1.real", "not an arithmetic expression"),
+        ("__import__('os')", r"calling '__import__' is not allowed .* only functions are sin"),
+        ("l1.real", r"not an arithmetic expression: 'l1\.real' is not allowed"),
         ("l1 ** l2", "integer exponent"),
-        ("l1 +", "cannot parse"),
+        ("l1 +", r"'l1 \+' is incomplete"),
+        ("sqrt((l1 + 1)", "is incomplete"),
+        ("  ", "an empty expression"),
+        ("l1 l2", "cannot parse"),
         ("sin", "must be called"),
         ("sin(l1, l2)", "takes one argument"),
         ("'a'", "only numbers"),
@@ -76,6 +79,32 @@ def test_model_errors_name_field_and_unknown_name() -> None:
     d = two_link()
     d["joints"][0]["axis"] = ["l1 - l1", 0, 0]
     with pytest.raises(ModelError, match=r"joints\[0\]\.axis.*zero vector"):
+        premo.load_model(d)
+
+
+@pytest.mark.parametrize(
+    ("text", "reason"),
+    [
+        ("l1 +", r"'l1 \+' is incomplete"),
+        ("l1 * (l2", "is incomplete"),
+        ("l1 + __import__('os')", "calling '__import__' is not allowed"),
+        ("__import__('os').system('x')", "is not allowed"),
+        ("l1.real", "'l1.real' is not allowed"),
+    ],
+)
+def test_model_errors_give_the_expression_reason(text: str, reason: str) -> None:
+    d = two_link()
+    d["tool"]["point"] = [text, 0, 0]
+    with pytest.raises(ModelError, match=rf"<dict>: tool\.point\[0\]: .*expression .*{reason}"):
+        premo.load_model(d)
+
+
+def test_dunder_calls_are_refused_without_parameters() -> None:
+    d = two_link()
+    del d["parameters"]
+    d["joints"][1]["point"] = [1, 0, 0]
+    d["tool"]["point"] = ["__import__('os')", 0, 0]
+    with pytest.raises(ModelError, match=r"tool\.point\[0\]: .*'__import__' is not allowed"):
         premo.load_model(d)
 
 

@@ -143,16 +143,83 @@ def test_validation_errors(path: tuple[Any, ...], value: Any, delete: bool, mess
 
 
 def test_unreadable_and_malformed_files(tmp_path: Path) -> None:
-    with pytest.raises(ModelError, match=r"nope\.yaml: \(file\): a readable agent file"):
+    with pytest.raises(
+        ModelError, match=r"nope\.yaml: \(file\): expected an existing agent file \(not found\)"
+    ):
         load_agent(tmp_path / "nope.yaml")
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: [unclosed\n")
-    with pytest.raises(ModelError, match=r"bad\.yaml: \(file\): valid YAML"):
+    with pytest.raises(
+        ModelError, match=r"bad\.yaml: line 2, column 1: expected well-formed YAML \(expected ','"
+    ) as info:
         load_agent(bad)
+    assert "\n" not in str(info.value)
+    binary = tmp_path / "binary.yaml"
+    binary.write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR")
+    with pytest.raises(ModelError, match=r"binary\.yaml: \(file\): .*UTF-8 text, not binary"):
+        load_agent(binary)
+    latin = tmp_path / "latin.yaml"
+    latin.write_bytes(BUNDLED.read_text().replace("thesis-3dof", "th\u00e8se").encode("latin-1"))
+    with pytest.raises(ModelError, match=r"latin\.yaml: \(file\): .*is not UTF-8"):
+        load_agent(latin)
     top = tmp_path / "list.yaml"
     top.write_text("- 1\n")
     with pytest.raises(ModelError, match=r"\(top level\): expected a mapping"):
         load_agent(top)
+
+
+@pytest.mark.parametrize(
+    ("path", "typo", "message"),
+    [
+        (
+            ("sections", 3),
+            "h_scal",
+            r"sections\[3\]\.h_scal: unknown key 'h_scal' \(did you mean 'h_scale'\?\)",
+        ),
+        (
+            ("sections", 1),
+            "gold",
+            r"sections\[1\]\.gold: unknown key 'gold' \(did you mean 'gold_fraction'\?\)",
+        ),
+        ((), "max_temprature", r"f\.yaml: max_temprature: unknown key .*'max_temperature'"),
+        (("material",), "densty", r"material\.densty: .*did you mean 'density'"),
+        (("contacts", "foot"), "adhesio", r"contacts\.foot\.adhesio: .*did you mean 'adhesion'"),
+        (("contacts",), "tilt_contract", r"contacts\.tilt_contract: .*'tilt_contracted'"),
+        (("laser",), "Duty", r"laser\.Duty: unknown key 'Duty' \(did you mean 'duty'\?\)"),
+        (("body",), "colour", r"body\.colour: unknown key 'colour' \(known keys: track, "),
+    ],
+)
+def test_misspelled_keys_are_errors(path: tuple[Any, ...], typo: str, message: str) -> None:
+    # optional keys above (h_scale, gold_fraction, max_temperature, adhesion, tilt_contracted)
+    # were ignored when misspelled, and their defaults used without a word
+    data = copy.deepcopy(_raw())
+    node = data
+    for key in path:
+        node = node[key]
+    node[typo] = node.pop(typo.lower(), "1")
+    with pytest.raises(ModelError, match=message):
+        agent_from_dict(data, "f.yaml")
+
+
+def test_misspelled_air_link_key() -> None:
+    data = _raw()
+    data["air_links"] = [{"between": ["beams_L", "frame_L"], "gap": "2 um", "facing": "1 um"}]
+    with pytest.raises(ModelError, match=r"air_links\[0\]\.facing: .*'facing_length'"):
+        agent_from_dict(data, "f.yaml")
+
+
+def test_duplicate_key_in_an_agent_file(tmp_path: Path) -> None:
+    text = BUNDLED.read_text()
+    lines = text.splitlines()
+    first = lines.index("  duty: 0.5") + 1
+    path = tmp_path / "dup.yaml"
+    path.write_text(text.replace("  duty: 0.5\n", "  duty: 0.5\n  duty: 0.6\n"))
+    with pytest.raises(
+        ModelError,
+        match=rf"^{path}: line {first + 1}, column 3: expected well-formed YAML "
+        rf"\(duplicate key 'laser\.duty', first given at line {first}\)$",
+    ):
+        load_agent(path)
 
 
 def test_air_links() -> None:

@@ -133,7 +133,8 @@ def test_crossover_symmetric_fails_cleanly(capsys: pytest.CaptureFixture[str]) -
     err = capsys.readouterr().err
     assert (
         err.startswith(
-            "premo: error: the angular velocity does not change sign in [300.0, 3000.0] Hz"
+            "premo: error: --from/--to: the angular velocity does not change sign in "
+            "[300, 3000] Hz (a mirror-symmetric design never turns)"
         )
         and err.count("\n") == 1
     )
@@ -219,7 +220,10 @@ def test_sweep_plot(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
         ),
         (["agent", "sweep", "--from", "2000", "--to", "1000"], "--from/--to: expected 0 < A < B"),
         (["agent", "sweep", "--num", "1"], "--num: expected at least 2 points, got 1"),
-        (["agent", "simulate", "nope.yaml"], "nope.yaml: (file): a readable agent file"),
+        (
+            ["agent", "simulate", "nope.yaml"],
+            "nope.yaml: (file): expected an existing agent file (not found)",
+        ),
         (["agent", "fit-tau", "missing.csv"], "missing.csv: (file): a readable CSV file"),
         (
             ["agent", "fit-tau", CSV, "--period", "3 m"],
