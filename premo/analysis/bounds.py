@@ -11,9 +11,13 @@ Every method returns enclosures; where two are computed their intersection is re
   natural extension's shrinks only linearly.
 - subdivision (thesis eqs. 3.13-3.14): chosen parameters split into ``k`` parts each, all
   sub-boxes evaluated in one batch, the hull taken.
-- ``adaptive``: mean-value form on sub-boxes, splitting the sub-box parameter that
-  contributes most to the bound width, until the volume stops shrinking or the time budget
-  is spent. ``auto`` is ``adaptive`` with a budget of 10 ms per configuration.
+- ``adaptive`` (:mod:`premo.analysis.refine`): mean-value form on sub-boxes, splitting the
+  parameters that contribute most to the bound width, configuration by configuration,
+  until the bound stops shrinking or a deterministic work budget is spent. ``auto`` is
+  ``adaptive`` with the default budget.
+
+Every method gives each configuration the same bits alone and in any batch of others (no
+decision is taken over the batch), and the same on any machine load.
 
 Outputs per configuration: the 4x4 interval transform, the position box (the tighter of the
 tool-to-base point propagation and the transform's translation, intersected), and the
@@ -25,6 +29,7 @@ from __future__ import annotations
 
 import itertools
 import time
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -129,12 +134,17 @@ def _mean_value(
     rnom: Any,
     shape: tuple[int, ...],
     fc: list[Interval] | None = None,
+    free: list[int] | None = None,
 ) -> tuple[list[Interval], list[Interval | None]]:
     """Mean-value form of every output; also the Jacobian enclosures (m, ...) per output.
 
-    ``fc``: the natural extension at the box centres, if already computed.
+    ``fc``: the natural extension at the box centres, if already computed. ``free``: the
+    parameters to differentiate along; by default those with a positive width in some box
+    of ``P`` (a caller whose boxes belong to different configurations passes the root
+    box's, so that the choice does not depend on the batch).
     """
-    free = [i for i in range(chain.n_parameters) if np.any(P.hi[..., i] > P.lo[..., i])]
+    if free is None:
+        free = [i for i in range(chain.n_parameters) if np.any(P.hi[..., i] > P.lo[..., i])]
     c = sets.mid(P)
     centre = Interval(c, c.copy())
     if fc is None:
@@ -269,12 +279,20 @@ def _nominal_rotations(chain: Chain, Q: npt.NDArray[np.float64]) -> npt.NDArray[
     )
 
 
+def _config_inputs(
+    chain: Chain, Q: npt.NDArray[np.float64]
+) -> tuple[Interval, npt.NDArray[np.float64]]:
+    """What every evaluation needs of the configurations Q (N, nj): their enclosures
+    (N, nj) and the nominal rotations (N, 3, 3). The one place the enclosures are built."""
+    return config_enclosure(Q), _nominal_rotations(chain, Q)
+
+
 def evaluate(
     chain: Chain, boxes: Interval, Q: npt.NDArray[np.float64], method: str
 ) -> list[Interval]:
     """Output enclosures for parameter boxes (K, n) at configurations Q (N, nj): (N, K)."""
-    rnom = _nominal_rotations(chain, Q)[:, None]  # (N, 1, 3, 3)
-    Qb = config_enclosure(Q)[:, None, :]
+    qb, rn = _config_inputs(chain, Q)
+    Qb, rnom = qb[:, None, :], rn[:, None]  # (N, 1, nj), (N, 1, 3, 3)
     shape = (Q.shape[0], boxes.shape[0])
     if method in ("natural", "rodrigues"):
         return _natural(chain, boxes, Qb, rnom, shape)
@@ -293,114 +311,13 @@ def _widths(outs: list[Interval]) -> npt.NDArray[np.float64]:
     return np.where(np.isfinite(w), w, 0.0)
 
 
-def _first_order_tight(
-    jac: list[Interval | None], boxes: Interval, w: npt.NDArray[np.float64], tol: float = 0.02
-) -> bool:
-    """Whether the widths ``w`` (N, 6) of an unsplit box are within ``tol`` of the
-    first-order width estimate ``sum_j |mid J_j| wid_j``: refinement cannot gain more than
-    about that (the estimate is the width of the linearised image of the box)."""
-    free = [i for i in range(boxes.shape[-1]) if np.any(boxes.hi[:, i] > boxes.lo[:, i])]
-    if not free:
-        return True
-    widths = sets.wid(boxes[:, free])[0]  # (m,)
-    est = np.zeros_like(w)
-    for col, dx in enumerate(jac[12:18]):
-        if dx is not None:
-            mj = np.abs(sets.mid(dx))[:, :, 0]  # (m, N)
-            est[:, col] = np.sum(mj * widths[:, None], axis=0)
-    # a width the linearisation misses entirely (est = 0, a second-order effect) counts,
-    # unless it is below 0.1 % of the largest width of its group (position, orientation)
-    pos = np.max(w[:, :3], axis=1, keepdims=True)
-    ori = np.max(w[:, 3:], axis=1, keepdims=True)
-    scale = np.concatenate([np.repeat(pos, 3, axis=1), np.repeat(ori, 3, axis=1)], axis=1)
-    relevant = w > 1e-3 * np.maximum(scale, 1e-300)
-    ok = ~relevant | (w <= (1.0 + tol) * est)
-    return bool(np.all(ok))
-
-
-def adaptive(
-    chain: Chain,
-    Q: npt.NDArray[np.float64],
-    box: Interval,
-    budget: float,
-    max_boxes: int = 1024,
-    patience: int = 2,
-    fan: int = 3,
-) -> list[Interval]:
-    """Adaptive refinement of the mean-value form for configurations Q (N, nj).
-
-    Every round evaluates all sub-boxes for all configurations in one batch, then splits
-    every sub-box into ``fan`` parts along each of the (at most two) parameters whose
-    Jacobian terms ``|J_j| w_j`` contribute most to the position and orientation widths
-    (summed over configurations). It stops when
-    ``patience`` rounds in a row each shrink the total width by less than 1 % (one bisection
-    often cannot help: a dependency between two parameters needs both split), when
-    ``budget`` seconds have passed, or at ``max_boxes`` sub-boxes. Returns the 19 hull
-    outputs, shape (N,).
-    """
-    t0 = time.perf_counter()
-    boxes = box.reshape(1, -1)
-    rnom = _nominal_rotations(chain, Q)[:, None]
-    Qb = config_enclosure(Q)[:, None, :]
-    best: list[Interval] | None = None
-    best_size = np.inf
-    stalled = 0
-    ref: npt.NDArray[np.float64] | None = None
-    while True:
-        shape = (Q.shape[0], boxes.shape[0])
-        nat, fc = _natural_and_centre(chain, boxes, Qb, rnom, shape)
-        mv, jac = _mean_value(chain, boxes, Qb, rnom, shape, fc)
-        outs = _hull_axis(_intersect(nat, mv), axis=1)
-        outs = outs if best is None else _intersect(outs, best)
-        w = _widths(outs)
-        if ref is None:
-            ref = w  # the first round's widths scale the later rounds
-        size = float(np.sum(w / np.where(ref > 0, ref, 1.0)))
-        stalled = 0 if size < best_size * 0.99 else stalled + 1
-        best, best_size = outs, min(size, best_size)
-        if best_size == size and boxes.shape[0] == 1 and _first_order_tight(jac, boxes, w):
-            return best
-        if (
-            stalled >= patience
-            or time.perf_counter() - t0 > budget
-            or fan * fan * boxes.shape[0] > max_boxes
-        ):
-            return best
-        free = [i for i in range(chain.n_parameters) if np.any(boxes.hi[:, i] > boxes.lo[:, i])]
-        if not free:
-            return best
-        widths = sets.wid(boxes[:, free])  # (K, m)
-        score = np.zeros((boxes.shape[0], len(free)))
-        scale = np.where(ref > 0, ref, 1.0)  # (N, 6)
-        for col, dx in enumerate(jac[12:18]):
-            if dx is not None:
-                # dx: (m, N, K) -> contribution per sub-box and parameter, summed over N
-                contrib = np.sum(ar.mag(dx) / scale[None, :, col, None], axis=1)  # (m, K)
-                score += contrib.T * widths
-        # split the two top contributors of every sub-box into `parts` pieces each: one
-        # round then does the work of several bisection rounds, for about the cost of one
-        # (small batches are dominated by per-operation overhead, not by their size)
-        order = np.argsort(-score, axis=1)
-        for r in range(min(2, len(free))):
-            pick = np.asarray(free)[order[:, r]]
-            if r == 1:
-                # only where the second parameter still matters
-                keep = score[np.arange(len(score)), order[:, 1]] > 0.05 * score.max(axis=1)
-                if not keep.any():
-                    break
-            k = boxes.shape[0]
-            parts = sets.subdivide(boxes, fan, pick)  # (k, fan, n)
-            boxes = parts.reshape(k * fan, -1)
-            score = np.repeat(score, fan, axis=0)
-            order = np.repeat(order, fan, axis=0)
-
-
 def bounds(
     chain: Chain,
     configs: npt.ArrayLike | None = None,
     method: str = "auto",
     subdivide: Mapping[str, int] | None = None,
-    budget: float = 0.01,
+    budget: float | None = None,
+    work: int | None = None,
 ) -> Bounds:
     """Guaranteed pose bounds (see the module docstring).
 
@@ -414,11 +331,30 @@ def bounds(
         interval matrix exponential for revolute and helical joints (thesis method 2).
     subdivide : mapping of parameter name (or prefix) to part count, optional
         Uniform subdivision, applied before the method (thesis eq. 3.13).
-    budget : float
-        Seconds per configuration for ``auto`` / ``adaptive``.
+    budget : float, optional
+        Deprecated (a time budget made the bound depend on machine load): seconds per
+        configuration, read as the work budget ``WORK * budget / 0.01``, the default work
+        being about 10 ms per configuration on the thesis examples.
+    work : int, optional
+        Work budget per configuration of ``auto`` / ``adaptive``
+        (:data:`premo.analysis.refine.WORK` by default): a configuration stops refining
+        before a round whose sub-boxes times ``m + 2`` (``m`` uncertain parameters) exceed it.
     """
+    from premo.analysis import refine  # refine builds on this module
+
     if method not in METHODS:
         raise PremoError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    if budget is not None:
+        warnings.warn(
+            "bounds(budget=...) is deprecated: the refinement stops on a deterministic work "
+            "budget; pass work=... (sub-box evaluations per configuration) instead",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        if work is None:
+            work = int(refine.WORK * max(float(budget), 0.0) / 0.01)
+    if work is not None and (isinstance(work, bool) or int(work) != work or work < 0):
+        raise PremoError(f"work must be an integer >= 0, got {work!r}")
     t0 = time.perf_counter()
     Q = chain.configs_internal(configs)
     cfg_model = chain.model.config_from_internal(Q)
@@ -426,7 +362,7 @@ def bounds(
     box = chain.parameter_box()
     boxes = subdivided_box(chain, box, splits) if splits else box.reshape(1, -1)
     if method in ("auto", "adaptive") and boxes.shape[0] == 1:
-        outs = adaptive(chain, Q, box, budget * Q.shape[0])
+        outs = refine.adaptive(chain, Q, box, refine.WORK if work is None else int(work))
     elif method in ("auto", "adaptive"):
         outs = _hull_axis(evaluate(chain, boxes, Q, "mean-value"), axis=1)
     else:

@@ -42,6 +42,10 @@ def fold(x: Entry) -> Entry:
     known axis components and axis points are mostly such constants). Dual numbers (any
     entry with an interval value ``x`` and gradient ``dx``, as in
     :mod:`premo.analysis.dual`) fold likewise when their gradient is zero.
+
+    Folding skips rounding steps, so it changes bits: it is applied only to entries that
+    depend on the parameters alone (axes, points, the tool point, fixtures), never to
+    configuration-dependent ones, whose fold would be decided over the whole batch.
     """
     if isinstance(x, Interval):
         return _constant(x, x)
@@ -214,7 +218,10 @@ def revolute_apply(
     The same map as :func:`revolute`, arranged so that ``q`` enters once per component
     (tighter in interval arithmetic than ``R p + (I - R) q``).
     """
-    w, q, p = fold_vec(w), fold_vec(q), fold_vec(p)
+    # p is not folded: past the first joint it depends on the configurations, and a fold
+    # decided over the whole batch would make one configuration's bits depend on the
+    # others (the tool point it starts from is folded where the chain builds it)
+    w, q = fold_vec(w), fold_vec(q)
     rot, _ = rotation_from_axis_angle(ctx, w, theta)
     rel = [sub(p[i], q[i]) for i in range(3)]
     out = matvec(rot, rel)
@@ -233,9 +240,12 @@ def prismatic(w: Vec, d: Entry) -> tuple[Mat, Vec]:
 
 def fixture(ctx: Any, dx: Entry, dy: Entry, phi: Entry, c: Vec) -> tuple[Mat, Vec]:
     """Fixture error ``Trans(d) Rot_z(phi about c)``: ``x -> Rz (x - c) + c + d``."""
-    s = ctx.sin(phi)
-    v = ctx.vers(phi)
-    cz = 1.0 - v
+    # a fixture depends on the parameters only, so folding its exact zeros (no play) is
+    # the same decision for every configuration of a batch
+    dx, dy = fold(dx), fold(dy)
+    s = fold(ctx.sin(phi))
+    v = fold(ctx.vers(phi))
+    cz = sub(1.0, v)
     rot = [[cz, -s, 0.0], [s, cz, 0.0], [0.0, 0.0, 1.0]]
     # t = (I - Rz) c + d
     t = [
@@ -250,7 +260,9 @@ def compose(a: tuple[Mat, Vec], b: tuple[Mat, Vec]) -> tuple[Mat, Vec]:
     """``a * b`` for rigid transforms given as ``(R, t)``."""
     ra, ta = a
     rb, tb = b
-    rt = matvec(ra, fold_vec(tb))
+    # tb is not folded: a joint's translation depends on the configurations (see
+    # revolute_apply); the parameter-only entries come folded from their source
+    rt = matvec(ra, tb)
     return matmul(ra, rb), [add(rt[i], ta[i]) for i in range(3)]
 
 
