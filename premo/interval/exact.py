@@ -26,7 +26,7 @@ from fractions import Fraction
 
 from premo.interval import rounding
 
-__all__ = ["PI", "Exact", "parse_decimal"]
+__all__ = ["PI", "DecimalFloat", "Exact", "parse_decimal"]
 
 # the first 80 decimals of pi (checked against mpmath in tests/interval/test_exact.py)
 _PI_80 = Fraction(
@@ -49,6 +49,21 @@ def _trim_up(q: Fraction) -> Fraction:
     if q.denominator.bit_length() <= 2300:
         return q
     return Fraction(-((-q.numerator * _GRID) // q.denominator), _GRID)
+
+
+class DecimalFloat(float):
+    """A float that remembers the decimal text it was read from (a file parser's float), so
+    that :meth:`Exact.of` encloses what was written, not the float it rounded to."""
+
+    text: str
+
+    def __new__(cls, text: str) -> DecimalFloat:
+        obj = super().__new__(cls, float(text.replace("_", "")))
+        obj.text = text
+        return obj
+
+    def __getnewargs__(self) -> tuple[str]:  # type: ignore[override]
+        return (self.text,)
 
 
 @dataclass(frozen=True)
@@ -84,6 +99,8 @@ class Exact:
         if isinstance(value, int | Fraction):
             q = Fraction(value)
             return cls(q, q)
+        if isinstance(value, DecimalFloat):
+            return parse_decimal(value.text)
         if isinstance(value, float):
             return parse_decimal(repr(value))
         return parse_decimal(value)
