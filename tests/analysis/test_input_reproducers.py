@@ -27,7 +27,7 @@ def revolute(units: dict[str, str], **joint: Any) -> dict[str, Any]:
         "units": units,
         "joints": [
             {"name": "j", "type": "revolute", "axis": [0, 0, 1], "point": [0, 0, 0], **joint}
-        ],  # fmt: skip
+        ],
         "tool": {"point": [1, 0, 0]},
     }
 
@@ -77,16 +77,23 @@ def test_2_tolerance_below_half_an_ulp_widens(mode: str, method: str) -> None:
 @pytest.mark.parametrize("mode", MODES)
 @pytest.mark.parametrize("method", METHODS)
 def test_3_offset_plus_minus_tolerance_in_interval_arithmetic(mode: str, method: str) -> None:
-    b = bounds(revolute({"length": "mm", "angle": "rad"}, value_offset=1000,
-                        value_tol="1e-14"), mode, method, [[0]])  # fmt: skip
+    b = bounds(
+        revolute({"length": "mm", "angle": "rad"}, value_offset=1000, value_tol="1e-14"),
+        mode,
+        method,
+        [[0]],
+    )
     for a in ("999.99999999999999", "1000.00000000000001"):
         assert_in(mpmath.sin(mpmath.mpf(a)), b.position.lo[0, 1], b.position.hi[0, 1])
-    b = bounds(revolute({"length": "mm", "angle": "deg"}, value_offset=58381), mode, method,
-               [[0]])  # fmt: skip
+    b = bounds(revolute({"length": "mm", "angle": "deg"}, value_offset=58381), mode, method, [[0]])
     exact = mpmath.mpf(58381) * mpmath.pi / 180
     assert_in(mpmath.cos(exact), b.position.lo[0, 0], b.position.hi[0, 0])
-    b = bounds(revolute({"length": "mm", "angle": "mrad"}, value_offset="182 revolution"),
-               mode, method, [[0]])  # fmt: skip
+    b = bounds(
+        revolute({"length": "mm", "angle": "mrad"}, value_offset="182 revolution"),
+        mode,
+        method,
+        [[0]],
+    )
     assert_in(mpmath.mpf(0), b.position.lo[0, 1], b.position.hi[0, 1])  # sin(364 pi) = 0
     assert_in(mpmath.mpf(1), b.position.lo[0, 0], b.position.hi[0, 0])
 

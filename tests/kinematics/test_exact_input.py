@@ -24,16 +24,35 @@ mpmath.mp.dps = 60
 PI = mpmath.pi
 
 #: unit text -> (rational factor to m or rad, power of pi)
-LENGTHS = {"m": (Fraction(1), 0), "mm": (Fraction(1, 10**3), 0), "um": (Fraction(1, 10**6), 0),
-           "µm": (Fraction(1, 10**6), 0), "nm": (Fraction(1, 10**9), 0)}  # fmt: skip
-ANGLES = {"rad": (Fraction(1), 0), "deg": (Fraction(1, 180), 1), "mrad": (Fraction(1, 10**3), 0),
-          "urad": (Fraction(1, 10**6), 0), "µrad": (Fraction(1, 10**6), 0),
-          "arcmin": (Fraction(1, 10800), 1), "arcsec": (Fraction(1, 648000), 1),
-          "revolution": (Fraction(2), 1)}  # fmt: skip
-MODEL_LENGTH = {"m": Fraction(1), "mm": Fraction(1, 10**3), "um": Fraction(1, 10**6),
-                "nm": Fraction(1, 10**9)}  # fmt: skip
-MODEL_ANGLE = {"rad": (Fraction(1), 0), "deg": (Fraction(1, 180), 1),
-               "mrad": (Fraction(1, 10**3), 0), "urad": (Fraction(1, 10**6), 0)}  # fmt: skip
+LENGTHS = {
+    "m": (Fraction(1), 0),
+    "mm": (Fraction(1, 10**3), 0),
+    "um": (Fraction(1, 10**6), 0),
+    "µm": (Fraction(1, 10**6), 0),
+    "nm": (Fraction(1, 10**9), 0),
+}
+ANGLES = {
+    "rad": (Fraction(1), 0),
+    "deg": (Fraction(1, 180), 1),
+    "mrad": (Fraction(1, 10**3), 0),
+    "urad": (Fraction(1, 10**6), 0),
+    "µrad": (Fraction(1, 10**6), 0),
+    "arcmin": (Fraction(1, 10800), 1),
+    "arcsec": (Fraction(1, 648000), 1),
+    "revolution": (Fraction(2), 1),
+}
+MODEL_LENGTH = {
+    "m": Fraction(1),
+    "mm": Fraction(1, 10**3),
+    "um": Fraction(1, 10**6),
+    "nm": Fraction(1, 10**9),
+}
+MODEL_ANGLE = {
+    "rad": (Fraction(1), 0),
+    "deg": (Fraction(1, 180), 1),
+    "mrad": (Fraction(1, 10**3), 0),
+    "urad": (Fraction(1, 10**6), 0),
+}
 
 
 def mp(q: Fraction, pi_power: int = 0) -> Any:
@@ -211,7 +230,7 @@ def test_nominals_stay_the_nearest_floats() -> None:
                 "value_offset": 30,
                 "value_tol": 0.5,
             },
-        ],  # fmt: skip
+        ],
         "tool": {"point": ["864.19 nm", 0, 0]},
         "configs": [[7.3]],
     }
