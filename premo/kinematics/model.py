@@ -761,6 +761,16 @@ def load_model_spec(source: str | os.PathLike[str] | Mapping[str, Any]) -> Model
     raise ModelError(str(type(source).__name__), "(source)", "a file path or a mapping")
 
 
+def _has_own_reason(exc: ExpressionError) -> bool:
+    """Whether a refused expression says more than the quantity parser would.
+
+    An incomplete text (``"l1 +"``) or well-formed Python that the grammar refuses (a call
+    of ``__import__``, an attribute) does; other bad syntax (``"2 m"`` where a parameter is
+    named ``m``) may still be a quantity, so the quantity parser has the last word there.
+    """
+    return not isinstance(exc.__context__, SyntaxError) or "is incomplete" in str(exc)
+
+
 def _describe(value: Any) -> str:
     text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
@@ -868,28 +878,29 @@ class _Reader:
         """An expression over the named parameters, or None if ``obj`` is not one."""
         if not isinstance(obj, str):
             return None
+        # a text naming a parameter, or a dunder name (never a unit), is meant as an
+        # expression; anything else is a number or a quantity, read by the caller
+        names = set(re.findall(r"[^\W\d]\w*", obj))
+        if not (names & set(self.params) or any(n.startswith("__") for n in names)):
+            return None
         try:
             expr = parse(obj)
         except ExpressionError as exc:
-            # a text naming a parameter, or a dunder name, was meant as an expression: say
-            # what is wrong with it rather than that it is no quantity
-            names = set(re.findall(r"[^\W\d]\w*", obj))
-            if names & set(self.params) or any(n.startswith("__") for n in names):
-                raise self.fail(
-                    path, f"a number, a quantity or an arithmetic expression ({exc})"
-                ) from None
-            return None
-        if not expr.names or not self.params:
+            if not _has_own_reason(exc):
+                return None  # plain bad syntax: "2 m" may still be a quantity
+            raise self.fail(
+                path, f"a number, a quantity or an arithmetic expression ({exc})"
+            ) from None
+        except ValueError as exc:  # a literal such as 1e999 that is no finite number
+            raise self.fail(
+                path, f"an arithmetic expression of finite numbers (cannot read {obj!r}: {exc})"
+            ) from None
+        if not expr.names:
             return None
         unknown = sorted(expr.names - set(self.params))
         if unknown:
-            if expr.names & set(self.params):
-                raise self.fail(
-                    path,
-                    f"an expression over the parameters {', '.join(self.params)} "
-                    f"(unknown name {unknown[0]!r} in {obj!r})",
-                )
-            return None
+            over = f"over the parameters {', '.join(self.params)} " if self.params else ""
+            raise self.fail(path, f"an expression {over}(unknown name {unknown[0]!r} in {obj!r})")
         return expr
 
     def expr_interval(self, expr: Expr) -> tuple[float, float]:

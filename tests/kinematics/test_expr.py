@@ -99,6 +99,22 @@ def test_model_errors_give_the_expression_reason(text: str, reason: str) -> None
         premo.load_model(d)
 
 
+def test_infinite_literal_in_an_expression_is_refused() -> None:
+    d = two_link()
+    d["tool"]["point"] = ["l1 + 1e999", 0, 0]
+    with pytest.raises(ModelError, match=r"tool\.point\[0\]: an arithmetic expression of finite"):
+        premo.load_model(d)
+
+
+def test_a_parameter_named_like_a_unit_leaves_quantities_alone() -> None:
+    d = two_link()
+    d["units"] = {"length": "mm", "angle": "deg"}
+    d["parameters"]["m"] = 1.0
+    d["tool"]["point"] = ["l1 + l2", "2 m", 0]
+    point = premo.load_model(d).model.tool.point
+    assert point.lo[1] <= 2000.0 <= point.hi[1]
+
+
 def test_dunder_calls_are_refused_without_parameters() -> None:
     d = two_link()
     del d["parameters"]
