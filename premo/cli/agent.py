@@ -36,7 +36,7 @@ SUBCOMMANDS = ("simulate", "sweep", "crossover", "peak", "trajectory", "fit-tau"
 
 def _si(text: str, kind: str, option: str) -> float:
     """Parse a command-line value with pint into SI; a bare number is in the CLI unit."""
-    from premo.microagent.units import registry
+    from premo.microagent.units import quantity, registry
 
     ureg = registry()
     unit = _CLI_UNITS[kind]
@@ -49,7 +49,7 @@ def _si(text: str, kind: str, option: str) -> float:
         value = float(ureg.Quantity(number, unit).to_base_units().magnitude) if unit else number
     else:
         try:
-            q: Any = ureg.Quantity(text)
+            q: Any = quantity(text)
             target = ureg.Quantity(1.0, unit or "dimensionless")
             if q.dimensionality != target.dimensionality:
                 raise ValueError

@@ -9,6 +9,7 @@ printed on one line to stderr with exit status 2: no traceback reaches the user.
 from __future__ import annotations
 
 import argparse
+import functools
 import importlib
 import sys
 from collections.abc import Sequence
@@ -82,9 +83,16 @@ def join_negative_values(parser: argparse.ArgumentParser, argv: Sequence[str]) -
     return out
 
 
+@functools.lru_cache(maxsize=1)
+def _parser() -> argparse.ArgumentParser:
+    # registering every command costs ~20 ms; programs and tests that call main() many
+    # times in one process share one parser (parse_args keeps no state between calls)
+    return build_parser()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the premo command line; return the exit status."""
-    parser = build_parser()
+    parser = _parser()
     raw = list(sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(join_negative_values(parser, raw))
     func = getattr(args, "func", None)

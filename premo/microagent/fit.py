@@ -27,7 +27,7 @@ from scipy import stats
 from scipy.optimize import curve_fit
 
 from premo.errors import ModelError, PremoError
-from premo.microagent.units import registry
+from premo.microagent.units import quantity
 
 FloatArray = NDArray[np.float64]
 
@@ -171,7 +171,6 @@ def read_deflection_csv(path: str | Path) -> tuple[FloatArray, FloatArray]:
             "header",
             f"expected two columns 'on_time [unit]' and 'deflection [unit]', got {len(header)}",
         )
-    ureg = registry()
     factors = []
     for col, (expect, dim) in zip(header, (("on_time", "s"), ("deflection", "m")), strict=True):
         m = _HEADER.match(col)
@@ -180,7 +179,7 @@ def read_deflection_csv(path: str | Path) -> tuple[FloatArray, FloatArray]:
                 source, "header", f"expected a column '{expect} [unit]', got {col.strip()!r}"
             )
         try:
-            factors.append(float(ureg.Quantity(1.0, m.group(2)).to(dim).magnitude))
+            factors.append(float(quantity(m.group(2)).to(dim).magnitude))
         except Exception:
             raise ModelError(
                 source,
