@@ -44,6 +44,10 @@ from premo.interval import arithmetic as ar
 from premo.interval import elementary as el
 from premo.interval.ctx import fp, iv
 from premo.kinematics.chain import Chain
+from premo.kinematics.model import Configurations
+
+#: configurations: with the enclosures of their exact values, or internal floats (exact)
+Configs = Configurations | npt.NDArray[np.float64]
 
 METHODS = ("auto", "natural", "rodrigues", "mean-value", "adaptive", "expm")
 N_OUT = 19  # R (9), t (3), p (3), skew of R Rnom^T (3), trace of R Rnom^T (1)
@@ -118,10 +122,11 @@ def _natural(
 def _natural_and_centre(
     chain: Chain, P: Interval, Q: Any, rnom: Any, shape: tuple[int, ...]
 ) -> tuple[list[Interval], list[Interval]]:
-    """The natural extension on boxes P (K, n) and on their centres, in one batched call
-    (half the per-operation overhead of two calls on small batches)."""
-    c = sets.mid(P)
-    both = Interval(np.concatenate([P.lo, c], axis=-2), np.concatenate([P.hi, c], axis=-2))
+    """The natural extension on boxes P (K, n) and on their centres (the expansion points
+    of :func:`_mean_value`, :meth:`~premo.kinematics.chain.Chain.centres`), in one batched
+    call (half the per-operation overhead of two calls on small batches)."""
+    c = chain.centres(P, chain.free_columns(P))
+    both = Interval(np.concatenate([P.lo, c.lo], axis=-2), np.concatenate([P.hi, c.hi], axis=-2))
     k = P.shape[-2]
     outs = _natural(chain, both, Q, rnom, (*shape[:-1], 2 * k))
     return [o[..., :k] for o in outs], [o[..., k:] for o in outs]
@@ -138,15 +143,16 @@ def _mean_value(
 ) -> tuple[list[Interval], list[Interval | None]]:
     """Mean-value form of every output; also the Jacobian enclosures (m, ...) per output.
 
-    ``fc``: the natural extension at the box centres, if already computed. ``free``: the
-    parameters to differentiate along; by default those with a positive width in some box
-    of ``P`` (a caller whose boxes belong to different configurations passes the root
-    box's, so that the choice does not depend on the batch).
+    ``fc``: the natural extension at the expansion points, if already computed. ``free``:
+    the parameters to differentiate along; by default :meth:`Chain.free_columns` of ``P``
+    (a caller whose boxes belong to different configurations passes the root box's, so
+    that the choice does not depend on the batch). The expansion point is the midpoint in
+    the free parameters and the box in the others (:meth:`Chain.centres`): the mean value
+    theorem in the free ones holds for every value of the others.
     """
     if free is None:
-        free = [i for i in range(chain.n_parameters) if np.any(P.hi[..., i] > P.lo[..., i])]
-    c = sets.mid(P)
-    centre = Interval(c, c.copy())
+        free = chain.free_columns(P)
+    centre = chain.centres(P, free)
     if fc is None:
         fc = [_as_iv(o, shape) for o in _outputs(chain, iv, centre, Q, rnom)]
     if not free:
@@ -254,19 +260,17 @@ def _resolve_splits(chain: Chain, subdivide: Mapping[str, int] | None) -> dict[i
     return splits
 
 
-def config_enclosure(Q: npt.NDArray[np.float64]) -> Interval:
-    """An interval enclosure of the exact configurations behind the floats ``Q``.
+def config_enclosure(Q: Configs) -> Interval:
+    """The interval configurations of ``Q``: the enclosures of the exact values given
+    (:class:`Configurations`), or internal floats (rad) as the exact numbers they are.
 
-    ``Q`` comes from the model's units by a rounded product (degrees times the rounded
-    ``pi/180``, or a pint conversion), so it is within about two ulps of the exact joint
-    value; two outward steps each way enclose that. Zeros convert exactly and stay points.
+    Configurations in model units go through :meth:`Chain.configurations`, which encloses
+    the exact value of what was written (``"90 deg"``, ``7.3``) without widening by ulps.
     """
-    from premo.interval import rounding
-
-    lo = rounding.next_down(rounding.next_down(Q))
-    hi = rounding.next_up(rounding.next_up(Q))
-    zero = Q == 0
-    return Interval(np.where(zero, 0.0, lo), np.where(zero, 0.0, hi))
+    if isinstance(Q, Configurations):
+        return Interval(Q.lo, Q.hi)
+    q = np.asarray(Q, dtype=np.float64)
+    return Interval(q, q.copy())
 
 
 def _nominal_rotations(chain: Chain, Q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
@@ -279,21 +283,23 @@ def _nominal_rotations(chain: Chain, Q: npt.NDArray[np.float64]) -> npt.NDArray[
     )
 
 
-def _config_inputs(
-    chain: Chain, Q: npt.NDArray[np.float64]
-) -> tuple[Interval, npt.NDArray[np.float64]]:
+def _config_inputs(chain: Chain, Q: Configs) -> tuple[Interval, npt.NDArray[np.float64]]:
     """What every evaluation needs of the configurations Q (N, nj): their enclosures
-    (N, nj) and the nominal rotations (N, 3, 3). The one place the enclosures are built."""
-    return config_enclosure(Q), _nominal_rotations(chain, Q)
+    (N, nj) and the nominal rotations (N, 3, 3). The one place the enclosures are built:
+    those of the exact values given (:class:`Configurations`), or for bare internal floats
+    internal floats as the exact numbers they are."""
+    internal = Q.internal if isinstance(Q, Configurations) else Q
+    return config_enclosure(Q), _nominal_rotations(chain, internal)
 
 
-def evaluate(
-    chain: Chain, boxes: Interval, Q: npt.NDArray[np.float64], method: str
-) -> list[Interval]:
-    """Output enclosures for parameter boxes (K, n) at configurations Q (N, nj): (N, K)."""
+def evaluate(chain: Chain, boxes: Interval, Q: Configs, method: str) -> list[Interval]:
+    """Output enclosures for parameter boxes (K, n) at configurations Q (N, nj): (N, K).
+
+    ``Q``: :class:`~premo.kinematics.model.Configurations` (from
+    :meth:`Chain.configurations`), or internal floats taken as exact."""
     qb, rn = _config_inputs(chain, Q)
     Qb, rnom = qb[:, None, :], rn[:, None]  # (N, 1, nj), (N, 1, 3, 3)
-    shape = (Q.shape[0], boxes.shape[0])
+    shape = (len(Q), boxes.shape[0])
     if method in ("natural", "rodrigues"):
         return _natural(chain, boxes, Qb, rnom, shape)
     if method == "expm":
@@ -356,8 +362,8 @@ def bounds(
     if work is not None and (isinstance(work, bool) or int(work) != work or work < 0):
         raise PremoError(f"work must be an integer >= 0, got {work!r}")
     t0 = time.perf_counter()
-    Q = chain.configs_internal(configs)
-    cfg_model = chain.model.config_from_internal(Q)
+    Q = chain.configurations(configs)
+    cfg_model = Q.model
     splits = _resolve_splits(chain, subdivide)
     box = chain.parameter_box()
     boxes = subdivided_box(chain, box, splits) if splits else box.reshape(1, -1)

@@ -32,6 +32,7 @@ import numpy.typing as npt
 
 from premo.analysis.bounds import (
     N_OUT,
+    Configs,
     _config_inputs,
     _intersect,
     _mean_value,
@@ -56,13 +57,14 @@ FAN = 3
 
 
 def _natural_and_centre(
-    chain: Chain, P: Interval, Q: Interval, rnom: Float
+    chain: Chain, P: Interval, Q: Interval, rnom: Float, free: Sequence[int]
 ) -> tuple[list[Interval], list[Interval]]:
-    """The natural extension on the flat boxes P (M, n) and on their centres, in one call
-    (half the per-operation overhead of two calls on small batches)."""
+    """The natural extension on the flat boxes P (M, n) and on their expansion points
+    (midpoints in the ``free`` parameters, :meth:`Chain.centres`), in one call (half the
+    per-operation overhead of two calls on small batches)."""
     m = P.shape[0]
-    c = sets.mid(P)
-    both = Interval(np.concatenate([P.lo, c]), np.concatenate([P.hi, c]))
+    c = chain.centres(P, free)
+    both = Interval(np.concatenate([P.lo, c.lo]), np.concatenate([P.hi, c.hi]))
     q2 = Interval(np.concatenate([Q.lo, Q.lo]), np.concatenate([Q.hi, Q.hi]))
     outs = _natural(chain, both, q2, np.concatenate([rnom, rnom]), (2 * m,))
     return [o[:m] for o in outs], [o[m:] for o in outs]
@@ -151,7 +153,7 @@ def _refine(
 
 def adaptive(
     chain: Chain,
-    Q: Float,
+    Q: Configs,
     box: Interval,
     work: int = WORK,
     patience: int = PATIENCE,
@@ -162,8 +164,9 @@ def adaptive(
     Parameters
     ----------
     chain : Chain
-    Q : ndarray, shape (N, n_joints)
-        Internal units.
+    Q : Configurations or ndarray, shape (N, n_joints)
+        With the enclosures of their exact values (:meth:`Chain.configurations`), or
+        internal floats taken as exact.
     box : Interval, shape (n_parameters,)
         The parameter box.
     work : int
@@ -179,9 +182,9 @@ def adaptive(
     list of Interval, shape (N,)
         The 19 output enclosures, each configuration's the same bits in any batch.
     """
-    n = Q.shape[0]
+    n = len(Q)
     qb, rnom = _config_inputs(chain, Q)
-    free = [i for i in range(box.shape[0]) if box.hi[i] > box.lo[i]]
+    free = chain.free_columns(box.reshape(1, -1))
     widths0 = sets.wid(box[free]) if free else np.zeros(0)
     best_lo = np.full((N_OUT, n), np.nan)
     best_hi = np.full((N_OUT, n), np.nan)
@@ -192,7 +195,7 @@ def adaptive(
     boxes = Interval(np.repeat(box.lo[None], n, axis=0), np.repeat(box.hi[None], n, axis=0))
     first = True
     while owner.size:
-        nat, fc = _natural_and_centre(chain, boxes, qb[owner], rnom[owner])
+        nat, fc = _natural_and_centre(chain, boxes, qb[owner], rnom[owner], free)
         mv, jac = _mean_value(chain, boxes, qb[owner], rnom[owner], (owner.size,), fc, free)
         starts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
         conf = owner[starts]  # the configurations of this round, one per segment

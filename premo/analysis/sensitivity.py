@@ -32,6 +32,7 @@ from premo.errors import PremoError
 from premo.interval import Interval, sets
 from premo.interval import arithmetic as ar
 from premo.kinematics.chain import Chain
+from premo.kinematics.model import Configurations
 
 #: most sub-boxes one source may be split into (k ** parameters of the source)
 MAX_SUBBOXES = 4096
@@ -186,7 +187,7 @@ def sensitivity(
     if int(k) < 1:
         raise PremoError(f"sensitivity split needs k >= 1 parts, got {k}")
     k = int(k)
-    Q = chain.configs_internal(configs)
+    Q = chain.configurations(configs)
     box = chain.parameter_box()
     base = evaluate(chain, box.reshape(1, -1), Q, "natural")
     base_pos = _position(base)
@@ -218,7 +219,7 @@ def sensitivity(
         fo = (
             np.sum(jac_mag[:, :, idx] * par_w[idx], axis=-1)
             if jac_mag is not None
-            else np.full((Q.shape[0], 3), np.nan)
+            else np.full((len(Q), 3), np.nan)
         )
         sources.append(
             Source(name, tuple(chain.names[i] for i in idx), size, np.clip(red, 0.0, 1.0), fo)
@@ -227,7 +228,7 @@ def sensitivity(
         sources.sort(key=lambda s: (-s.mean_first_order, -s.mean_reduction))
     else:
         sources.sort(key=lambda s: -s.mean_reduction)
-    return Sensitivity(k, chain.model.config_from_internal(Q), axes, base_size, tuple(sources))
+    return Sensitivity(k, Q.model, axes, base_size, tuple(sources))
 
 
 def _position(outs: list[Interval]) -> Interval:
@@ -242,14 +243,15 @@ def _position(outs: list[Interval]) -> Interval:
 
 
 def _position_jacobian_magnitude(
-    chain: Chain, Q: npt.NDArray[np.float64], box: Interval
+    chain: Chain, Q: Configurations, box: Interval
 ) -> npt.NDArray[np.float64]:
     """``max |dp_i / dP_j|`` over the box, shape (N, 3, n_parameters) (0 for exact ones)."""
-    rnom = _nominal_rotations(chain, Q)[:, None]
-    shape = (Q.shape[0], 1)
-    _, jac = _mean_value(chain, box.reshape(1, -1), Q[:, None, :], rnom, shape)
-    free = [i for i in range(chain.n_parameters) if chain.hi[i] > chain.lo[i]]
-    out = np.zeros((Q.shape[0], 3, chain.n_parameters))
+    rnom = _nominal_rotations(chain, Q.internal)[:, None]
+    shape = (len(Q), 1)
+    free = chain.free_columns(box)
+    qb = Interval(Q.lo, Q.hi)[:, None, :]
+    _, jac = _mean_value(chain, box.reshape(1, -1), qb, rnom, shape, free=free)
+    out = np.zeros((len(Q), 3, chain.n_parameters))
     for axis in range(3):
         # the point propagation's Jacobian (outputs 12-14)
         dx = jac[12 + axis]

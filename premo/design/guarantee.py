@@ -18,8 +18,10 @@ from premo.interval import Interval, sets
 from premo.interval import arithmetic as ar
 from premo.interval.ctx import iv
 from premo.kinematics.chain import Chain
+from premo.kinematics.model import Configurations
 
-Configs = npt.NDArray[np.float64] | Interval
+#: point configurations with their exact enclosures, internal floats (exact), or a box
+Configs = Configurations | npt.NDArray[np.float64] | Interval
 
 
 def position_error(chain: Chain, box: Interval, Q: Configs) -> Interval:
@@ -30,8 +32,9 @@ def position_error(chain: Chain, box: Interval, Q: Configs) -> Interval:
     chain : Chain
     box : Interval, shape (N, n_parameters)
         Internal units; the error is taken relative to the box centres.
-    Q : ndarray or Interval, shape (N, n_joints)
-        Internal units.
+    Q : Configurations, ndarray or Interval, shape (N, n_joints)
+        Point configurations (:meth:`Chain.configurations`: the enclosures of their exact
+        values), internal floats taken as exact, or an interval box of them (internal).
 
     Returns
     -------
@@ -40,10 +43,12 @@ def position_error(chain: Chain, box: Interval, Q: Configs) -> Interval:
     """
     n = Q.shape[0]
     point_configs = not isinstance(Q, Interval)
-    qmid = Q if not isinstance(Q, Interval) else np.asarray(Q.mid)
+    if isinstance(Q, Configurations):
+        qmid = Q.internal
+    else:
+        qmid = np.asarray(Q.mid) if isinstance(Q, Interval) else np.asarray(Q, dtype=float)
     rnom = _nominal_rotations(chain, qmid)
     if not isinstance(Q, Interval):
-        # the floats stand for exact joint values within rounding of them
         Q = config_enclosure(Q)
     full = box.broadcast_to((n, box.shape[-1])) if box.shape[0] != n else box
     free = [i for i in range(chain.n_parameters) if np.any(full.hi[:, i] > full.lo[:, i])]

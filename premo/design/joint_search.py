@@ -15,7 +15,7 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from premo.design.guarantee import position_error, within
+from premo.design.guarantee import Configs, position_error, within
 from premo.interval import Interval
 from premo.interval.ctx import fp
 from premo.kinematics.chain import Chain
@@ -34,7 +34,7 @@ def _value_param(chain: Chain, joint: int) -> int:
 
 def verify(
     chain: Chain,
-    Q: npt.NDArray[np.float64] | Interval,
+    Q: Configs,
     joints: Sequence[int],
     weights: npt.NDArray[np.float64],
     s: npt.NDArray[np.float64],
@@ -69,7 +69,7 @@ def joint_box(
 
 
 def loose_joints(
-    chain: Chain, Q: npt.NDArray[np.float64] | Interval, joints: Sequence[int], accuracy: float
+    chain: Chain, Q: Configs, joints: Sequence[int], accuracy: float
 ) -> npt.NDArray[np.bool_]:
     """(N, J): the revolute joints whose full-circle error alone (every other parameter at
     its nominal value) is guaranteed to move the tool by at most ``UNCONSTRAINED *
@@ -118,7 +118,7 @@ def _violated_by_sampling(
 
 def search(
     chain: Chain,
-    Q: npt.NDArray[np.float64] | Interval,
+    Q: Configs,
     Qmid: npt.NDArray[np.float64],
     idx: Sequence[int],
     w: npt.NDArray[np.float64],
@@ -178,7 +178,7 @@ def search(
 
 def _descend(
     chain: Chain,
-    Q: npt.NDArray[np.float64] | Interval,
+    Q: Configs,
     idx: Sequence[int],
     w: npt.NDArray[np.float64],
     accuracy: float,

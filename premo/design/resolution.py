@@ -35,6 +35,7 @@ from premo.design.joint_search import UNCONSTRAINED, joint_box, loose_joints, se
 from premo.errors import PremoError
 from premo.interval import Interval
 from premo.kinematics.chain import Chain
+from premo.kinematics.model import Configurations
 
 __all__ = ["UNCONSTRAINED", "Resolution", "synthesize_resolution", "verify"]
 
@@ -179,16 +180,17 @@ def synthesize_resolution(
     scale = chain.model.angle_scale()
     angular = np.array([chain.model.joints[i].is_angular for i in idx])
     if isinstance(configs, Interval):
-        cols = np.array([scale if j.is_angular else 1.0 for j in chain.model.joints])
-        Qiv = Interval(configs.lo * cols, configs.hi * cols)
-        Q: npt.NDArray[np.float64] | Interval = Qiv
+        # the box's ends as exact numbers in model units, times the enclosed unit factor
+        Qiv = Interval(
+            chain.model.config_enclosure(configs.lo)[0],
+            chain.model.config_enclosure(configs.hi)[1],
+        )
+        Q: Configurations | Interval = Qiv
         Qmid = np.asarray(Qiv.mid)
         cfg_out: npt.NDArray[np.float64] | Interval = configs
     else:
-        Qf = chain.configs_internal(configs)
-        Q = Qf
-        Qmid = Qf
-        cfg_out = chain.model.config_from_internal(Qf)
+        cs = chain.configurations(configs)
+        Q, Qmid, cfg_out = cs, cs.internal, cs.model
     loose = loose_joints(chain, Q, idx, accuracy)
     free = loose.all(axis=1)
     # the budget the rest of the model uses: the error with the chosen joints exact
@@ -246,9 +248,11 @@ def _distributed(
     """The configurations in chunks on Dask workers, the results joined in order."""
     from premo.design.distributed import map_distributed
 
-    cfg = chain.model.config_from_internal(chain.configs_internal(configs))
+    every = chain.configurations(configs)
+    cfg = every.model
     n_chunks = max(1, min(len(cfg), 4 * (workers or 2)))
-    chunks = [c for c in np.array_split(cfg, n_chunks) if len(c)]
+    # chunks of the configurations with their exact enclosures, not of their floats
+    chunks = [every[i] for i in np.array_split(np.arange(len(cfg)), n_chunks) if len(i)]
     parts = map_distributed(
         _one_chunk,
         [(chain, accuracy, c, joints, weights, rel_tol, samples, rng) for c in chunks],

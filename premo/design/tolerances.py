@@ -68,8 +68,9 @@ def _box(chain: Chain, idx: Sequence[int], tol: npt.NDArray[np.float64], n: int)
     hi = np.repeat(chain.hi[None, :], n, axis=0)
     nom = chain.nominal_parameters
     for k, t in zip(idx, tol, strict=True):
-        lo[:, k] = nom[k] - t
-        hi[:, k] = nom[k] + t
+        # rounded outward, so the box verified holds the whole tolerance reported
+        wide = ar.add(Interval(nom[k], nom[k]), Interval(-t, t))
+        lo[:, k], hi[:, k] = wide.lo, wide.hi
     return Interval(lo, hi)
 
 
@@ -186,7 +187,8 @@ def allocate_tolerances(
         return out
 
     c = per_name(cost, "cost")
-    Q = chain.configs_internal(configs)
+    cs = chain.configurations(configs)  # the guarantee uses their exact enclosures
+    Q = cs.internal
     n = Q.shape[0]
     if weights:
         shape = per_name(weights, "weight")
@@ -194,7 +196,7 @@ def allocate_tolerances(
         shape = _shape_from_cost(_sensitivities(chain, idx, Q, target), c, target)
 
     def ok(s: float) -> bool:
-        return bool(np.all(within(chain, _box(chain, idx, shape * s, n), Q, target)))
+        return bool(np.all(within(chain, _box(chain, idx, shape * s, n), cs, target)))
 
     # bracket: the linearised optimum is near s = 1; grow or shrink until it flips
     lo_s, hi_s = 0.0, 1.0

@@ -144,6 +144,9 @@ class _Q:
 
     value: Exact
     dims: tuple[int, int] = (0, 0)
+    #: a unit of another dimension (a time, a mass) took part: the value is no length,
+    #: angle or number whatever the exponents say
+    foreign: bool = False
 
 
 _TOKEN = re.compile(
@@ -267,7 +270,8 @@ class _Parser:
 
 
 def _mul(a: _Q, b: _Q) -> _Q:
-    return _Q(a.value * b.value, (a.dims[0] + b.dims[0], a.dims[1] + b.dims[1]))
+    dims = (a.dims[0] + b.dims[0], a.dims[1] + b.dims[1])
+    return _Q(a.value * b.value, dims, a.foreign or b.foreign)
 
 
 def _div(a: _Q, b: _Q, parser: _Parser) -> _Q:
@@ -275,7 +279,7 @@ def _div(a: _Q, b: _Q, parser: _Parser) -> _Q:
         value = a.value / b.value
     except ZeroDivisionError:
         raise parser.error("a division by zero") from None
-    return _Q(value, (a.dims[0] - b.dims[0], a.dims[1] - b.dims[1]))
+    return _Q(value, (a.dims[0] - b.dims[0], a.dims[1] - b.dims[1]), a.foreign or b.foreign)
 
 
 @cache
@@ -297,10 +301,23 @@ def _resolve(name: str) -> tuple[Exact, tuple[int, int]] | None:
     return None
 
 
+@cache
+def _foreign(name: str) -> bool:
+    """Whether pint knows ``name`` as a unit of neither length nor angle (``s``, ``kg``)."""
+    ureg = registry()
+    try:
+        dims = ureg.get_dimensionality(name)
+    except Exception:  # pint raises several types for odd names
+        return False
+    return bool(dims) and dict(dims) != {"[length]": 1}
+
+
 def _unit(name: str, parser: _Parser) -> _Q:
     if name == "pi":
         return _Q(PI)
     found = _resolve(name)
+    if found is None and _foreign(name):
+        return _Q(_ONE, (0, 0), foreign=True)
     if found is None:
         raise parser.error(
             f"unknown unit {name!r}; units converted exactly are lengths (m, mm, um, nm, "
@@ -356,6 +373,14 @@ def parse_exact(obj: Any, kind: Kind, length_unit: str, angle_unit: str) -> Exac
 
 def _to_internal(q: _Q, kind: Kind, length_unit: str, angle_unit: str, text: str) -> Exact:
     length_factor = _MODEL_LENGTH.get(length_unit)
+    if q.foreign:
+        what = {
+            "length": "a length such as '10 um'",
+            "angle": "an angle such as '0.5 deg'",
+            "pitch": "a length per angle such as '0.1 mm/rad'",
+            "number": "a plain number without units",
+        }[kind]
+        raise QuantityError(f"{what} (got {text!r}, of another dimension)")
     if q.dims == (0, 0):
         # a bare number is in the model's unit for the field
         if kind == "angle":

@@ -93,9 +93,10 @@ def test_the_listed_configurations_are_the_same_one_by_one(chains: dict[str, pre
     differed most before) against its bound alone, for the refinement."""
     for name in ("screw_joint", "uncertain_axis_tilt"):
         chain = chains[name]
-        whole = chain.bounds(None, method="auto")
-        for i, q in enumerate(np.asarray(chain.model.configs, dtype=float)):
-            assert_member_equals_alone(whole, i, chain.bounds(q[None], method="auto"))
+        listed = chain.configurations()  # the file's values, enclosed exactly
+        whole = chain.bounds(listed, method="auto")
+        for i in range(len(listed)):
+            assert_member_equals_alone(whole, i, chain.bounds(listed[i], method="auto"))
 
 
 def test_no_work_budget_is_the_mean_value_form_bit_for_bit(chains: dict[str, premo.Chain]) -> None:

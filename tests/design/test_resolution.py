@@ -149,4 +149,70 @@ def test_cli_errors(capsys: pytest.CaptureFixture[str]) -> None:
         ]
     )
     assert rc == 2
-    assert "--config: expected 6 values" in capsys.readouterr().err
+    assert "needs 6 comma-separated joint values" in capsys.readouterr().err
+
+
+def _nuisance_corner_error(puma: premo.Chain, config: np.ndarray, joints: list[str]) -> float:
+    """Largest sampled position error on any axis with ``joints`` exact and every other
+    joint value at the corners of its model tolerance (an independent lower bound)."""
+    k = [
+        puma.names.index(f"{j}.value")
+        for j in puma.model.joint_names
+        if j not in joints
+        and puma.hi[puma.names.index(f"{j}.value")] > puma.lo[puma.names.index(f"{j}.value")]
+    ]
+    corners = np.array(np.meshgrid(*[[-1.0, 1.0]] * len(k))).reshape(len(k), -1).T
+    P = np.repeat(puma.nominal_parameters[None, :], len(corners), axis=0)
+    P[:, k] += corners * (puma.hi[k] - puma.lo[k]) / 2
+    T = puma.forward(config, P)[0]
+    T0 = puma.forward(config)[0]
+    return float(np.abs(T[:, :3, 3] - T0[:3, 3]).max())
+
+
+def test_infeasible_when_the_other_joints_use_the_budget(puma: premo.Chain) -> None:
+    # theta2 and theta3 keep their +/- 0.0873 mrad: at 1 um the budget is gone before
+    # theta1 gets any tolerance
+    configs = puma.model.configs[[0, 3]]
+    r = synthesize_resolution(puma, 1e-3, configs, joints=["theta1"])
+    assert not r.feasible.any()
+    assert np.isnan(r.tolerance()).all() and np.isnan(r.counts_per_revolution()).all()
+    for k in range(2):
+        sampled = _nuisance_corner_error(puma, configs[k], ["theta1"])
+        assert sampled > 1e-3
+        # the committed budget is a guaranteed bound: never below what sampling reaches
+        assert r.committed[k] >= sampled
+        assert r.committed[k] <= sampled * 1.01
+
+
+def test_nearly_used_budget_still_gets_a_guaranteed_tolerance(puma: premo.Chain) -> None:
+    config = puma.model.configs[[0]]
+    committed = synthesize_resolution(puma, 1e-3, config, joints=["theta1"]).committed[0]
+    accuracy = committed * (1 + 1e-4)
+    r = synthesize_resolution(puma, accuracy, config, joints=["theta1"])
+    assert r.feasible[0]
+    tol = float(r.tolerance()[0, 0])
+    # far below the sampled bound (which ignores the other joints), yet positive and verified
+    assert 0 < tol < 1e-3 * float(r.sampled_tolerance()[0, 0])
+    assert verify(puma, puma.configs_internal(config), [0], np.array([tol]), np.ones(1), accuracy)[
+        0
+    ]
+    assert np.isfinite(r.counts_per_revolution()[0, 0])
+
+
+def test_a_joint_that_does_not_move_the_tool_is_unconstrained(puma: premo.Chain) -> None:
+    configs = puma.model.configs[[0, 3, 7]]
+    # the wrist joints turn about the wrist centre: sampled over the full circle, the tool
+    # point stays put to rounding
+    P = np.repeat(puma.nominal_parameters[None, :], 64, axis=0)
+    P[:, puma.names.index("theta4.value")] += np.linspace(-np.pi, np.pi, 64)
+    moved = puma.forward(configs[0], P)[0][:, :3, 3] - puma.forward(configs[0])[0][:3, 3]
+    assert np.abs(moved).max() < 1e-9
+    # with theta1-3 at their +/- 0.0873 mrad the budget holds at 0.2 mm
+    alone = synthesize_resolution(puma, 2 * ACCURACY, configs, joints=["theta4"])
+    assert alone.unconstrained.all() and alone.feasible.all()
+    assert np.isinf(alone.tolerance()).all()
+    assert np.isnan(alone.counts_per_revolution()).all()
+    every = synthesize_resolution(puma, ACCURACY, configs)
+    assert every.unconstrained[:, 3:].all() and not every.unconstrained[:, :3].any()
+    arm = synthesize_resolution(puma, ACCURACY, configs, joints=["theta1", "theta2", "theta3"])
+    np.testing.assert_allclose(every.tolerance()[:, :3], arm.tolerance(), rtol=2e-3)
