@@ -281,12 +281,14 @@ def _emit(args: argparse.Namespace, payload: dict[str, Any], lines: list[str]) -
 
 def _plot(args: argparse.Namespace, figure: str, *data: Any, **options: Any) -> None:
     if args.plot:
+        from premo.cli.plotfile import write_plot
         from premo.cli.plotting import use_backend
 
+        sys.stdout.flush()  # the report is out before the figure can fail
         use_backend()
         from premo.viz import agent as viz
 
-        getattr(viz, figure)(*data, args.plot, **options)
+        write_plot(args.plot, getattr(viz, figure), *data, **options)
         if not args.json:
             print(f"figure written to {args.plot}")
 

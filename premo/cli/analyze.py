@@ -227,25 +227,25 @@ def run_analyze(args: argparse.Namespace) -> int:
         from premo.analysis.sensitivity import sensitivity
 
         sens = sensitivity(chain, b.configs, k=split)
-    if args.plot:
-        from premo.cli.plotting import use_backend
-
-        use_backend()
-        from premo.viz.forward import plot_analysis
-
-        plot_analysis(
-            b,
-            None if mc is None else mc.points,
-            sens,
-            args.plot,
-            units=chain.model.units,
-            title=chain.model.name,
-        )
     if args.json:
         json.dump(analysis_report(chain, b, mc), sys.stdout, indent=1)
         sys.stdout.write("\n")
     else:
-        _print_report(chain, path, b, mc, sens, args.plot)
+        _print_report(chain, path, b, mc, sens, None)
+    if args.plot:
+        # after the report: a figure that cannot be written must not take the report along
+        from premo.cli.plotfile import write_plot
+        from premo.cli.plotting import use_backend
+
+        sys.stdout.flush()
+        use_backend()
+        from premo.viz.forward import plot_analysis
+
+        points = None if mc is None else mc.points
+        units, title = chain.model.units, chain.model.name
+        write_plot(args.plot, plot_analysis, b, points, sens, units=units, title=title)
+        if not args.json:
+            print(f"figure written to {args.plot}")
     return 0
 
 

@@ -229,13 +229,15 @@ def _configs(args: argparse.Namespace, chain: Any) -> Any:
 
 
 def _length(text: str, model: Any, option: str) -> float:
-    from premo.kinematics.units import QuantityError, parse_quantity
+    """A required accuracy: the largest float not above the exact length written, so that
+    a guarantee within it is a guarantee within what the user asked."""
+    from premo.kinematics.units import QuantityError, parse_exact
 
     try:
-        value = parse_quantity(text, "length", model.length_unit, model.angle_unit)
+        value = parse_exact(text, "length", model.length_unit, model.angle_unit).enclose()[0]
     except QuantityError as exc:
         raise PremoError(f"{option}: expected {exc}") from None
-    if not value > 0:
+    if not value > 0 or not np.isfinite(value):
         raise PremoError(f"{option}: expected a positive length, got {text!r}")
     return value
 
@@ -266,17 +268,16 @@ def run_tolerances(args: argparse.Namespace) -> int:
         "cost": alloc.cost,
         "verified": alloc.verified,
     }
-    if args.plot:
-        from premo.cli.plotting import use_backend
-
-        use_backend()
-        from premo.viz.design import plot_tolerances
-
-        plot_tolerances(alloc, args.plot)
     if args.json:
         json.dump(report, sys.stdout)
         sys.stdout.write("\n")
-        return 0
+    else:
+        _print_tolerances(model, target, alloc)
+    _figure(args, "plot_tolerances", alloc)
+    return 0
+
+
+def _print_tolerances(model: Any, target: float, alloc: Any) -> None:
     from rich.console import Console
     from rich.table import Table
 
@@ -296,7 +297,23 @@ def run_tolerances(args: argparse.Namespace) -> int:
         f"sampling first breaks the target at {alloc.sampled_violation_scale:.4f} "
         "times this box"
     )
-    return 0
+
+
+def _figure(args: argparse.Namespace, name: str, *data: Any, **options: Any) -> None:
+    """Write the ``--plot`` figure ``premo.viz.design.<name>``, after the report: a figure
+    that cannot be written then costs nothing that was printed."""
+    if not args.plot:
+        return
+    from premo.cli.plotfile import write_plot
+    from premo.cli.plotting import use_backend
+
+    sys.stdout.flush()
+    use_backend()
+    from premo.viz import design as viz
+
+    write_plot(args.plot, getattr(viz, name), *data, **options)
+    if not args.json:
+        print(f"figure written to {args.plot}")
 
 
 def _float(text: str, option: str) -> float:
@@ -318,49 +335,82 @@ def _print_resolution(args: argparse.Namespace, model: Any, accuracy: float, res
         if isinstance(result.configs, Interval)
         else result.configs
     )
+
+    def per_joint(values: Any, k: int, kind: type = float) -> dict[str, Any]:
+        # null where there is no number: unconstrained (any error), infeasible, prismatic
+        return {
+            j: (kind(values[k, i]) if np.isfinite(values[k, i]) else None)
+            for i, j in enumerate(result.joints)
+        }
+
     report: dict[str, Any] = {
         "model": model.name,
         "units": model.units,
         "accuracy": accuracy,
+        "feasible": bool(np.all(result.feasible)),
         "results": [
             {
                 "config": np.asarray(cfgs[k]).tolist(),
-                "tolerance": {j: float(tol[k, i]) for i, j in enumerate(result.joints)},
+                "feasible": bool(result.feasible[k]),
+                "tolerance": per_joint(tol, k),
                 "unit": result.unit,
-                "counts_per_revolution": {
-                    j: (None if np.isnan(counts[k, i]) else int(counts[k, i]))
-                    for i, j in enumerate(result.joints)
-                },
-                "bits": {
-                    j: (None if np.isnan(bits[k, i]) else int(bits[k, i]))
-                    for i, j in enumerate(result.joints)
-                },
-                "sampled_upper_bound": {
-                    j: (None if not np.isfinite(up[k, i]) else float(up[k, i]))
-                    for i, j in enumerate(result.joints)
-                },
+                "unconstrained": [
+                    j for i, j in enumerate(result.joints) if result.unconstrained[k, i]
+                ],
+                "counts_per_revolution": per_joint(counts, k, int),
+                "bits": per_joint(bits, k, int),
+                "sampled_upper_bound": per_joint(up, k),
+                "committed_error": float(result.committed[k]),
+                "budget_used": float(result.committed[k] / accuracy),
             }
             for k in range(len(tol))
         ],
     }
-    if args.plot:
-        from premo.cli.plotting import use_backend
-
-        use_backend()
-        from premo.viz.design import plot_resolution
-
-        plot_resolution(result, args.plot, units=model.units, title=model.name)
     if args.json:
         json.dump(report, sys.stdout)
         sys.stdout.write("\n")
-        return 0
-    from rich.console import Console
+    else:
+        from rich.console import Console
 
-    from premo.cli.tables import resolution_table
+        from premo.cli.tables import resolution_table
 
-    table = resolution_table(model, accuracy, result)
-    Console().print(table)
+        table = resolution_table(model, accuracy, result)
+        Console().print(table)
+        for line in _resolution_notes(model, accuracy, result):
+            print(line)
+    _figure(args, "plot_resolution", result, units=model.units, title=model.name)
     return 0
+
+
+def _resolution_notes(model: Any, accuracy: float, result: Any) -> list[str]:
+    """Why a configuration has no tolerance, and which joints need no encoder."""
+    lines = []
+    unit = model.length_unit
+    bad = np.flatnonzero(~result.feasible)
+    if bad.size:
+        k = int(bad[np.argmax(result.committed[bad])])
+        used = result.committed[k] / accuracy
+        which = ", ".join(str(i + 1) for i in bad)
+        reason = (
+            f"the model's other tolerances alone already allow a position error of "
+            f"{result.committed[k]:.4g} {unit}, {100 * used:.4g} % of the +/- {accuracy:g} "
+            f"{unit} budget"
+            if used > 1
+            else f"the model's other tolerances use {100 * used:.6g} % of the +/- "
+            f"{accuracy:g} {unit} budget, and no positive tolerance could be verified"
+        )
+        lines.append(
+            f"infeasible at {bad.size} of {len(result.feasible)} configuration(s) ({which}): "
+            f"with {', '.join(result.joints)} exact, {reason} (configuration {k + 1}); "
+            "no encoder meets this accuracy"
+        )
+    free = [j for i, j in enumerate(result.joints) if result.unconstrained[:, i].all()]
+    if free:
+        lines.append(
+            f"unconstrained: {', '.join(free)} do not move the tool at these configurations "
+            "(any joint error keeps the accuracy; no encoder needed)"
+        )
+    return lines
 
 
 def _quantity(text: str, kind: str, model: Any, option: str) -> float:
@@ -437,25 +487,26 @@ def run_inverse(args: argparse.Namespace) -> int:
         workers=args.workers,
         scheduler=args.scheduler,
     )
-    if args.plot:
-        from premo.cli.plotting import use_backend
-        from premo.design.inverse import setup_inverse
-
-        use_backend()
-        from premo.viz.design import plot_paving
-
-        setup = setup_inverse(chain, unknowns, target, config)
-        points = setup.sample(200_000, np.random.default_rng(0))
-        plot_paving(paving, names, args.plot, points, units=setup.units)
     report = paving.to_dict()
     if args.json:
         json.dump(report, sys.stdout)
         sys.stdout.write("\n")
-        return 0
+    else:
+        _print_paving(model, names, args.mode, paving)
+    if args.plot:
+        from premo.design.inverse import setup_inverse
+
+        setup = setup_inverse(chain, unknowns, target, config)
+        points = setup.sample(200_000, np.random.default_rng(0))
+        _figure(args, "plot_paving", paving, names, points=points, units=setup.units)
+    return 0
+
+
+def _print_paving(model: Any, names: list[str], mode: str, paving: Any) -> None:
     from rich.console import Console
     from rich.table import Table
 
-    table = Table(title=f"{model.name}: paving of {', '.join(names)} ({args.mode})")
+    table = Table(title=f"{model.name}: paving of {', '.join(names)} ({mode})")
     table.add_column("quantity")
     table.add_column("value", justify="right")
     table.add_row("boxes evaluated", str(paving.evaluated))
@@ -473,4 +524,3 @@ def run_inverse(args: argparse.Namespace) -> int:
     Console().print(table)
     if paving.interrupted or paving.budget_exhausted:
         Console(stderr=True).print("stopped early: unprocessed boxes are kept as boundary")
-    return 0

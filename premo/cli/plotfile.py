@@ -73,13 +73,14 @@ def check_plot_path(path: str, option: str = "--plot") -> None:
 def write_plot(
     path: str, draw: Callable[..., Any], *data: Any, option: str = "--plot", **kwargs: Any
 ) -> None:
-    """Call ``draw(*data, path, **kwargs)``; a figure that cannot be written is a PremoError.
+    """Call ``draw(*data, path=path, **kwargs)``; a figure that cannot be written is a
+    PremoError.
 
     The check before the work cannot foresee everything (the disk may fill up, the folder
     may be removed meanwhile): this keeps those to one line too.
     """
     try:
-        draw(*data, path, **kwargs)
+        draw(*data, path=path, **kwargs)
     except OSError as exc:
         reason = exc.strerror or str(exc)
         raise PremoError(f"{option} {path!r}: the figure could not be written ({reason})") from None
