@@ -118,16 +118,24 @@ def test_cli_json_contract(capsys: pytest.CaptureFixture[str]) -> None:
     )
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
-    assert set(out) == {"model", "units", "accuracy", "results"}
+    assert set(out) == {"model", "units", "accuracy", "feasible", "results"}
     row = out["results"][0]
     assert set(row) == {
         "config",
+        "feasible",
         "tolerance",
         "unit",
+        "unconstrained",
         "counts_per_revolution",
         "bits",
         "sampled_upper_bound",
+        "committed_error",
+        "budget_used",
     }
+    # the geometry is exact and the wrist joints turn about the wrist centre: only
+    # rounding uses the budget
+    assert out["feasible"] is True and row["feasible"] is True and row["unconstrained"] == []
+    assert 0 <= row["budget_used"] < 1e-9
     assert row["unit"] == "rad"
     assert out["accuracy"] == pytest.approx(0.1)
     assert row["tolerance"]["theta1"] <= row["sampled_upper_bound"]["theta1"]
