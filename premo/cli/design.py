@@ -228,6 +228,12 @@ def _configs(args: argparse.Namespace, chain: Any) -> Any:
     return parse_configs(chain, args.config)
 
 
+def _nearest_length(text: str, model: Any) -> float:
+    from premo.kinematics.units import parse_quantity
+
+    return parse_quantity(text, "length", model.length_unit, model.angle_unit)
+
+
 def _length(text: str, model: Any, option: str) -> float:
     """A required accuracy: the largest float not above the exact length written, so that
     a guarantee within it is a guarantee within what the user asked."""
@@ -346,7 +352,9 @@ def _print_resolution(args: argparse.Namespace, model: Any, accuracy: float, res
     report: dict[str, Any] = {
         "model": model.name,
         "units": model.units,
-        "accuracy": accuracy,
+        # as the user wrote it (the nearest float); the guarantee holds within the float
+        # below it when the decimal is no binary number
+        "accuracy": _nearest_length(args.accuracy, model),
         "feasible": bool(np.all(result.feasible)),
         "results": [
             {
