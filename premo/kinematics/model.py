@@ -451,6 +451,11 @@ class Configurations(_ArrayFields):
     def __len__(self) -> int:
         return int(self.model.shape[0])
 
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """``(N, n_joints)``."""
+        return tuple(self.model.shape)
+
     def __getitem__(self, index: Any) -> Configurations:
         """The configurations ``index`` (an int keeps the leading axis)."""
         key: Any = [index] if isinstance(index, int | np.integer) else index
