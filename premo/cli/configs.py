@@ -18,6 +18,11 @@ __all__ = ["parse_configs"]
 def _split(text: str, model: Any, option: str) -> list[str]:
     # "" is the one configuration of a model without joints
     parts = [p.strip() for p in text.split(",")] if text.strip() else []
+    if len(parts) != model.n_joints and model.n_joints == 0:
+        raise PremoError(
+            f"{option} {text!r}: model {model.name!r} has no joints; its one configuration "
+            f"is {option} '' (or leave {option} out)"
+        )
     if len(parts) != model.n_joints:
         raise PremoError(
             f"{option} {text!r}: model {model.name!r} needs {model.n_joints} comma-separated "

@@ -162,8 +162,10 @@ def _tokens(text: str) -> list[tuple[str, str]]:
     while pos < len(text):
         m = _TOKEN.match(text, pos)
         if m is None or m.end() == pos:
+            bad = text[pos:].lstrip()[:1]
             raise QuantityError(
-                f"a number or a quantity such as '10 um' or '0.5 deg' (cannot read {text!r})"
+                f"a number or a quantity such as '10 um' or '0.5 deg' (cannot read {text!r}: "
+                f"{bad!r} is not part of a number, a unit or + - * / ** ( ))"
             )
         kind = m.lastgroup or "op"
         out.append((kind, m.group(kind)))
