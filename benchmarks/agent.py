@@ -15,12 +15,14 @@ are the loosest that keep it within 2 % of that reference. The baseline sweep is
 run in full: its time is its measured cost per simulated second at 1 kHz times the motion a
 sweep needs (4 periods per point, the last 2 averaged: fewer than it would need from a cold
 start, so the estimate favours the baseline); the table says so.
-Run: ``python benchmarks/agent.py [--quick]`` (about 3 minutes, 1 with ``--quick``).
+Run: ``python benchmarks/agent.py [--quick] [--readme]`` (about 3 minutes, 1 with
+``--quick``; ``--readme`` rewrites the README's block ``agent-benchmark``).
 """
 
 from __future__ import annotations
 
 import argparse
+import textwrap
 import time
 from collections.abc import Callable
 
@@ -99,6 +101,7 @@ def timed(fn: Callable[[], float]) -> tuple[float, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="shorter runs")
+    parser.add_argument("--readme", action="store_true", help="rewrite the README's table")
     args = parser.parse_args()
     agent = Agent(load_agent()).with_drive(frequency=1000.0)
     duration = 0.004 if args.quick else 0.01
@@ -108,8 +111,10 @@ def main() -> None:
     t_qs, v_qs = timed(lambda: premo_mean_velocity(agent, duration, window, "quasi-static"))
     # loosest smoothing within 2 % of the event-located reference
     baseline = None
+    tried: list[tuple[float, float, float]] = []
     for v_eps in (1e-6, 3e-7, 1e-7):
         t_nv, v_nv = timed(lambda e=v_eps: naive_mean_velocity(agent, duration, window, e))
+        tried.append((v_eps, t_nv, v_nv))
         print(
             f"  baseline v_eps {v_eps:.0e} m/s: {t_nv:7.2f} s, "
             f"error {abs(v_nv / v_ref - 1) * 100:6.2f} %"
@@ -157,6 +162,65 @@ def main() -> None:
         f"time-series speed-up (naive / premo quasi-static): {t_nv / t_qs:.0f}x; "
         f"(naive / premo dynamic): {t_nv / t_ref:.1f}x"
     )
+    if args.readme:
+        import sys
+        from pathlib import Path
+
+        sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "docs"))
+        import readme_blocks
+
+        text = markdown(rows, v_ref, t_naive_sweep, duration, tried, (t_qs, t_ref, t_nv))
+        readme_blocks.write({"agent-benchmark": text})
+
+
+def _exp(x: float) -> str:
+    """``1e-7`` rather than ``1e-07``."""
+    mantissa, exponent = f"{x:.0e}".split("e")
+    return f"{mantissa}e{int(exponent)}"
+
+
+def markdown(
+    rows: list[tuple[str, float, float, float, str]],
+    v_ref: float,
+    t_naive_sweep: float,
+    duration: float,
+    tried: list[tuple[float, float, float]],
+    times: tuple[float, float, float],
+) -> str:
+    """The README's table and the sentences that read it."""
+    labels = (
+        "premo quasi-static (exact thermal phases, play operator)",
+        "premo dynamic (exact thermal phases, located stick-slip events)",
+        f"naive `solve_ivp` BDF, smoothed friction, v_eps = {_exp(tried[-1][0])} m/s",
+    )
+    lines = [
+        "| method | s per simulated s (1 kHz) | mean velocity [µm/s] | error vs reference "
+        "| 100-point sweep [s] | sweep speed-up |",
+        "| --- | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    (_, qs, vq, sw, _), (_, dyn, vd, _, _), (_, nv, vn, _, _) = rows
+    lines += [
+        f"| {labels[0]} | {qs:.2g} | {vq * 1e6:.3f} | {abs(vq / v_ref - 1) * 100:.2f} % "
+        f"| **{sw:.2f}** (measured) | **≈ {t_naive_sweep / sw:,.0f}×** |".replace(",", " "),
+        f"| {labels[1]} | {dyn:.0f} | {vd * 1e6:.3f} | reference | n/a | n/a |",
+        f"| {labels[2]} | {nv:.0f} | {vn * 1e6:.3f} | {abs(vn / v_ref - 1) * 100:.2f} % "
+        f"| ≈ {t_naive_sweep:.0f} (estimated) | 1× |",
+    ]
+    t_qs, t_ref, t_nv = times
+    text = (
+        f"On a time series the quasi-static model runs about {t_nv / t_qs:,.0f}× faster "
+        f"than the naive baseline, and the dynamic model about {t_nv / t_ref:.0f}× faster."
+    )
+    if len(tried) > 1:
+        loose, t_loose, v_loose = tried[-2]
+        text += (
+            f" The baseline with the next looser smoothing (v_eps = {_exp(loose)} m/s) is off "
+            f"by {abs(v_loose / v_ref - 1) * 100:.1f} %, and it costs about as much "
+            f"({t_loose:.0f} s against {tried[-1][1]:.0f} s for {duration * 1e3:.0f} ms of "
+            "motion)."
+        )
+    prose = textwrap.fill(text, 92, break_long_words=False, break_on_hyphens=False)
+    return "\n".join(lines) + "\n\n" + prose + "\n"
 
 
 if __name__ == "__main__":

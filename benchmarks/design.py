@@ -9,7 +9,11 @@ mode (same process) and against codac. codac runs in a subprocess when it is imp
 premo never depends on; otherwise the codac figures measured for issue 5 on this machine
 are shown, marked as such.
 
-    .venv/bin/python benchmarks/design.py [--quick] [--markdown FILE] [--json]
+    .venv/bin/python benchmarks/design.py [--quick] [--markdown FILE] [--json] [--readme]
+
+``--readme`` rewrites the README's blocks ``paving``, ``paving-notes`` (which quotes the
+table's times) and ``design-models``; the counts and areas of the first two are also
+checked by ``tests/test_readme_figures.py``, their times not.
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ import json
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -128,8 +133,22 @@ def _fmt(v: float, spec: str) -> str:
     return "-" if v is None or (isinstance(v, float) and np.isnan(v)) else format(v, spec)
 
 
-def table(rows: list[dict[str, Any]], codac: dict[str, Any], note: str) -> str:
-    """The results as a markdown table (ratios: premo plain = 1 at the same eps)."""
+def _same(text: object) -> str:
+    return str(text)
+
+
+def table(
+    rows: list[dict[str, Any]],
+    codac: dict[str, Any],
+    note: str,
+    mark: Callable[[object], str] = _same,
+) -> str:
+    """The results as a markdown table (ratios: premo plain = 1 at the same eps).
+
+    ``mark`` wraps each measured time (and ratio of times), so that a README check can
+    tell them from the counts; a row ``{"eps", "mode", "skipped": True}`` has every cell
+    marked (a check that did not run it compares only its name).
+    """
     head = (
         "| eps | solver | boxes | inner | boundary | inner area | seconds | us/box "
         "| boxes/s | box-count ratio | time/box vs codac |\n"
@@ -144,15 +163,24 @@ def table(rows: list[dict[str, Any]], codac: dict[str, Any], note: str) -> str:
             if c.get("nodes") and c.get("seconds"):
                 c_us[algo] = 1e6 * c["seconds"] / c["nodes"]
         for r in (r for r in rows if r["eps"] == eps_name):
+            if r.get("skipped"):
+                lines.append(
+                    f"| {eps_name} | premo {r['mode']} | " + " | ".join([mark("-")] * 9) + " |"
+                )
+                continue
             ratio = r["boxes"] / plain["boxes"] if plain else float("nan")
             # plain and centered against codac's sivia, contract against its SepInverse
             peer = "SepInverse" if r["mode"] == "contract" else "sivia"
-            speed = f"{c_us[peer] / r['us_per_box']:.1f}x ({peer})" if peer in c_us else "-"
+            speed = (
+                mark(f"{c_us[peer] / r['us_per_box']:.1f}x") + f" ({peer})" if peer in c_us else "-"
+            )
+            seconds = mark(f"{r['seconds']:.3f}")
+            per_box = mark(f"{r['us_per_box']:.2f}")
+            rate = mark(f"{r['boxes'] / r['seconds']:,.0f}")
             lines.append(
                 f"| {eps_name} | premo {r['mode']} | {r['boxes']:,} | {r['inner']:,} "
-                f"| {r['boundary']:,} | {r['inner_area']:.4e} | {r['seconds']:.3f} "
-                f"| {r['us_per_box']:.2f} | {r['boxes'] / r['seconds']:,.0f} | {ratio:.2f} "
-                f"| {speed} |"
+                f"| {r['boundary']:,} | {r['inner_area']:.4e} | {seconds} | {per_box} "
+                f"| {rate} | {ratio:.2f} | {speed} |"
             )
         for algo in ("sivia", "SepInverse"):
             c = codac.get(f"{eps_name} {algo}")
@@ -168,6 +196,18 @@ def table(rows: list[dict[str, Any]], codac: dict[str, Any], note: str) -> str:
                 f"| {_fmt(ratio, '.2f')} | 1.0x |"
             )
     return head + "\n".join(lines) + f"\n\n{note}.\n"
+
+
+def four_d_counts() -> tuple[int, int]:
+    """Boxes of the paving of (theta1, theta2, l1, l2) together, the same eps on every
+    unknown, at eps = pi/1800 and pi/3600 (what the thesis's box counts look like)."""
+    p4 = planar_two_link(unknown_links=True)
+    x4 = Interval(np.r_[X0.lo, LINK.lo, LINK.lo], np.r_[X0.hi, LINK.hi, LINK.hi])
+    first, second = (
+        pave(p4.inclusion, x4, TARGET, EPS[e], progress=False).evaluated
+        for e in ("pi/1800", "pi/3600")
+    )
+    return first, second
 
 
 def run_model_problems() -> str:
@@ -222,6 +262,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quick", action="store_true", help="skip the contractor modes at pi/36000")
     ap.add_argument("--markdown", metavar="FILE", help="also write the table to FILE")
     ap.add_argument("--json", action="store_true", help="print the rows as JSON")
+    ap.add_argument(
+        "--readme", action="store_true", help="rewrite the README's paving and model tables"
+    )
     args = ap.parse_args(argv)
     rows = []
     for eps_name in EPS:
@@ -236,7 +279,8 @@ def main(argv: list[str] | None = None) -> int:
                 file=sys.stderr,
             )
     codac, note = run_codac(list(EPS))
-    text = table(rows, codac, note) + "\n" + run_model_problems()
+    paving, models = table(rows, codac, note), run_model_problems()
+    text = paving + "\n" + models
     if args.json:
         print(json.dumps({"premo": rows, "codac": codac, "codac_note": note}, indent=2))
     else:
@@ -244,6 +288,14 @@ def main(argv: list[str] | None = None) -> int:
     if args.markdown:
         with open(args.markdown, "w", encoding="utf-8") as fh:
             fh.write(text)
+    if args.readme:
+        sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "docs"))
+        import readme_blocks
+
+        readme_blocks.write({"paving": paving, "design-models": models})
+        import readme_figures  # the notes quote the table just written
+
+        readme_blocks.write({"paving-notes": readme_figures.paving_notes(True)})
     return 0
 
 

@@ -7,7 +7,8 @@ process, with the full bounds pipeline (:func:`premo.analysis.bounds.evaluate`, 
 the point propagation and the orientation outputs), and with the thesis's INTLAB figure of
 17.6 ms per interval evaluation (thesis section 5.3).
 
-Run: ``python benchmarks/forward.py [--sizes 1000,10000,100000] [--repeat 3]``.
+Run: ``python benchmarks/forward.py [--sizes 1000,10000,100000] [--repeat 3] [--readme]``
+(``--readme`` rewrites the README's block ``forward``).
 """
 
 from __future__ import annotations
@@ -56,12 +57,38 @@ def sub_boxes(chain: premo.Chain, k: int, seed: int = 0) -> tuple[Interval, np.n
     return Interval(lo, hi), 0.5 * (lo + hi)
 
 
+def _sig(x: float, digits: int = 3) -> str:
+    """``x`` rounded to ``digits`` significant figures, with thousands separators."""
+    return f"{float(f'{x:.{digits}g}'):,.0f}"
+
+
+def markdown(rows: list[tuple[str, int, float, float, float]]) -> str:
+    """The README table: (chain, K, interval, point and bounds-output rates) per row; a
+    chain's name is written out on its first row only."""
+    lines = [
+        "| chain | K | interval FK/s | point FK/s | interval / point | bounds outputs/s "
+        "| vs INTLAB |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    seen: set[str] = set()
+    for label, k, rate, point, outputs in rows:
+        name = label if label not in seen else label.split(" (")[0]
+        seen.add(label)
+        lines.append(
+            f"| {name} | {k:,} | {_sig(rate)} | {point / 1e6:.2g} M | {point / rate:.0f}x slower "
+            f"| {_sig(outputs)} | {_sig(INTLAB_MS * 1e-3 * rate, 2)}x faster |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--sizes", default="1000,10000,100000")
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--readme", action="store_true", help="rewrite the README's table")
     args = parser.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
+    rows: list[tuple[str, int, float, float, float]] = []
 
     from rich.console import Console
     from rich.table import Table
@@ -86,6 +113,7 @@ def main() -> None:
             t_fp = best_of(partial(chain.pose, fp, mids, Q), args.repeat)
             t_ev = best_of(partial(evaluate, chain, boxes, Q, "natural"), args.repeat)
             rate = k / t_iv
+            rows.append((label, k, rate, k / t_fp, k / t_ev))
             table.add_row(
                 label,
                 f"{k:,}",
@@ -96,6 +124,13 @@ def main() -> None:
                 f"{INTLAB_MS * 1e-3 * rate:,.0f}x faster",
             )
     Console(width=150).print(table)
+    if args.readme:
+        import sys
+
+        sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "docs"))
+        import readme_blocks
+
+        readme_blocks.write({"forward": markdown(rows)})
 
 
 if __name__ == "__main__":

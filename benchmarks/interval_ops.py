@@ -10,7 +10,9 @@ same shape (the ratio is the interval overhead), and next to per-element referen
 Every time is the best of several repeats, measured in this process, baseline and candidate
 interleaved; run it on an otherwise idle machine. Usage::
 
-    python benchmarks/interval_ops.py [--quick]
+    python benchmarks/interval_ops.py [--quick] [--readme]
+
+``--readme`` rewrites the README's block ``interval-ops`` with both tables.
 """
 
 from __future__ import annotations
@@ -157,19 +159,26 @@ def fmt_rate(r: float | None) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="shorter timing budget")
+    parser.add_argument("--readme", action="store_true", help="rewrite the README's tables")
     args = parser.parse_args(argv)
     budget = 0.05 if args.quick else 0.25
     rng = np.random.default_rng(0)
     print(f"# premo.interval throughput, {platform.machine()} {platform.processor() or ''}")
     print(f"# numpy {np.__version__}, python {platform.python_version()}")
+    lines: list[str] = []
+
+    def emit(line: str = "") -> None:
+        print(line)
+        lines.append(line)
+
     refs = reference_rates(rng)
     ref_names = list(refs)
     head = (
         f"| {'op':<10} | {'n':>7} | {'numpy':>8} | {'fast':>8} | {'ratio':>6} | {'tight':>8} | "
         f"{'ratio':>6} | {'1 op fast':>9} | " + " | ".join(f"{r:>9}" for r in ref_names) + " |"
     )
-    print(head)
-    print("|" + "|".join("-" * (len(c) + 0) for c in head.split("|")[1:-1]) + "|")
+    emit(head)
+    emit("|" + "|".join("-" * (len(c) + 0) for c in head.split("|")[1:-1]) + "|")
     for n in (1, 1000, 1_000_000):
         for name, f_int, f_np, count in ops(n, rng):
             t_np = best_time(f_np, budget)
@@ -194,7 +203,7 @@ def main(argv: list[str] | None = None) -> int:
                 f"{fmt_rate(refs[r].get(name)) if n == 1 else '':>9}" for r in ref_names
             )
             fast, tight = cells["fast"], cells["tight"]
-            print(
+            emit(
                 f"| {name:<10} | {n:>7} | {fmt_rate(rate_np):>8} | {rate(fast):>8} | "
                 f"{ratio(fast):>6} | {rate(tight):>8} | {ratio(tight):>6} | "
                 f"{lat:>9} | {ref_cells} |"
@@ -209,12 +218,20 @@ def main(argv: list[str] | None = None) -> int:
             "next_down (tight mode's exact step)": lambda: rnd.next_down(c),
         }
         base = best_time(steps["np.nextafter(c, -inf)"], budget)
-        print()
-        print(f"| {'one-ulp step down, 1e6 floats':<46} | {'ms':>7} | {'vs nextafter':>12} |")
-        print(f"|{'-' * 48}|{'-' * 9}|{'-' * 14}|")
+        emit()
+        emit(f"| {'one-ulp step down, 1e6 floats':<46} | {'ms':>7} | {'vs nextafter':>12} |")
+        emit(f"|{'-' * 48}|{'-' * 9}|{'-' * 14}|")
         for label, f in steps.items():
             t = best_time(f, budget)
-            print(f"| {label:<46} | {t * 1e3:>7.2f} | {t / base:>12.2f} |")
+            emit(f"| {label:<46} | {t * 1e3:>7.2f} | {t / base:>12.2f} |")
+    if args.readme:
+        import sys
+        from pathlib import Path
+
+        sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "docs"))
+        import readme_blocks
+
+        readme_blocks.write({"interval-ops": "\n".join(lines) + "\n"})
     return 0
 
 
