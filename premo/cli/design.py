@@ -56,7 +56,11 @@ def register(subparsers: Any) -> None:
     res.add_argument("--weights", metavar="a=1,b=2", help="relative tolerances per joint")
     _cluster_options(res)
     res.add_argument("--json", action="store_true", help="print a JSON object")
-    res.add_argument("--plot", metavar="FILE", help="bar chart of the tolerances (PNG, PDF...)")
+    res.add_argument(
+        "--plot",
+        metavar="FILE",
+        help="heat map of the tolerances, configuration x joint, with counts/rev (PNG, PDF...)",
+    )
     res.set_defaults(func=run_resolution)
 
     tol = sub.add_parser(
@@ -135,7 +139,8 @@ def register(subparsers: Any) -> None:
     inv.add_argument(
         "--plot",
         metavar="FILE",
-        help="2-D paving of the first two unknowns with Monte Carlo solutions",
+        help="the paving zoomed to the solution set (first two unknowns; one unknown as "
+        "intervals on a line) with sampled solutions",
     )
     inv.set_defaults(func=run_inverse)
 

@@ -75,7 +75,9 @@ def resolution_table(model: Any, accuracy: float, result: Any) -> Table:
     bits = result.bits()
     angular = np.asarray(result.angular, dtype=bool)
     shown = [_display(tol[:, i], bool(angular[i]), model) for i in range(tol.shape[1])]
-    units = {u for _, u in shown}
+    # a joint without a finite tolerance (unconstrained everywhere) reads "any": no unit
+    sized = [np.isfinite(tol[:, i]).any() for i in range(tol.shape[1])]
+    units = {u for (_, u), ok in zip(shown, sized, strict=True) if ok} or {shown[0][1]}
     head = f"\n[{units.pop()}]" if len(units) == 1 else ""
     table = Table(
         title=escape(

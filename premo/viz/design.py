@@ -22,6 +22,7 @@ from matplotlib import colormaps
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
+from matplotlib.ticker import MaxNLocator
 
 from premo.viz.figure import new_figure, save
 from premo.viz.scale import angle_unit, length_unit, pretty
@@ -50,15 +51,26 @@ def _column_units(result: Any, model_units: dict[str, str] | None) -> list[tuple
     tol = result.tolerance()
     angular = np.asarray(result.angular, dtype=bool)
     units = model_units or {}
-    out = []
+    out: list[tuple[float, str] | None] = []
     for i in range(tol.shape[1]):
         finite = tol[:, i][np.isfinite(tol[:, i]) & (tol[:, i] > 0)]
-        size = float(np.median(finite)) if finite.size else 0.0
+        if not finite.size:
+            out.append(None)  # unconstrained or infeasible throughout: no unit to pick
+            continue
+        size = float(np.median(finite))
         if angular[i]:
             out.append(angle_unit(size, units.get("angle", result.unit)))
         else:
             out.append(length_unit(size, units.get("length", result.unit)))
-    return out
+    # a column without numbers takes the unit of a column of its kind that has them
+    for i, entry in enumerate(out):
+        if entry is None:
+            peers = [
+                e for e, a in zip(out, angular, strict=True) if e is not None and a == angular[i]
+            ]
+            fallback = (1.0, units.get("angle" if angular[i] else "length", result.unit))
+            out[i] = peers[0] if peers else fallback
+    return [e for e in out if e is not None]
 
 
 def _cell_text(value: float, counts: float, angular: bool) -> str:
@@ -142,6 +154,8 @@ def draw_ratio(ax: Axes, result: Any) -> None:
     ax.axvline(1.0, color="k", lw=0.6)
     ax.set_ylim(n - 0.5, -0.5)
     ax.set_yticks([])
+    ax.ticklabel_format(axis="x", useOffset=False)
+    ax.xaxis.set_major_locator(MaxNLocator(3))
     ax.set_title("guaranteed / sampled\nbound (1: exact)", fontsize=8)
     ax.tick_params(labelsize=7)
     ax.grid(axis="x", alpha=0.3)

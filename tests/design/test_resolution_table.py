@@ -54,3 +54,18 @@ def test_shows_tolerance_unit_counts_and_bits(outputs: tuple[str, dict[str, Any]
         tol_urad = float(cells[cells.index(joint) + 1])
         assert tol_urad == pytest.approx(row["tolerance"][joint] * 1e6, rel=1e-3)
         assert str(counts) in cells and str(bits) in cells
+
+
+def test_unconstrained_joints_read_any_without_a_unit_of_their_own() -> None:
+    # the wrist joints do not move the wrist centre: no encoder, and no column of units
+    argv = ["design", "resolution", PUMA, "--accuracy", "100 um"]
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("COLUMNS", "80")
+        text = _run([*argv, "--config", "0,-0.7853981633974483,1.5707963267948966,0,0,0"])
+    # the table; the notes below it are prose lines that a terminal wraps
+    table = [ln for ln in text.splitlines() if not ln.startswith(("unconstrained", "infeasible"))]
+    assert "…" not in text and max(len(line) for line in table) <= 80
+    assert "[urad]" in text and " rad " not in "\n".join(table)
+    for joint in ("theta4", "theta5", "theta6"):
+        line = next(ln for ln in text.splitlines() if re.search(rf"\b{joint}\b", ln))
+        assert line.split()[1:3] == ["any", "any"]
