@@ -94,9 +94,12 @@ def sample_parameters(
     gen = np.random.default_rng(rng)
     lo, hi = chain.lo, chain.hi
     draws = lo + (hi - lo) * gen.random((samples, chain.n_parameters))
+    # a fixed number (no tolerance) is its nearest float, not a draw over its ulp-wide box
+    fixed = ~chain.toleranced
+    draws[:, fixed] = chain.nominal_parameters[fixed]
     if not corners:
         return draws
-    free = np.flatnonzero(hi > lo)
+    free = np.flatnonzero(chain.toleranced)
     if len(free) <= MAX_ALL_CORNERS:
         bits = np.array(list(itertools.product((0, 1), repeat=len(free))), dtype=bool)
     else:
