@@ -274,10 +274,18 @@ def run_tolerances(args: argparse.Namespace) -> int:
     )
     alloc = allocate_tolerances(chain, target, params, _configs(args, chain), cost, weights)
     report = {
-        "tolerances": {n: float(t) for n, t in zip(alloc.names, alloc.tolerances, strict=True)},
+        # null where there is no number: unconstrained (any value) or infeasible
+        "tolerances": {
+            n: (float(t) if np.isfinite(t) else None)
+            for n, t in zip(alloc.names, alloc.tolerances, strict=True)
+        },
         "unit": dict(zip(alloc.names, alloc.units, strict=True)),
-        "cost": alloc.cost,
+        "cost": alloc.cost if np.isfinite(alloc.cost) else None,
         "verified": alloc.verified,
+        "feasible": alloc.feasible,
+        "unconstrained": list(alloc.unconstrained),
+        "committed_error": alloc.committed,
+        "budget_used": alloc.committed / target,
     }
     if args.json:
         json.dump(report, sys.stdout)
@@ -300,13 +308,37 @@ def _print_tolerances(model: Any, target: float, alloc: Any) -> None:
     table.add_column("tolerance (+/-)", justify="right")
     table.add_column("unit")
     for n, t, u in zip(alloc.names, alloc.tolerances, alloc.units, strict=True):
-        table.add_row(n, f"{t:.5g}", u)
+        table.add_row(n, "any" if np.isinf(t) else ("-" if np.isnan(t) else f"{t:.5g}"), u)
     console = Console()
     console.print(table)
+    unit = model.length_unit
+    used = alloc.committed / target
+    if not alloc.feasible:
+        why = (
+            f"the model's other tolerances alone already allow a position error of "
+            f"{alloc.committed:.4g} {unit}, {100 * used:.4g} % of the target"
+            if used > 1
+            else f"the model's other tolerances use {100 * used:.6g} % of the target, and no "
+            "positive tolerance could be verified"
+        )
+        print(
+            f"infeasible: with {', '.join(alloc.names)} exact, {why}; no tolerance of these "
+            f"parameters meets +/- {target:g} {unit}"
+        )
+        return
+    if alloc.unconstrained:
+        print(
+            f"unconstrained: {', '.join(alloc.unconstrained)} do not move the tool at these "
+            "configurations (verified over a span of 1e6 times their size; no tolerance needed)"
+        )
+    grow = alloc.sampled_violation_scale
+    sampled = (
+        f"sampling first breaks the target at {grow:.4f} times this box"
+        if np.isfinite(grow)
+        else "sampling finds no violation up to 1024 times this box"
+    )
     console.print(
-        f"cost sum c_i/t_i = {alloc.cost:.6g}; verified in interval arithmetic; "
-        f"sampling first breaks the target at {alloc.sampled_violation_scale:.4f} "
-        "times this box"
+        f"cost sum c_i/t_i = {alloc.cost:.6g}; verified in interval arithmetic; {sampled}"
     )
 
 

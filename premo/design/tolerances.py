@@ -13,21 +13,37 @@ tolerances cost more): minimised, with scipy, against the first-order worst-case
 box around the nominal parameters; or from user weights ``t_i = w_i s``. Its size is then the
 largest scale verified by bisection, so the allocated box is guaranteed whatever the
 linearisation missed.
+
+Two answers are not numbers. A parameter that has no first-order effect on the position at
+the given configurations (a misalignment of an axis that does not move there) is
+*unconstrained* when, over ``+/- UNCONSTRAINED_SPAN`` (times its size), it moves the tool by
+at most ``UNCONSTRAINED`` times the target at first order and the verification holds with it
+anywhere in that span: it needs no tolerance. The allocation is *infeasible* when the target
+fails with every allocated parameter exact: the model's other tolerances use up the
+budget.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
-from premo.design.guarantee import within
+from premo.design.guarantee import position_error, within
 from premo.errors import PremoError
 from premo.interval import Interval
 from premo.interval import arithmetic as ar
 from premo.kinematics.chain import Chain
+
+#: half-width (times max(1, |nominal|)) at which a parameter without first-order effect is
+#: verified before it is reported as unconstrained
+UNCONSTRAINED_SPAN = 1e6
+#: ... by at most this fraction of the target at first order
+UNCONSTRAINED = 1e-6
+#: halvings of the scale tried below 1 before the search gives up (down to subnormals)
+DESCENT_STEPS = 1100
 
 
 @dataclass(frozen=True)
@@ -48,6 +64,15 @@ class Allocation:
     sampled_violation_scale : float
         Smallest factor by which the allocated box must grow before sampling finds a
         violation (``inf`` if none up to 2**10): how close the guarantee is to the truth.
+    feasible : bool
+        False when the target fails with every allocated parameter exact (then the
+        tolerances are NaN and ``verified`` is False).
+    committed : float
+        Guaranteed bound of the largest position error on any axis with the allocated
+        parameters exact (unconstrained ones over their span), model length unit: the part
+        of the target the rest of the model uses.
+    unconstrained : tuple of str
+        Parameters that need no tolerance (their tolerance is ``inf``).
     """
 
     names: tuple[str, ...]
@@ -56,6 +81,9 @@ class Allocation:
     cost: float
     verified: bool
     sampled_violation_scale: float
+    feasible: bool = True
+    committed: float = 0.0
+    unconstrained: tuple[str, ...] = ()
 
 
 def _unit(chain: Chain, kind: str) -> str:
@@ -68,6 +96,8 @@ def _box(chain: Chain, idx: Sequence[int], tol: npt.NDArray[np.float64], n: int)
     hi = np.repeat(chain.hi[None, :], n, axis=0)
     nom = chain.nominal_parameters
     for k, t in zip(idx, tol, strict=True):
+        if np.isinf(t):
+            t = UNCONSTRAINED_SPAN * max(1.0, abs(float(nom[k])))
         # rounded outward, so the box verified holds the whole tolerance reported
         wide = ar.add(Interval(nom[k], nom[k]), Interval(-t, t))
         lo[:, k], hi[:, k] = wide.lo, wide.hi
@@ -190,20 +220,78 @@ def allocate_tolerances(
     cs = chain.configurations(configs)  # the guarantee uses their exact enclosures
     Q = cs.internal
     n = Q.shape[0]
+    units = tuple(_unit(chain, chain.parameters[i].kind) for i in idx)
+
+    def ok_box(tol: npt.NDArray[np.float64]) -> bool:
+        return bool(np.all(within(chain, _box(chain, idx, tol, n), cs, target)))
+
+    g = _sensitivities(chain, idx, Q, target)
+    # at first order, over its whole span, the parameter moves the tool by a negligible
+    # part of the target at every configuration (rounding-level sensitivities included)
+    span = UNCONSTRAINED_SPAN * np.maximum(1.0, np.abs(chain.nominal_parameters[idx]))
+    flat = np.max(g, axis=0) * span <= UNCONSTRAINED * target
+    if flat.any() and not ok_box(np.where(flat, np.inf, 0.0)):
+        flat[:] = False  # an effect of higher order: allocate them like the others
+    free = np.where(flat, np.inf, 0.0)
+    err = position_error(chain, _box(chain, idx, free, n), cs)
+    committed = float(np.max(np.maximum(np.abs(err.lo), np.abs(err.hi))))
+    loose = tuple(nm for nm, f in zip(names, flat, strict=True) if f)
+    if not committed <= target or flat.all():
+        feasible = committed <= target
+        tol = free if feasible else np.full(len(idx), np.nan)
+        cost_sum = 0.0 if feasible else float("inf")
+        return Allocation(
+            names, tol, units, cost_sum, feasible, float("inf"), feasible, committed, loose
+        )
+    active = ~flat
     if weights:
         shape = per_name(weights, "weight")
     else:
-        shape = _shape_from_cost(_sensitivities(chain, idx, Q, target), c, target)
+        shape = np.zeros(len(idx))
+        shape[active] = _shape_from_cost(g[:, active], c[active], target)
+    s = _largest_scale(lambda x: ok_box(np.where(flat, np.inf, shape * x)), rel_tol)
+    if s == 0.0:  # the target holds with the parameters exact, but with no positive width
+        nan = np.full(len(idx), np.nan)
+        return Allocation(names, nan, units, float("inf"), False, np.nan, False, committed, loose)
+    tol = np.where(flat, np.inf, shape * s)
+    with np.errstate(over="ignore"):  # a subnormal tolerance costs more than a float holds
+        cost_sum = float(np.sum(c[active] / tol[active]))
+    return Allocation(
+        names,
+        tol,
+        units,
+        cost_sum,
+        True,
+        _sampled_scale(chain, idx, np.where(flat, 0.0, tol), Q, target, samples, rng),
+        True,
+        committed,
+        loose,
+    )
 
-    def ok(s: float) -> bool:
-        return bool(np.all(within(chain, _box(chain, idx, shape * s, n), cs, target)))
 
-    # bracket: the linearised optimum is near s = 1; grow or shrink until it flips
+def _largest_scale(ok: Callable[[float], bool], rel_tol: float) -> float:
+    """The largest verified scale ``s`` to ``rel_tol`` (0.0 if none above the subnormals):
+    the linearised optimum is near 1, so grow or halve from there, then bisect."""
     lo_s, hi_s = 0.0, 1.0
-    while ok(hi_s):
-        lo_s, hi_s = hi_s, hi_s * 2.0
-        if hi_s > 2.0**40:
-            raise PremoError("the chosen parameters do not limit the precision (no bound found)")
+    if ok(hi_s):
+        lo_s, hi_s = 1.0, 2.0
+        while ok(hi_s):
+            lo_s, hi_s = hi_s, hi_s * 2.0
+            if hi_s > 2.0**40:
+                raise PremoError(
+                    "the chosen parameters do not limit the precision (no bound found)"
+                )
+    else:
+        for _ in range(DESCENT_STEPS):
+            probe = hi_s / 2
+            if probe == 0.0:
+                return 0.0
+            if ok(probe):
+                lo_s = probe
+                break
+            hi_s = probe
+        else:
+            return 0.0
     for _ in range(200):
         if hi_s - lo_s <= rel_tol * hi_s:
             break
@@ -212,17 +300,7 @@ def allocate_tolerances(
             lo_s = mid
         else:
             hi_s = mid
-    if lo_s == 0.0:
-        raise PremoError("no tolerance box could be verified for this target")
-    tol = shape * lo_s
-    return Allocation(
-        names,
-        tol,
-        tuple(_unit(chain, chain.parameters[i].kind) for i in idx),
-        float(np.sum(c / tol)),
-        True,
-        _sampled_scale(chain, idx, tol, Q, target, samples, rng),
-    )
+    return lo_s
 
 
 def _sampled_scale(
@@ -250,8 +328,11 @@ def _sampled_scale(
     def bad(f: float) -> bool:
         P = np.repeat(chain.nominal_parameters[None, :], len(unit), axis=0)
         P[:, idx] += unit * tol * f
-        p = np.stack(np.broadcast_arrays(*chain.position(fp, P[None], Q[:, None])), -1)
-        return bool(np.any(np.abs(p - p0[:, None]) > target))
+        # a sample beyond the float range (inf, or NaN from inf - inf) counts as a violation
+        with np.errstate(over="ignore", invalid="ignore"):
+            p = np.stack(np.broadcast_arrays(*chain.position(fp, P[None], Q[:, None])), -1)
+            dev = np.abs(p - p0[:, None])
+        return bool(np.any(~(dev <= target)))
 
     lo_f, hi_f = 1.0, 2.0
     while not bad(hi_f):

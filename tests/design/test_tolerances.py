@@ -99,8 +99,13 @@ def test_cli_json_contract(capsys: pytest.CaptureFixture[str]) -> None:
     )
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
-    assert set(out) == {"tolerances", "unit", "cost", "verified"}
-    assert out["verified"] is True
+    assert set(out) == {
+        *("tolerances", "unit", "cost", "verified", "feasible", "unconstrained"),
+        *("committed_error", "budget_used"),
+    }
+    assert out["verified"] is True and out["feasible"] is True and out["unconstrained"] == []
+    # the PPR stage's nominal values are exact: nothing else uses the budget
+    assert out["committed_error"] == 0.0 and out["budget_used"] == 0.0
     assert out["unit"] == {"dvx": "1", "dvy": "1", "dq": "mm"}
     assert set(out["tolerances"]) == {"dvx", "dvy", "dq"}
 
@@ -119,3 +124,57 @@ def test_cli_bad_target(capsys: pytest.CaptureFixture[str]) -> None:
     )
     assert rc == 2
     assert "--target: expected a length" in capsys.readouterr().err
+
+
+def test_infeasible_target_is_an_answer(capsys: pytest.CaptureFixture[str]) -> None:
+    # the micro-assembly robot's axis and joint tolerances alone move the tool by tens of
+    # micrometres: no tolerance of the tool point meets 1 nm
+    robot = premo.load_model(EXAMPLES / "microassembly_5dof.yaml")
+    a = allocate_tolerances(robot, 1e-6, ["tool"])
+    assert not a.feasible and not a.verified
+    assert np.isnan(a.tolerances).all()
+    # the committed budget is a guaranteed bound: at least what the joint errors alone do
+    k = [robot.names.index(f"stage{i}.value") for i in (1, 2, 3)]
+    corners = np.array(np.meshgrid(*[[-1.0, 1.0]] * 3)).reshape(3, -1).T
+    P = np.repeat(robot.nominal_parameters[None, :], len(corners), axis=0)
+    P[:, k] += corners * (robot.hi[k] - robot.lo[k]) / 2
+    config = robot.model.configs[1]
+    moved = robot.forward(config, P)[0][:, :3, 3] - robot.forward(config)[0][:3, 3]
+    assert a.committed >= np.abs(moved).max() > 1e-6
+    rc = main(
+        [
+            *("design", "tolerances", str(EXAMPLES / "microassembly_5dof.yaml")),
+            *("--target", "1 nm", "--parameters", "tool", "--json"),
+        ]
+    )
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0 and out["feasible"] is False and out["verified"] is False
+    assert out["budget_used"] == pytest.approx(a.committed / 1e-6)
+    assert set(out["tolerances"].values()) == {None} and out["cost"] is None
+
+
+def test_parameters_that_do_not_move_the_tool_are_unconstrained(
+    ppr: premo.Chain, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # at x = y = 0, theta = 0 the misalignment of the y axis and the offset of the rotary
+    # axis change nothing: sampled over +/- 1000 they leave the tool where it is
+    zero = np.zeros((1, 3))
+    P = np.repeat(ppr.nominal_parameters[None, :], 5, axis=0)
+    for name in ("dvx", "dq"):
+        P[:, ppr.names.index(name)] += np.linspace(-1e3, 1e3, 5)
+    moved = ppr.forward(zero[0], P)[0][:, :3, 3] - ppr.forward(zero[0])[0][:3, 3]
+    assert np.abs(moved).max() < 1e-9
+    a = allocate_tolerances(ppr, TARGET, ["dvx", "dq"], configs=zero)
+    assert a.feasible and a.unconstrained == ("dvx", "dq") and np.isinf(a.tolerances).all()
+    # with a configuration where they matter, they are allocated as before
+    both = allocate_tolerances(ppr, TARGET, ["dvx", "dq"], configs=[[0, 0, 0], [200, 400, 45]])
+    assert both.unconstrained == () and np.isfinite(both.tolerances).all()
+    rc = main(
+        [
+            *("design", "tolerances", str(EXAMPLES / "ppr_stage.yaml"), "--target", "30 um"),
+            *("--parameters", "dvx,dq", "--config", "0,0,0", "--json"),
+        ]
+    )
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0 and out["unconstrained"] == ["dvx", "dq"]
+    assert out["tolerances"] == {"dvx": None, "dq": None}
