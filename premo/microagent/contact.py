@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -86,6 +87,136 @@ def _new_mode(force: float, limit: float) -> int:
     return 1 if force > 0 else -1
 
 
+@dataclass(frozen=True)
+class _Bodies:
+    """The bodies of one integration: masses, surface speeds, frictions and loads, (n,)."""
+
+    m: FloatArray
+    u: FloatArray
+    mus: FloatArray
+    mud: FloatArray
+    forces: ForceFunction
+    normals: NormalFunction
+
+    def loads(self, t: float, x: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Applied and normal forces."""
+        f = self.forces(t, x, v)
+        return f, self.normals(t, x, f)
+
+    def settle(
+        self,
+        t: float,
+        x: FloatArray,
+        v: FloatArray,
+        modes: NDArray[np.int_],
+        transitions: list[tuple[float, int, int]],
+    ) -> None:
+        """Stuck bodies that feel more than the static limit start slipping (in place)."""
+        f, nf = self.loads(t, x, v)
+        for i in range(self.m.shape[0]):
+            if modes[i] == 0:
+                new = _new_mode(f[i], self.mus[i] * nf[i])
+                if new != 0:
+                    modes[i] = new
+                    transitions.append((t, i, new))
+
+    def rhs(self, cur: NDArray[np.int_]) -> Callable[[float, FloatArray], FloatArray]:
+        """The equations of motion ``y = (x, v)`` while the modes stay ``cur``."""
+        n = self.m.shape[0]
+        slipping = cur != 0
+
+        def rhs(tt: float, y: FloatArray) -> FloatArray:
+            xx, vv = y[:n], y[n:]
+            f, nf = self.loads(tt, xx, vv)
+            acc = np.where(slipping, (f - self.mud * nf * cur) / self.m, 0.0)
+            return np.concatenate([np.where(slipping, vv, self.u), acc])
+
+        return rhs
+
+    def events(self, cur: NDArray[np.int_]) -> list[Callable[[float, FloatArray], float]]:
+        """One terminal event per body: a slipping one comes to rest on its surface, a
+        stuck one reaches the static limit."""
+        n = self.m.shape[0]
+        events: list[Callable[[float, FloatArray], float]] = []
+        for i in range(n):
+            if cur[i] != 0:
+
+                def ev_slip(tt: float, y: FloatArray, i: int = i) -> float:
+                    return float(y[n + i] - self.u[i])
+
+                ev_slip.terminal = True  # type: ignore[attr-defined]
+                ev_slip.direction = -float(cur[i])  # type: ignore[attr-defined]
+                events.append(ev_slip)
+            else:
+
+                def ev_stick(tt: float, y: FloatArray, i: int = i) -> float:
+                    f, nf = self.loads(tt, y[:n], y[n:])
+                    return float(abs(f[i]) - self.mus[i] * nf[i])
+
+                ev_stick.terminal = True  # type: ignore[attr-defined]
+                ev_stick.direction = 1.0  # type: ignore[attr-defined]
+                events.append(ev_stick)
+        return events
+
+    def land(
+        self,
+        sol: Any,
+        cur: NDArray[np.int_],
+        modes: NDArray[np.int_],
+        transitions: list[tuple[float, int, int]],
+    ) -> tuple[float, FloatArray, FloatArray]:
+        """The state at the first event of ``sol``, with the modes of the bodies it hit
+        updated in place: ``(t, x, v)``."""
+        n = self.m.shape[0]
+        hit = [k for k, te in enumerate(sol.t_events) if te.size]
+        t = float(sol.t_events[hit[0]][0])
+        y = sol.y_events[hit[0]][0]
+        x, v = y[:n].copy(), y[n:].copy()
+        f, nf = self.loads(t, x, v)
+        for k in hit:
+            if cur[k] != 0:
+                # relative velocity reached zero: stick, or reverse if the force is too large
+                v[k] = self.u[k]
+                new = _new_mode(f[k], self.mus[k] * nf[k])
+            else:
+                new = 1 if f[k] > 0 else -1
+            if new != modes[k]:
+                modes[k] = new
+                transitions.append((t, k, new))
+        return t, x, v
+
+
+class _Samples:
+    """The requested sample times and the states recorded at them so far."""
+
+    def __init__(self, times: FloatArray, n: int) -> None:
+        self.times = times
+        self.x = np.empty((times.size, n))
+        self.v = np.empty((times.size, n))
+        self.modes = np.empty((times.size, n), dtype=int)
+        self.filled = 0
+
+    @property
+    def pending(self) -> FloatArray:
+        """Sample times not recorded yet."""
+        return self.times[self.filled :]
+
+    def hold(self, t: float, x: FloatArray, v: FloatArray, modes: NDArray[np.int_]) -> None:
+        """Record the state at every pending sample time up to ``t``."""
+        while self.filled < self.times.size and self.times[self.filled] <= t:
+            self.x[self.filled], self.v[self.filled], self.modes[self.filled] = x, v, modes
+            self.filled += 1
+
+    def take(self, sol: Any, cur: NDArray[np.int_], asked: bool) -> None:
+        """Record the samples a solver run reported (``asked``: it was given ``t_eval``)."""
+        n = self.x.shape[1]
+        reported = np.asarray(sol.t).size if asked else 0
+        for k in range(reported):
+            self.x[self.filled + k], self.v[self.filled + k] = sol.y[:n, k], sol.y[n:, k]
+            self.modes[self.filled + k] = cur
+        self.filled += reported
+
+
 def integrate_stick_slip(
     masses: ArrayLike,
     surface_velocities: ArrayLike,
@@ -138,128 +269,82 @@ def integrate_stick_slip(
     """
     m = np.asarray(masses, dtype=float)
     n = m.shape[0]
-    u = np.broadcast_to(np.asarray(surface_velocities, dtype=float), (n,)).copy()
-    mus = np.broadcast_to(np.asarray(static_friction, dtype=float), (n,)).copy()
-    mud = np.broadcast_to(np.asarray(dynamic_friction, dtype=float), (n,)).copy()
+
+    def per_body(values: ArrayLike) -> FloatArray:
+        return np.broadcast_to(np.asarray(values, dtype=float), (n,)).copy()
+
+    bodies = _Bodies(
+        m,
+        per_body(surface_velocities),
+        per_body(static_friction),
+        per_body(dynamic_friction),
+        forces,
+        normals,
+    )
+    u = bodies.u
     x = np.asarray(x0, dtype=float).copy()
     modes = np.zeros(n, dtype=int) if modes0 is None else np.asarray(modes0, dtype=int).copy()
     v = u.copy() if v0 is None else np.asarray(v0, dtype=float).copy()
     v[modes == 0] = u[modes == 0]
     t0, t_end = float(t_span[0]), float(t_span[1])
-    samples = np.asarray([t0, t_end] if sample_times is None else sample_times, dtype=float)
-    if np.any(np.diff(samples) < 0) or samples[0] < t0 or samples[-1] > t_end:
+    times = np.asarray([t0, t_end] if sample_times is None else sample_times, dtype=float)
+    if np.any(np.diff(times) < 0) or times[0] < t0 or times[-1] > t_end:
         raise ValueError("sample_times must be sorted and inside t_span")
-
-    out_x = np.empty((samples.size, n))
-    out_v = np.empty((samples.size, n))
-    out_m = np.empty((samples.size, n), dtype=int)
-    filled = 0
+    samples = _Samples(times, n)
     transitions: list[tuple[float, int, int]] = []
-
-    def settle(t: float, x: FloatArray, v: FloatArray, modes: NDArray[np.int_]) -> None:
-        # stuck bodies that feel more than the static limit start slipping
-        f = forces(t, x, v)
-        nf = normals(t, x, f)
-        for i in range(n):
-            if modes[i] == 0:
-                new = _new_mode(f[i], mus[i] * nf[i])
-                if new != 0:
-                    modes[i] = new
-                    transitions.append((t, i, new))
-
-    settle(t0, x, v, modes)
-    t = t0
-    while True:
-        while filled < samples.size and samples[filled] <= t:
-            out_x[filled], out_v[filled], out_m[filled] = x, v, modes
-            filled += 1
-        if t >= t_end:
-            break
-        cur = modes.copy()
-        slipping = cur != 0
-
-        def rhs(
-            tt: float,
-            y: FloatArray,
-            cur: NDArray[np.int_] = cur,
-            slipping: NDArray[np.bool_] = slipping,
-        ) -> FloatArray:
-            xx, vv = y[:n], y[n:]
-            f = forces(tt, xx, vv)
-            nf = normals(tt, xx, f)
-            acc = np.where(slipping, (f - mud * nf * cur) / m, 0.0)
-            return np.concatenate([np.where(slipping, vv, u), acc])
-
-        events = []
-        for i in range(n):
-            if cur[i] != 0:
-
-                def ev_slip(tt: float, y: FloatArray, i: int = i) -> float:
-                    return float(y[n + i] - u[i])
-
-                ev_slip.terminal = True  # type: ignore[attr-defined]
-                ev_slip.direction = -float(cur[i])  # type: ignore[attr-defined]
-                events.append(ev_slip)
-            else:
-
-                def ev_stick(tt: float, y: FloatArray, i: int = i) -> float:
-                    xx, vv = y[:n], y[n:]
-                    f = forces(tt, xx, vv)
-                    nf = normals(tt, xx, f)
-                    return float(abs(f[i]) - mus[i] * nf[i])
-
-                ev_stick.terminal = True  # type: ignore[attr-defined]
-                ev_stick.direction = 1.0  # type: ignore[attr-defined]
-                events.append(ev_stick)
-        pending = samples[filled:]
-        sol = solve_ivp(
-            rhs,
-            (t, t_end),
-            np.concatenate([x, v]),
-            method="RK45",
-            t_eval=pending if pending.size else None,
-            events=events,
-            rtol=rtol,
-            atol=atol,
-            max_step=max_step,
-        )
-        if sol.status == -1:
-            raise RuntimeError(f"stick-slip integration failed: {sol.message}")
-        reported = np.asarray(sol.t).size if pending.size else 0
-        for k in range(reported):
-            out_x[filled + k], out_v[filled + k] = sol.y[:n, k], sol.y[n:, k]
-            out_m[filled + k] = cur
-        filled += reported
-        if sol.status == 1:
-            hit = [k for k, te in enumerate(sol.t_events) if te.size]
-            t = float(sol.t_events[hit[0]][0])
-            y = sol.y_events[hit[0]][0]
-            x, v = y[:n].copy(), y[n:].copy()
-            f = forces(t, x, v)
-            nf = normals(t, x, f)
-            for k in hit:
-                if cur[k] != 0:
-                    # relative velocity reached zero: stick, or reverse if the force is too large
-                    v[k] = u[k]
-                    new = _new_mode(f[k], mus[k] * nf[k])
-                else:
-                    new = 1 if f[k] > 0 else -1
-                if new != modes[k]:
-                    modes[k] = new
-                    transitions.append((t, k, new))
-            if len(transitions) > max_events:
-                raise RuntimeError("too many stick-slip transitions (chattering?)")
-            # samples at exactly the event time were reported before the mode update
-        else:
-            t = t_end
-            x, v = sol.y[:n, -1].copy(), sol.y[n:, -1].copy()
+    bodies.settle(t0, x, v, modes, transitions)
+    solver = {"rtol": rtol, "atol": atol, "max_step": max_step}
+    x, v = _integrate(bodies, samples, (t0, t_end), x, v, modes, transitions, solver, max_events)
     return StickSlipResult(
-        times=samples,
-        positions=out_x,
-        velocities=out_v,
-        modes=out_m,
+        times=times,
+        positions=samples.x,
+        velocities=samples.v,
+        modes=samples.modes,
         transitions=transitions,
         final_positions=x,
         final_velocities=v,
         final_modes=modes.copy(),
     )
+
+
+def _integrate(
+    bodies: _Bodies,
+    samples: _Samples,
+    t_span: tuple[float, float],
+    x: FloatArray,
+    v: FloatArray,
+    modes: NDArray[np.int_],
+    transitions: list[tuple[float, int, int]],
+    solver: dict[str, float],
+    max_events: int,
+) -> tuple[FloatArray, FloatArray]:
+    """Run the solver from event to event over ``t_span``, recording samples and updating
+    ``modes`` and ``transitions`` in place; the final positions and velocities."""
+    n = bodies.m.shape[0]
+    t, t_end = t_span
+    while True:
+        samples.hold(t, x, v, modes)
+        if t >= t_end:
+            return x, v
+        cur = modes.copy()
+        pending = samples.pending
+        sol = solve_ivp(
+            bodies.rhs(cur),
+            (t, t_end),
+            np.concatenate([x, v]),
+            method="RK45",
+            t_eval=pending if pending.size else None,
+            events=bodies.events(cur),
+            **solver,
+        )
+        if sol.status == -1:
+            raise RuntimeError(f"stick-slip integration failed: {sol.message}")
+        samples.take(sol, cur, bool(pending.size))
+        if sol.status == 1:
+            # samples at exactly the event time were recorded before the mode update
+            t, x, v = bodies.land(sol, cur, modes, transitions)
+            if len(transitions) > max_events:
+                raise RuntimeError("too many stick-slip transitions (chattering?)")
+        else:
+            t = t_end
+            x, v = sol.y[:n, -1].copy(), sol.y[n:, -1].copy()
