@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from premo.interval import rounding as r
-from premo.interval.array import Interval, IntervalLike, as_interval
+from premo.interval.array import Interval, IntervalLike, as_interval, install_operators
 
 Float = NDArray[np.float64]
 
@@ -376,3 +376,6 @@ def sum(x: IntervalLike, axis: int = -1) -> Interval:
         s_lo = r.add_down(s_lo, lo[i])
         s_hi = r.add_up(s_hi, hi[i])
     return Interval(s_lo, s_hi)
+
+
+install_operators(add=add, sub=sub, mul=mul, div=div, pown=pown, abs=abs)

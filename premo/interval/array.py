@@ -15,7 +15,7 @@ number itself: write ``interval("0.1")``-style decimal input through
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any, SupportsIndex, Union
 
 import numpy as np
@@ -131,6 +131,8 @@ class Interval:
     __hash__ = None  # type: ignore[assignment]
 
     # ---------------------------------------------------------------- operators
+    # (the functions behind them are installed by the modules that define them: see
+    # :class:`Operators`)
     def __neg__(self) -> Interval:
         return Interval(-self.hi, -self.lo)
 
@@ -138,66 +140,42 @@ class Interval:
         return self
 
     def __add__(self, other: IntervalLike) -> Interval:
-        from premo.interval.arithmetic import add
-
-        return add(self, other)
+        return OPERATORS.add(self, other)
 
     def __radd__(self, other: IntervalLike) -> Interval:
-        from premo.interval.arithmetic import add
-
-        return add(other, self)
+        return OPERATORS.add(other, self)
 
     def __sub__(self, other: IntervalLike) -> Interval:
-        from premo.interval.arithmetic import sub
-
-        return sub(self, other)
+        return OPERATORS.sub(self, other)
 
     def __rsub__(self, other: IntervalLike) -> Interval:
-        from premo.interval.arithmetic import sub
-
-        return sub(other, self)
+        return OPERATORS.sub(other, self)
 
     def __mul__(self, other: IntervalLike) -> Interval:
-        from premo.interval.arithmetic import mul
-
-        return mul(self, other)
+        return OPERATORS.mul(self, other)
 
     def __rmul__(self, other: IntervalLike) -> Interval:
-        from premo.interval.arithmetic import mul
-
-        return mul(other, self)
+        return OPERATORS.mul(other, self)
 
     def __truediv__(self, other: IntervalLike) -> Interval:
-        from premo.interval.arithmetic import div
-
-        return div(self, other)
+        return OPERATORS.div(self, other)
 
     def __rtruediv__(self, other: IntervalLike) -> Interval:
-        from premo.interval.arithmetic import div
-
-        return div(other, self)
+        return OPERATORS.div(other, self)
 
     def __pow__(self, n: int) -> Interval:
-        from premo.interval.arithmetic import pown
-
         if isinstance(n, (int, np.integer)):
-            return pown(self, int(n))
+            return OPERATORS.pown(self, int(n))
         return NotImplemented
 
     def __abs__(self) -> Interval:
-        from premo.interval.arithmetic import abs as iabs
-
-        return iabs(self)
+        return OPERATORS.abs(self)
 
     def __matmul__(self, other: IntervalLike) -> Interval:
-        from premo.interval.linalg import matmul
-
-        return matmul(self, other)
+        return OPERATORS.matmul(self, other)
 
     def __rmatmul__(self, other: IntervalLike) -> Interval:
-        from premo.interval.linalg import matmul
-
-        return matmul(other, self)
+        return OPERATORS.matmul(other, self)
 
     # ---------------------------------------------------------------- numeric accessors
     @property
@@ -215,23 +193,56 @@ class Interval:
     @property
     def mid(self) -> Float:
         """Midpoints (see :func:`premo.interval.sets.mid`)."""
-        from premo.interval.sets import mid
-
-        return mid(self)
+        return OPERATORS.mid(self)
 
     @property
     def rad(self) -> Float:
         """Radii, rounded up: ``[mid - rad, mid + rad]`` contains the interval."""
-        from premo.interval.sets import rad
-
-        return rad(self)
+        return OPERATORS.rad(self)
 
     @property
     def wid(self) -> Float:
         """Widths, rounded up."""
-        from premo.interval.sets import wid
+        return OPERATORS.wid(self)
 
-        return wid(self)
+
+class Operators:
+    """The functions behind :class:`Interval`'s operators and numeric properties.
+
+    This module is the bottom of the package: every other module builds on the type, so it
+    imports none of them. The modules that implement the operations install them here
+    when they are loaded (:func:`install_operators`), and ``import premo.interval`` loads
+    them all, so an :class:`Interval` never exists without its operators.
+    """
+
+    add: Callable[[IntervalLike, IntervalLike], Interval]
+    sub: Callable[[IntervalLike, IntervalLike], Interval]
+    mul: Callable[[IntervalLike, IntervalLike], Interval]
+    div: Callable[[IntervalLike, IntervalLike], Interval]
+    pown: Callable[[IntervalLike, int], Interval]
+    abs: Callable[[IntervalLike], Interval]
+    matmul: Callable[[IntervalLike, IntervalLike], Interval]
+    mid: Callable[[IntervalLike], Float]
+    rad: Callable[[IntervalLike], Float]
+    wid: Callable[[IntervalLike], Float]
+
+
+#: the installed operations (one instance: a plain attribute read per operator call)
+OPERATORS = Operators()
+
+
+def install_operators(**functions: Callable[..., Any]) -> None:
+    """Install the functions behind the operators, by the names of :class:`Operators`.
+
+    Raises
+    ------
+    ValueError
+        For a name :class:`Operators` does not declare.
+    """
+    for name, fn in functions.items():
+        if name not in Operators.__annotations__:
+            raise ValueError(f"Interval has no operator slot {name!r}")
+        setattr(OPERATORS, name, fn)
 
 
 def as_interval(x: IntervalLike) -> Interval:

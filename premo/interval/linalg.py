@@ -64,7 +64,7 @@ from numpy.typing import NDArray
 from premo.interval import rounding as r
 from premo.interval.arithmetic import add, mul, sqr, sqrt, sub
 from premo.interval.arithmetic import sum as isum
-from premo.interval.array import Interval, IntervalLike, as_interval, stack
+from premo.interval.array import Interval, IntervalLike, as_interval, install_operators, stack
 from premo.interval.sets import mid
 
 Float = NDArray[np.float64]
@@ -479,3 +479,6 @@ def norm_inf_upper(x: IntervalLike) -> Float:
     if m.shape[-2] == 0:
         return np.zeros(m.shape[:-2])
     return np.asarray(np.max(s, axis=-1), dtype=np.float64)
+
+
+install_operators(matmul=matmul)

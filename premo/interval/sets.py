@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from premo.interval import rounding as r
-from premo.interval.array import Interval, IntervalLike, as_interval
+from premo.interval.array import Interval, IntervalLike, as_interval, install_operators
 
 Float = NDArray[np.float64]
 Bool = NDArray[np.bool_]
@@ -296,3 +296,6 @@ def volume(x: IntervalLike) -> Float:
     for j in range(1, w.shape[-1]):
         v = r.mul_up(v, w[..., j])
     return v
+
+
+install_operators(mid=mid, rad=rad, wid=wid)
