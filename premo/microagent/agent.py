@@ -34,6 +34,7 @@ from premo.microagent.thermal import ThermalNetwork, lin_chiao_shape_factor
 from premo.microagent.walker import (
     Walker,
     WalkState,
+    WalkTrace,
     walk_dynamic,
     walk_quasi_static,
 )
@@ -175,6 +176,37 @@ class Simulation:
 
 
 @dataclass
+class _Record:
+    """What :meth:`Agent.simulate` collects phase by phase (left and right per side)."""
+
+    times: list[FloatArray] = field(default_factory=list)
+    temps: list[FloatArray] = field(default_factory=list)
+    lasers: list[FloatArray] = field(default_factory=list)
+    dimple: tuple[list[FloatArray], list[FloatArray]] = field(default_factory=lambda: ([], []))
+    foot: tuple[list[FloatArray], list[FloatArray]] = field(default_factory=lambda: ([], []))
+    contacts: tuple[list[NDArray[np.int_]], list[NDArray[np.int_]]] = field(
+        default_factory=lambda: ([], [])
+    )
+    events: list[tuple[float, str, str]] = field(default_factory=list)
+
+    def add(self, k: int, trace: WalkTrace) -> None:
+        """The trace of side ``k`` through one phase."""
+        self.dimple[k].append(trace.dimple)
+        self.foot[k].append(trace.foot)
+        self.contacts[k].append(trace.contacts)
+        self.events.extend((t, SIDE_NAMES[k], what) for t, what in trace.events)
+
+    def mirror_phase(self, t0: float) -> None:
+        """The right side walks as the left did in the phase that began at ``t0``."""
+        self.dimple[1].append(self.dimple[0][-1])
+        self.foot[1].append(self.foot[0][-1])
+        self.contacts[1].append(self.contacts[0][-1])
+        self.events.extend(
+            (t, "right", what) for t, side, what in list(self.events) if side == "left" and t >= t0
+        )
+
+
+@dataclass
 class Agent:
     """A ready-to-simulate agent built from an :class:`AgentModel`."""
 
@@ -249,12 +281,8 @@ class Agent:
             if start == "ambient"
             else net.periodic_starts(drive.period, drive.duty)[0]
         )
-        states = [WalkState(), WalkState()]
-        times, temps, lasers = [], [], []
-        dimple: list[list[FloatArray]] = [[], []]
-        foot: list[list[FloatArray]] = [[], []]
-        contacts: list[list[NDArray[np.int_]]] = [[], []]
-        events: list[tuple[float, str, str]] = []
+        states = (WalkState(), WalkState())
+        rec = _Record()
         t0, phase = 0.0, 0
         while t0 < duration * (1 - 1e-12):
             u = 1.0 if phase % 2 == 0 else 0.0
@@ -262,36 +290,46 @@ class Agent:
             ts = np.linspace(0.0, length, samples_per_phase, endpoint=False)
             if t0 + length >= duration * (1 - 1e-12):
                 ts = np.linspace(0.0, length, samples_per_phase + 1)
-            temps.append(self.model.ambient + net.propagate(theta, ts, u))
-            times.append(t0 + ts)
-            lasers.append(np.full(ts.size, u))
-            for k, (walker, state, j) in enumerate(
-                zip(self.walkers, states, self.beam_indices, strict=True)
-            ):
-                if k == 1 and self.mirror_symmetric:
-                    dimple[1].append(dimple[0][-1])
-                    foot[1].append(foot[0][-1])
-                    contacts[1].append(contacts[0][-1])
-                    events.extend(
-                        (t, "right", what)
-                        for t, side, what in list(events)
-                        if side == "left" and t >= t0
-                    )
-                    continue
-                rise, rate = _beam_functions(net, theta, u, j)
-                if model == "quasi-static":
-                    trace = walk_quasi_static(walker, state, rise, rate, length, t0, ts)
-                else:
-                    trace = walk_dynamic(walker, state, rise, length, t0, ts)
-                dimple[k].append(trace.dimple)
-                foot[k].append(trace.foot)
-                contacts[k].append(trace.contacts)
-                events.extend((t, SIDE_NAMES[k], what) for t, what in trace.events)
+            rec.temps.append(self.model.ambient + net.propagate(theta, ts, u))
+            rec.times.append(t0 + ts)
+            rec.lasers.append(np.full(ts.size, u))
+            self._walk_phase(rec, states, model, theta, u, length, t0, ts)
             theta = net.propagate(theta, length, u)
             t0 += length
             phase += 1
-        t_all = np.concatenate(times)
-        temp_all = np.concatenate(temps)
+        temp_all = self._temperatures(rec)
+        _check_temperature(self.model, float(temp_all.max()))
+        return self._simulation(rec, temp_all)
+
+    def _walk_phase(
+        self,
+        rec: _Record,
+        states: tuple[WalkState, WalkState],
+        model: str,
+        theta: FloatArray,
+        u: float,
+        length: float,
+        t0: float,
+        ts: FloatArray,
+    ) -> None:
+        """Walk both sides through one laser phase from thermal state ``theta``."""
+        for k, (walker, state, j) in enumerate(
+            zip(self.walkers, states, self.beam_indices, strict=True)
+        ):
+            if k == 1 and self.mirror_symmetric:
+                rec.mirror_phase(t0)
+                continue
+            rise, rate = _beam_functions(self.network, theta, u, j)
+            if model == "quasi-static":
+                trace = walk_quasi_static(walker, state, rise, rate, length, t0, ts)
+            else:
+                trace = walk_dynamic(walker, state, rise, length, t0, ts)
+            rec.add(k, trace)
+
+    def _temperatures(self, rec: _Record) -> FloatArray:
+        """The recorded section temperatures (m, n); a mirror-symmetric agent's right
+        sections are its left ones."""
+        temp_all = np.concatenate(rec.temps)
         if self.mirror_symmetric:
             pairs = self.model.mirror_pairs() or {}
             for s in self.model.sections:
@@ -299,9 +337,12 @@ class Agent:
                     temp_all[:, self.model.index(s.name)] = temp_all[
                         :, self.model.index(pairs[s.name])
                     ]
-        _check_temperature(self.model, float(temp_all.max()))
-        d_all = np.stack([np.concatenate(d) for d in dimple], axis=1)
-        f_all = np.stack([np.concatenate(f) for f in foot], axis=1)
+        return temp_all
+
+    def _simulation(self, rec: _Record, temp_all: FloatArray) -> Simulation:
+        """The time series of a finished record: actuator outputs, drive torque, pose."""
+        d_all = np.stack([np.concatenate(d) for d in rec.dimple], axis=1)
+        f_all = np.stack([np.concatenate(f) for f in rec.foot], axis=1)
         rises = temp_all[:, list(self.beam_indices)] - self.model.ambient
         defl = np.stack(
             [w.chevron.deflection(rises[:, k]) for k, w in enumerate(self.walkers)], axis=1
@@ -316,9 +357,9 @@ class Agent:
         beta = np.where(forces.mean(axis=1) > 0, self.model.tilt_contracted, self.model.tilt_rest)
         lever = self.model.leg_length + 0.5 * self.model.shuttle_width
         torque = (forces[:, 0] - forces[:, 1]) * np.cos(beta) * lever
-        events.sort(key=lambda e: e[0])
+        rec.events.sort(key=lambda e: e[0])
         return Simulation(
-            times=t_all,
+            times=np.concatenate(rec.times),
             temperatures=temp_all,
             section_names=tuple(s.name for s in self.model.sections),
             deflections=defl,
@@ -327,9 +368,9 @@ class Agent:
             dimple=d_all,
             foot=f_all,
             pose=pose_from_tracks(0.5 * (d_all + f_all), self.model.track),
-            laser=np.concatenate(lasers),
-            contacts=np.stack([np.concatenate(c) for c in contacts], axis=1),
-            events=events,
+            laser=np.concatenate(rec.lasers),
+            contacts=np.stack([np.concatenate(c) for c in rec.contacts], axis=1),
+            events=rec.events,
         )
 
     # ------------------------------------------------------------------ steady state
