@@ -155,7 +155,7 @@ def tightness(full: bool = False) -> str:
         cells: list[object] = [f"`{name}` ({section})", n]
         times = []
         for method in ("natural", "auto"):
-            b, seconds = _best(lambda c=chain, m=method: c.bounds(None, method=m))
+            b, seconds = _best(lambda c=chain, m=method: c.bounds(None, method=m), 3 if full else 1)
             cells.append(_worst(_hull_ratio(b, mc)))
             times.append(rb.timing(f"{1e3 * seconds / n:.1f}"))
             if name == "fixture_stackup" and method == "auto":
@@ -284,11 +284,16 @@ def _design_bench() -> Any:
 _RUNS: dict[tuple[str, str], dict[str, Any]] = {}
 
 
+#: timed repeats of a fast paving: 3 when a block is written, 1 for a check (times unused)
+REPEAT = {"value": 3}
+
+
 def _paving(eps_name: str, mode: str) -> dict[str, Any]:
     """One row of the two-link benchmark, run once per process."""
     if (eps_name, mode) not in _RUNS:
         slow = eps_name == "pi/36000" and mode != "plain"
-        _RUNS[eps_name, mode] = _design_bench().run_premo(eps_name, mode, repeat=1 if slow else 3)
+        repeat = 1 if slow else REPEAT["value"]
+        _RUNS[eps_name, mode] = _design_bench().run_premo(eps_name, mode, repeat=repeat)
     return _RUNS[eps_name, mode]
 
 
@@ -878,6 +883,7 @@ def main(argv: list[str] | None = None) -> int:
     if unknown:
         ap.error(f"unknown blocks {', '.join(unknown)}; known: {', '.join(GENERATORS)}")
     names = args.blocks or list(GENERATORS)
+    REPEAT["value"] = 3 if not args.check else 1
     current = rb.blocks(rb.README.read_text(encoding="utf-8"))
     generated = {}
     status = 0

@@ -23,6 +23,7 @@ def _load(name: str):  # type: ignore[no-untyped-def]
 
 figures = _load("readme_figures")
 blocks = _load("readme_blocks")
+figures.REPEAT["value"] = 1  # a check ignores the times: time each paving once
 
 
 def test_every_generated_block_is_in_the_readme() -> None:
