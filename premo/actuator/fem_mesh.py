@@ -1,0 +1,284 @@
+"""Triangle mesh of an actuator outline: the union of its beam rectangles and anchor pads.
+
+Each beam is a rectangle of its width along the segment between its nodes; an end at a joint
+runs on to the mitre line with each other beam there so that angled joints close (by half the
+other beam's width at a right angle), a free or anchored end stops at its node. Each anchor
+may carry a square pad (axis-aligned, centred on the node). Points are laid on a structured
+grid per shape, the corners where shape outlines cross are added, points too close to a kept
+one are dropped (shapes overlap at joints), and the Delaunay triangles whose centroid lies
+outside every shape are removed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial import Delaunay, cKDTree
+
+from premo.errors import ModelError, PremoError
+
+if TYPE_CHECKING:
+    from premo.actuator.netlist import Netlist
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+#: Points closer than this share of the local grid spacing are merged.
+_MERGE = 0.45
+
+
+@dataclass(frozen=True)
+class Rect:
+    """An oriented rectangle: centre line from ``origin`` along ``axis`` for ``length``.
+
+    ``lo`` and ``hi`` are where the rectangle starts and ends along the axis (``lo < 0`` or
+    ``hi > length`` where the end runs on past a joint); ``beam`` is the beam index or -1 for
+    an anchor pad; a pad is a square with ``axis = (1, 0)``.
+    """
+
+    origin: tuple[float, float]
+    axis: tuple[float, float]
+    length: float
+    width: float
+    lo: float
+    hi: float
+    beam: int
+
+    def local(self, pts: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Axial and normal coordinates of points ``pts`` (2, n)."""
+        d = pts - np.asarray(self.origin)[:, None]
+        ax, ay = self.axis
+        return ax * d[0] + ay * d[1], -ay * d[0] + ax * d[1]
+
+    def contains(self, pts: FloatArray, tol: float) -> NDArray[np.bool_]:
+        """Whether points lie in the rectangle grown by ``tol`` on every side."""
+        s, r = self.local(pts)
+        return (s >= self.lo - tol) & (s <= self.hi + tol) & (np.abs(r) <= self.width / 2 + tol)
+
+    def corners(self) -> FloatArray:
+        """The four corners, counter-clockwise, shape (2, 4)."""
+        s = np.array([self.lo, self.hi, self.hi, self.lo])
+        r = np.array([-1.0, -1.0, 1.0, 1.0]) * self.width / 2
+        return self.to_global(s, r)
+
+    def to_global(self, s: FloatArray, r: FloatArray) -> FloatArray:
+        """Points of axial and normal coordinates ``s``, ``r``."""
+        ax, ay = self.axis
+        return np.vstack((self.origin[0] + ax * s - ay * r, self.origin[1] + ay * s + ax * r))
+
+
+@dataclass(frozen=True)
+class OutlineMesh:
+    """Vertices ``points`` (2, n), counter-clockwise ``triangles`` (3, m), the shapes, and
+    ``owner`` (m,): the beam index of each triangle, -1 in an anchor pad only."""
+
+    points: FloatArray
+    triangles: IntArray
+    shapes: tuple[Rect, ...]
+    owner: IntArray
+    spacing: float
+
+
+def outline(netlist: Netlist, anchor_pad: float | None = None) -> tuple[Rect, ...]:
+    """Rectangles of the beams then the anchor pads of ``netlist``.
+
+    Parameters
+    ----------
+    netlist : Netlist
+    anchor_pad : float or None
+        Side of the square pad around each anchor, m; None or 0 for none (beams clamped at
+        their end faces through the node).
+    """
+    incident: dict[str, list[int]] = {}
+    for i, b in enumerate(netlist.beams):
+        incident.setdefault(b.start, []).append(i)
+        incident.setdefault(b.end, []).append(i)
+    anchors = set(netlist.anchors)
+
+    def away(node: str, beam: int) -> FloatArray:
+        b = netlist.beams[beam]
+        p = np.asarray(netlist.nodes[b.start], dtype=float)
+        q = np.asarray(netlist.nodes[b.end], dtype=float)
+        d = q - p if b.start == node else p - q
+        return d / max(float(np.hypot(*d)), np.finfo(float).tiny)
+
+    def run_on(node: str, beam: int) -> float:
+        # a joint is closed by running each beam on to the mitre line of its outer edge with
+        # every other beam there (half the other's width at a right angle, nothing straight
+        # on); a free or anchored end stops at its node
+        if node in anchors:
+            return 0.0
+        d = away(node, beam)
+        out = 0.0
+        for j in incident[node]:
+            if j == beam:
+                continue
+            cos = float(np.clip(d @ away(node, j), -1.0, 1.0))
+            half = np.arccos(cos) / 2  # half the angle between the two beams
+            mitre = 1.0 if half <= np.pi / 4 else 1.0 / np.tan(half)
+            out = max(out, netlist.beams[j].width / 2 * mitre)
+        return out
+
+    shapes = []
+    for i, b in enumerate(netlist.beams):
+        p, q = np.asarray(netlist.nodes[b.start]), np.asarray(netlist.nodes[b.end])
+        length = float(np.hypot(*(q - p)))
+        if length <= 0.0:
+            raise ModelError(netlist.source, f"beams[{i}]", "two distinct end nodes")
+        axis = (q - p) / length
+        shapes.append(
+            Rect(
+                (float(p[0]), float(p[1])),
+                (float(axis[0]), float(axis[1])),
+                length,
+                b.width,
+                -run_on(b.start, i),
+                length + run_on(b.end, i),
+                i,
+            )
+        )
+    if anchor_pad:
+        for a in netlist.anchors:
+            x, y = netlist.nodes[a]
+            half = anchor_pad / 2
+            side = anchor_pad
+            shapes.append(Rect((x - half, y), (1.0, 0.0), side, side, 0.0, side, -1))
+    return tuple(shapes)
+
+
+def _grid(shape: Rect, h: float) -> tuple[FloatArray, NDArray[np.bool_], float]:
+    """Grid points of a shape, a mask of those on its outline, and the grid spacing."""
+    n_s = max(1, int(np.ceil((shape.hi - shape.lo) / h - 1e-9)))
+    n_r = max(1, int(np.ceil(shape.width / h - 1e-9)))
+    s = np.linspace(shape.lo, shape.hi, n_s + 1)
+    r = np.linspace(-shape.width / 2, shape.width / 2, n_r + 1)
+    ss, rr = np.meshgrid(s, r, indexing="ij")
+    edge = np.zeros(ss.shape, dtype=bool)
+    edge[[0, -1], :] = True
+    edge[:, [0, -1]] = True
+    step = min((shape.hi - shape.lo) / n_s, shape.width / n_r)
+    return shape.to_global(ss.ravel(), rr.ravel()), edge.ravel(), step
+
+
+def _crossings(shapes: tuple[Rect, ...]) -> FloatArray:
+    """Points where the outlines of two shapes cross, shape (2, k)."""
+    segs: list[tuple[FloatArray, FloatArray]] = []
+    for sh in shapes:
+        c = sh.corners()
+        segs.extend((c[:, i], c[:, (i + 1) % 4]) for i in range(4))
+    a = np.array([s[0] for s in segs])
+    d = np.array([s[1] - s[0] for s in segs])
+    i, j = np.triu_indices(len(segs), 1)
+    den = d[i, 0] * d[j, 1] - d[i, 1] * d[j, 0]
+    ok = np.abs(den) > 1e-12 * np.hypot(*d[i].T) * np.hypot(*d[j].T)
+    i, j, den = i[ok], j[ok], den[ok]
+    w = a[j] - a[i]
+    t = (w[:, 0] * d[j, 1] - w[:, 1] * d[j, 0]) / den
+    u = (w[:, 0] * d[i, 1] - w[:, 1] * d[i, 0]) / den
+    hit = (t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)
+    return (a[i[hit]] + t[hit, None] * d[i[hit]]).T
+
+
+def _merge(points: FloatArray, radius: FloatArray) -> NDArray[np.bool_]:
+    """Keep points in order, dropping each one within ``radius`` of an earlier kept point."""
+    keep = np.ones(points.shape[1], dtype=bool)
+    tree = cKDTree(points.T)
+    pairs = tree.query_pairs(float(radius.max()), output_type="ndarray")
+    if len(pairs):
+        dist = np.hypot(*(points[:, pairs[:, 0]] - points[:, pairs[:, 1]]))
+        close = dist < np.minimum(radius[pairs[:, 0]], radius[pairs[:, 1]])
+        pairs = np.sort(pairs[close], axis=1)
+        pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
+        for a, b in pairs:
+            if keep[a]:
+                keep[b] = False
+    return keep
+
+
+def inside(shapes: tuple[Rect, ...], pts: FloatArray, tol: float) -> NDArray[np.bool_]:
+    """Whether points lie in the union of ``shapes`` grown by ``tol``."""
+    hit = np.zeros(pts.shape[1], dtype=bool)
+    for sh in shapes:
+        hit |= sh.contains(pts, tol)
+    return hit
+
+
+def _owners(shapes: tuple[Rect, ...], pts: FloatArray, tol: float) -> IntArray:
+    """The beam whose centre line is nearest among those containing each point; -1 if none."""
+    best = np.full(pts.shape[1], np.inf)
+    owner = np.full(pts.shape[1], -1, dtype=np.int64)
+    for sh in shapes:
+        if sh.beam < 0:
+            continue
+        s, r = sh.local(pts)
+        gap = np.hypot(np.clip(s, 0.0, sh.length) - s, r)
+        better = sh.contains(pts, tol) & (gap < best)
+        best[better] = gap[better]
+        owner[better] = sh.beam
+    return owner
+
+
+def mesh_outline(shapes: tuple[Rect, ...], element_size: float) -> OutlineMesh:
+    """Triangulate the union of ``shapes`` with elements of about ``element_size`` (m)."""
+    h = float(element_size)
+    if not np.isfinite(h) or h <= 0:
+        raise PremoError(f"element_size: expected a positive length, got {element_size!r}")
+    grids = [_grid(sh, h) for sh in shapes]
+    smallest = min(g[2] for g in grids)
+    tol = 1e-9 * smallest
+    cross = _crossings(shapes)
+    # a crossing strictly inside another shape is an interior point and adds nothing
+    cross = cross[:, ~_strictly_inside(shapes, cross, tol)] if cross.size else cross.reshape(2, 0)
+    parts = [cross]
+    radii = [np.full(cross.shape[1], _MERGE * smallest)]
+    for edge_first in (True, False):
+        for pts, edge, step in grids:
+            sel = edge if edge_first else ~edge
+            parts.append(pts[:, sel])
+            radii.append(np.full(int(sel.sum()), _MERGE * step))
+    points = np.hstack(parts)
+    keep = _merge(points, np.concatenate(radii))
+    points = points[:, keep]
+    tri = Delaunay(points.T).simplices.T.astype(np.int64)
+    p0, p1, p2 = (points[:, tri[k]] for k in range(3))
+    area = 0.5 * ((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]))
+    centroid = (p0 + p1 + p2) / 3
+    good = inside(shapes, centroid, tol) & (np.abs(area) > 1e-8 * smallest**2)
+    tri = tri[:, good]
+    flip = area[good] < 0
+    tri[1:, flip] = tri[:0:-1, flip]
+    used, tri = np.unique(tri, return_inverse=True)
+    tri = tri.reshape(3, -1)
+    points = points[:, used]
+    owner = _owners(shapes, points[:, tri].mean(axis=1), tol)
+    return OutlineMesh(np.ascontiguousarray(points), np.ascontiguousarray(tri), shapes, owner, h)
+
+
+def _strictly_inside(shapes: tuple[Rect, ...], pts: FloatArray, tol: float) -> NDArray[np.bool_]:
+    hit = np.zeros(pts.shape[1], dtype=bool)
+    for sh in shapes:
+        hit |= sh.contains(pts, -tol)
+    return hit
+
+
+def default_size(shapes: tuple[Rect, ...], elements: int | None) -> float:
+    """Element size for about ``elements`` triangles, or half the narrowest beam if None."""
+    narrowest = min(sh.width for sh in shapes if sh.beam >= 0)
+    if elements is None:
+        return narrowest / 2
+    if elements < 1:
+        raise PremoError(f"elements: expected a positive count, got {elements}")
+    spans = np.array([[sh.hi - sh.lo, sh.width] for sh in shapes])
+
+    def count(h: float) -> float:
+        # two triangles per grid cell; overlaps at joints are small
+        return float(2 * np.sum(np.ceil(spans[:, 0] / h) * np.ceil(spans[:, 1] / h)))
+
+    lo, hi = 1e-6 * float(spans.min()), float(spans.max())
+    for _ in range(60):
+        mid = np.sqrt(lo * hi)
+        lo, hi = (mid, hi) if count(mid) > elements else (lo, mid)
+    return float(hi)
