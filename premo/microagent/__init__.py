@@ -8,7 +8,9 @@ Independent of :mod:`premo.interval` and :mod:`premo.kinematics`. Modules, one p
 * :mod:`~premo.microagent.contact`: Coulomb stick-slip with located events;
 * :mod:`~premo.microagent.walker`: one side of the agent, dynamic and quasi-static;
 * :mod:`~premo.microagent.agentfile`: the YAML agent format and the bundled default;
+* :mod:`~premo.microagent.assembly`: the agent's RC network and walkers from its file;
 * :mod:`~premo.microagent.agent`: the whole agent: simulate, sweep, peak, crossover, paths;
+* :mod:`~premo.microagent.results`: simulations, sweeps and paths, and their JSON form;
 * :mod:`~premo.microagent.fit`: first-order time constant from deflection vs on-time.
 """
 

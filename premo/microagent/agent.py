@@ -27,10 +27,9 @@ from scipy.optimize import brentq, minimize_scalar
 
 from premo.errors import PremoError
 from premo.microagent.agentfile import AgentModel
-from premo.microagent.chevron import Chevron
-from premo.microagent.contact import Contact
-from premo.microagent.optics import absorbed_flux, check_biot
-from premo.microagent.thermal import ThermalNetwork, lin_chiao_shape_factor
+from premo.microagent.assembly import SIDE_NAMES, build_network, build_walkers
+from premo.microagent.results import PARAMS, Simulation, Sweep, Trajectory
+from premo.microagent.thermal import ThermalNetwork
 from premo.microagent.walker import (
     Walker,
     WalkState,
@@ -40,139 +39,29 @@ from premo.microagent.walker import (
 )
 
 FloatArray = NDArray[np.float64]
-SIDE_NAMES = ("left", "right")
 MODELS = ("quasi-static", "dynamic")
+
+__all__ = [
+    "MODELS",
+    "Agent",
+    "Simulation",
+    "Sweep",
+    "TemperatureLimitWarning",
+    "Trajectory",
+    "build_network",
+    "build_walkers",
+    "crossover_frequency",
+    "differential_drive",
+    "drive_with",
+    "peak_frequency",
+    "pose_from_tracks",
+    "sweep",
+    "trajectories",
+]
 
 
 class TemperatureLimitWarning(UserWarning):
     """A section exceeds the agent's maximum allowed temperature."""
-
-
-def section_masses(model: AgentModel) -> FloatArray:
-    """Mass of every section, kg, shape (n,)."""
-    rho, h = model.material.density, model.thickness
-    return np.array([rho * s.count * s.length * s.width * h for s in model.sections])
-
-
-def build_network(model: AgentModel, irradiance: float | None = None) -> ThermalNetwork:
-    """The RC network of the agent under ``irradiance`` (W/m^2; default the file's).
-
-    Capacities ``rho c V``; substrate conductance ``h_scale k_air S A / dz`` with the
-    Lin-Chiao shape factor ``S`` (eqs. 7.6-7.7, 7.9); a link between sections ``a`` and ``b``
-    has the series resistance of half of each, ``(L/2) / (k N W H)`` (eq. 7.8), an air link the
-    conductance ``k_air l H / gap`` of the facing length ``l`` across the gap; absorbed powers
-    from eq. (7.2) over the full thickness, with the reflectivity of the gold-coated share of
-    the top face. Warns when a section's Biot number exceeds 0.1.
-    """
-    mat, h = model.material, model.thickness
-    g_irr = model.drive.irradiance if irradiance is None else irradiance
-    n = len(model.sections)
-    caps = np.empty(n)
-    cond = np.zeros((n, n))
-    powers = np.empty(n)
-    for i, s in enumerate(model.sections):
-        area = s.count * s.length * s.width
-        caps[i] = mat.density * mat.specific_heat * area * h
-        shape = lin_chiao_shape_factor(h, s.width, s.air_gap)
-        cond[i, i] = s.h_scale * mat.air_conductivity * shape * area / s.air_gap
-        check_biot(
-            s.air_gap / s.h_scale,
-            h,
-            mat.air_conductivity,
-            mat.conductivity,
-            where=f"{model.source}: section {s.name}",
-        )
-        refl = s.gold_fraction * mat.gold_reflectivity + (1 - s.gold_fraction) * mat.reflectivity
-        powers[i] = area * absorbed_flux(g_irr, refl, mat.absorption, h)
-    pairs: list[tuple[str, str, float]] = []
-    for a_name, b_name in model.links:
-        sa, sb = model.section(a_name), model.section(b_name)
-        res = sum(0.5 * s.length / (mat.conductivity * s.count * s.width * h) for s in (sa, sb))
-        pairs.append((a_name, b_name, 1.0 / res))
-    for link in model.air_links:
-        pairs.append((link.a, link.b, mat.air_conductivity * link.facing_length * h / link.gap))
-    for a_name, b_name, g in pairs:
-        a, b = model.index(a_name), model.index(b_name)
-        cond[a, b] -= g
-        cond[b, a] -= g
-        cond[a, a] += g
-        cond[b, b] += g
-    return ThermalNetwork(caps, cond, powers, tuple(s.name for s in model.sections))
-
-
-def build_walkers(model: AgentModel) -> tuple[Walker, Walker]:
-    """The left and right walkers (fig. 7.29 mass split, halves of the dimple load)."""
-    masses = section_masses(model)
-    out = []
-    for side, beam_name in zip(
-        SIDE_NAMES, (model.actuator_left, model.actuator_right), strict=True
-    ):
-        beam = model.section(beam_name)
-        m1 = m2 = 0.0
-        for s, mass in zip(model.sections, masses, strict=True):
-            share = 1.0 if s.side == side else 0.5 if s.side == "center" else 0.0
-            if s.group == "body":
-                m1 += share * mass
-            elif s.group == "foot":
-                m2 += share * mass
-            elif s.name == beam_name:
-                m1 += 0.5 * mass
-                m2 += 0.5 * mass
-        chevron = Chevron(
-            count=beam.count,
-            length=beam.length,
-            width=beam.width,
-            thickness=model.thickness,
-            initial_angle=model.initial_angle,
-            youngs_modulus=model.material.youngs_modulus,
-            expansion=model.material.thermal_expansion,
-        )
-        d, f = model.dimple, model.foot
-        out.append(
-            Walker(
-                chevron=chevron,
-                dimple=Contact(d.static_friction, d.dynamic_friction, 0.5 * d.adhesion),
-                foot=Contact(f.static_friction, f.dynamic_friction, f.adhesion),
-                masses=(m1, m2),
-                tilt_rest=model.tilt_rest,
-                tilt_contracted=model.tilt_contracted,
-            )
-        )
-    return out[0], out[1]
-
-
-@dataclass
-class Simulation:
-    """Time series of a simulated drive (SI units throughout).
-
-    Attributes
-    ----------
-    times : ndarray, shape (m,), s
-    temperatures : ndarray, shape (m, n), K (absolute)
-    section_names : tuple of str, length n
-    deflections, forces : ndarray, shape (m, 2), m and N (left, right actuator)
-    torque : ndarray, shape (m,), N m (eq. 7.21 drive torque)
-    dimple, foot : ndarray, shape (m, 2), m (left, right walker positions)
-    pose : ndarray, shape (m, 3): x (m), y (m), heading (rad)
-    laser : ndarray, shape (m,), 1 while the laser is on
-    contacts : ndarray of int, shape (m, 2)
-        Contact state of the left and right walker: 0 both stuck, 1 foot slipping, 2 dimple
-        slipping, 3 both (see :class:`premo.microagent.walker.WalkTrace`)
-    events : list of (float, str, str): time, side, transition
-    """
-
-    times: FloatArray
-    temperatures: FloatArray
-    section_names: tuple[str, ...]
-    deflections: FloatArray
-    forces: FloatArray
-    torque: FloatArray
-    dimple: FloatArray
-    foot: FloatArray
-    pose: FloatArray
-    laser: FloatArray
-    contacts: NDArray[np.int_] = field(default_factory=lambda: np.zeros((0, 2), dtype=int))
-    events: list[tuple[float, str, str]] = field(default_factory=list)
 
 
 @dataclass
@@ -299,7 +188,7 @@ class Agent:
             phase += 1
         temp_all = self._temperatures(rec)
         _check_temperature(self.model, float(temp_all.max()))
-        return self._simulation(rec, temp_all)
+        return self._simulation(rec, temp_all, model)
 
     def _walk_phase(
         self,
@@ -339,7 +228,7 @@ class Agent:
                     ]
         return temp_all
 
-    def _simulation(self, rec: _Record, temp_all: FloatArray) -> Simulation:
+    def _simulation(self, rec: _Record, temp_all: FloatArray, mechanics: str) -> Simulation:
         """The time series of a finished record: actuator outputs, drive torque, pose."""
         d_all = np.stack([np.concatenate(d) for d in rec.dimple], axis=1)
         f_all = np.stack([np.concatenate(f) for f in rec.foot], axis=1)
@@ -371,6 +260,8 @@ class Agent:
             laser=np.concatenate(rec.lasers),
             contacts=np.stack([np.concatenate(c) for c in rec.contacts], axis=1),
             events=rec.events,
+            agent=self.model,
+            mechanics=mechanics,
         )
 
     # ------------------------------------------------------------------ steady state
@@ -484,25 +375,6 @@ def pose_from_tracks(tracks: ArrayLike, track: float) -> FloatArray:
 
 
 # ---------------------------------------------------------------------- sweeps
-PARAMS = {"frequency": "Hz", "duty": "", "irradiance": "W/m^2"}
-
-
-@dataclass
-class Sweep:
-    """Steady-state velocities over one drive parameter (SI)."""
-
-    param: str
-    values: FloatArray
-    forward_velocity: FloatArray
-    angular_velocity: FloatArray
-    side_velocities: FloatArray  # shape (m, 2)
-
-    @property
-    def unit(self) -> str:
-        """Unit of :attr:`values`."""
-        return PARAMS[self.param]
-
-
 def drive_with(agent: Agent, param: str, value: float) -> Agent:
     """The agent with one drive parameter set (SI)."""
     if param not in PARAMS:
@@ -589,17 +461,6 @@ def crossover_frequency(
         else "it keeps one sign over the whole range: try a wider one"
     )
     raise PremoError(f"the angular velocity does not change sign in [{low:g}, {high:g}] Hz ({why})")
-
-
-@dataclass
-class Trajectory:
-    """Steady-state planar path at one drive frequency: ``poses`` shape (m, 3) (m, m, rad)."""
-
-    frequency: float
-    forward_velocity: float
-    angular_velocity: float
-    times: FloatArray
-    poses: FloatArray
 
 
 def trajectories(
