@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -30,8 +31,6 @@ from premo.actuator.statics import FrameModel
 from premo.errors import ModelError, PremoError
 
 __all__ = ["ForceResult", "default_direction", "deflection_curve", "forces", "scaled_model"]
-
-_SECANT_STEPS = 30
 
 
 @dataclass(frozen=True)
@@ -85,7 +84,9 @@ def _check_node(model: FrameModel, node: str, option: str) -> None:
 
 def default_direction(model: FrameModel, node: str) -> tuple[float, float]:
     """The direction of the node's free thermal deflection ((0, 1) when it does not move)."""
-    ux, uy = model.static().displacement(node)
+    u = model.solve_free(model.applied + model.thermal)
+    i = model.mesh.node_index[node]
+    ux, uy = float(u[3 * i]), float(u[3 * i + 1])
     norm = float(np.hypot(ux, uy))
     if norm == 0.0:
         return 0.0, 1.0
@@ -145,10 +146,9 @@ def forces(
             tuple(warns),
             False,
         )
-    heating = _balance(model, node, d, unit, 0.0, thermal=True, guess=-stiffness * delta)
-    cooling = _balance(model, node, d, unit, delta, thermal=False, guess=stiffness * delta)
-    if heating is None or cooling is None:
-        warns.append("the second-order balancing forces did not converge: linear forces")
+    found = _second_order_forces(model, unit, stiffness * delta, delta, free.u)
+    if found is None:
+        warns.append("the geometric stiffness is singular in a blocked state: linear forces")
         force = stiffness * delta
         return ForceResult(
             node,
@@ -162,12 +162,13 @@ def forces(
             tuple(warns),
             False,
         )
+    heating, cooling = found
     return ForceResult(
         node,
         d,
         delta,
-        -heating,
-        -heating,
+        heating,
+        heating,
         cooling,
         stiffness,
         free.buckling_factor,
@@ -176,38 +177,26 @@ def forces(
     )
 
 
-def _balance(
-    model: FrameModel,
-    node: str,
-    d: tuple[float, float],
-    unit: FloatArray,
-    target: float,
-    *,
-    thermal: bool,
-    guess: float,
-) -> float | None:
-    """The force along ``d`` at ``node`` that puts the node at ``target`` (second order),
-    by the secant method on the deflection."""
+def _second_order_forces(
+    model: FrameModel, unit: FloatArray, linear: float, delta: float, u_free: FloatArray
+) -> tuple[float, float] | None:
+    """Heating and cooling forces with the geometric stiffness of each state's own axial
+    forces: the hot state held at zero deflection, the cold state pushed to ``delta``."""
+    hot = model.applied + model.thermal
+    blocked = model.solve_free(hot - linear * unit)
+    lu_hot = model.tangent(model.axial(blocked, thermal=True))
+    pushed = model.solve_free(model.applied + linear * unit)
+    lu_cold = model.tangent(model.axial(pushed, thermal=False))
+    if lu_hot is None or lu_cold is None:
+        return None
+    free = model.free
 
-    def along(force: float) -> float | None:
-        found = model.second_order(
-            model.applied + (model.thermal if thermal else 0.0) + force * unit, thermal
-        )
-        if found is None:
-            return None
-        i = model.mesh.node_index[node]
-        return float(found[0][3 * i] * d[0] + found[0][3 * i + 1] * d[1]) - target
+    def along(lu: Any, f: FloatArray) -> float:
+        return float(unit[free] @ lu.solve(f[free]))
 
-    f0, f1 = 0.0, guess
-    g0, g1 = along(f0), along(f1)
-    for _ in range(_SECANT_STEPS):
-        if g0 is None or g1 is None:
-            return None
-        if abs(g1) <= 1e-12 * max(abs(target), abs(g0), 1e-30) or g1 == g0:
-            return f1
-        f0, f1, g0 = f1, f1 - g1 * (f1 - f0) / (g1 - g0), g1
-        g1 = along(f1)
-    return None
+    heating = along(lu_hot, hot) / along(lu_hot, unit)
+    cooling = (delta - along(lu_cold, model.applied)) / along(lu_cold, unit)
+    return heating, cooling
 
 
 def scaled_model(model: FrameModel, max_rise: float) -> FrameModel:

@@ -7,8 +7,8 @@ The geometric-stiffness step: from the linear solution's axial forces ``N`` (hot
 beams are in compression), the smallest ``lambda`` with ``K + lambda K_G(N)`` singular is the
 linear buckling factor of the load. Below 1 the structure buckles under its load: the result
 is still returned, with a warning, since a linear answer past buckling is not physical.
-With ``second_order=True`` the displacements solve ``(K + K_G(N)) u = f`` with ``N``
-iterated to a fixed point (stress stiffening and softening, small rotations).
+With ``second_order=True`` the displacements solve ``(K + K_G(N)) u = f`` with ``N`` the
+linear solution's axial forces (stress stiffening and softening, small rotations).
 """
 
 from __future__ import annotations
@@ -33,7 +33,6 @@ __all__ = ["DENSE_LIMIT", "FrameModel", "StaticResult", "solve"]
 
 #: systems up to this many free DOFs use dense eigen-solvers (faster than ARPACK there)
 DENSE_LIMIT = 600
-_SECOND_ORDER_STEPS = 50
 
 
 @dataclass(frozen=True)
@@ -186,32 +185,47 @@ class FrameModel:
         """Smallest positive load factor at which ``K + lambda K_G(axial)`` is singular."""
         if not np.any(axial < 0):
             return None
-        kg = frame.geometric_stiffness(self.mesh, axial)
-        kg_f = kg[self.free][:, self.free]
-        if len(self.free) <= DENSE_LIMIT:
-            mu = sla.eigh(-kg_f.toarray(), self.k_free.toarray(), eigvals_only=True)[-1]
-        else:
-            mu = spla.eigsh(-kg_f, k=1, M=self.k_free, which="LA", return_eigenvectors=False)[0]
+        kg_f = sp.csc_matrix(frame.geometric_stiffness(self.mesh, axial)[self.free][:, self.free])
+        mu = None
+        if len(self.free) > 12:
+            # the largest eigenvalue of K^-1 (-K_G), with K's factors already at hand;
+            # real (the pencil is symmetric with K positive definite)
+            op = spla.LinearOperator(
+                kg_f.shape, matvec=lambda x: self.factor.solve(-(kg_f @ x)), dtype=float
+            )
+            try:
+                found = spla.eigs(op, k=1, which="LR", return_eigenvectors=False, tol=1e-10)
+                mu = float(found[0].real)
+            except spla.ArpackError:
+                mu = None
+        if mu is None:
+            mu = float(sla.eigh(-kg_f.toarray(), self.k_free.toarray(), eigvals_only=True)[-1])
         return float(1.0 / mu) if mu > 0 else None
 
+    def tangent(self, axial: FloatArray) -> spla.SuperLU | None:
+        """Factors of the free block of ``K + K_G(axial)``; None if it is singular."""
+        kt = self.stiffness + frame.geometric_stiffness(self.mesh, axial)
+        try:
+            return spla.splu(sp.csc_matrix(kt[self.free][:, self.free]))
+        except RuntimeError:
+            return None
+
     def second_order(self, f: FloatArray, thermal: bool) -> tuple[FloatArray, FloatArray] | None:
-        """Fixed point of ``(K + K_G(N(u))) u = f``; None where it does not converge."""
-        u = self.solve_free(f)
-        for _ in range(_SECOND_ORDER_STEPS):
-            axial = self.axial(u, thermal)
-            kt = self.stiffness + frame.geometric_stiffness(self.mesh, axial)
-            try:
-                lu = spla.splu(sp.csc_matrix(kt[self.free][:, self.free]))
-            except RuntimeError:
-                return None
-            new = np.zeros(len(f))
-            new[self.free] = lu.solve(f[self.free])
-            if not np.all(np.isfinite(new)):
-                return None
-            if np.max(np.abs(new - u)) <= 1e-10 * max(np.max(np.abs(new)), 1e-300):
-                return new, self.axial(new, thermal)
-            u = new
-        return None
+        """The geometric-stiffness step: ``(K + K_G(N)) u = f`` with ``N`` the axial forces
+        of the linear solution; None where that stiffness is singular.
+
+        One step, not a fixed point: the axial forces are differences of nearly equal terms
+        (the elastic and the free thermal strain), so iterating them amplifies their noise
+        and, near buckling, jumps to a spurious branch.
+        """
+        lu = self.tangent(self.axial(self.solve_free(f), thermal))
+        if lu is None:
+            return None
+        u = np.zeros(len(f))
+        u[self.free] = lu.solve(f[self.free])
+        if not np.all(np.isfinite(u)):
+            return None
+        return u, self.axial(u, thermal)
 
     def static(
         self,

@@ -153,6 +153,14 @@ def quantity_si(value: Any, kind: str, scale: float | None = None) -> float:
         if unit and scale is None and number != 0.0:
             raise QuantityError(f"{what} with its unit stated (got the bare number {number:g})")
         return number * (1.0 if scale is None else scale)
+    return _text_si(value, kind, scale)
+
+
+@lru_cache(maxsize=8192)
+def _text_si(value: str, kind: str, scale: float | None) -> float:
+    """:func:`quantity_si` of a string, cached: sweeps re-read the same texts."""
+    unit, example = DIMENSIONS[kind]
+    what = f"a quantity such as '{example}'" if unit else "a plain number"
     q = _parse(value)
     if not isinstance(q, pint.Quantity):
         return quantity_si(float(q), kind, scale)
