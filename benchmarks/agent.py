@@ -199,9 +199,10 @@ def markdown(
         "| --- | ---: | ---: | ---: | ---: | ---: |",
     ]
     (_, qs, vq, sw, _), (_, dyn, vd, _, _), (_, nv, vn, _, _) = rows
+    speedup = f"{t_naive_sweep / sw:,.0f}".replace(",", " ")  # thin groups, as in the text
     lines += [
         f"| {labels[0]} | {qs:.2g} | {vq * 1e6:.3f} | {abs(vq / v_ref - 1) * 100:.2f} % "
-        f"| **{sw:.2f}** (measured) | **≈ {t_naive_sweep / sw:,.0f}×** |".replace(",", " "),
+        f"| **{sw:.2f}** (measured) | **≈ {speedup}×** |",
         f"| {labels[1]} | {dyn:.0f} | {vd * 1e6:.3f} | reference | n/a | n/a |",
         f"| {labels[2]} | {nv:.0f} | {vn * 1e6:.3f} | {abs(vn / v_ref - 1) * 100:.2f} % "
         f"| ≈ {t_naive_sweep:.0f} (estimated) | 1× |",

@@ -72,7 +72,8 @@ def markdown(rows: list[tuple[str, int, float, float, float]]) -> str:
     ]
     seen: set[str] = set()
     for label, k, rate, point, outputs in rows:
-        name = label if label not in seen else label.split(" (")[0]
+        name = label.replace("microassembly_5dof", "`microassembly_5dof`")
+        name = name if label not in seen else label.split(" (")[0]
         seen.add(label)
         lines.append(
             f"| {name} | {k:,} | {_sig(rate)} | {point / 1e6:.2g} M | {point / rate:.0f}x slower "
