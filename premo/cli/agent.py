@@ -35,31 +35,10 @@ SUBCOMMANDS = ("simulate", "sweep", "crossover", "peak", "trajectory", "fit-tau"
 
 
 def _si(text: str, kind: str, option: str) -> float:
-    """Parse a command-line value with pint into SI; a bare number is in the CLI unit."""
-    from premo.microagent.units import quantity, registry
+    """A command-line value in SI; a bare number is in the CLI unit of `kind`."""
+    from premo.units import parse_si
 
-    ureg = registry()
-    unit = _CLI_UNITS[kind]
-    expected = f"a number or a quantity in units of {unit}" if unit else "a fraction"
-    try:
-        number = float(text)
-    except ValueError:
-        number = None
-    if number is not None:
-        value = float(ureg.Quantity(number, unit).to_base_units().magnitude) if unit else number
-    else:
-        try:
-            q: Any = quantity(text)
-            target = ureg.Quantity(1.0, unit or "dimensionless")
-            if q.dimensionality != target.dimensionality:
-                raise ValueError
-            value = float(q.to_base_units().magnitude)
-        except Exception:
-            raise PremoError(f"{option}: expected {expected}, got {text!r}") from None
-    # 1e400 reads as inf: refused here, or a later check would blame another option
-    if not math.isfinite(value):
-        raise PremoError(f"{option}: expected a finite value, got {text!r}")
-    return value
+    return parse_si(text, _CLI_UNITS[kind], option)
 
 
 def _add_common(p: argparse.ArgumentParser, agent: bool = True, drive: bool = True) -> None:

@@ -234,15 +234,15 @@ def _configs(args: argparse.Namespace, chain: Any) -> Any:
 
 
 def _nearest_length(text: str, model: Any) -> float:
-    from premo.kinematics.units import parse_quantity
+    from premo.units import parse_nearest
 
-    return parse_quantity(text, "length", model.length_unit, model.angle_unit)
+    return parse_nearest(text, "length", model.length_unit, model.angle_unit)
 
 
 def _length(text: str, model: Any, option: str) -> float:
     """A required accuracy: the largest float not above the exact length written, so that
     a guarantee within it is a guarantee within what the user asked."""
-    from premo.kinematics.units import QuantityError, parse_exact
+    from premo.units import QuantityError, parse_exact
 
     try:
         value = parse_exact(text, "length", model.length_unit, model.angle_unit).enclose()[0]
@@ -459,10 +459,10 @@ def _resolution_notes(model: Any, accuracy: float, result: Any) -> list[str]:
 
 
 def _quantity(text: str, kind: str, model: Any, option: str) -> float:
-    from premo.kinematics.units import QuantityError, parse_quantity
+    from premo.units import QuantityError, parse_nearest
 
     try:
-        return parse_quantity(text, kind, model.length_unit, model.angle_unit)  # type: ignore[arg-type]
+        return parse_nearest(text, kind, model.length_unit, model.angle_unit)  # type: ignore[arg-type]
     except QuantityError as exc:
         raise PremoError(f"{option}: expected {exc}") from None
 

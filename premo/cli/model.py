@@ -14,7 +14,7 @@ import sys
 from typing import Any
 
 from premo.kinematics.model import Model, bundled_model_path, load_model_spec
-from premo.kinematics.units import unit_label
+from premo.units import unit_label
 
 
 def register(subparsers: Any) -> None:

@@ -201,7 +201,7 @@ def setup_inverse(
 def _scale_interval(chain: Chain, angular: bool) -> Interval:
     """The certified enclosure of the unit factor of a joint value (model unit to
     internal: ``pi/180`` for degrees, 1 for lengths and radians)."""
-    from premo.kinematics.units import angle_factor
+    from premo.units import angle_factor
 
     lo, hi = angle_factor(chain.model.angle_unit).enclose() if angular else (1.0, 1.0)
     return Interval(np.array(lo), np.array(hi))

@@ -115,7 +115,7 @@ import numpy.typing as npt
 from premo.errors import ModelError, PremoError
 from premo.interval.exact import Exact
 from premo.kinematics.expr import Expr, ExpressionError, parse
-from premo.kinematics.units import (
+from premo.units import (
     ANGLE_SCALES,
     ANGLE_UNITS,
     LENGTH_UNITS,

@@ -47,7 +47,7 @@ from pathlib import Path
 from typing import Any
 
 from premo.errors import ModelError
-from premo.microagent.units import parse_quantity
+from premo.units import parse_quantity
 from premo.yamlfile import check_keys, parse_yaml, read_text
 
 GROUPS = ("body", "beams", "foot")

@@ -27,7 +27,7 @@ from scipy import stats
 from scipy.optimize import curve_fit
 
 from premo.errors import ModelError, PremoError
-from premo.microagent.units import quantity
+from premo.units import parse_quantity
 
 FloatArray = NDArray[np.float64]
 
@@ -179,8 +179,8 @@ def read_deflection_csv(path: str | Path) -> tuple[FloatArray, FloatArray]:
                 source, "header", f"expected a column '{expect} [unit]', got {col.strip()!r}"
             )
         try:
-            factors.append(float(quantity(m.group(2)).to(dim).magnitude))
-        except Exception:
+            factors.append(parse_quantity(m.group(2), dim, source, f"header.{expect}"))
+        except Exception:  # any reason the unit cannot be read gets this one message
             raise ModelError(
                 source,
                 f"header.{expect}",

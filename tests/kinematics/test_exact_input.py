@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 import premo
 from premo.interval import rounding_mode
 from premo.kinematics.model import load_model_spec
-from premo.kinematics.units import parse_exact
+from premo.units import parse_exact
 
 mpmath.mp.dps = 60
 PI = mpmath.pi

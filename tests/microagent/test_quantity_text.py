@@ -12,7 +12,7 @@ import pytest
 from premo.cli.main import main
 from premo.errors import ModelError
 from premo.microagent.fit import read_deflection_csv
-from premo.microagent.units import parse_quantity, stray_character
+from premo.units import parse_quantity, stray_character
 
 
 @pytest.mark.parametrize(
@@ -54,6 +54,17 @@ def test_fit_tau_header_unit_with_a_stray_character(tmp_path: Path) -> None:
     path = tmp_path / "d.csv"
     path.write_text("on_time [ms\u2603],deflection [um]\n1,2\n2,3\n3,4\n", encoding="utf-8")
     with pytest.raises(ModelError, match=r"header\.on_time: expected a unit of time"):
+        read_deflection_csv(path)
+
+
+def test_fit_tau_header_unit_that_is_not_finite(tmp_path: Path) -> None:
+    # the header goes through the same quantity parser as agent files: an infinite unit
+    # factor is the header's fault, not (as it was) "fewer than 3 distinct on-times"
+    path = tmp_path / "d.csv"
+    path.write_text("on_time [1e999 ms],deflection [um]\n1,2\n2,3\n3,4\n", encoding="utf-8")
+    with pytest.raises(
+        ModelError, match=r"header\.on_time: expected a unit of time, got '1e999 ms'$"
+    ):
         read_deflection_csv(path)
 
 
