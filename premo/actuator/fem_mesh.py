@@ -149,18 +149,24 @@ def outline(netlist: Netlist, anchor_pad: float | None = None) -> tuple[Rect, ..
     return tuple(shapes)
 
 
-def _grid(shape: Rect, h: float) -> tuple[FloatArray, NDArray[np.bool_], float]:
-    """Grid points of a shape, a mask of those on its outline, and the grid spacing."""
+def _grid(shape: Rect, h: float, split: int) -> tuple[FloatArray, FloatArray, float]:
+    """Outline points (each side in ``split`` times finer steps), inner grid points, and the
+    grid step of a shape."""
     n_s = max(1, int(np.ceil((shape.hi - shape.lo) / h - 1e-9)))
     n_r = max(1, int(np.ceil(shape.width / h - 1e-9)))
     s = np.linspace(shape.lo, shape.hi, n_s + 1)
     r = np.linspace(-shape.width / 2, shape.width / 2, n_r + 1)
-    ss, rr = np.meshgrid(s, r, indexing="ij")
-    edge = np.zeros(ss.shape, dtype=bool)
-    edge[[0, -1], :] = True
-    edge[:, [0, -1]] = True
+    ss, rr = np.meshgrid(s[1:-1], r[1:-1], indexing="ij")
+    inner = shape.to_global(ss.ravel(), rr.ravel())
+    s_fine = np.linspace(shape.lo, shape.hi, n_s * split + 1)
+    r_fine = np.linspace(-shape.width / 2, shape.width / 2, n_r * split + 1)[1:-1]
+    half = shape.width / 2
+    ends = np.ones_like(r_fine)
+    outline_s = np.concatenate([s_fine, s_fine, shape.lo * ends, shape.hi * ends])
+    outline_r = np.concatenate([np.full_like(s_fine, -half), np.full_like(s_fine, half)])
+    outline_r = np.concatenate([outline_r, r_fine, r_fine])
     step = min((shape.hi - shape.lo) / n_s, shape.width / n_r)
-    return shape.to_global(ss.ravel(), rr.ravel()), edge.ravel(), step
+    return shape.to_global(outline_s, outline_r), inner, step
 
 
 def _crossings(shapes: tuple[Rect, ...]) -> FloatArray:
@@ -182,19 +188,23 @@ def _crossings(shapes: tuple[Rect, ...]) -> FloatArray:
     return (a[i[hit]] + t[hit, None] * d[i[hit]]).T
 
 
-def _merge(points: FloatArray, radius: FloatArray) -> NDArray[np.bool_]:
-    """Keep points in order, dropping each one within ``radius`` of an earlier kept point."""
+def _merge(
+    points: FloatArray, radius: FloatArray, shapes: tuple[Rect, ...], tol: float
+) -> NDArray[np.bool_]:
+    """Keep points in order, dropping each one within ``radius`` of an earlier kept point
+    through the outline (never across a gap between two shapes)."""
     keep = np.ones(points.shape[1], dtype=bool)
     tree = cKDTree(points.T)
     pairs = tree.query_pairs(float(radius.max()), output_type="ndarray")
     if len(pairs):
-        dist = np.hypot(*(points[:, pairs[:, 0]] - points[:, pairs[:, 1]]))
-        close = dist < np.minimum(radius[pairs[:, 0]], radius[pairs[:, 1]])
+        a, b = points[:, pairs[:, 0]], points[:, pairs[:, 1]]
+        close = np.hypot(*(a - b)) < np.minimum(radius[pairs[:, 0]], radius[pairs[:, 1]])
+        close &= inside(shapes, (a + b) / 2, tol)
         pairs = np.sort(pairs[close], axis=1)
         pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
-        for a, b in pairs:
-            if keep[a]:
-                keep[b] = False
+        for i, j in pairs:
+            if keep[i]:
+                keep[j] = False
     return keep
 
 
@@ -222,39 +232,64 @@ def _owners(shapes: tuple[Rect, ...], pts: FloatArray, tol: float) -> IntArray:
 
 
 def mesh_outline(shapes: tuple[Rect, ...], element_size: float) -> OutlineMesh:
-    """Triangulate the union of ``shapes`` with elements of about ``element_size`` (m)."""
+    """Triangulate the union of ``shapes`` with elements of about ``element_size`` (m).
+
+    Where two shapes come closer than the element size, Delaunay triangles can span the gap;
+    the outlines are then laid with finer steps until every triangle lies wholly inside or
+    wholly outside the union.
+    """
     h = float(element_size)
     if not np.isfinite(h) or h <= 0:
         raise PremoError(f"element_size: expected a positive length, got {element_size!r}")
-    grids = [_grid(sh, h) for sh in shapes]
+    for split in (1, 2, 4, 8, 16):
+        points, tri, clean = _triangulate(shapes, h, split)
+        if clean:
+            break
+    else:
+        raise PremoError(
+            f"element_size: expected a size that resolves the gaps between beams, got {h!r}"
+        )
+    tol = 1e-9 * h
+    used, tri = np.unique(tri, return_inverse=True)
+    tri = tri.reshape(3, -1)
+    points = points[:, used]
+    owner = _owners(shapes, points[:, tri].mean(axis=1), tol)
+    return OutlineMesh(np.ascontiguousarray(points), np.ascontiguousarray(tri), shapes, owner, h)
+
+
+def _triangulate(
+    shapes: tuple[Rect, ...], h: float, split: int
+) -> tuple[FloatArray, IntArray, bool]:
+    """Points, counter-clockwise triangles inside the union, and whether no triangle
+    straddles the outline."""
+    grids = [_grid(sh, h, split) for sh in shapes]
     smallest = min(g[2] for g in grids)
     tol = 1e-9 * smallest
     cross = _crossings(shapes)
     # a crossing strictly inside another shape is an interior point and adds nothing
     cross = cross[:, ~_strictly_inside(shapes, cross, tol)] if cross.size else cross.reshape(2, 0)
     parts = [cross]
-    radii = [np.full(cross.shape[1], _MERGE * smallest)]
-    for edge_first in (True, False):
-        for pts, edge, step in grids:
-            sel = edge if edge_first else ~edge
-            parts.append(pts[:, sel])
-            radii.append(np.full(int(sel.sum()), _MERGE * step))
+    radii = [np.full(cross.shape[1], _MERGE * smallest / split)]
+    parts += [g[0] for g in grids]
+    radii += [np.full(g[0].shape[1], _MERGE * g[2] / split) for g in grids]
+    parts += [g[1] for g in grids]
+    radii += [np.full(g[1].shape[1], _MERGE * g[2]) for g in grids]
     points = np.hstack(parts)
-    keep = _merge(points, np.concatenate(radii))
-    points = points[:, keep]
+    points = points[:, _merge(points, np.concatenate(radii), shapes, tol)]
     tri = Delaunay(points.T).simplices.T.astype(np.int64)
     p0, p1, p2 = (points[:, tri[k]] for k in range(3))
     area = 0.5 * ((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]))
-    centroid = (p0 + p1 + p2) / 3
-    good = inside(shapes, centroid, tol) & (np.abs(area) > 1e-8 * smallest**2)
-    tri = tri[:, good]
-    flip = area[good] < 0
+    solid = np.abs(area) > 1e-8 * smallest**2
+    kept = inside(shapes, (p0 + p1 + p2) / 3, tol) & solid
+    mids = [(p0 + p1) / 2, (p1 + p2) / 2, (p2 + p0) / 2]
+    loose = np.zeros(kept.shape, dtype=bool)
+    for m in mids:
+        loose |= kept & ~inside(shapes, m, 1e3 * tol)
+        loose |= ~kept & solid & _strictly_inside(shapes, m, 1e3 * tol)
+    tri = tri[:, kept]
+    flip = area[kept] < 0
     tri[1:, flip] = tri[:0:-1, flip]
-    used, tri = np.unique(tri, return_inverse=True)
-    tri = tri.reshape(3, -1)
-    points = points[:, used]
-    owner = _owners(shapes, points[:, tri].mean(axis=1), tol)
-    return OutlineMesh(np.ascontiguousarray(points), np.ascontiguousarray(tri), shapes, owner, h)
+    return points, tri, not loose.any()
 
 
 def _strictly_inside(shapes: tuple[Rect, ...], pts: FloatArray, tol: float) -> NDArray[np.bool_]:

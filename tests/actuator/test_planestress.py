@@ -180,3 +180,18 @@ def test_bad_input_is_one_error() -> None:
         plane_stress_force(netlist, "nowhere")
     with pytest.raises(PremoError, match="count"):
         plane_stress_modes(netlist, 0)
+
+
+def test_beams_closer_than_the_elements_stay_apart() -> None:
+    # a 0.3 um gap under 6 um elements: the outline is laid finer until no triangle spans it
+    beams = (Beam("a", "b", 6 * UM, 2 * UM, 4, None), Beam("c", "d", 6 * UM, 2 * UM, 4, None))
+    y = 6.3 * UM
+    nodes = {"a": (0.0, 0.0), "b": (100 * UM, 0.0), "c": (1.3 * UM, y), "d": (98 * UM, y)}
+    netlist = Netlist("gap", "<test>", SILICON, nodes, ("a", "c"), beams, loads=(("b", (0, 1e-6)),))
+    result = plane_stress(netlist, element_size=6 * UM)
+    p, t = result.points, result.triangles
+    e1, e2 = p[:, t[1]] - p[:, t[0]], p[:, t[2]] - p[:, t[0]]
+    area = 0.5 * (e1[0] * e2[1] - e1[1] * e2[0])
+    assert np.all(area > 0)
+    assert area.sum() == pytest.approx(6 * UM * (100 + 96.7) * UM, rel=1e-9)
+    assert abs(result.displacements["d"][1]) < 1e-9 * abs(result.displacements["b"][1])
