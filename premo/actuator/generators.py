@@ -25,12 +25,13 @@ middle of the hot arm (bimorph) or on the shuttle (chevron), over an air gap.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field
 from typing import Any
 
 import yaml
 
-__all__ = ["BimorphSpec", "ChevronSpec", "MATERIAL", "bimorph", "chevron", "to_yaml"]
+__all__ = ["MATERIAL", "BimorphSpec", "ChevronSpec", "bimorph", "chevron", "to_yaml"]
 
 #: polycrystalline silicon as in the issue's example netlist (SI quantity strings)
 MATERIAL: dict[str, str | float] = {
@@ -187,7 +188,7 @@ def chevron(spec: ChevronSpec | None = None) -> dict[str, Any]:
         beams.append(_beam(left, apex, "w_beam", t, "beam"))
         beams.append(_beam(apex, right, "w_beam", t, "beam"))
         apexes.append(apex)
-    for a, b in zip(apexes, apexes[1:], strict=False):
+    for a, b in itertools.pairwise(apexes):
         beams.append(_beam(a, b, "w_center", t, "shuttle", elements=2))
     doc: dict[str, Any] = {
         "name": f"chevron actuator, {s.beams} beam pair{'s' if s.beams > 1 else ''}, thesis "

@@ -40,12 +40,12 @@ from premo.actuator.units import (
     registry,
     si_dimension,
 )
-from premo.errors import ModelError
+from premo.errors import ModelError, PremoError
 from premo.interval.ctx import fp
 from premo.kinematics.expr import FUNCTIONS, Expr, ExpressionError, parse
 from premo.yamlfile import check_keys, read_yaml
 
-__all__ = ["MAX_ELEMENTS", "build", "read_document"]
+__all__ = ["MAX_ELEMENTS", "build", "read_document", "written_value"]
 
 TOP_KEYS = (
     "name",
@@ -432,3 +432,29 @@ def build(doc: Any, source: str, overrides: Mapping[str, float | str]) -> Netlis
 def _show(obj: Any) -> str:
     text = repr(obj)
     return text if len(text) <= 60 else text[:57] + "..."
+
+
+def written_value(netlist: Netlist, name: str, text: str, option: str) -> float:
+    """A value for parameter ``name`` in the unit it was written in: a bare number as is, a
+    quantity string converted (``--from "0.5 deg"``).
+
+    Raises
+    ------
+    premo.errors.PremoError
+        Text that is not a number or a quantity of the parameter's dimension.
+    """
+    param = netlist.parameters[name]
+    try:
+        value = float(text)
+    except ValueError:
+        tables = {"length": LENGTH_UNITS, "force": FORCE_UNITS, "angle": ANGLE_UNITS}
+        table = tables.get(param.kind)
+        factor = table.get(netlist.units.get(param.kind, ""), 1.0) if table else 1.0
+        try:
+            si = quantity_si(text, param.kind, factor * param.scale)
+        except QuantityError as exc:
+            raise PremoError(f"{option}: expected {exc}") from None
+        value = si / factor / param.scale
+    if not math.isfinite(value):
+        raise PremoError(f"{option}: expected a finite number (got {text!r})")
+    return value
