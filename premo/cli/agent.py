@@ -18,27 +18,17 @@ unit that ``--help`` states. Every command has ``--json`` and ``--plot FILE``; w
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
-import warnings
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
+from premo.cli.agent_options import agent_of, drive_line, emit, plot, run_with_warnings, si
 from premo.errors import PremoError
 
-_CLI_UNITS = {"frequency": "Hz", "duty": "", "irradiance": "W/mm^2", "time": "s"}
 #: the sub-commands of ``premo agent``, as its help lists them
 SUBCOMMANDS = ("simulate", "sweep", "crossover", "peak", "trajectory", "fit-tau")
-
-
-def _si(text: str, kind: str, option: str) -> float:
-    """A command-line value in SI; a bare number is in the CLI unit of `kind`."""
-    from premo.units import parse_si
-
-    return parse_si(text, _CLI_UNITS[kind], option)
 
 
 def _add_common(p: argparse.ArgumentParser, agent: bool = True, drive: bool = True) -> None:
@@ -60,6 +50,24 @@ def _add_common(p: argparse.ArgumentParser, agent: bool = True, drive: bool = Tr
         p.add_argument("--irradiance", metavar="G", help="laser irradiance (W/mm^2 if bare)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="write a figure (PNG, PDF, SVG)")
+
+
+def _search_range(p: argparse.ArgumentParser, low: str, high: str) -> None:
+    """``--from`` / ``--to`` of a frequency search, defaults in Hz."""
+    p.add_argument(
+        "--from",
+        dest="start",
+        default=low,
+        metavar="A",
+        help=f"lower end of the search (Hz if bare; default {low})",
+    )
+    p.add_argument(
+        "--to",
+        dest="stop",
+        default=high,
+        metavar="B",
+        help=f"upper end of the search (Hz if bare; default {high})",
+    )
 
 
 def register(subparsers: Any) -> None:
@@ -133,20 +141,7 @@ def register(subparsers: Any) -> None:
         description="Root of the angular velocity versus pulse frequency.",
     )
     _add_common(cr)
-    cr.add_argument(
-        "--from",
-        dest="start",
-        default="200",
-        metavar="A",
-        help="lower end of the search (Hz if bare; default 200)",
-    )
-    cr.add_argument(
-        "--to",
-        dest="stop",
-        default="5000",
-        metavar="B",
-        help="upper end of the search (Hz if bare; default 5000)",
-    )
+    _search_range(cr, "200", "5000")
     cr.set_defaults(func=run_crossover)
 
     pk = sub.add_parser(
@@ -156,20 +151,7 @@ def register(subparsers: Any) -> None:
         "refined by Brent's method).",
     )
     _add_common(pk)
-    pk.add_argument(
-        "--from",
-        dest="start",
-        default="100",
-        metavar="A",
-        help="lower end of the search (Hz if bare; default 100)",
-    )
-    pk.add_argument(
-        "--to",
-        dest="stop",
-        default="5000",
-        metavar="B",
-        help="upper end of the search (Hz if bare; default 5000)",
-    )
+    _search_range(pk, "100", "5000")
     pk.set_defaults(func=run_peak)
 
     tr = sub.add_parser(
@@ -214,79 +196,13 @@ def register(subparsers: Any) -> None:
     ft.set_defaults(func=run_fit_tau)
 
 
-# ------------------------------------------------------------------------------ helpers
-def _agent(args: argparse.Namespace) -> Any:
-    from premo.microagent.agent import Agent
-    from premo.microagent.agentfile import load_agent
-
-    model = load_agent(args.agent)
-    if args.symmetric:
-        model = model.symmetric()
-    drive = {}
-    if getattr(args, "frequency", None) is not None and not isinstance(args.frequency, list):
-        drive["frequency"] = _si(args.frequency, "frequency", "--frequency")
-    if getattr(args, "duty", None) is not None:
-        drive["duty"] = _si(args.duty, "duty", "--duty")
-    if getattr(args, "irradiance", None) is not None:
-        drive["irradiance"] = _si(args.irradiance, "irradiance", "--irradiance")
-    if "frequency" in drive and not drive["frequency"] > 0:
-        raise PremoError(f"--frequency: expected a positive frequency, got {args.frequency!r}")
-    if "duty" in drive and not 0 < drive["duty"] < 1:
-        raise PremoError(f"--duty: expected a fraction in (0, 1), got {args.duty!r}")
-    if "irradiance" in drive and not drive["irradiance"] > 0:
-        raise PremoError(f"--irradiance: expected a positive irradiance, got {args.irradiance!r}")
-    return Agent(model.with_drive(**drive))
-
-
-def _run_with_warnings(work: Callable[[], int]) -> int:
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        status = work()
-    seen = set()
-    for w in caught:
-        text = str(w.message)
-        if text not in seen:
-            seen.add(text)
-            print(f"premo: warning: {text}", file=sys.stderr)
-    return status
-
-
-def _emit(args: argparse.Namespace, payload: dict[str, Any], lines: list[str]) -> None:
-    if args.json:
-        print(json.dumps(payload))
-    else:
-        print("\n".join(lines))
-
-
-def _plot(args: argparse.Namespace, figure: str, *data: Any, **options: Any) -> None:
-    if args.plot:
-        from premo.cli.plotfile import write_plot
-        from premo.cli.plotting import use_backend
-
-        sys.stdout.flush()  # the report is out before the figure can fail
-        use_backend()
-        from premo.viz import agent as viz
-
-        write_plot(args.plot, getattr(viz, figure), *data, **options)
-        if not args.json:
-            print(f"figure written to {args.plot}")
-
-
-def _drive_line(agent: Any) -> str:
-    d = agent.model.drive
-    return (
-        f"drive: {d.frequency:.6g} Hz, duty {d.duty:.3g}, "
-        f"{d.irradiance * IRRADIANCE_SCALE:.6g} W/mm^2 ({agent.model.name})"
-    )
-
-
 # ------------------------------------------------------------------------------ commands
 def run_simulate(args: argparse.Namespace) -> int:
     """``premo agent simulate``."""
 
     def work() -> int:
-        agent = _agent(args)
-        duration = _si(args.duration, "time", "--duration")
+        agent = agent_of(args)
+        duration = si(args.duration, "time", "--duration")
         if not duration > 0:
             raise PremoError(f"--duration: expected a positive time, got {args.duration!r}")
         periods = duration * agent.model.drive.frequency
@@ -296,79 +212,21 @@ def run_simulate(args: argparse.Namespace) -> int:
                 "series (at most 20000); use 'premo agent sweep' for steady state"
             )
         sim = agent.simulate(duration, model=args.model, start=args.start)
-        beams = [
-            sim.section_names.index(n)
-            for n in (agent.model.actuator_left, agent.model.actuator_right)
-        ]
         x, y, psi = sim.pose[-1]
-        v_mean = float(0.5 * (sim.dimple[-1] + sim.foot[-1]).mean() / sim.times[-1])
-        payload = {
-            "agent": agent.model.name,
-            "model": args.model,
-            "frequency": agent.model.drive.frequency,
-            "duty": agent.model.drive.duty,
-            "irradiance": agent.model.drive.irradiance * IRRADIANCE_SCALE,
-            "irradiance_unit": "W/mm^2",
-            "duration": float(sim.times[-1]),
-            "time_unit": "s",
-            "mean_forward_velocity": v_mean,
-            "velocity_unit": "m/s",
-            "final_pose": {
-                "x": float(x),
-                "y": float(y),
-                "heading": float(psi),
-                "length_unit": "m",
-                "angle_unit": "rad",
-            },
-            "peak_temperature": float(sim.temperatures.max()),
-            "temperature_unit": "K",
-            "events": [[t, side, what] for t, side, what in sim.events],
-            "series": {
-                "time": sim.times.tolist(),
-                "laser": sim.laser.tolist(),
-                "beam_temperature_left": sim.temperatures[:, beams[0]].tolist(),
-                "beam_temperature_right": sim.temperatures[:, beams[1]].tolist(),
-                "deflection_left": sim.deflections[:, 0].tolist(),
-                "deflection_right": sim.deflections[:, 1].tolist(),
-                "force_left": sim.forces[:, 0].tolist(),
-                "force_right": sim.forces[:, 1].tolist(),
-                "torque": sim.torque.tolist(),
-                "contact_state_left": sim.contacts[:, 0].tolist(),
-                "contact_state_right": sim.contacts[:, 1].tolist(),
-                "contact_states": {
-                    "0": "both stuck",
-                    "1": "foot slips",
-                    "2": "dimple slips",
-                    "3": "both slip",
-                },
-                "x": sim.pose[:, 0].tolist(),
-                "y": sim.pose[:, 1].tolist(),
-                "heading": sim.pose[:, 2].tolist(),
-                "units": {
-                    "time": "s",
-                    "temperature": "K",
-                    "deflection": "m",
-                    "force": "N",
-                    "torque": "N m",
-                    "x": "m",
-                    "y": "m",
-                    "heading": "rad",
-                },
-            },
-        }
+        v_mean = sim.mean_forward_velocity
         lines = [
-            _drive_line(agent),
+            drive_line(agent),
             f"simulated {sim.times[-1] * 1e3:.4g} ms ({args.model}, start {args.start}), "
             f"{len(sim.events)} stick-slip events",
             f"peak temperature      {sim.temperatures.max():10.4f} K",
             f"mean forward velocity {v_mean * 1e6:10.4f} um/s",
             f"final pose            x {x * 1e9:.4f} nm, y {y * 1e9:.4f} nm, heading {psi:.4g} rad",
         ]
-        _emit(args, payload, lines)
-        _plot(args, "plot_simulation", sim, agent.model)
+        emit(args, sim.to_dict(), lines)
+        plot(args, "plot_simulation", sim, agent.model)
         return 0
 
-    return _run_with_warnings(work)
+    return run_with_warnings(work)
 
 
 _SWEEP_DEFAULTS = {
@@ -376,11 +234,6 @@ _SWEEP_DEFAULTS = {
     "duty": ("0.05", "0.95"),
     "irradiance": ("0.05", "2"),
 }
-_SWEEP_UNITS = {"frequency": "Hz", "duty": "", "irradiance": "W/mm^2"}
-#: W/mm^2 per W/m^2: irradiance is printed in the unit the options read
-IRRADIANCE_SCALE = 1e-6
-#: factor from SI to the printed unit of each swept parameter
-_SWEEP_SCALES = {"frequency": 1.0, "duty": 1.0, "irradiance": IRRADIANCE_SCALE}
 
 
 def run_sweep(args: argparse.Namespace) -> int:
@@ -390,11 +243,11 @@ def run_sweep(args: argparse.Namespace) -> int:
     from premo.microagent.agent import sweep
 
     def work() -> int:
-        agent = _agent(args)
+        agent = agent_of(args)
         kind = args.param
         lo_text = args.start if args.start is not None else _SWEEP_DEFAULTS[kind][0]
         hi_text = args.stop if args.stop is not None else _SWEEP_DEFAULTS[kind][1]
-        lo, hi = _si(lo_text, kind, "--from"), _si(hi_text, kind, "--to")
+        lo, hi = si(lo_text, kind, "--from"), si(hi_text, kind, "--to")
         if args.num < 2:
             raise PremoError(f"--num: expected at least 2 points, got {args.num}")
         if kind == "duty" and not (0 < lo < 1 and 0 < hi < 1):
@@ -407,37 +260,27 @@ def run_sweep(args: argparse.Namespace) -> int:
             result = sweep(
                 agent, kind, values, model=args.model, progress=lambda k: bar.advance(task, k)
             )
-        unit = _SWEEP_UNITS[kind]
-        shown = result.values * _SWEEP_SCALES[kind]
-        payload = {
-            "param": kind,
-            "unit": unit,
-            "values": shown.tolist(),
-            "forward_velocity": result.forward_velocity.tolist(),
-            "angular_velocity": result.angular_velocity.tolist(),
-            "velocity_unit": "m/s",
-            "angular_velocity_unit": "rad/s",
-        }
+        unit, shown = result.reported_unit, result.reported_values
         i = int(np.argmax(result.forward_velocity))
         label = f"{kind} [{unit}]" if unit else kind
-        lines = [_drive_line(agent), f"{label:>20} {'forward [um/s]':>15} {'angular [mrad/s]':>17}"]
+        lines = [drive_line(agent), f"{label:>20} {'forward [um/s]':>15} {'angular [mrad/s]':>17}"]
         for val, v, w in zip(shown, result.forward_velocity, result.angular_velocity, strict=True):
             lines.append(f"{val:20.6g} {v * 1e6:15.5f} {w * 1e3:17.5f}")
         lines.append(
             f"largest forward velocity {result.forward_velocity[i] * 1e6:.5f} um/s "
             f"at {kind} {shown[i]:.6g} {unit}".rstrip()
         )
-        _emit(args, payload, lines)
-        _plot(args, "plot_sweep", result, drive=agent.model.drive, name=agent.model.name)
+        emit(args, result.to_dict(), lines)
+        plot(args, "plot_sweep", result, drive=agent.model.drive, name=agent.model.name)
         return 0
 
-    return _run_with_warnings(work)
+    return run_with_warnings(work)
 
 
 def _frequency_range(args: argparse.Namespace) -> tuple[float, float]:
     """``--from`` / ``--to`` as a frequency range in Hz, ``0 < A < B``."""
-    lo = _si(args.start, "frequency", "--from")
-    hi = _si(args.stop, "frequency", "--to")
+    lo = si(args.start, "frequency", "--from")
+    hi = si(args.stop, "frequency", "--to")
     if not 0 < lo < hi:
         raise PremoError(f"--from/--to: expected 0 < A < B, got {args.start!r} and {args.stop!r}")
     return lo, hi
@@ -448,23 +291,23 @@ def run_crossover(args: argparse.Namespace) -> int:
     from premo.microagent.agent import crossover_frequency, sweep
 
     def work() -> int:
-        agent = _agent(args)
+        agent = agent_of(args)
         lo, hi = _frequency_range(args)
         try:
             fc = crossover_frequency(agent, lo, hi)
         except PremoError as exc:  # no sign change within the range the options give
             raise PremoError(f"--from/--to: {exc}") from None
-        _emit(
+        emit(
             args,
             {"crossover_frequency": fc, "unit": "Hz"},
             [
-                _drive_line(agent),
+                drive_line(agent),
                 f"crossover frequency {fc:.6g} Hz (angular velocity changes sign)",
             ],
         )
         if args.plot:
             curve = sweep(agent, "frequency", np.geomspace(lo, hi, 80))
-            _plot(
+            plot(
                 args,
                 "plot_angular_velocity",
                 curve,
@@ -474,7 +317,7 @@ def run_crossover(args: argparse.Namespace) -> int:
             )
         return 0
 
-    return _run_with_warnings(work)
+    return run_with_warnings(work)
 
 
 def run_peak(args: argparse.Namespace) -> int:
@@ -482,14 +325,14 @@ def run_peak(args: argparse.Namespace) -> int:
     from premo.microagent.agent import peak_frequency, sweep
 
     def work() -> int:
-        agent = _agent(args)
+        agent = agent_of(args)
         lo, hi = _frequency_range(args)
         try:
             fp = peak_frequency(agent, lo, hi)
         except PremoError as exc:  # no interior peak within the range the options give
             raise PremoError(f"--from/--to: {exc}") from None
         v, w = agent.with_drive(frequency=fp).steady_velocity()
-        _emit(
+        emit(
             args,
             {
                 "peak_frequency": fp,
@@ -500,13 +343,13 @@ def run_peak(args: argparse.Namespace) -> int:
                 "angular_velocity_unit": "rad/s",
             },
             [
-                _drive_line(agent),
+                drive_line(agent),
                 f"peak frequency {fp:.6g} Hz: forward velocity "
                 f"{v * 1e6:.5g} um/s, angular velocity {w * 1e3:.5g} mrad/s",
             ],
         )
         if args.plot:
-            _plot(
+            plot(
                 args,
                 "plot_sweep",
                 sweep(agent, "frequency", np.geomspace(lo, hi, 80)),
@@ -516,7 +359,7 @@ def run_peak(args: argparse.Namespace) -> int:
             )
         return 0
 
-    return _run_with_warnings(work)
+    return run_with_warnings(work)
 
 
 def run_trajectory(args: argparse.Namespace) -> int:
@@ -524,11 +367,11 @@ def run_trajectory(args: argparse.Namespace) -> int:
     from premo.microagent.agent import trajectories
 
     def work() -> int:
-        agent = _agent(args)
-        freqs = [_si(f, "frequency", "--frequency") for f in args.frequency]
+        agent = agent_of(args)
+        freqs = [si(f, "frequency", "--frequency") for f in args.frequency]
         if any(not f > 0 for f in freqs):
             raise PremoError("--frequency: expected positive frequencies")
-        duration = _si(args.duration, "time", "--duration")
+        duration = si(args.duration, "time", "--duration")
         if not duration > 0:
             raise PremoError(f"--duration: expected a positive time, got {args.duration!r}")
         paths = trajectories(agent, freqs, duration)
@@ -539,21 +382,10 @@ def run_trajectory(args: argparse.Namespace) -> int:
             "angle_unit": "rad",
             "velocity_unit": "m/s",
             "angular_velocity_unit": "rad/s",
-            "trajectories": [
-                {
-                    "frequency": p.frequency,
-                    "frequency_unit": "Hz",
-                    "forward_velocity": p.forward_velocity,
-                    "angular_velocity": p.angular_velocity,
-                    "x": p.poses[:, 0].tolist(),
-                    "y": p.poses[:, 1].tolist(),
-                    "heading": p.poses[:, 2].tolist(),
-                }
-                for p in paths
-            ],
+            "trajectories": [p.to_dict() for p in paths],
         }
         lines = [
-            _drive_line(agent),
+            drive_line(agent),
             f"{'frequency [Hz]':>15} {'forward [um/s]':>15} {'angular [mrad/s]':>17} "
             f"{'end x [um]':>11} {'end y [um]':>11}",
         ]
@@ -563,11 +395,11 @@ def run_trajectory(args: argparse.Namespace) -> int:
                 f"{p.angular_velocity * 1e3:17.5f} {p.poses[-1, 0] * 1e6:11.3f} "
                 f"{p.poses[-1, 1] * 1e6:11.3f}"
             )
-        _emit(args, payload, lines)
-        _plot(args, "plot_trajectories", paths, drive=agent.model.drive, name=agent.model.name)
+        emit(args, payload, lines)
+        plot(args, "plot_trajectories", paths, drive=agent.model.drive, name=agent.model.name)
         return 0
 
-    return _run_with_warnings(work)
+    return run_with_warnings(work)
 
 
 def run_fit_tau(args: argparse.Namespace) -> int:
@@ -578,7 +410,7 @@ def run_fit_tau(args: argparse.Namespace) -> int:
         if not 0 < args.level < 1:
             raise PremoError(f"--level: expected a confidence level in (0, 1), got {args.level}")
         on_times, deflections = read_deflection_csv(args.data)
-        period = math.inf if args.period is None else _si(args.period, "time", "--period")
+        period = math.inf if args.period is None else si(args.period, "time", "--period")
         if not period > 0:
             raise PremoError(f"--period: expected a positive time, got {args.period!r}")
         longest = float(np.max(on_times)) if on_times.size else 0.0
@@ -589,18 +421,6 @@ def run_fit_tau(args: argparse.Namespace) -> int:
                 f"({longest * 1e3:.6g} ms), got {args.period!r}"
             )
         fit = fit_time_constant(on_times, deflections, period, args.level)
-        payload = {
-            "tau": fit.tau,
-            "tau_interval": list(fit.tau_interval),
-            "time_unit": "s",
-            "max_deflection": fit.max_deflection,
-            "max_deflection_interval": list(fit.max_deflection_interval),
-            "length_unit": "m",
-            "level": fit.level,
-            "settling_time": fit.settling_time,
-            "residual_rms": fit.residual_rms,
-            "points": int(on_times.size),
-        }
         pct = f"{fit.level * 100:g} %"
         lines = [
             f"{args.data}: {on_times.size} points",
@@ -612,8 +432,8 @@ def run_fit_tau(args: argparse.Namespace) -> int:
             f"99 % of saturation after {fit.settling_time * 1e3:.4g} ms on-time; "
             f"residual rms {fit.residual_rms * 1e6:.3g} um",
         ]
-        _emit(args, payload, lines)
-        _plot(args, "plot_fit", on_times, deflections, fit, period)
+        emit(args, fit.to_dict(), lines)
+        plot(args, "plot_fit", on_times, deflections, fit, period)
         return 0
 
-    return _run_with_warnings(work)
+    return run_with_warnings(work)

@@ -20,6 +20,7 @@ import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -48,6 +49,8 @@ class TauFit:
         Root-mean-square residual, m.
     settling_time : float
         ``tau ln 100``: on-time to reach 99 % of the saturated deflection, s.
+    points : int
+        Number of measurements fitted.
     """
 
     tau: float
@@ -57,6 +60,22 @@ class TauFit:
     level: float
     residual_rms: float
     settling_time: float
+    points: int = 0
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON form of ``premo agent fit-tau`` (s and m)."""
+        return {
+            "tau": self.tau,
+            "tau_interval": list(self.tau_interval),
+            "time_unit": "s",
+            "max_deflection": self.max_deflection,
+            "max_deflection_interval": list(self.max_deflection_interval),
+            "length_unit": "m",
+            "level": self.level,
+            "settling_time": self.settling_time,
+            "residual_rms": self.residual_rms,
+            "points": self.points,
+        }
 
 
 def first_order_peaks(
@@ -127,6 +146,7 @@ def fit_time_constant(
         level=level,
         residual_rms=float(np.sqrt(np.mean(resid**2))),
         settling_time=tau * math.log(100.0),
+        points=int(t.size),
     )
 
 

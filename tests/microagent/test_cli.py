@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
+import numpy as np
 import pytest
 
 from premo.cli.main import main
@@ -270,3 +272,46 @@ def test_interrupt_is_clean(
     monkeypatch.setattr(agent_module.Agent, "side_velocities", interrupted)
     assert main(["agent", "sweep", "--num", "3"]) == 130
     assert capsys.readouterr().err.strip() == "premo: interrupted"
+
+
+def test_library_results_give_the_json_of_the_commands(
+    capsys: pytest.CaptureFixture[str], default_agent: Any
+) -> None:
+    # a program that calls the library gets what the command prints, number for number
+    from premo.microagent.agent import sweep, trajectories
+    from premo.microagent.fit import fit_time_constant, read_deflection_csv
+
+    sim = default_agent.simulate(2e-3)
+    assert _json(capsys, ["agent", "simulate", "--duration", "2 ms", "--json"]) == json.loads(
+        json.dumps(sim.to_dict())
+    )
+    values = np.linspace(0.1e6, 0.4e6, 3)
+    result = sweep(default_agent, "irradiance", values)
+    argv = ["agent", "sweep", "--param", "irradiance", "--from", "0.1", "--to", "0.4"]
+    assert _json(capsys, [*argv, "--num", "3", "--json"]) == result.to_dict()
+    assert result.to_dict()["unit"] == "W/mm^2"
+    assert result.to_dict()["values"] == pytest.approx([0.1, 0.25, 0.4], rel=1e-12)
+    paths = trajectories(default_agent, [900.0], 5.0)
+    out = _json(capsys, ["agent", "trajectory", "--frequency", "900", "--duration", "5", "--json"])
+    assert out["trajectories"] == [p.to_dict() for p in paths]
+    fit = fit_time_constant(*read_deflection_csv(CSV))
+    assert _json(capsys, ["agent", "fit-tau", CSV, "--json"]) == fit.to_dict()
+    assert fit.to_dict()["points"] == read_deflection_csv(CSV)[0].size
+
+
+def test_a_simulation_without_its_agent_has_no_json() -> None:
+    from premo.microagent.results import Simulation
+
+    one, two = np.zeros(1), np.zeros((1, 2))
+    series = {"deflections": two, "forces": two, "dimple": two, "foot": two}
+    sim = Simulation(
+        times=one,
+        temperatures=two,
+        section_names=("a", "b"),
+        torque=one,
+        pose=np.zeros((1, 3)),
+        laser=one,
+        **series,
+    )
+    with pytest.raises(ValueError, match="needs the agent"):
+        sim.to_dict()
