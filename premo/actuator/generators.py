@@ -117,10 +117,10 @@ def bimorph(spec: BimorphSpec | None = None) -> dict[str, Any]:
         k: _number(getattr(s, k))
         for k in (
             "w_anchor",
+            "l_leg",
             "l_short",
             "l_thick",
             "w_thick",
-            "l_leg",
             "w_thin",
             "w_gap",
             "w_short",
