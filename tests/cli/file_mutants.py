@@ -1,8 +1,8 @@
 """Seeded mutations of valid model and agent files, each one known to be invalid (or, for a
 deleted optional key, known to stay valid).
 
-The schemas below are written from the documented formats (``premo/kinematics/model.py``
-and ``premo/microagent/agentfile.py`` docstrings), not read from the code under test: a
+The schemas below are written from the documented formats (``docs/model-format.md`` and
+the ``premo/microagent/agentfile.py`` docstring), not read from the code under test: a
 mutant is invalid because the format says so. Every operator states why its mutants break
 the format; operators that cannot know this for a node leave the node alone.
 """
