@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from typing import Any
 
@@ -205,7 +206,7 @@ def run_resolution(args: argparse.Namespace) -> int:
             parts = rng.split(":")
             if len(parts) != 2:
                 raise PremoError(f"--config-box: expected {name}=LO:HI, got {name}={rng}")
-            a, b = _floats(",".join(parts), "--config-box")
+            a, b = (_float(v, f"--config-box {name}") for v in parts)
             if a > b:
                 raise PremoError(f"--config-box: {name}: LO {a} exceeds HI {b}")
             k = model.joint_names.index(name)
@@ -285,7 +286,7 @@ def run_tolerances(args: argparse.Namespace) -> int:
         "feasible": alloc.feasible,
         "unconstrained": list(alloc.unconstrained),
         "committed_error": alloc.committed,
-        "budget_used": alloc.committed / target,
+        "budget_used": _finite(_share(alloc.committed, target)),
     }
     if args.json:
         json.dump(report, sys.stdout)
@@ -312,13 +313,13 @@ def _print_tolerances(model: Any, target: float, alloc: Any) -> None:
     console = Console()
     console.print(table)
     unit = model.length_unit
-    used = alloc.committed / target
+    used = _share(alloc.committed, target)
     if not alloc.feasible:
         why = (
             f"the model's other tolerances alone already allow a position error of "
-            f"{alloc.committed:.4g} {unit}, {100 * used:.4g} % of the target"
+            f"{alloc.committed:.4g} {unit}, {_percent(used)} of the target"
             if used > 1
-            else f"the model's other tolerances use {100 * used:.6g} % of the target, and no "
+            else f"the model's other tolerances use {_percent(used, 6)} of the target, and no "
             "positive tolerance could be verified"
         )
         print(
@@ -342,6 +343,20 @@ def _print_tolerances(model: Any, target: float, alloc: Any) -> None:
     )
 
 
+def _share(used: float, budget: float) -> float:
+    """``used / budget``; inf where a subnormal budget makes the share overflow."""
+    with np.errstate(over="ignore"):
+        return float(np.float64(used) / np.float64(budget))
+
+
+def _finite(value: float) -> float | None:
+    return value if math.isfinite(value) else None  # JSON has no inf
+
+
+def _percent(share: float, digits: int = 4) -> str:
+    return f"{100 * share:.{digits}g} %" if share < 1e300 else "far more than 100 %"
+
+
 def _figure(args: argparse.Namespace, name: str, *data: Any, **options: Any) -> None:
     """Write the ``--plot`` figure ``premo.viz.design.<name>``, after the report: a figure
     that cannot be written then costs nothing that was printed."""
@@ -361,9 +376,12 @@ def _figure(args: argparse.Namespace, name: str, *data: Any, **options: Any) -> 
 
 def _float(text: str, option: str) -> float:
     try:
-        return float(text)
+        value = float(text)
     except ValueError:
         raise PremoError(f"{option}: expected a number, got {text!r}") from None
+    if not math.isfinite(value):  # 1e400 reads as inf; nan compares false everywhere
+        raise PremoError(f"{option}: expected a finite number, got {text!r}")
+    return value
 
 
 def _print_resolution(args: argparse.Namespace, model: Any, accuracy: float, result: Any) -> int:
@@ -406,7 +424,7 @@ def _print_resolution(args: argparse.Namespace, model: Any, accuracy: float, res
                 "bits": per_joint(bits, k, int),
                 "sampled_upper_bound": per_joint(up, k),
                 "committed_error": float(result.committed[k]),
-                "budget_used": float(result.committed[k] / accuracy),
+                "budget_used": _finite(_share(float(result.committed[k]), accuracy)),
             }
             for k in range(len(tol))
         ],
@@ -434,14 +452,14 @@ def _resolution_notes(model: Any, accuracy: float, result: Any) -> list[str]:
     bad = np.flatnonzero(~result.feasible)
     if bad.size:
         k = int(bad[np.argmax(result.committed[bad])])
-        used = result.committed[k] / accuracy
+        used = _share(float(result.committed[k]), accuracy)
         which = ", ".join(str(i + 1) for i in bad)
         reason = (
             f"the model's other tolerances alone already allow a position error of "
-            f"{result.committed[k]:.4g} {unit}, {100 * used:.4g} % of the +/- {accuracy:g} "
+            f"{result.committed[k]:.4g} {unit}, {_percent(used)} of the +/- {accuracy:g} "
             f"{unit} budget"
             if used > 1
-            else f"the model's other tolerances use {100 * used:.6g} % of the +/- "
+            else f"the model's other tolerances use {_percent(used, 6)} of the +/- "
             f"{accuracy:g} {unit} budget, and no positive tolerance could be verified"
         )
         lines.append(

@@ -50,6 +50,13 @@ Separator = Callable[[Interval, Interval], tuple[Interval, Interval]]
 MODES: tuple[str, ...] = ("plain", "contract", "centered")
 
 
+def _total(volumes: NDArray[np.float64]) -> float:
+    """Sum of box volumes; a total beyond the float range (search ranges near 1e308) is
+    inf, the answer, not a warning."""
+    with np.errstate(over="ignore"):
+        return float(np.sum(volumes))
+
+
 @dataclass
 class Paving:
     """The result of :func:`pave`.
@@ -111,12 +118,12 @@ class Paving:
     @property
     def inner_volume(self) -> float:
         """Total volume of the inner boxes (they do not overlap but may share faces)."""
-        return float(np.sum(iv.volume(self.inner))) if self.n_inner else 0.0
+        return _total(iv.volume(self.inner)) if self.n_inner else 0.0
 
     @property
     def boundary_volume(self) -> float:
         """Total volume of the boundary boxes."""
-        return float(np.sum(iv.volume(self.boundary))) if self.n_boundary else 0.0
+        return _total(iv.volume(self.boundary)) if self.n_boundary else 0.0
 
     @property
     def boxes_per_second(self) -> float:
@@ -420,13 +427,17 @@ class ChunkClassifier:
         ins, und, n_out = self._classify(Interval(lo, hi))
         u_lo, u_hi = und.lo, und.hi
         e = self.eps
-        w = u_hi - u_lo  # rounding of the widths is irrelevant to the choice
-        # column by column: reductions over a short last axis are slow in numpy
-        small = w[:, 0] <= e[0]
-        for j in range(1, e.shape[0]):
-            small &= w[:, j] <= e[j]
-        split = ~small
-        left, right = _bisect(u_lo[split], u_hi[split], w[split] / e)
+        # rounding of the widths is irrelevant to the choice; a width or a width / eps
+        # beyond the float range is inf, which ranks first as it should
+        with np.errstate(over="ignore"):
+            w = u_hi - u_lo
+            # column by column: reductions over a short last axis are slow in numpy
+            small = w[:, 0] <= e[0]
+            for j in range(1, e.shape[0]):
+                small &= w[:, j] <= e[j]
+            split = ~small
+            ratio = w[split] / e
+        left, right = _bisect(u_lo[split], u_hi[split], ratio)
         return (
             ins.lo,
             ins.hi,

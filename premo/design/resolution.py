@@ -98,14 +98,19 @@ class Resolution:
 
     def sampled_tolerance(self) -> npt.NDArray[np.float64]:
         """Sampled upper bound of the tolerance, model units, (N, J); ``inf`` where no
-        violation was found (unconstrained joints), NaN where infeasible."""
-        return self._per_joint(self.sampled_upper)
+        violation was found (unconstrained joints) or it admits any angle (half a turn or
+        more), NaN where infeasible."""
+        with np.errstate(over="ignore", invalid="ignore"):
+            turn = self.angular[None, :] & (self.sampled_upper[:, None] * self.weights >= np.pi)
+        turn &= self.feasible[:, None]
+        return np.where(turn, np.inf, self._per_joint(self.sampled_upper))
 
     def counts_per_revolution(self) -> npt.NDArray[np.float64]:
         """Encoder counts per revolution for resolution ``2 * tolerance`` (angular joints;
         NaN for prismatic and unconstrained joints and infeasible configurations), (N, J)."""
         tol_rad = self.scale[:, None] * self.weights[None, :]
-        with np.errstate(divide="ignore"):
+        # a zero or subnormal tolerance needs more counts than a float holds: inf
+        with np.errstate(divide="ignore", over="ignore"):
             counts = np.ceil(2 * np.pi / (2 * tol_rad))
         usable = self.angular[None, :] & ~self.unconstrained & self.feasible[:, None]
         return np.where(usable, counts, np.nan)

@@ -27,14 +27,16 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
 from premo.design.guarantee import position_error, within
 from premo.errors import PremoError
-from premo.interval import Interval
+from premo.interval import Interval, dual
 from premo.interval import arithmetic as ar
+from premo.interval.ctx import Context
 from premo.kinematics.chain import Chain
 
 #: half-width (times max(1, |nominal|)) at which a parameter without first-order effect is
@@ -108,20 +110,17 @@ def _sensitivities(
     chain: Chain, idx: Sequence[int], Q: npt.NDArray[np.float64], target: float
 ) -> npt.NDArray[np.float64]:
     """``|J_ai|`` enclosed over a small box, shape (N*3, P): error per unit tolerance."""
-    from premo.analysis.bounds import _nominal_rotations, _outputs
-    from premo.analysis.dual import dual_ctx, seed
-
     n = Q.shape[0]
     probe = np.full(len(idx), target * 1e-3)
     box = _box(chain, idx, probe, n)
-    rnom = _nominal_rotations(chain, Q)
-    duals = _outputs(chain, dual_ctx, seed(box, list(idx)), Q, rnom)
-    rows = []
-    for d in duals[12:15]:
-        dx = getattr(d, "dx", None)
-        rows.append(
-            np.zeros((len(idx), n)) if dx is None else ar.mag(dx.broadcast_to((len(idx), n)))
-        )
+
+    def position(ctx: Context, P: Any) -> list[Any]:
+        return chain.position(ctx, P, Q)
+
+    rows = [
+        np.zeros((len(idx), n)) if dx is None else ar.mag(dx)
+        for dx in dual.jacobian(position, box, list(idx), (n,))
+    ]
     return np.concatenate([r.T for r in rows], axis=0)
 
 
@@ -134,22 +133,25 @@ def _shape_from_cost(
     g = g[np.any(g > 0, axis=1)]
     if g.size == 0:
         raise PremoError("the chosen parameters do not move the end effector")
-    # single-constraint optimum as the start: t_i ~ sqrt(c_i / g_i)
+    # solved for u = t / target with costs relative to the largest: the optimum's shape is
+    # the same, and no target or cost near the ends of the float range overflows
+    c = cost / np.max(cost)
+    # single-constraint optimum as the start: u_i ~ sqrt(c_i / g_i)
     gmax = np.maximum(g.max(axis=0), 1e-300)
-    t0 = np.sqrt(cost / gmax)
-    t0 *= target / np.max(g @ t0)
-    x0 = np.log(t0)
+    u0 = np.sqrt(c / gmax)
+    u0 /= np.max(g @ u0)
+    x0 = np.log(u0)
 
     def obj(x: npt.NDArray[np.float64]) -> float:
-        return float(np.sum(cost * np.exp(-x)))
+        return float(np.sum(c * np.exp(-x)))
 
     def jac(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-        return -cost * np.exp(-x)
+        return -c * np.exp(-x)
 
     cons = {
         "type": "ineq",
-        "fun": lambda x: 1.0 - (g @ np.exp(x)) / target,
-        "jac": lambda x: -(g * np.exp(x)[None, :]) / target,
+        "fun": lambda x: 1.0 - g @ np.exp(x),
+        "jac": lambda x: -(g * np.exp(x)[None, :]),
     }
     res = minimize(
         obj,
@@ -161,7 +163,7 @@ def _shape_from_cost(
         options={"maxiter": 200, "ftol": 1e-12},
     )
     x = res.x if res.success else x0
-    return np.exp(x)
+    return target * np.exp(x)
 
 
 def allocate_tolerances(

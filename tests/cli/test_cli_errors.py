@@ -273,3 +273,52 @@ def test_sensitivity_of_a_huge_screw_motion_warns_nothing(
     )
     assert rc == 0 and err == []
     assert "Error sources, ranked" in out
+
+
+# ----------------------------------------------------------------------------- extremes
+RES = ["design", "resolution", PUMA, "--accuracy"]
+TOL = ["design", "tolerances", PPR, "--target"]
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragments"),
+    [
+        ([*RES, "0.1", "--weights", "theta1=inf", *ONE_PUMA_CONFIG], ("--weights", "finite")),
+        ([*RES, "0.1", "--weights", "theta1=1e400", *ONE_PUMA_CONFIG], ("--weights", "finite")),
+        ([*RES, "0.1", "--config-box", "theta1=0:"], ("--config-box theta1", "a number")),
+        ([*RES, "0.1", "--config-box", "theta1=0:nan"], ("--config-box theta1", "finite")),
+        ([*TOL, "30 um", "--parameters", "dvx,dq", "--cost", "dvx=inf"], ("--cost", "finite")),
+    ],
+)
+def test_non_finite_option_values_are_refused(
+    argv: list[str], fragments: tuple[str, ...], capsys: pytest.CaptureFixture[str]
+) -> None:
+    rc, out, err = run(capsys, *argv)
+    one_error(rc, err, *fragments)
+    assert out == ""
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        [*RES, "0.1", "--weights", "theta1=1e308", *ONE_PUMA_CONFIG],
+        [*RES, "1e-320", "--joints", "theta1", *ONE_PUMA_CONFIG],
+        [*TOL, "1e-320", "--parameters", "dvx,dq"],
+        [*TOL, "30 um", "--parameters", "dvx,dq", "--cost", "dvx=1e308"],
+        [
+            *("design", "inverse", SIVIA, "--unknowns", "theta1=0:1e308,theta2=-1:1"),
+            *("--target", "x=1.39:1.41,y=1.19:1.21", "--eps", "0.05", "--max-boxes", "500"),
+        ],
+    ],
+)
+@pytest.mark.parametrize("as_json", [False, True])
+def test_extreme_but_finite_values_answer_without_warnings(
+    argv: list[str], as_json: bool, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # RuntimeWarnings are errors in run(): an overflow that is the answer (an infinite
+    # volume, a share of a subnormal budget) must be computed as such, not warned about
+    rc, out, err = run(capsys, *argv, *(["--json"] if as_json else []))
+    assert rc == 0, err
+    assert not [ln for ln in err if "Warning" in ln]
+    if as_json:
+        json.loads(out)  # strict JSON: no Infinity or NaN
