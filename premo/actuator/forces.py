@@ -71,14 +71,14 @@ def _model(netlist: Netlist | FrameModel) -> FrameModel:
 
 
 def _check_node(model: FrameModel, node: str, option: str) -> None:
-    if node not in model.netlist.nodes:
-        known = ", ".join(list(model.netlist.nodes)[:12])
-        raise ModelError(
-            model.netlist.source, option, f"a node of the netlist ({known}; got {node!r})"
-        )
-    if node in model.netlist.anchors:
-        raise ModelError(
-            model.netlist.source, option, f"a node that is not an anchor ({node!r} is clamped)"
+    net = model.netlist
+    if node not in net.nodes:
+        known = ", ".join(list(net.nodes)[:12])
+        raise PremoError(f"{option}: expected a node of {net.source} ({known}; got {node!r})")
+    if node in net.anchors:
+        raise PremoError(
+            f"{option}: expected a node that is not an anchor ({node!r} is clamped in "
+            f"{net.source})"
         )
 
 

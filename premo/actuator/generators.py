@@ -101,7 +101,7 @@ def _number(text: str) -> Any:
     )
 
 
-def _heat(laser: Laser, at: list[str]) -> dict[str, Any]:
+def _heat(laser: Laser, at: list[Any]) -> dict[str, Any]:
     return {
         "gap": laser.gap,
         "sources": [{"laser": {"at": at, "power": laser.power, "radius": laser.radius}}],

@@ -370,7 +370,7 @@ def run_new(args: argparse.Namespace) -> int:
     from premo.errors import ModelError
 
     values = {name: getattr(args, name.replace("-", "_")) for name in _NEW_OPTIONS[args.design]}
-    ints = {}
+    ints: dict[str, Any] = {}
     for name in ("elements", "beams"):
         if name in values:
             try:
@@ -384,7 +384,7 @@ def run_new(args: argparse.Namespace) -> int:
     if args.laser_power is not None:
         laser = gen.Laser(args.laser_power, args.laser_radius, args.gap)
     rename = {"t-high": "T_high", "t-low": "T_low", "temperature": "T"}
-    fields = {rename.get(k, k.replace("-", "_")): v for k, v in values.items()}
+    fields: dict[str, Any] = {rename.get(k, k.replace("-", "_")): v for k, v in values.items()}
     if args.design == "bimorph":
         doc = gen.bimorph(gen.BimorphSpec(**fields, **ints, laser=laser))
     else:

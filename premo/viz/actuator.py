@@ -31,7 +31,8 @@ def _magnification(points: np.ndarray, disp: np.ndarray, share: float = 0.15) ->
     return float(max(m for m in (1, 2, 5) if m * decade <= raw) * decade)
 
 
-def _segments(points: np.ndarray, elements: np.ndarray) -> np.ndarray:
+def _segments(points: np.ndarray, elements: np.ndarray) -> Any:
+    """Element end points in um, shape (m, 2, 2), as LineCollection takes them."""
     return np.stack([points[elements[:, 0]], points[elements[:, 1]]], axis=1) * _UM
 
 
