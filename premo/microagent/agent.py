@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import brentq, minimize_scalar
 
 from premo.errors import PremoError
-from premo.microagent.agentfile import AgentModel
+from premo.microagent.agentmodel import AgentModel
 from premo.microagent.assembly import SIDE_NAMES, build_network, build_walkers
 from premo.microagent.results import PARAMS, Simulation, Sweep, Trajectory
 from premo.microagent.thermal import ThermalNetwork

@@ -42,16 +42,36 @@ from __future__ import annotations
 
 import copy
 import importlib.resources
-from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 from premo.errors import ModelError
+from premo.microagent.agentmodel import (
+    GROUPS,
+    SIDES,
+    AgentModel,
+    AirLink,
+    ContactSpec,
+    Drive,
+    Material,
+    Section,
+)
 from premo.units import parse_quantity
 from premo.yamlfile import check_keys, parse_yaml, read_text
 
-GROUPS = ("body", "beams", "foot")
-SIDES = ("left", "right", "center")
+__all__ = [
+    "GROUPS",
+    "KEYS",
+    "SIDES",
+    "AgentModel",
+    "AirLink",
+    "ContactSpec",
+    "Drive",
+    "Material",
+    "Section",
+    "agent_from_dict",
+    "load_agent",
+]
 
 #: the keys of every mapping of the format, by field path (``sections[]``: each section)
 KEYS: dict[str, tuple[str, ...]] = {
@@ -74,168 +94,6 @@ KEYS: dict[str, tuple[str, ...]] = {
     "body": ("track", "leg_length", "shuttle_width"),
     "laser": ("irradiance", "frequency", "period", "duty"),
 }
-
-
-@dataclass(frozen=True)
-class Material:
-    """Material constants, SI (thesis table 7.5)."""
-
-    density: float
-    specific_heat: float
-    conductivity: float
-    youngs_modulus: float
-    thermal_expansion: float
-    reflectivity: float
-    absorption: float
-    gold_reflectivity: float
-    air_conductivity: float
-
-
-@dataclass(frozen=True)
-class Section:
-    """One lumped control volume; lengths in m."""
-
-    name: str
-    group: str
-    side: str
-    length: float
-    width: float
-    count: int
-    air_gap: float
-    h_scale: float = 1.0
-    gold_fraction: float = 0.0
-
-
-@dataclass(frozen=True)
-class AirLink:
-    """Conduction across an in-plane air gap between two sections (m)."""
-
-    a: str
-    b: str
-    gap: float
-    facing_length: float
-
-
-@dataclass(frozen=True)
-class ContactSpec:
-    """Friction coefficients and adhesion force (N) of a contact."""
-
-    static_friction: float
-    dynamic_friction: float
-    adhesion: float
-
-
-@dataclass(frozen=True)
-class Drive:
-    """Laser drive: irradiance (W/m^2), pulse frequency (Hz), duty cycle in (0, 1)."""
-
-    irradiance: float
-    frequency: float
-    duty: float
-
-    @property
-    def period(self) -> float:
-        """Pulse period, s."""
-        return 1.0 / self.frequency
-
-
-@dataclass(frozen=True)
-class AgentModel:
-    """A validated agent file, all values SI."""
-
-    name: str
-    source: str
-    thickness: float
-    ambient: float
-    max_temperature: float
-    material: Material
-    sections: tuple[Section, ...]
-    links: tuple[tuple[str, str], ...]
-    air_links: tuple[AirLink, ...]
-    actuator_left: str
-    actuator_right: str
-    initial_angle: float
-    dimple: ContactSpec
-    foot: ContactSpec
-    tilt_rest: float
-    tilt_contracted: float
-    track: float
-    leg_length: float
-    shuttle_width: float
-    drive: Drive
-
-    def section(self, name: str) -> Section:
-        """The section called ``name``."""
-        for s in self.sections:
-            if s.name == name:
-                return s
-        raise KeyError(name)
-
-    def index(self, name: str) -> int:
-        """Position of section ``name`` in :attr:`sections`."""
-        return [s.name for s in self.sections].index(name)
-
-    def mirror_pairs(self) -> dict[str, str] | None:
-        """The left-right mirror map of section names, or ``None`` if the agent is not symmetric.
-
-        Mirror-symmetric means: every left section has a right twin of the same group (paired
-        by group, or by the ``_L``/``_R`` name when a group has several) with identical
-        dimensions, air gap, ``h_scale`` and gold, the links map onto themselves, and the
-        actuators swap.
-        """
-        lefts = [s for s in self.sections if s.side == "left"]
-        rights = [s for s in self.sections if s.side == "right"]
-        if len(lefts) != len(rights):
-            return None
-        pairs: dict[str, str] = {s.name: s.name for s in self.sections if s.side == "center"}
-        for s in lefts:
-            twins = [r for r in rights if r.group == s.group]
-            if len(twins) > 1:
-                twins = [r for r in twins if r.name == s.name[:-1] + "R" and s.name.endswith("L")]
-            if len(twins) != 1:
-                return None
-            twin = twins[0]
-            if replace(twin, name=s.name, side=s.side) != s:
-                return None
-            pairs[s.name], pairs[twin.name] = twin.name, s.name
-        links = {frozenset(link) for link in self.links}
-        if {frozenset(pairs[a] for a in link) for link in links} != links:
-            return None
-        air = {(frozenset((x.a, x.b)), x.gap, x.facing_length) for x in self.air_links}
-        if {(frozenset(pairs[n] for n in k), g, f) for k, g, f in air} != air:
-            return None
-        if pairs.get(self.actuator_left) != self.actuator_right:
-            return None
-        return pairs
-
-    def symmetric(self) -> AgentModel:
-        """The symmetric design: unit ``h_scale``, no gold, right air gaps equal to the left.
-
-        Each right-side section takes the air gap of the left-side section of its group.
-        """
-        left = {s.group: s for s in self.sections if s.side == "left"}
-        out = []
-        for s in self.sections:
-            gap = left[s.group].air_gap if s.side == "right" and s.group in left else s.air_gap
-            out.append(replace(s, h_scale=1.0, gold_fraction=0.0, air_gap=gap))
-        return replace(self, sections=tuple(out), name=f"{self.name} (symmetric)")
-
-    def with_drive(
-        self,
-        irradiance: float | None = None,
-        frequency: float | None = None,
-        duty: float | None = None,
-    ) -> AgentModel:
-        """A copy with some drive values replaced (SI)."""
-        d = self.drive
-        return replace(
-            self,
-            drive=Drive(
-                irradiance=d.irradiance if irradiance is None else irradiance,
-                frequency=d.frequency if frequency is None else frequency,
-                duty=d.duty if duty is None else duty,
-            ),
-        )
 
 
 class _Reader:
@@ -293,35 +151,9 @@ class _Reader:
         return value
 
 
-def _contact(r: _Reader, data: Any, field: str) -> ContactSpec:
-    d = r.mapping(data, field, "contact")
-    mus = r.quantity(d, "static_friction", "", field, positive=False, bounds=(0.0, 2.0))
-    mud = r.quantity(d, "dynamic_friction", "", field, positive=False, bounds=(0.0, mus))
-    adh = r.quantity(d, "adhesion", "N", field, default=0.0, positive=False)
-    if adh < 0:
-        raise r.fail(f"{field}.adhesion", "expected a non-negative force")
-    return ContactSpec(mus, mud, adh)
-
-
-def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
-    """Validate an agent description (the parsed YAML) and resolve its units.
-
-    Raises
-    ------
-    premo.errors.ModelError
-        Naming ``source``, the field and what was expected.
-    """
-    r = _Reader(source)
-    top = r.mapping(data, "(top level)", "")
-    name = str(top.get("name", Path(source).stem))
-    thickness = r.quantity(top, "thickness", "m", "")
-    ambient = r.quantity(top, "ambient", "K", "")
-    max_t = r.quantity(top, "max_temperature", "K", "", default=1000.0)
-    if max_t <= ambient:
-        raise r.fail("max_temperature", "expected a temperature above the ambient")
-
-    m = r.mapping(r.get(top, "material", ""), "material", "material")
-    material = Material(
+def _material(r: _Reader, data: Any) -> Material:
+    m = r.mapping(data, "material", "material")
+    return Material(
         density=r.quantity(m, "density", "kg/m^3", "material"),
         specific_heat=r.quantity(m, "specific_heat", "J/(kg*K)", "material"),
         conductivity=r.quantity(m, "conductivity", "W/(m*K)", "material"),
@@ -337,7 +169,8 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
         air_conductivity=r.quantity(m, "air_conductivity", "W/(m*K)", "material"),
     )
 
-    raw_sections = r.get(top, "sections", "")
+
+def _sections(r: _Reader, raw_sections: Any) -> list[Section]:
     if not isinstance(raw_sections, list) or not raw_sections:
         raise r.fail("sections", "expected a non-empty list of sections")
     sections: list[Section] = []
@@ -367,8 +200,10 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
                 ),
             )
         )
+    return sections
 
-    raw_links = top.get("links", [])
+
+def _links(r: _Reader, raw_links: Any, seen: set[str]) -> list[tuple[str, str]]:
     if not isinstance(raw_links, list):
         raise r.fail("links", "expected a list of [section, section] pairs")
     links: list[tuple[str, str]] = []
@@ -385,8 +220,10 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
         if pair[0] == pair[1]:
             raise r.fail(f"links[{i}]", "a section cannot link to itself")
         links.append((pair[0], pair[1]))
+    return links
 
-    raw_air = top.get("air_links", [])
+
+def _air_links(r: _Reader, raw_air: Any, seen: set[str]) -> list[AirLink]:
     if not isinstance(raw_air, list):
         raise r.fail("air_links", "expected a list of {between, gap, facing_length} entries")
     air_links: list[AirLink] = []
@@ -409,28 +246,49 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
                 r.quantity(d, "facing_length", "m", f),
             )
         )
+    return air_links
 
-    a = r.mapping(r.get(top, "actuators", ""), "actuators", "actuators")
+
+def _actuators(r: _Reader, data: Any, sections: list[Section]) -> tuple[str, str, float]:
+    """The left and right actuator sections and the initial chevron angle."""
+    a = r.mapping(data, "actuators", "actuators")
+    groups = {s.name: s.group for s in sections}
     act = {}
     for key in ("left", "right"):
         sname = r.string(a, key, "actuators")
-        if sname not in seen:
+        if sname not in groups:
             raise r.fail(f"actuators.{key}", f"unknown section {sname!r}")
-        if next(s for s in sections if s.name == sname).group != "beams":
+        if groups[sname] != "beams":
             raise r.fail(f"actuators.{key}", f"section {sname!r} must be in group 'beams'")
         act[key] = sname
     angle = r.quantity(a, "initial_angle", "rad", "actuators", bounds=(0.0, 1.5))
+    return act["left"], act["right"], angle
 
-    c = r.mapping(r.get(top, "contacts", ""), "contacts", "contacts")
+
+def _contact(r: _Reader, data: Any, field: str) -> ContactSpec:
+    d = r.mapping(data, field, "contact")
+    mus = r.quantity(d, "static_friction", "", field, positive=False, bounds=(0.0, 2.0))
+    mud = r.quantity(d, "dynamic_friction", "", field, positive=False, bounds=(0.0, mus))
+    adh = r.quantity(d, "adhesion", "N", field, default=0.0, positive=False)
+    if adh < 0:
+        raise r.fail(f"{field}.adhesion", "expected a non-negative force")
+    return ContactSpec(mus, mud, adh)
+
+
+def _contacts(r: _Reader, data: Any) -> dict[str, Any]:
+    """The dimple and foot contacts and the tilts, as keywords of :class:`AgentModel`."""
+    c = r.mapping(data, "contacts", "contacts")
     dimple = _contact(r, r.get(c, "dimple", "contacts"), "contacts.dimple")
     foot = _contact(r, r.get(c, "foot", "contacts"), "contacts.foot")
     tilt0 = r.quantity(c, "tilt_rest", "rad", "contacts", positive=False, bounds=(0.0, 0.5))
     tilt1 = r.quantity(
         c, "tilt_contracted", "rad", "contacts", default=tilt0, positive=False, bounds=(0.0, 0.5)
     )
+    return {"dimple": dimple, "foot": foot, "tilt_rest": tilt0, "tilt_contracted": tilt1}
 
-    b = r.mapping(r.get(top, "body", ""), "body", "body")
-    lz = r.mapping(r.get(top, "laser", ""), "laser", "laser")
+
+def _drive(r: _Reader, data: Any) -> Drive:
+    lz = r.mapping(data, "laser", "laser")
     if ("frequency" in lz) == ("period" in lz):
         raise r.fail("laser", "expected exactly one of 'frequency' and 'period'")
     freq = (
@@ -438,11 +296,41 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
         if "frequency" in lz
         else 1.0 / r.quantity(lz, "period", "s", "laser")
     )
-    drive = Drive(
+    return Drive(
         irradiance=r.quantity(lz, "irradiance", "W/m^2", "laser"),
         frequency=freq,
         duty=r.quantity(lz, "duty", "", "laser", bounds=(1e-6, 1 - 1e-6)),
     )
+
+
+def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
+    """Validate an agent description (the parsed YAML) and resolve its units.
+
+    Fields are checked in the order of the format, so that the first error reported is the
+    first one in the file's layout.
+
+    Raises
+    ------
+    premo.errors.ModelError
+        Naming ``source``, the field and what was expected.
+    """
+    r = _Reader(source)
+    top = r.mapping(data, "(top level)", "")
+    name = str(top.get("name", Path(source).stem))
+    thickness = r.quantity(top, "thickness", "m", "")
+    ambient = r.quantity(top, "ambient", "K", "")
+    max_t = r.quantity(top, "max_temperature", "K", "", default=1000.0)
+    if max_t <= ambient:
+        raise r.fail("max_temperature", "expected a temperature above the ambient")
+    material = _material(r, r.get(top, "material", ""))
+    sections = _sections(r, r.get(top, "sections", ""))
+    seen = {s.name for s in sections}
+    links = _links(r, top.get("links", []), seen)
+    air_links = _air_links(r, top.get("air_links", []), seen)
+    left, right, angle = _actuators(r, r.get(top, "actuators", ""), sections)
+    contacts = _contacts(r, r.get(top, "contacts", ""))
+    b = r.mapping(r.get(top, "body", ""), "body", "body")
+    drive = _drive(r, r.get(top, "laser", ""))
     return AgentModel(
         name=name,
         source=source,
@@ -453,13 +341,10 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
         sections=tuple(sections),
         links=tuple(links),
         air_links=tuple(air_links),
-        actuator_left=act["left"],
-        actuator_right=act["right"],
+        actuator_left=left,
+        actuator_right=right,
         initial_angle=angle,
-        dimple=dimple,
-        foot=foot,
-        tilt_rest=tilt0,
-        tilt_contracted=tilt1,
+        **contacts,
         track=r.quantity(b, "track", "m", "body"),
         leg_length=r.quantity(b, "leg_length", "m", "body"),
         shuttle_width=r.quantity(b, "shuttle_width", "m", "body"),

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from premo.microagent.agentfile import AgentModel
+from premo.microagent.agentmodel import AgentModel
 from premo.microagent.chevron import Chevron
 from premo.microagent.contact import Contact
 from premo.microagent.optics import absorbed_flux, check_biot

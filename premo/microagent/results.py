@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from premo.microagent.agentfile import AgentModel
+from premo.microagent.agentmodel import AgentModel
 
 FloatArray = NDArray[np.float64]
 
