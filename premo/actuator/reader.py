@@ -13,6 +13,7 @@ expressions are parsed once, then cached).
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import re
@@ -20,7 +21,7 @@ from collections.abc import Mapping, Sequence
 from functools import lru_cache
 from typing import Any
 
-from premo.actuator.netlist import (
+from premo.actuator.parts import (
     Beam,
     FixedTemperature,
     Heat,
@@ -426,6 +427,7 @@ def build(doc: Any, source: str, overrides: Mapping[str, float | str]) -> Netlis
         parameters=dict(r.params),
         units=dict(r.units),
         document=doc,
+        rebuild=functools.partial(build, doc, source),
     )
 
 
