@@ -222,78 +222,72 @@ class Model(ArrayFields):
         ``value`` row: ``value_offset +/- value_tol``. Fixtures give their translational play
         ``d`` (x and y), rotational play ``theta`` and centre.
         """
-        length, angle = self.length_unit, self.angle_unit
-        scale = self.angle_scale()
-        rows: list[ParameterRow] = []
-
-        def add_box(name: str, kind: str, field: str, box: Box, unit: str, div: float = 1.0):
-            if box.shape == ():
-                comps: list[tuple[str, float, float]] = [(field, float(box.lo), float(box.hi))]
-            else:
-                comps = [
-                    (f"{field}.{axis}", float(box.lo[i]), float(box.hi[i]))
-                    for i, axis in enumerate("xyz")
-                ]
-            exprs = box.exprs or (None,) * len(comps)
-            for (label, lo, hi), expr in zip(comps, exprs, strict=True):
-                tol = 0.5 * (hi - lo) / div
-                mid, lo, hi = 0.5 * (lo + hi) / div, lo / div, hi / div
-                text = ""
-                if expr is not None:
-                    # [lo, hi] is the tolerance box around the expression's value
-                    at, e_lo, e_hi = self._expression_range(expr)
-                    mid, lo, hi, text = mid + at / div, lo + e_lo / div, hi + e_hi / div, expr.text
-                rows.append(ParameterRow(name, kind, label, mid, lo, hi, tol, unit, text))
-
-        for p in self.parameters:
-            div_p = scale if p.kind == "angle" else 1.0
-            unit_p = {"length": length, "angle": angle}.get(p.kind, "1")
-            lo_p, hi_p = p.lo / div_p, p.hi / div_p
-            rows.append(
-                ParameterRow(
-                    p.name,
-                    "parameter",
-                    "value",
-                    0.5 * (lo_p + hi_p),
-                    lo_p,
-                    hi_p,
-                    0.5 * (hi_p - lo_p),
-                    unit_p,
-                )
-            )
+        rows = [self._parameter_row(p) for p in self.parameters]
         for j in self.joints:
-            add_box(j.name, j.type, "axis", j.axis, "1")
-            if j.type != "prismatic":
-                add_box(j.name, j.type, "point", j.point, length)
-            if j.type == "helical":
-                add_box(j.name, j.type, "pitch", j.pitch, unit_label("pitch", length, angle))
-            div = scale if j.is_angular else 1.0
-            offset, tol = j.value_offset / div, j.value_tol / div
-            rows.append(
-                ParameterRow(
-                    j.name,
-                    j.type,
-                    "value",
-                    offset,
-                    offset - tol,
-                    offset + tol,
-                    tol,
-                    angle if j.is_angular else length,
-                )
-            )
-        add_box("tool", "tool", "point", self.tool.point, length)
+            rows += self._joint_rows(j)
+        rows += self._box_rows("tool", "tool", "point", self.tool.point, self.length_unit)
         for f in self.fixtures:
-            for axis in "xy":
-                rows.append(
-                    ParameterRow(
-                        f.name, "fixture", f"d.{axis}", 0.0, -f.d_max, f.d_max, f.d_max, length
-                    )
-                )
-            theta = f.theta_max / scale
-            rows.append(ParameterRow(f.name, "fixture", "theta", 0.0, -theta, theta, theta, angle))
-            assert f.center_box is not None
-            add_box(f.name, "fixture", "center", f.center_box, length)
+            rows += self._fixture_rows(f)
         return tuple(rows)
+
+    def _box_rows(
+        self, name: str, kind: str, field: str, box: Box, unit: str
+    ) -> list[ParameterRow]:
+        """The rows of a box: one, or one per component of a vector."""
+        if box.shape == ():
+            comps: list[tuple[str, float, float]] = [(field, float(box.lo), float(box.hi))]
+        else:
+            comps = [
+                (f"{field}.{axis}", float(box.lo[i]), float(box.hi[i]))
+                for i, axis in enumerate("xyz")
+            ]
+        exprs = box.exprs or (None,) * len(comps)
+        rows = []
+        for (label, lo, hi), expr in zip(comps, exprs, strict=True):
+            tol = 0.5 * (hi - lo)
+            mid, text = 0.5 * (lo + hi), ""
+            if expr is not None:
+                # [lo, hi] is the tolerance box around the expression's value
+                at, e_lo, e_hi = self._expression_range(expr)
+                mid, lo, hi, text = mid + at, lo + e_lo, hi + e_hi, expr.text
+            rows.append(ParameterRow(name, kind, label, mid, lo, hi, tol, unit, text))
+        return rows
+
+    def _parameter_row(self, p: NamedParameter) -> ParameterRow:
+        div = self.angle_scale() if p.kind == "angle" else 1.0
+        unit = {"length": self.length_unit, "angle": self.angle_unit}.get(p.kind, "1")
+        lo, hi = p.lo / div, p.hi / div
+        return ParameterRow(
+            p.name, "parameter", "value", 0.5 * (lo + hi), lo, hi, 0.5 * (hi - lo), unit
+        )
+
+    def _joint_rows(self, j: JointSpec) -> list[ParameterRow]:
+        length, angle = self.length_unit, self.angle_unit
+        rows = self._box_rows(j.name, j.type, "axis", j.axis, "1")
+        if j.type != "prismatic":
+            rows += self._box_rows(j.name, j.type, "point", j.point, length)
+        if j.type == "helical":
+            pitch_unit = unit_label("pitch", length, angle)
+            rows += self._box_rows(j.name, j.type, "pitch", j.pitch, pitch_unit)
+        div = self.angle_scale() if j.is_angular else 1.0
+        offset, tol = j.value_offset / div, j.value_tol / div
+        unit = angle if j.is_angular else length
+        rows.append(
+            ParameterRow(j.name, j.type, "value", offset, offset - tol, offset + tol, tol, unit)
+        )
+        return rows
+
+    def _fixture_rows(self, f: FixtureSpec) -> list[ParameterRow]:
+        length, d = self.length_unit, f.d_max
+        rows = [
+            ParameterRow(f.name, "fixture", f"d.{axis}", 0.0, -d, d, d, length) for axis in "xy"
+        ]
+        theta = f.theta_max / self.angle_scale()
+        rows.append(
+            ParameterRow(f.name, "fixture", "theta", 0.0, -theta, theta, theta, self.angle_unit)
+        )
+        assert f.center_box is not None
+        return rows + self._box_rows(f.name, "fixture", "center", f.center_box, length)
 
 
 def _has_text(configs: Any) -> bool:

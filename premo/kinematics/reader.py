@@ -68,6 +68,34 @@ class ModelReader(ValueReader):
                 f"{path}.type", f"one of {', '.join(JOINT_TYPES)} (got {describe(obj['type'])})"
             )
         jtype = cast(JointType, obj["type"])
+        spec = self.mapping(obj, path, *self._joint_keys(obj, path, jtype))
+        name = self.string(spec["name"], f"{path}.name")
+        axis = self.box(spec, "axis", path, "number", vector=True)
+        axis_lo, axis_hi = self.enclosure(axis)
+        if np.all((axis_lo <= 0.0) & (axis_hi >= 0.0)):
+            raise self.fail(
+                f"{path}.axis",
+                "a direction box that excludes the zero vector (this one contains it, so it "
+                "contains no direction)",
+            )
+        point = (
+            self.box(spec, "point", path, "length", vector=True)
+            if jtype != "prismatic"
+            else Box.point(np.zeros(3))
+        )
+        pitch = (
+            self.box(spec, "pitch", path, "pitch", vector=False)
+            if jtype == "helical"
+            else Box.point(0.0)
+        )
+        value_tol, offset, value = self._joint_value(spec, path, jtype)
+        return JointSpec(name, jtype, axis, point, pitch, value_tol, offset, value)
+
+    def _joint_keys(
+        self, obj: Mapping[str, Any], path: str, jtype: JointType
+    ) -> tuple[tuple[str, ...], list[str]]:
+        """The required and optional keys of a joint of type `jtype`; a key that only
+        other types have is refused as such."""
         common = ("name", "type", "axis")
         optional = ["axis_tol", "value_tol", "value_offset"]
         required: tuple[str, ...] = common
@@ -82,26 +110,13 @@ class ModelReader(ValueReader):
                 raise self.fail(
                     f"{path}.{key}", f"unknown key {key!r} for a {jtype} joint (it has no {key})"
                 )
-        spec = self.mapping(obj, path, required, optional)
-        name = self.string(spec["name"], f"{path}.name")
-        axis = self.box(spec, "axis", path, "number", vector=True)
-        axis_lo, axis_hi = self.enclosure(axis)
-        if np.all((axis_lo <= 0.0) & (axis_hi >= 0.0)):
-            raise self.fail(
-                f"{path}.axis",
-                "a direction box that excludes the zero vector (this one contains it, so it "
-                "contains no direction)",
-            )
-        point = (
-            self.box(spec, "point", path, "length", vector=True)
-            if "point" in required
-            else Box.point(np.zeros(3))
-        )
-        pitch = (
-            self.box(spec, "pitch", path, "pitch", vector=False)
-            if jtype == "helical"
-            else Box.point(0.0)
-        )
+        return required, optional
+
+    def _joint_value(
+        self, spec: Mapping[str, Any], path: str, jtype: JointType
+    ) -> tuple[float, float, Box]:
+        """``value_tol`` (rounded up), the nominal ``value_offset`` and the enclosure of
+        ``value_offset +- value_tol``, internal units."""
         value_kind: Kind = "length" if jtype == "prismatic" else "angle"
         tol = (
             self.tolerance(spec["value_tol"], f"{path}.value_tol", value_kind)
@@ -118,7 +133,7 @@ class ModelReader(ValueReader):
         fixed = fixed_mask([widened]).reshape(())
         value = Box(lo.reshape(()), hi.reshape(()), mid=mid.reshape(()), fixed=fixed)
         value_tol = tol.enclose()[1]
-        return JointSpec(name, jtype, axis, point, pitch, value_tol, float(mid[0]), value)
+        return value_tol, float(mid[0]), value
 
     def tool(self, obj: Any) -> ToolSpec:
         spec = self.mapping(obj, "tool", ("point",), ("point_tol", "rotation"))
@@ -176,6 +191,28 @@ class ModelReader(ValueReader):
                 f"'base', 'tool' or 'after:<joint name>' with one of the joints "
                 f"{', '.join(joint_names)} (got {describe(at)})",
             )
+        shown, d_max, theta_max = self._play(spec, path)
+        items = self.sequence(spec["center"], f"{path}.center", "a list of 3 coordinates")
+        if len(items) != 3:
+            raise self.fail(f"{path}.center", f"a list of 3 coordinates (got {len(items)})")
+        coords = [self.exact(v, f"{path}.center[{i}]", "length") for i, v in enumerate(items)]
+        lo, hi, mid = exact_box(coords, coords)
+        return FixtureSpec(
+            name,
+            at,
+            shown["hole_diameter"],
+            shown["screw_diameter"],
+            shown["thread_tol"],
+            shown["span"],
+            readonly(mid),
+            d_max,
+            theta_max,
+            Box(lo, hi, mid=mid),
+        )
+
+    def _play(self, spec: Mapping[str, Any], path: str) -> tuple[dict[str, float], float, float]:
+        """A fixture's dimensions (nearest floats), ``d_max`` and ``theta_max`` (rounded
+        up), after the checks that make the play a play."""
         dims: dict[str, Exact] = {}
         for key in ("hole_diameter", "screw_diameter", "thread_tol", "span"):
             if isinstance(spec[key], list | tuple):
@@ -208,23 +245,7 @@ class ModelReader(ValueReader):
             )
         d_max = play.enclose()[1]
         theta_max = _asin_up((play / span).enclose()[1]) * 2.0  # doubling is exact
-        items = self.sequence(spec["center"], f"{path}.center", "a list of 3 coordinates")
-        if len(items) != 3:
-            raise self.fail(f"{path}.center", f"a list of 3 coordinates (got {len(items)})")
-        coords = [self.exact(v, f"{path}.center[{i}]", "length") for i, v in enumerate(items)]
-        lo, hi, mid = exact_box(coords, coords)
-        return FixtureSpec(
-            name,
-            at,
-            shown["hole_diameter"],
-            shown["screw_diameter"],
-            shown["thread_tol"],
-            shown["span"],
-            readonly(mid),
-            d_max,
-            theta_max,
-            Box(lo, hi, mid=mid),
-        )
+        return shown, d_max, theta_max
 
     def model(self, obj: Any) -> Model:
         spec = self.mapping(
