@@ -202,11 +202,13 @@ class ThermalNetwork:
             np.atleast_1d(np.asarray(duties, dtype=float)),
         )
         t_on, t_off = _phase_durations(per, dut)
-        e_on = np.exp(-np.multiply.outer(t_on, self._lam))
-        e_off = np.exp(-np.multiply.outer(t_off, self._lam))
+        a_on = np.multiply.outer(t_on, self._lam)
+        a_off = np.multiply.outer(t_off, self._lam)
         zeq = self.modal_equilibrium(1.0)
-        # fixed point of z -> e_off (e_on z + (1 - e_on) z_eq): diagonal, solved per mode
-        z0 = e_off * (1.0 - e_on) * zeq / (1.0 - e_off * e_on)
+        # fixed point of z -> e_off (e_on z + (1 - e_on) z_eq): diagonal, solved per mode;
+        # 1 - e_on and 1 - e_off e_on through expm1, or a period far below the time
+        # constants (a GHz drive) cancels to 0 / 0
+        z0 = np.exp(-a_off) * np.expm1(-a_on) * zeq / np.expm1(-(a_on + a_off))
         return self.rise_from_modal(z0)
 
 

@@ -132,3 +132,20 @@ def test_node_phase_is_the_node_of_propagate(default_agent) -> None:
         np.testing.assert_allclose(
             series, net.propagate(theta0, t, 0.0)[:, node], rtol=1e-12, atol=1e-14
         )
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    st.integers(0, 10_000),
+    st.integers(1, 7),
+    st.floats(1e-300, 1e-12),
+    st.floats(0.05, 0.95),
+)
+def test_periods_far_below_the_time_constants_heat_like_the_mean_power(
+    seed: int, n: int, period: float, duty: float
+) -> None:
+    # with 1 - e_on and 1 - e_off e_on both near 0 (a GHz drive and beyond) the fixed point
+    # is the steady rise of the mean power, duty * steady_state: not 0 / 0
+    net = _random_network(seed, n)
+    start = net.periodic_starts([period], [duty])[0]
+    np.testing.assert_allclose(start, duty * net.steady_state(), rtol=1e-6)
