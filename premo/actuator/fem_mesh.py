@@ -1,12 +1,12 @@
 """Triangle mesh of an actuator outline: the union of its beam rectangles and anchor pads.
 
-Each beam is a rectangle of its width along the segment between its nodes; an end at a joint
-runs on to the mitre line with each other beam there so that angled joints close (by half the
-other beam's width at a right angle), a free or anchored end stops at its node. Each anchor
-may carry a square pad (axis-aligned, centred on the node). Points are laid on a structured
-grid per shape, the corners where shape outlines cross are added, points too close to a kept
-one are dropped (shapes overlap at joints), and the Delaunay triangles whose centroid lies
-outside every shape are removed.
+Each beam is a rectangle of its width along the segment between its nodes; at a joint the two
+beams either side of the outer, reflex angle run on to their mitre line so that the corner
+closes (by half the other beam's width at a right angle); free and anchored ends stop at their
+node. Each anchor may carry a square pad (axis-aligned, centred on the node). Points are laid
+on a structured grid per shape, the corners where shape outlines cross are added, points too
+close to a kept one are dropped (shapes overlap at joints), and the Delaunay triangles whose
+centroid lies outside every shape are removed.
 """
 
 from __future__ import annotations
@@ -28,6 +28,9 @@ IntArray = NDArray[np.int64]
 
 #: Points closer than this share of the local grid spacing are merged.
 _MERGE = 0.45
+#: Triangles may cross the outline by this share of the element size (gaps between beams
+#: narrower than twice this are closed).
+_SLIVER = 0.02
 
 
 @dataclass(frozen=True)
@@ -57,6 +60,15 @@ class Rect:
         """Whether points lie in the rectangle grown by ``tol`` on every side."""
         s, r = self.local(pts)
         return (s >= self.lo - tol) & (s <= self.hi + tol) & (np.abs(r) <= self.width / 2 + tol)
+
+    def depth(self, pts: FloatArray) -> FloatArray:
+        """Signed distance of points into the rectangle: positive inside, minus the
+        distance to it outside."""
+        s, r = self.local(pts)
+        inward = np.minimum(np.minimum(s - self.lo, self.hi - s), self.width / 2 - np.abs(r))
+        ds = np.maximum(np.maximum(self.lo - s, s - self.hi), 0.0)
+        dr = np.maximum(np.abs(r) - self.width / 2, 0.0)
+        return np.where(inward >= 0, inward, -np.hypot(ds, dr))
 
     def corners(self) -> FloatArray:
         """The four corners, counter-clockwise, shape (2, 4)."""
@@ -92,36 +104,7 @@ def outline(netlist: Netlist, anchor_pad: float | None = None) -> tuple[Rect, ..
         Side of the square pad around each anchor, m; None or 0 for none (beams clamped at
         their end faces through the node).
     """
-    incident: dict[str, list[int]] = {}
-    for i, b in enumerate(netlist.beams):
-        incident.setdefault(b.start, []).append(i)
-        incident.setdefault(b.end, []).append(i)
-    anchors = set(netlist.anchors)
-
-    def away(node: str, beam: int) -> FloatArray:
-        b = netlist.beams[beam]
-        p = np.asarray(netlist.nodes[b.start], dtype=float)
-        q = np.asarray(netlist.nodes[b.end], dtype=float)
-        d = q - p if b.start == node else p - q
-        return d / max(float(np.hypot(*d)), np.finfo(float).tiny)
-
-    def run_on(node: str, beam: int) -> float:
-        # a joint is closed by running each beam on to the mitre line of its outer edge with
-        # every other beam there (half the other's width at a right angle, nothing straight
-        # on); a free or anchored end stops at its node
-        if node in anchors:
-            return 0.0
-        d = away(node, beam)
-        out = 0.0
-        for j in incident[node]:
-            if j == beam:
-                continue
-            cos = float(np.clip(d @ away(node, j), -1.0, 1.0))
-            half = np.arccos(cos) / 2  # half the angle between the two beams
-            mitre = 1.0 if half <= np.pi / 4 else 1.0 / np.tan(half)
-            out = max(out, netlist.beams[j].width / 2 * mitre)
-        return out
-
+    runs = _run_ons(netlist)
     shapes = []
     for i, b in enumerate(netlist.beams):
         p, q = np.asarray(netlist.nodes[b.start]), np.asarray(netlist.nodes[b.end])
@@ -135,8 +118,8 @@ def outline(netlist: Netlist, anchor_pad: float | None = None) -> tuple[Rect, ..
                 (float(axis[0]), float(axis[1])),
                 length,
                 b.width,
-                -run_on(b.start, i),
-                length + run_on(b.end, i),
+                -runs.get((b.start, i), 0.0),
+                length + runs.get((b.end, i), 0.0),
                 i,
             )
         )
@@ -147,6 +130,43 @@ def outline(netlist: Netlist, anchor_pad: float | None = None) -> tuple[Rect, ..
             side = anchor_pad
             shapes.append(Rect((x - half, y), (1.0, 0.0), side, side, 0.0, side, -1))
     return tuple(shapes)
+
+
+def _run_ons(netlist: Netlist) -> dict[tuple[str, int], float]:
+    """How far each beam end runs on past its node, m, keyed by (node, beam).
+
+    Around a joint only the two beams on either side of a reflex gap (over 180 degrees
+    between angularly consecutive beams) leave a notch on the outer side; each runs on to
+    the mitre line with the other: half the other's width at a right angle or sharper,
+    nothing straight on. Anchored and free ends stop at their node.
+    """
+    incident: dict[str, list[int]] = {}
+    for i, b in enumerate(netlist.beams):
+        incident.setdefault(b.start, []).append(i)
+        incident.setdefault(b.end, []).append(i)
+    out: dict[tuple[str, int], float] = {}
+    for node, beams in incident.items():
+        if node in netlist.anchors or len(beams) < 2:
+            continue
+        here = np.asarray(netlist.nodes[node], dtype=float)
+        angles = []
+        for i in beams:
+            beam = netlist.beams[i]
+            far = beam.end if beam.start == node else beam.start
+            there = np.asarray(netlist.nodes[far], dtype=float)
+            angles.append(float(np.arctan2(*(there - here)[::-1])))
+        order = np.argsort(angles)
+        sorted_angles = np.asarray(angles)[order]
+        gaps = np.diff(np.append(sorted_angles, sorted_angles[0] + 2 * np.pi))
+        k = int(np.argmax(gaps))
+        if gaps[k] <= np.pi:
+            continue
+        one, other = beams[int(order[k])], beams[int(order[(k + 1) % len(beams)])]
+        between = 2 * np.pi - gaps[k]  # the angle between the two beams, below pi
+        mitre = 1.0 if between <= np.pi / 2 else 1.0 / np.tan(between / 2)
+        out[(node, one)] = netlist.beams[other].width / 2 * mitre
+        out[(node, other)] = netlist.beams[one].width / 2 * mitre
+    return out
 
 
 def _grid(shape: Rect, h: float, split: int) -> tuple[FloatArray, FloatArray, float]:
@@ -235,8 +255,8 @@ def mesh_outline(shapes: tuple[Rect, ...], element_size: float) -> OutlineMesh:
     """Triangulate the union of ``shapes`` with elements of about ``element_size`` (m).
 
     Where two shapes come closer than the element size, Delaunay triangles can span the gap;
-    the outlines are then laid with finer steps until every triangle lies wholly inside or
-    wholly outside the union.
+    the outlines are then laid with finer steps until every triangle lies inside or outside
+    the union to within 2 % of the element size (narrower gaps are closed).
     """
     h = float(element_size)
     if not np.isfinite(h) or h <= 0:
@@ -281,11 +301,13 @@ def _triangulate(
     area = 0.5 * ((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]))
     solid = np.abs(area) > 1e-8 * smallest**2
     kept = inside(shapes, (p0 + p1 + p2) / 3, tol) & solid
-    mids = [(p0 + p1) / 2, (p1 + p2) / 2, (p2 + p0) / 2]
+    # a kept triangle may not reach out of the union, nor a dropped one into it, by more
+    # than a sliver (the run-on of a beam end past another beam's edge leaves slivers)
+    sliver = _SLIVER * h
     loose = np.zeros(kept.shape, dtype=bool)
-    for m in mids:
-        loose |= kept & ~inside(shapes, m, 1e3 * tol)
-        loose |= ~kept & solid & _strictly_inside(shapes, m, 1e3 * tol)
+    for m in ((p0 + p1) / 2, (p1 + p2) / 2, (p2 + p0) / 2):
+        depth = np.max([sh.depth(m) for sh in shapes], axis=0)
+        loose |= (kept & (depth < -sliver)) | (~kept & solid & (depth > sliver))
     tri = tri[:, kept]
     flip = area[kept] < 0
     tri[1:, flip] = tri[:0:-1, flip]

@@ -195,3 +195,29 @@ def test_beams_closer_than_the_elements_stay_apart() -> None:
     assert np.all(area > 0)
     assert area.sum() == pytest.approx(6 * UM * (100 + 96.7) * UM, rel=1e-9)
     assert abs(result.displacements["d"][1]) < 1e-9 * abs(result.displacements["b"][1])
+
+
+def mesh_area(result_points: np.ndarray, triangles: np.ndarray) -> float:
+    e1 = result_points[:, triangles[1]] - result_points[:, triangles[0]]
+    e2 = result_points[:, triangles[2]] - result_points[:, triangles[0]]
+    area = 0.5 * (e1[0] * e2[1] - e1[1] * e2[0])
+    assert np.all(area > 0)
+    return float(area.sum())
+
+
+@pytest.mark.parametrize("joint", ["L", "T"])
+def test_joints_close_with_square_corners(joint: str) -> None:
+    # the outline is the union of the beams: an L closes its outer corner, a T's branch
+    # meets the straight beam without running on
+    w1, w2, length, height = 4 * UM, 6 * UM, 60 * UM, 30 * UM
+    nodes = {"a": (0.0, 0.0), "j": (length, 0.0), "up": (length, height), "c": (2 * length, 0.0)}
+    beams = [Beam("a", "j", w1, 2 * UM, 4, 10.0), Beam("j", "up", w2, 2 * UM, 4, 10.0)]
+    if joint == "T":
+        beams.append(Beam("j", "c", w1, 2 * UM, 4, 10.0))
+    netlist = Netlist(joint, "<test>", SILICON, nodes, ("a",), tuple(beams))
+    result = plane_stress(netlist, element_size=1 * UM)
+    if joint == "L":
+        exact = length * w1 + height * w2
+    else:
+        exact = 2 * length * w1 + (height - w1 / 2) * w2
+    assert mesh_area(result.points, result.triangles) == pytest.approx(exact, rel=1e-9)
