@@ -18,7 +18,7 @@ from skfem.helpers import DiscreteField, FormExtraParams, ddot, div, dot, sym_gr
 
 from premo.actuator.fem_heat import HeatLoad, heat_load, solve_heat
 from premo.actuator.fem_model import Discretisation, unheld_beams
-from premo.errors import ModelError
+from premo.errors import ModelError, PremoError
 
 FloatArray = NDArray[np.float64]
 
@@ -124,7 +124,10 @@ def temperatures(
         rises = np.array([b.temperature_rise or 0.0 for b in beams])
     else:
         given = np.zeros(len(beams), dtype=bool)
-        rises = np.full(len(beams), 0.0 if isinstance(temperature, HeatLoad) else temperature)
+        value = 0.0 if isinstance(temperature, HeatLoad) else float(temperature)
+        if not np.isfinite(value):
+            raise PremoError(f"temperature: expected a finite rise in K, got {temperature!r}")
+        rises = np.full(len(beams), value)
     per_element = np.where(owner >= 0, rises[np.clip(owner, 0, None)], 0.0)
     uniform = disc.qp(per_element)
     load = temperature if isinstance(temperature, HeatLoad) else None

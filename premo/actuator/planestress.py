@@ -207,8 +207,21 @@ def plane_stress_force(
     The node's mean displacement over its region is the measured deflection, and a force on
     the node is spread evenly over the same region, so the two are work-conjugate: the
     stiffness is ``1 / (d . u)`` for a unit force along ``d`` and the blocked force is the
-    stiffness times the free thermal deflection (linear superposition). Other parameters as
-    in :func:`plane_stress`; the netlist's own loads act in the free deflection.
+    stiffness times the free thermal deflection (linear superposition).
+
+    Parameters
+    ----------
+    netlist : Netlist
+    node : str
+        A node on a beam.
+    direction : pair of float
+        Direction of the force and deflection (normalized here).
+    element_size, elements, anchor_pad, temperature
+        As in :func:`plane_stress`; the netlist's own loads act in the free deflection.
+
+    Returns
+    -------
+    PlaneStressForce
     """
     d = np.asarray(direction, dtype=float)
     norm = float(np.hypot(*d))
@@ -240,9 +253,21 @@ def plane_stress_modes(
 ) -> PlaneStressModes:
     """The ``count`` lowest in-plane natural frequencies (Hz) and mode shapes of ``netlist``.
 
-    Solves ``K x = w^2 M x`` with the consistent mass ``rho t`` per area and the anchors
-    clamped (springs stiffen, loads and temperatures do not enter). Other parameters as in
-    :func:`plane_stress`.
+    Solves ``K x = w^2 M x`` (shift-invert Lanczos about 0) with the consistent mass
+    ``rho t`` per area and the anchors clamped; springs stiffen, loads and temperatures do
+    not enter (no thermal prestress).
+
+    Parameters
+    ----------
+    netlist : Netlist
+    count : int
+        Number of modes.
+    element_size, elements, anchor_pad
+        As in :func:`plane_stress`.
+
+    Returns
+    -------
+    PlaneStressModes
     """
     if count < 1:
         raise PremoError(f"count: expected a positive number of modes, got {count}")

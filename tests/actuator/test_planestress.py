@@ -180,6 +180,8 @@ def test_bad_input_is_one_error() -> None:
         plane_stress_force(netlist, "nowhere")
     with pytest.raises(PremoError, match="count"):
         plane_stress_modes(netlist, 0)
+    with pytest.raises(PremoError, match="temperature: expected a finite rise"):
+        plane_stress(netlist, temperature=float("nan"))
 
 
 def test_beams_closer_than_the_elements_stay_apart() -> None:
