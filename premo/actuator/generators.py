@@ -31,7 +31,7 @@ from typing import Any
 
 import yaml
 
-__all__ = ["MATERIAL", "BimorphSpec", "ChevronSpec", "bimorph", "chevron", "to_yaml"]
+__all__ = ["MATERIAL", "BimorphSpec", "ChevronSpec", "bimorph", "chevron", "serpentine", "to_yaml"]
 
 #: polycrystalline silicon as in the issue's example netlist (SI quantity strings)
 MATERIAL: dict[str, str | float] = {
@@ -225,3 +225,42 @@ def to_yaml(doc: dict[str, Any], header: str = "") -> str:
         text = yaml.safe_dump({key: value}, sort_keys=False, default_flow_style=flow, width=96)
         lines.append(text.rstrip())
     return "\n".join(lines) + "\n"
+
+
+def serpentine(
+    turns: int = 10,
+    length: float = 100.0,
+    pitch: float = 10.0,
+    width: float = 2.0,
+    thickness: str = "2 um",
+    elements: int = 41,
+    link_elements: int = 10,
+) -> dict[str, Any]:
+    """A serpentine (meander) leg: ``turns`` parallel runs of ``length`` um joined by links
+    ``pitch`` um long, clamped at its first end, free at its last (node ``foot``).
+
+    The thesis's vibration-driven leg (7.7.1) is drawn only in a figure, without dimensions;
+    this is a stand-in of the same kind for modal analysis. With the defaults it has
+    ``turns * elements + (turns - 1) * link_elements`` elements (410 + 90 = 500).
+    """
+    nodes: dict[str, Any] = {}
+    beams: list[dict[str, Any]] = []
+    for i in range(turns):
+        x0, x1 = (0, "length") if i % 2 == 0 else ("length", 0)
+        start, end = f"s{i}", ("foot" if i == turns - 1 else f"e{i}")
+        nodes[start] = [x0, f"{i}*pitch"]
+        nodes[end] = [x1, f"{i}*pitch"]
+        beams.append({"from": start, "to": end, "width": "width", "elements": elements})
+        if i:
+            link = {"from": f"e{i - 1}", "to": start, "width": "width"}
+            beams.append({**link, "elements": link_elements})
+    return {
+        "name": f"serpentine leg, {turns} runs",
+        "units": {"length": "um"},
+        "material": dict(MATERIAL),
+        "thickness": thickness,
+        "parameters": {"length": length, "pitch": pitch, "width": width},
+        "nodes": nodes,
+        "anchors": ["s0"],
+        "beams": beams,
+    }

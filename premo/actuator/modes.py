@@ -85,6 +85,13 @@ def modes(netlist: Netlist | FrameModel, count: int = 6, prestress: bool = False
     m_full = frame.mass_matrix(model.mesh, model.netlist.material.density)
     m = sp.csc_matrix(m_full[free][:, free])
     count = max(1, min(int(count), len(free)))
+    # rotations in units of the element length: translations and rotations then have
+    # stiffness and mass entries of one scale (unscaled, dense eigh loses ~1e-5 relative)
+    scale = np.ones(3 * len(model.mesh.points))
+    scale[2::3] = 1.0 / float(np.mean(model.mesh.lengths))
+    d = sp.diags(scale[free])
+    k = sp.csc_matrix(d @ k @ d)
+    m = sp.csc_matrix(d @ m @ d)
     if len(free) <= DENSE_LIMIT or count >= len(free) - 1:
         lam, vec = sla.eigh(k.toarray(), m.toarray(), subset_by_index=[0, count - 1])
     else:
@@ -92,7 +99,7 @@ def modes(netlist: Netlist | FrameModel, count: int = 6, prestress: bool = False
         order = np.argsort(lam)
         lam, vec = lam[order], vec[:, order]
     shapes = np.zeros((count, 3 * len(model.mesh.points)))
-    shapes[:, free] = vec.T
+    shapes[:, free] = vec.T * scale[free]
     # a deterministic sign: the largest translation of each mode points positive
     trans = shapes.reshape(count, -1, 3)[:, :, :2].reshape(count, -1)
     big = np.argmax(np.abs(trans), axis=1)
