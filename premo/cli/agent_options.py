@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import warnings
 from collections.abc import Callable
@@ -21,7 +22,11 @@ def si(text: str, kind: str, option: str) -> float:
     """A command-line value in SI; a bare number is in the CLI unit of `kind`."""
     from premo.units import parse_si
 
-    return parse_si(text, CLI_UNITS[kind], option)
+    value = parse_si(text, CLI_UNITS[kind], option)
+    # below ~1e-308 Hz the period 1/f is beyond the float range: no pulse to simulate
+    if kind == "frequency" and value > 0 and not math.isfinite(1.0 / value):
+        raise PremoError(f"{option}: expected a frequency whose period 1/f is finite, got {text!r}")
+    return value
 
 
 def agent_of(args: argparse.Namespace) -> Any:

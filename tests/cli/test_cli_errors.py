@@ -322,3 +322,39 @@ def test_extreme_but_finite_values_answer_without_warnings(
     assert not [ln for ln in err if "Warning" in ln]
     if as_json:
         json.loads(out)  # strict JSON: no Infinity or NaN
+
+
+@pytest.mark.parametrize(
+    ("argv", "option"),
+    [
+        (["agent", "simulate", "--frequency", "1e-320", "--duration", "1 ms"], "--frequency"),
+        (["agent", "sweep", "--from", "1e-320", "--num", "3"], "--from"),
+        (["agent", "peak", "--from", "1e-320"], "--from"),
+        (["agent", "trajectory", "--frequency", "1e-320", "--duration", "1 s"], "--frequency"),
+    ],
+)
+def test_a_frequency_without_a_finite_period(
+    argv: list[str], option: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    rc, out, err = run(capsys, *argv)
+    one_error(rc, err, option, "period 1/f is finite")
+    assert out == ""
+
+
+def test_a_drive_far_faster_than_the_time_constants(capsys: pytest.CaptureFixture[str]) -> None:
+    # the beams then see the mean power: no gait (velocity 0), no NaN from the thermal
+    # fixed point escaping from the contact solver
+    rc, out, err = run(
+        capsys, "agent", "trajectory", "--frequency", "1e308", "--duration", "1 s", "--json"
+    )
+    assert rc == 0 and err == []
+    (path,) = json.loads(out)["trajectories"]
+    assert path["forward_velocity"] == 0.0 and path["angular_velocity"] == 0.0
+    rc, out, err = run(
+        capsys, "agent", "sweep", "--from", "1e3", "--to", "1e300", "--num", "3", "--log", "--json"
+    )
+    assert rc == 0 and err == []
+    sweep = json.loads(out)
+    assert sweep["forward_velocity"][0] > 0 and sweep["forward_velocity"][1:] == [0.0, 0.0]
+    rc, out, err = run(capsys, "agent", "crossover", "--to", "1e308")
+    one_error(rc, err, "--from/--to", "does not change sign")
