@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 from skfem import BilinearForm, LinearForm, asm
 from skfem.helpers import DiscreteField, FormExtraParams, ddot, div, dot, sym_grad, trace
 
-from premo.actuator.fem_heat import HeatLoad, heat_load, solve_heat
+from premo.actuator.fem_heat import HeatLoad, HeatSolution, heat_load, solve_heat
 from premo.actuator.fem_model import Discretisation, unheld_beams
 from premo.errors import ModelError, PremoError
 
@@ -111,8 +111,8 @@ def known(disc: Discretisation, node: str, what: str) -> None:
 
 def temperatures(
     disc: Discretisation, temperature: float | HeatLoad | None
-) -> tuple[FloatArray, FloatArray | None]:
-    """Rise at the quadrature points, and the P2 heat solution where one was solved.
+) -> tuple[FloatArray, HeatSolution | None]:
+    """Rise at the quadrature points, and the heat solution where one was solved.
 
     With ``temperature`` None a beam's own ``temperature_rise`` holds in it and the others
     take the netlist's heat solution (or 0 without one); a :class:`HeatLoad` sets every beam.
@@ -135,10 +135,10 @@ def temperatures(
         load = heat_load(disc.netlist)
     if load is None:
         return uniform, None
-    theta = solve_heat(disc, load)
-    solved = np.asarray(disc.scalar.interpolate(theta))
+    heat = solve_heat(disc, load)
+    solved = np.asarray(disc.scalar.interpolate(heat.theta))
     keep = (owner >= 0) & given[np.clip(owner, 0, None)]
-    return np.where(keep[:, None], uniform, solved), theta
+    return np.where(keep[:, None], uniform, solved), heat
 
 
 def node_values(disc: Discretisation, field: FloatArray, basis_vector: bool) -> FloatArray:

@@ -173,13 +173,25 @@ def _source(v: DiscreteField, w: FormExtraParams) -> DiscreteField:
     return w.q * v
 
 
-def solve_heat(disc: Discretisation, load: HeatLoad) -> FloatArray:
-    """Temperature rise (K) at the scalar P2 degrees of freedom of ``disc``."""
+@dataclass(frozen=True)
+class HeatSolution:
+    """Temperature rise (K) at the scalar P2 degrees of freedom, the power put in (W: laser,
+    Joule, given powers) and the power lost to the substrate (W; the rest leaves through the
+    fixed temperatures)."""
+
+    theta: FloatArray
+    power: float
+    to_substrate: float
+
+
+def solve_heat(disc: Discretisation, load: HeatLoad) -> HeatSolution:
+    """Steady temperature rise of ``disc`` under ``load``."""
     mat = disc.netlist.material
     basis = disc.scalar
     g = substrate_conductance(disc, load)
     a = asm(_conduction, basis, kt=disc.qp(mat.k * disc.thickness), g=disc.qp(g))
-    b = asm(_source, basis, q=_sources(disc, load))
+    q = _sources(disc, load)
+    b = asm(_source, basis, q=q)
     values = np.full(basis.N, np.nan)
     for node, rise in load.fixed.items():
         _check_node(disc, node, "fixed")
@@ -196,4 +208,6 @@ def solve_heat(disc: Discretisation, load: HeatLoad) -> FloatArray:
     a = sp.csr_matrix(a)
     rhs = b[free] - a[free][:, held] @ theta[held]
     theta[free] = spla.spsolve(a[free][:, free].tocsc(), rhs)
-    return theta
+    field = np.asarray(basis.interpolate(theta))
+    dx = basis.dx
+    return HeatSolution(theta, float((q * dx).sum()), float((disc.qp(g) * field * dx).sum()))

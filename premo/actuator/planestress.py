@@ -75,6 +75,10 @@ class PlaneStressResult:
         where temperatures are uniform per beam).
     element_temperatures : ndarray, shape (m,)
         Mean temperature rise of each triangle, K.
+    heat_input, heat_to_substrate : float
+        Power absorbed or dissipated in the outline and lost through the air gap, W (0 when
+        no heat problem was solved); the difference leaves through the anchors and fixed
+        temperatures.
     dofs : int
         Displacement degrees of freedom.
     element_size : float
@@ -90,6 +94,8 @@ class PlaneStressResult:
     vertex_displacements: FloatArray
     vertex_temperatures: FloatArray
     element_temperatures: FloatArray
+    heat_input: float
+    heat_to_substrate: float
     dofs: int
     element_size: float
 
@@ -151,7 +157,7 @@ def plane_stress(
     """
     disc = discretise(netlist, element_size, elements, anchor_pad)
     elastic = Elastic(disc)
-    theta_qp, theta = temperatures(disc, temperature)
+    theta_qp, heat = temperatures(disc, temperature)
     rhs = elastic.thermal_load(theta_qp)
     for node, (fx, fy) in netlist.loads:
         known(disc, node, "loads")
@@ -169,12 +175,12 @@ def plane_stress(
     names = list(disc.node_elements)
     at_nodes = node_values(disc, u, True)
     per_element = np.asarray(theta_qp.mean(axis=1))
-    if theta is None:
+    if heat is None:
         node_t = region_means(disc, per_element)
         vertex_t = vertex_means(disc, per_element)
     else:
-        node_t = node_values(disc, theta, False)
-        vertex_t = theta[disc.scalar.nodal_dofs[0]]
+        node_t = node_values(disc, heat.theta, False)
+        vertex_t = heat.theta[disc.scalar.nodal_dofs[0]]
     return PlaneStressResult(
         displacements={
             n: (float(at_nodes[0, i]), float(at_nodes[1, i])) for i, n in enumerate(names)
@@ -187,6 +193,8 @@ def plane_stress(
         vertex_displacements=u[disc.vector.nodal_dofs],
         vertex_temperatures=vertex_t,
         element_temperatures=per_element,
+        heat_input=0.0 if heat is None else heat.power,
+        heat_to_substrate=0.0 if heat is None else heat.to_substrate,
         dofs=int(disc.vector.N),
         element_size=disc.mesh.spacing,
     )

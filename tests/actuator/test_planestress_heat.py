@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.special import erf
 
 from premo.actuator.fem_heat import HeatLoad, solve_heat
 from premo.actuator.fem_model import discretise
@@ -83,6 +84,17 @@ def test_wide_laser_spot_is_a_uniform_source() -> None:
     np.testing.assert_allclose(result.vertex_temperatures, exact, atol=1e-4 * exact.max())
 
 
+def test_laser_spot_on_a_beam_absorbs_the_intercepted_power() -> None:
+    # a 3 um spot centred on a 10 um beam far from its ends intercepts erf(sqrt(2) w/2 / r)
+    spot = LaserSpot((L / 2, 0.0), 10e-3, 3 * UM, reflectivity=0.3, absorption=1e5)
+    load = HeatLoad(spots=(spot,), air_gap=GAP, shape_factor=1.0)
+    result = plane_stress(bridge(), element_size=1 * UM, temperature=load)
+    share = 0.7 * (1 - np.exp(-1e5 * T))
+    expected = share * 10e-3 * erf(np.sqrt(2) * W / 2 / (3 * UM))
+    assert result.heat_input == pytest.approx(expected, rel=1e-3)
+    assert 0 < result.heat_to_substrate < result.heat_input
+
+
 def test_heat_converges_at_third_order() -> None:
     # quadratic elements: the L2 error of a smooth field falls as h^3
     netlist = bridge(width=40 * UM)
@@ -90,7 +102,7 @@ def test_heat_converges_at_third_order() -> None:
     errors = []
     for h in (20 * UM, 10 * UM, 5 * UM):
         disc = discretise(netlist, element_size=h)
-        theta = solve_heat(disc, load)
+        theta = solve_heat(disc, load).theta
         x = np.asarray(disc.scalar.global_coordinates())[0]
         diff = np.asarray(disc.scalar.interpolate(theta)) - ends_closed_form(x, 100.0, 40.0)
         errors.append(np.sqrt(float((diff**2 * disc.scalar.dx).sum())))
