@@ -223,3 +223,14 @@ def test_joints_close_with_square_corners(joint: str) -> None:
     else:
         exact = 2 * length * w1 + (height - w1 / 2) * w2
     assert mesh_area(result.points, result.triangles) == pytest.approx(exact, rel=1e-9)
+
+
+def test_frame_model_agrees_on_a_slender_chevron() -> None:
+    # thesis table 7.3 chevron (140 x 2.5 um, 1 deg, 600 K): two independent discretisations
+    from premo.actuator.generators import chevron
+    from premo.actuator.statics import solve
+
+    netlist = load_netlist(chevron())
+    frame = solve(netlist).displacement("apex")[1]
+    plane = plane_stress(netlist, element_size=1.25 * UM).displacements["apex"][1]
+    assert plane == pytest.approx(frame, rel=0.01)
