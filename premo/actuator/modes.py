@@ -93,7 +93,9 @@ def modes(netlist: Netlist | FrameModel, count: int = 6, prestress: bool = False
     k = sp.csc_matrix(d @ k @ d)
     m = sp.csc_matrix(d @ m @ d)
     if len(free) <= DENSE_LIMIT or count >= len(free) - 1:
-        lam, vec = sla.eigh(k.toarray(), m.toarray(), subset_by_index=[0, count - 1])
+        # the whole spectrum: LAPACK's subset drivers lose ~1e-4 on the lowest modes here
+        lam, vec = sla.eigh(k.toarray(), m.toarray())
+        lam, vec = lam[:count], vec[:, :count]
     else:
         lam, vec = spla.eigsh(k, k=count, M=m, sigma=0.0, which="LM")
         order = np.argsort(lam)
