@@ -30,8 +30,11 @@ from typing import Any
 
 import numpy as np
 
-from premo.design import pave, planar_two_link
+from premo.design import pave
 from premo.interval import Interval
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
+from two_link_arm import planar_two_link  # an example, not part of premo
 
 EPS = {"pi/1800": np.pi / 1800, "pi/3600": np.pi / 3600, "pi/36000": np.pi / 36000}
 X0 = Interval(np.array([0.0, -np.pi / 2]), np.array([np.pi / 2, np.pi / 2]))
@@ -92,7 +95,6 @@ def run_premo(eps_name: str, mode: str, repeat: int = 3) -> dict[str, Any]:
             mode=mode,  # type: ignore[arg-type]
             contractor=prob.separate,
             centered=prob.centered,
-            progress=False,
         )
         seconds = min(seconds, time.perf_counter() - t)
     big = p.largest_inner_box()
@@ -204,7 +206,7 @@ def four_d_counts() -> tuple[int, int]:
     p4 = planar_two_link(unknown_links=True)
     x4 = Interval(np.r_[X0.lo, LINK.lo, LINK.lo], np.r_[X0.hi, LINK.hi, LINK.hi])
     first, second = (
-        pave(p4.inclusion, x4, TARGET, EPS[e], progress=False).evaluated
+        pave(p4.inclusion, x4, TARGET, EPS[e]).evaluated
         for e in ("pi/1800", "pi/3600")
     )
     return first, second

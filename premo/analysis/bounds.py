@@ -6,15 +6,16 @@ Every method returns enclosures; where two are computed their intersection is re
 - ``natural``: the chain's code run on the parameter box (thesis eq. 4.34, "method 1": the
   Rodrigues closed forms).
 - ``mean-value``: the first-order centred form ``f(c) + J(X) (X - c)`` with an interval
-  Jacobian from forward-mode duals (:mod:`premo.analysis.dual`), intersected with the
-  natural extension. Its overestimation shrinks quadratically with the tolerances, where the
-  natural extension's shrinks only linearly.
+  Jacobian from forward-mode duals (:mod:`premo.interval.dual`), intersected with the
+  natural extension (both in :mod:`premo.analysis.forms`). Its overestimation shrinks
+  quadratically with the tolerances, where the natural extension's shrinks only linearly.
 - subdivision (thesis eqs. 3.13-3.14): chosen parameters split into ``k`` parts each, all
   sub-boxes evaluated in one batch, the hull taken.
 - ``adaptive`` (:mod:`premo.analysis.refine`): mean-value form on sub-boxes, splitting the
   parameters that contribute most to the bound width, configuration by configuration,
   until the bound stops shrinking or a deterministic work budget is spent. ``auto`` is
-  ``adaptive`` with the default budget.
+  this refinement with the default budget (``adaptive`` is its old name, and ``rodrigues``
+  that of ``natural``: both still accepted, with a deprecation warning).
 
 Every method gives each configuration the same bits alone and in any batch of others (no
 decision is taken over the batch), and the same on any machine load.
@@ -32,25 +33,44 @@ import time
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from premo.analysis.dual import dual_ctx, seed
+from premo.analysis import refine
+from premo.analysis.forms import Outputs, evaluate
+from premo.analysis.pose import config_enclosure
 from premo.errors import PremoError
 from premo.interval import Interval, sets
 from premo.interval import arithmetic as ar
 from premo.interval import elementary as el
-from premo.interval.ctx import fp, iv
+from premo.interval.ctx import iv
 from premo.kinematics.chain import Chain
-from premo.kinematics.model import Configurations
 
-#: configurations: with the enclosures of their exact values, or internal floats (exact)
-Configs = Configurations | npt.NDArray[np.float64]
+#: the bounding methods
+METHODS = ("auto", "natural", "mean-value", "expm")
+#: old names of methods, each the same code path as its new one
+DEPRECATED_METHODS = {"rodrigues": "natural", "adaptive": "auto"}
 
-METHODS = ("auto", "natural", "rodrigues", "mean-value", "adaptive", "expm")
-N_OUT = 19  # R (9), t (3), p (3), skew of R Rnom^T (3), trace of R Rnom^T (1)
+
+def method_name(method: str) -> str:
+    """The method ``method`` names: itself, or the new name of a deprecated one (with a
+    :class:`DeprecationWarning`).
+
+    Raises
+    ------
+    premo.errors.PremoError
+        If ``method`` is no method.
+    """
+    if method in METHODS:
+        return method
+    if method in DEPRECATED_METHODS:
+        new = DEPRECATED_METHODS[method]
+        warnings.warn(
+            f"method {method!r} is deprecated: it is {new!r}", DeprecationWarning, stacklevel=3
+        )
+        return new
+    raise PremoError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
 
 
 @dataclass(frozen=True)
@@ -88,105 +108,6 @@ class Bounds:
         return sets.volume(self.position)
 
 
-# ----------------------------------------------------------------------------- outputs
-def _outputs(
-    chain: Chain, ctx: Any, P: Any, Q: Any, rnom: npt.NDArray[np.float64], method: str = "rodrigues"
-) -> list[Any]:
-    """The 19 output entries of the chain for parameters P and configs Q."""
-    rot, t = chain.pose(ctx, P, Q, method=method)
-    p = chain.position(ctx, P, Q)
-    # D = R Rnom^T; its skew part is sin(angle) * axis, its trace 1 + 2 cos(angle)
-    d = [
-        [
-            rot[i][0] * rnom[..., j, 0] + rot[i][1] * rnom[..., j, 1] + rot[i][2] * rnom[..., j, 2]
-            for j in range(3)
-        ]
-        for i in range(3)
-    ]
-    skew = [(d[2][1] - d[1][2]) * 0.5, (d[0][2] - d[2][0]) * 0.5, (d[1][0] - d[0][1]) * 0.5]
-    trace = d[0][0] + d[1][1] + d[2][2]
-    return [*(rot[i][j] for i in range(3) for j in range(3)), *t, *p, *skew, trace]
-
-
-def _as_iv(x: Any, shape: tuple[int, ...]) -> Interval:
-    v = x if isinstance(x, Interval) else Interval(np.asarray(x, float), np.asarray(x, float))
-    return v if v.shape == shape else v.broadcast_to(shape)
-
-
-def _natural(
-    chain: Chain, P: Interval, Q: Any, rnom: Any, shape: tuple[int, ...], method: str = "rodrigues"
-) -> list[Interval]:
-    return [_as_iv(o, shape) for o in _outputs(chain, iv, P, Q, rnom, method)]
-
-
-def _natural_and_centre(
-    chain: Chain, P: Interval, Q: Any, rnom: Any, shape: tuple[int, ...]
-) -> tuple[list[Interval], list[Interval]]:
-    """The natural extension on boxes P (K, n) and on their centres (the expansion points
-    of :func:`_mean_value`, :meth:`~premo.kinematics.chain.Chain.centres`), in one batched
-    call (half the per-operation overhead of two calls on small batches)."""
-    c = chain.centres(P, chain.free_columns(P))
-    both = Interval(np.concatenate([P.lo, c.lo], axis=-2), np.concatenate([P.hi, c.hi], axis=-2))
-    k = P.shape[-2]
-    outs = _natural(chain, both, Q, rnom, (*shape[:-1], 2 * k))
-    return [o[..., :k] for o in outs], [o[..., k:] for o in outs]
-
-
-def _mean_value(
-    chain: Chain,
-    P: Interval,
-    Q: Any,
-    rnom: Any,
-    shape: tuple[int, ...],
-    fc: list[Interval] | None = None,
-    free: list[int] | None = None,
-) -> tuple[list[Interval], list[Interval | None]]:
-    """Mean-value form of every output; also the Jacobian enclosures (m, ...) per output.
-
-    ``fc``: the natural extension at the expansion points, if already computed. ``free``:
-    the parameters to differentiate along; by default :meth:`Chain.free_columns` of ``P``
-    (a caller whose boxes belong to different configurations passes the root box's, so
-    that the choice does not depend on the batch). The expansion point is the midpoint in
-    the free parameters and the box in the others (:meth:`Chain.centres`): the mean value
-    theorem in the free ones holds for every value of the others.
-    """
-    if free is None:
-        free = chain.free_columns(P)
-    centre = chain.centres(P, free)
-    if fc is None:
-        fc = [_as_iv(o, shape) for o in _outputs(chain, iv, centre, Q, rnom)]
-    if not free:
-        return fc, [None] * len(fc)
-    # the gradient axis leads, so every dual must carry the full batch shape for numpy's
-    # trailing-axis broadcasting to line the batch axes up
-    full = P.broadcast_to((*shape, P.shape[-1]))
-    duals = _outputs(chain, dual_ctx, seed(full, free), Q, rnom)
-    delta = ar.sub(P[..., free], centre[..., free])  # (..., m)
-    delta_m = delta.transpose(delta.ndim - 1, *range(delta.ndim - 1))  # (m, ...)
-    out: list[Interval] = []
-    jac: list[Interval | None] = []
-    m = len(free)
-    for f0, d in zip(fc, duals, strict=True):
-        dx = getattr(d, "dx", None)
-        if dx is None:
-            out.append(f0)
-            jac.append(None)
-            continue
-        dx = dx.broadcast_to((m, *shape)) if dx.shape != (m, *shape) else dx
-        # delta's batch axes are the trailing ones of dx's (sub-boxes after configurations)
-        dm = delta_m.reshape(
-            delta_m.shape[:1] + (1,) * (dx.ndim - delta_m.ndim) + delta_m.shape[1:]
-        )
-        term = ar.sum(ar.mul(dx, dm), axis=0)
-        out.append(ar.add(f0, term))
-        jac.append(dx)
-    return out, jac
-
-
-def _intersect(a: list[Interval], b: list[Interval]) -> list[Interval]:
-    return [sets.intersection(x, y) for x, y in zip(a, b, strict=True)]
-
-
 # ----------------------------------------------------------------------------- assembly
 def _rotation_vector(skew: Interval, trace: Interval) -> Interval:
     """Enclosure of the rotation vector from enclosures of ``sin(a) u`` and ``1 + 2 cos a``.
@@ -207,10 +128,9 @@ def _rotation_vector(skew: Interval, trace: Interval) -> Interval:
     return Interval(lo, hi)
 
 
-def _assemble(outs: list[Interval]) -> tuple[Interval, Interval, Interval]:
-    rot = [outs[3 * i : 3 * i + 3] for i in range(3)]
-    t, p, skew, trace = outs[9:12], outs[12:15], outs[15:18], outs[18]
-    shape = outs[0].shape
+def _assemble(outs: Outputs) -> tuple[Interval, Interval, Interval]:
+    rot, t, p, skew, trace = outs.rotation, outs.translation, outs.position, outs.skew, outs.trace
+    shape = trace.shape
     zero = Interval(np.zeros(shape), np.zeros(shape))
     one = Interval(np.ones(shape), np.ones(shape))
     rows = [iv.stack([*rot[i], t[i]], axis=-1) for i in range(3)]
@@ -221,12 +141,12 @@ def _assemble(outs: list[Interval]) -> tuple[Interval, Interval, Interval]:
     return transform, position, orient
 
 
-def _hull_axis(outs: list[Interval], axis: int) -> list[Interval]:
-    return [sets.hull(o, axis=axis) for o in outs]
+def _hull_axis(outs: Outputs, axis: int) -> Outputs:
+    return outs.map(lambda o: sets.hull(o, axis=axis))
 
 
 # ----------------------------------------------------------------------------- front end
-def subdivided_box(chain: Chain, box: Interval, splits: Mapping[int, int]) -> Interval:
+def subdivided_box(box: Interval, splits: Mapping[int, int]) -> Interval:
     """All sub-boxes of ``box`` (n,) with parameter ``i`` split in ``splits[i]`` parts.
 
     Returns an Interval of shape (K, n), K the product of the part counts.
@@ -260,63 +180,6 @@ def _resolve_splits(chain: Chain, subdivide: Mapping[str, int] | None) -> dict[i
     return splits
 
 
-def config_enclosure(Q: Configs) -> Interval:
-    """The interval configurations of ``Q``: the enclosures of the exact values given
-    (:class:`Configurations`), or internal floats (rad) as the exact numbers they are.
-
-    Configurations in model units go through :meth:`Chain.configurations`, which encloses
-    the exact value of what was written (``"90 deg"``, ``7.3``) without widening by ulps.
-    """
-    if isinstance(Q, Configurations):
-        return Interval(Q.lo, Q.hi)
-    q = np.asarray(Q, dtype=np.float64)
-    return Interval(q, q.copy())
-
-
-def _nominal_rotations(chain: Chain, Q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """Nominal rotations, shape (N, 3, 3) (entries that are exact constants, as in an
-    all-prismatic chain, are broadcast to the configurations)."""
-    rot, _ = chain.pose(fp, chain.nominal_parameters, Q)
-    n = Q.shape[0]
-    return np.stack(
-        [np.stack([np.broadcast_to(e, (n,)) for e in row], axis=-1) for row in rot], axis=-2
-    )
-
-
-def _config_inputs(chain: Chain, Q: Configs) -> tuple[Interval, npt.NDArray[np.float64]]:
-    """What every evaluation needs of the configurations Q (N, nj): their enclosures
-    (N, nj) and the nominal rotations (N, 3, 3). The one place the enclosures are built:
-    those of the exact values given (:class:`Configurations`), or for bare internal floats
-    internal floats as the exact numbers they are."""
-    internal = Q.internal if isinstance(Q, Configurations) else Q
-    return config_enclosure(Q), _nominal_rotations(chain, internal)
-
-
-def evaluate(chain: Chain, boxes: Interval, Q: Configs, method: str) -> list[Interval]:
-    """Output enclosures for parameter boxes (K, n) at configurations Q (N, nj): (N, K).
-
-    ``Q``: :class:`~premo.kinematics.model.Configurations` (from
-    :meth:`Chain.configurations`), or internal floats taken as exact."""
-    qb, rn = _config_inputs(chain, Q)
-    Qb, rnom = qb[:, None, :], rn[:, None]  # (N, 1, nj), (N, 1, 3, 3)
-    shape = (len(Q), boxes.shape[0])
-    if method in ("natural", "rodrigues"):
-        return _natural(chain, boxes, Qb, rnom, shape)
-    if method == "expm":
-        return _natural(chain, boxes, Qb, rnom, shape, method="expm")
-    if method == "mean-value":
-        nat, fc = _natural_and_centre(chain, boxes, Qb, rnom, shape)
-        mv, _ = _mean_value(chain, boxes, Qb, rnom, shape, fc)
-        return _intersect(nat, mv)
-    raise PremoError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
-
-
-def _widths(outs: list[Interval]) -> npt.NDArray[np.float64]:
-    """Per-configuration size of a result: position and orientation widths, (N, 6)."""
-    w = np.stack([sets.wid(o) for o in outs[12:18]], axis=-1)
-    return np.where(np.isfinite(w), w, 0.0)
-
-
 def bounds(
     chain: Chain,
     configs: npt.ArrayLike | None = None,
@@ -332,9 +195,10 @@ def bounds(
     chain : Chain
     configs : array_like, shape (N, n_joints), optional
         Model units; the model's listed configurations by default.
-    method : {"auto", "natural", "rodrigues", "mean-value", "adaptive", "expm"}
-        ``natural`` and ``rodrigues`` are the same (thesis method 1); ``expm`` uses the
-        interval matrix exponential for revolute and helical joints (thesis method 2).
+    method : {"auto", "natural", "mean-value", "expm"}
+        ``natural`` is thesis method 1; ``expm`` uses the interval matrix exponential for
+        revolute and helical joints (thesis method 2). The old names ``rodrigues``
+        (``natural``) and ``adaptive`` (``auto``) are accepted with a deprecation warning.
     subdivide : mapping of parameter name (or prefix) to part count, optional
         Uniform subdivision, applied before the method (thesis eq. 3.13).
     budget : float, optional
@@ -346,10 +210,7 @@ def bounds(
         (:data:`premo.analysis.refine.WORK` by default): a configuration stops refining
         before a round whose sub-boxes times ``m + 2`` (``m`` uncertain parameters) exceed it.
     """
-    from premo.analysis import refine  # refine builds on this module
-
-    if method not in METHODS:
-        raise PremoError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    method = method_name(method)
     if budget is not None:
         warnings.warn(
             "bounds(budget=...) is deprecated: the refinement stops on a deterministic work "
@@ -366,13 +227,25 @@ def bounds(
     cfg_model = Q.model
     splits = _resolve_splits(chain, subdivide)
     box = chain.parameter_box()
-    boxes = subdivided_box(chain, box, splits) if splits else box.reshape(1, -1)
-    if method in ("auto", "adaptive") and boxes.shape[0] == 1:
+    boxes = subdivided_box(box, splits) if splits else box.reshape(1, -1)
+    if method == "auto" and boxes.shape[0] == 1:
         outs = refine.adaptive(chain, Q, box, refine.WORK if work is None else int(work))
-    elif method in ("auto", "adaptive"):
+    elif method == "auto":
         outs = _hull_axis(evaluate(chain, boxes, Q, "mean-value"), axis=1)
     else:
         outs = _hull_axis(evaluate(chain, boxes, Q, method), axis=1)
     transform, position, orient = _assemble(outs)
     nominal = chain.forward(cfg_model)
     return Bounds(method, cfg_model, transform, position, orient, nominal, time.perf_counter() - t0)
+
+
+__all__ = [
+    "DEPRECATED_METHODS",
+    "METHODS",
+    "Bounds",
+    "bounds",
+    "config_enclosure",
+    "evaluate",
+    "method_name",
+    "subdivided_box",
+]

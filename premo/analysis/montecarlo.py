@@ -10,16 +10,26 @@ hull width`` is an upper estimate of the bound's overestimation.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
+from premo.analysis.pose import batched, nominal_rotations
 from premo.interval import Interval
 from premo.interval.ctx import fp
 from premo.kinematics.chain import Chain
 
+#: up to this many toleranced parameters, every corner of the box is sampled
 MAX_ALL_CORNERS = 12
+#: a sample-hull width below this fraction of the position's magnitude is rounding noise
+HULL_NOISE = 1e-9
+#: parameter vectors per batch of :func:`check_bounds` (memory: configs x batch x 16 floats)
+CHUNK = 20_000
+#: positions per configuration :func:`check_bounds` keeps (for plots)
+KEEP_POINTS = 4000
 
 
 @dataclass(frozen=True)
@@ -74,17 +84,24 @@ class MonteCarlo:
         return np.sum(bad, axis=1)
 
     def overestimation(self, position: Interval) -> npt.NDArray[np.float64]:
-        """``bound width / sample-hull width`` per axis, shape (N, 3); NaN where the hull
-        has zero width (up to rounding)."""
-        h = self.hull()
-        hw = h.hi - h.lo
-        bw = position.hi - position.lo
-        # a hull width at rounding level (an axis the samples do not move along) says
-        # nothing about tightness
-        scale = np.max(np.maximum(np.abs(h.lo), np.abs(h.hi)), axis=-1, keepdims=True)
-        real = hw > 1e-12 * np.maximum(scale, 1e-300)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(real, bw / np.where(real, hw, 1.0), np.nan)
+        """:func:`overestimation` of the position bound against the sample hull."""
+        return overestimation(position, self.hull())
+
+
+def overestimation(bound: Interval, hull: Interval) -> npt.NDArray[np.float64]:
+    """``bound width / sample-hull width`` per configuration and axis, shape (N, 3): an
+    upper estimate of the bound's overestimation (the hull lies inside the reachable set).
+
+    NaN where the hull is flat: a width of zero or at rounding-noise level, below
+    :data:`HULL_NOISE` times the largest magnitude of the configuration's hull (an axis
+    the samples do not move along says nothing about tightness).
+    """
+    hw = hull.hi - hull.lo
+    bw = bound.hi - bound.lo
+    scale = np.max(np.maximum(np.abs(hull.lo), np.abs(hull.hi)), axis=-1, keepdims=True)
+    real = hw > HULL_NOISE * np.maximum(scale, 1.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(real, bw / np.where(real, hw, 1.0), np.nan)
 
 
 def sample_parameters(
@@ -123,6 +140,27 @@ def rotation_vectors(r: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     return skew * f[..., None]
 
 
+def sample_poses(
+    chain: Chain,
+    P: npt.NDArray[np.float64],
+    Q: npt.NDArray[np.float64],
+    rnom: npt.NDArray[np.float64],
+) -> MonteCarlo:
+    """The poses of parameter vectors P (S, n) at configurations Q (N, n_joints), internal
+    units; ``rnom`` (N, 3, 3) the nominal rotations (:func:`~premo.analysis.pose.nominal_rotations`)
+    the orientation errors are taken against."""
+    shape = (Q.shape[0], P.shape[0])
+    rot, t = chain.pose(fp, P[None, :, :], Q[:, None, :])
+    R = np.stack([batched(row, shape) for row in rot], axis=-2)
+    tv = batched(t, shape)
+    err = rotation_vectors(R @ np.swapaxes(rnom, -1, -2)[:, None])
+    T = np.zeros((*shape, 4, 4))
+    T[..., :3, :3] = R
+    T[..., :3, 3] = tv
+    T[..., 3, 3] = 1.0
+    return MonteCarlo(positions=tv, orientation_errors=err, transforms=T)
+
+
 def monte_carlo(
     chain: Chain,
     configs: npt.ArrayLike | None = None,
@@ -150,25 +188,72 @@ def monte_carlo(
         if parameters is None
         else np.asarray(parameters, dtype=np.float64)
     )
-    n, s = Q.shape[0], P.shape[0]
-    rot, t = chain.pose(fp, P[None, :, :], Q[:, None, :])
-    # entries that are exact constants (identity rotations of prismatic joints) broadcast
-    R = np.stack(
-        [np.stack([np.broadcast_to(e, (n, s)) for e in row], axis=-1) for row in rot], axis=-2
-    )
-    tv = np.stack([np.broadcast_to(e, (n, s)) for e in t], axis=-1)
-    Rn = _nominal_rotations(chain, Q)
-    err = rotation_vectors(R @ np.swapaxes(Rn, -1, -2)[:, None])
-    T = np.zeros((n, s, 4, 4))
-    T[..., :3, :3] = R
-    T[..., :3, 3] = tv
-    T[..., 3, 3] = 1.0
-    return MonteCarlo(positions=np.array(tv), orientation_errors=err, transforms=T)
+    return sample_poses(chain, P, Q, nominal_rotations(chain, Q))
 
 
-def _nominal_rotations(chain: Chain, Q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    rot, _ = chain.pose(fp, chain.nominal_parameters, Q)
+@dataclass
+class BoundsCheck:
+    """A Monte Carlo check of pose bounds (:func:`check_bounds`).
+
+    Attributes
+    ----------
+    samples : int
+        Parameter vectors per configuration (uniform draws plus box corners).
+    outside : ndarray, shape (N,)
+        Samples outside the position, orientation or transform bound.
+    hull_lo, hull_hi : ndarray, shape (N, 3)
+        The sample hull of the positions.
+    points : ndarray, shape (N, S', 3)
+        The first positions (at most ``keep`` per configuration), for plots.
+    """
+
+    samples: int
+    outside: npt.NDArray[np.intp]
+    hull_lo: npt.NDArray[np.float64]
+    hull_hi: npt.NDArray[np.float64]
+    points: npt.NDArray[np.float64]
+
+    def overestimation(self, position: Interval) -> npt.NDArray[np.float64]:
+        """:func:`overestimation` of the position bound against the sample hull."""
+        return overestimation(position, Interval(self.hull_lo, self.hull_hi))
+
+
+def check_bounds(
+    chain: Chain,
+    bounds: Any,
+    samples: int,
+    rng: np.random.Generator | int | None = 0,
+    progress: Callable[[int], object] | None = None,
+    chunk: int = CHUNK,
+    keep: int = KEEP_POINTS,
+) -> BoundsCheck:
+    """Count the samples outside ``bounds`` (a :class:`~premo.analysis.bounds.Bounds`).
+
+    ``samples`` uniform parameter vectors (and the box corners, in the first batch) are
+    pushed through the point kinematics at the bounds' configurations in batches of
+    ``chunk``; ``progress``, if given, is called with each batch's size.
+    """
+    Q = chain.configs_internal(bounds.configs)
+    gen = np.random.default_rng(rng)
     n = Q.shape[0]
-    return np.stack(
-        [np.stack([np.broadcast_to(e, (n,)) for e in row], axis=-1) for row in rot], axis=-2
-    )
+    rnom = nominal_rotations(chain, Q)
+    outside = np.zeros(n, dtype=np.intp)
+    lo = np.full((n, 3), np.inf)
+    hi = np.full((n, 3), -np.inf)
+    kept: list[npt.NDArray[np.float64]] = []
+    total = done = 0
+    while done < samples:
+        batch = min(chunk, samples - done)
+        P = sample_parameters(chain, batch, gen, corners=done == 0)
+        mc = sample_poses(chain, P, Q, rnom)
+        outside += mc.outside(bounds.position, bounds.orientation_error, bounds.transform)
+        lo = np.minimum(lo, mc.positions.min(axis=1))
+        hi = np.maximum(hi, mc.positions.max(axis=1))
+        have = sum(k.shape[1] for k in kept)
+        if have < keep:
+            kept.append(mc.positions[:, : keep - have])
+        total += P.shape[0]
+        done += batch
+        if progress is not None:
+            progress(batch)
+    return BoundsCheck(total, outside, lo, hi, np.concatenate(kept, axis=1))

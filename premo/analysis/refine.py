@@ -30,15 +30,9 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from premo.analysis.bounds import (
-    N_OUT,
-    Configs,
-    _config_inputs,
-    _intersect,
-    _mean_value,
-    _natural,
-    _widths,
-)
+from premo.analysis.forms import Jacobian, Outputs, intersect, mean_value, natural_and_centre
+from premo.analysis.forms import widths as output_widths
+from premo.analysis.pose import N_ENTRIES, Configs, PoseOutputs, config_inputs
 from premo.interval import Interval, sets
 from premo.interval import arithmetic as ar
 from premo.kinematics.chain import Chain
@@ -56,22 +50,8 @@ PATIENCE = 2
 FAN = 3
 
 
-def _natural_and_centre(
-    chain: Chain, P: Interval, Q: Interval, rnom: Float, free: Sequence[int]
-) -> tuple[list[Interval], list[Interval]]:
-    """The natural extension on the flat boxes P (M, n) and on their expansion points
-    (midpoints in the ``free`` parameters, :meth:`Chain.centres`), in one call (half the
-    per-operation overhead of two calls on small batches)."""
-    m = P.shape[0]
-    c = chain.centres(P, free)
-    both = Interval(np.concatenate([P.lo, c.lo]), np.concatenate([P.hi, c.hi]))
-    q2 = Interval(np.concatenate([Q.lo, Q.lo]), np.concatenate([Q.hi, Q.hi]))
-    outs = _natural(chain, both, q2, np.concatenate([rnom, rnom]), (2 * m,))
-    return [o[:m] for o in outs], [o[m:] for o in outs]
-
-
-def _segment_hull(outs: list[Interval], starts: Index) -> Interval:
-    """Hull of each configuration's rows (segments of the flat axis): (N_OUT, A)."""
+def _segment_hull(outs: Outputs, starts: Index) -> Interval:
+    """Hull of each configuration's rows (segments of the flat axis): (N_ENTRIES, A)."""
     lo = np.stack([o.lo for o in outs])
     hi = np.stack([o.hi for o in outs])
     # fmin / fmax skip empty (NaN) entries, as sets.hull does
@@ -79,13 +59,13 @@ def _segment_hull(outs: list[Interval], starts: Index) -> Interval:
 
 
 def _first_order_tight(
-    jac: list[Interval | None], widths: Float, w: Float, tol: float = 0.02
+    jac: Jacobian, widths: Float, w: Float, tol: float = 0.02
 ) -> npt.NDArray[np.bool_]:
     """Per configuration, whether the widths ``w`` (A, 6) of the unsplit box are within
     ``tol`` of the first-order estimate ``sum_j |mid J_j| w_j`` (parameter widths
     ``widths`` (m,); Jacobians ``dx`` (m, A))."""
     est = np.zeros_like(w)
-    for col, dx in enumerate(jac[12:18]):
+    for col, dx in enumerate(jac.measured):
         if dx is not None:
             est[:, col] = np.sum(np.abs(sets.mid(dx)) * widths[:, None], axis=0)
     # a width the linearisation misses entirely (est = 0, a second-order effect) counts,
@@ -99,12 +79,12 @@ def _first_order_tight(
     return np.asarray(np.all(ok, axis=1))
 
 
-def _scores(jac: list[Interval | None], widths: Float, scale: Float) -> npt.NDArray[np.float64]:
+def _scores(jac: Jacobian, widths: Float, scale: Float) -> npt.NDArray[np.float64]:
     """Split scores (M, m): each sub-box's terms ``|J_j| w_j`` over the position and
     orientation widths, each output scaled by its configuration's first-round width
     (``scale`` (M, 6), one row per sub-box)."""
     score = np.zeros_like(widths)
-    for col, dx in enumerate(jac[12:18]):
+    for col, dx in enumerate(jac.measured):
         if dx is not None:
             score += (ar.mag(dx) / scale[None, :, col]).T * widths
     return score
@@ -158,7 +138,7 @@ def adaptive(
     work: int = WORK,
     patience: int = PATIENCE,
     fan: int = FAN,
-) -> list[Interval]:
+) -> Outputs:
     """Adaptive refinement for configurations Q (N, nj) (see the module docstring).
 
     Parameters
@@ -179,15 +159,15 @@ def adaptive(
 
     Returns
     -------
-    list of Interval, shape (N,)
-        The 19 output enclosures, each configuration's the same bits in any batch.
+    PoseOutputs of Interval, shape (N,)
+        The output enclosures, each configuration's the same bits in any batch.
     """
     n = len(Q)
-    qb, rnom = _config_inputs(chain, Q)
+    qb, rnom = config_inputs(chain, Q)
     free = chain.free_columns(box.reshape(1, -1))
     widths0 = sets.wid(box[free]) if free else np.zeros(0)
-    best_lo = np.full((N_OUT, n), np.nan)
-    best_hi = np.full((N_OUT, n), np.nan)
+    best_lo = np.full((N_ENTRIES, n), np.nan)
+    best_hi = np.full((N_ENTRIES, n), np.nan)
     best_size = np.full(n, np.inf)
     stalled = np.zeros(n, dtype=np.intp)
     ref = np.ones((n, 6))
@@ -195,14 +175,15 @@ def adaptive(
     boxes = Interval(np.repeat(box.lo[None], n, axis=0), np.repeat(box.hi[None], n, axis=0))
     first = True
     while owner.size:
-        nat, fc = _natural_and_centre(chain, boxes, qb[owner], rnom[owner], free)
-        mv, jac = _mean_value(chain, boxes, qb[owner], rnom[owner], (owner.size,), fc, free)
+        q, rn, shape = qb[owner], rnom[owner], (owner.size,)
+        nat, fc = natural_and_centre(chain, boxes, q, rn, shape, free)
+        mv, jac = mean_value(chain, boxes, q, rn, shape, fc, free)
         starts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
         conf = owner[starts]  # the configurations of this round, one per segment
-        hull = _segment_hull(_intersect(nat, mv), starts)
+        hull = _segment_hull(intersect(nat, mv), starts)
         if not first:
             hull = sets.intersection(hull, Interval(best_lo[:, conf], best_hi[:, conf]))
-        w = _widths([hull[i] for i in range(N_OUT)])
+        w = output_widths(PoseOutputs.from_entries([hull[i] for i in range(N_ENTRIES)]))
         if first:
             ref = np.where(w > 0, w, 1.0)  # the first round's widths scale the later ones
         size = np.sum(w / ref[conf], axis=1)
@@ -220,4 +201,4 @@ def adaptive(
         score = _scores(jac, sets.wid(boxes[:, free]), ref[owner])[rows]
         boxes, owner = _refine(boxes[rows], owner[rows], score, free, fan)
         first = False
-    return [Interval(best_lo[i], best_hi[i]) for i in range(N_OUT)]
+    return PoseOutputs.from_entries([Interval(best_lo[i], best_hi[i]) for i in range(N_ENTRIES)])

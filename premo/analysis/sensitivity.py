@@ -27,10 +27,12 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from premo.analysis.bounds import _mean_value, _nominal_rotations, evaluate, subdivided_box
+from premo.analysis.bounds import subdivided_box
+from premo.analysis.forms import Outputs, evaluate
 from premo.errors import PremoError
-from premo.interval import Interval, sets
+from premo.interval import Interval, dual, sets
 from premo.interval import arithmetic as ar
+from premo.interval.ctx import Context, iv
 from premo.kinematics.chain import Chain
 from premo.kinematics.model import Configurations
 
@@ -208,7 +210,7 @@ def sensitivity(
                 f"splitting source {name!r} ({len(idx)} parameters) into {k} parts each "
                 f"needs {k ** len(idx)} sub-boxes; at most {MAX_SUBBOXES} are allowed"
             )
-        boxes = subdivided_box(chain, box, dict.fromkeys(idx, k))
+        boxes = subdivided_box(box, dict.fromkeys(idx, k))
         outs = evaluate(chain, boxes, Q, "natural")
         pos = sets.intersection(_position(outs), base_pos)
         size = _size(pos, axes)
@@ -231,13 +233,11 @@ def sensitivity(
     return Sensitivity(k, Q.model, axes, base_size, tuple(sources))
 
 
-def _position(outs: list[Interval]) -> Interval:
-    """Position box (N, 3) from the outputs of :func:`~premo.analysis.bounds.evaluate`,
+def _position(outs: Outputs) -> Interval:
+    """Position box (N, 3) from the outputs of :func:`~premo.analysis.forms.evaluate`,
     (N, K) each: the point propagation intersected with the transform's translation."""
-    from premo.interval.ctx import iv
-
-    t = iv.stack(outs[9:12], axis=-1)
-    p = iv.stack(outs[12:15], axis=-1)
+    t = iv.stack(outs.translation, axis=-1)
+    p = iv.stack(outs.position, axis=-1)
     pos = sets.intersection(t, p)  # (N, K, 3)
     return sets.hull(pos, axis=1)
 
@@ -246,15 +246,18 @@ def _position_jacobian_magnitude(
     chain: Chain, Q: Configurations, box: Interval
 ) -> npt.NDArray[np.float64]:
     """``max |dp_i / dP_j|`` over the box, shape (N, 3, n_parameters) (0 for exact ones)."""
-    rnom = _nominal_rotations(chain, Q.internal)[:, None]
-    shape = (len(Q), 1)
-    free = chain.free_columns(box)
     qb = Interval(Q.lo, Q.hi)[:, None, :]
-    _, jac = _mean_value(chain, box.reshape(1, -1), qb, rnom, shape, free=free)
+
+    def position(ctx: Context, P: Interval) -> list[object]:
+        return chain.position(ctx, P, qb)
+
+    free = chain.free_columns(box)
     out = np.zeros((len(Q), 3, chain.n_parameters))
-    for axis in range(3):
-        # the point propagation's Jacobian (outputs 12-14)
-        dx = jac[12 + axis]
+    if not free:
+        return out
+    jac = dual.jacobian(position, box.reshape(1, -1), free, (len(Q), 1))
+    for axis, dx in enumerate(jac):
+        # the point propagation's Jacobian
         if dx is None:
             continue
         mag = ar.mag(dx)  # (m, N, 1)

@@ -20,25 +20,23 @@ import argparse
 import json
 import math
 import sys
-from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
 from premo.errors import PremoError
 
-#: parameter vectors per Monte Carlo batch (bounds memory: configs x batch x 16 floats)
+if TYPE_CHECKING:
+    from premo.analysis.montecarlo import BoundsCheck
+
+#: parameter vectors per Monte Carlo batch above which a progress bar is shown
 MC_CHUNK = 20_000
-#: Monte Carlo points kept per configuration for the plot
-PLOT_POINTS = 4000
-#: a sample-hull width below this fraction of the position's magnitude is rounding noise
-HULL_NOISE = 1e-9
 
 
 def register(subparsers: Any) -> None:
     """Add the ``analyze`` command."""
-    from premo.analysis.bounds import METHODS
+    from premo.analysis.bounds import DEPRECATED_METHODS, METHODS
 
     parser = subparsers.add_parser(
         "analyze",
@@ -61,7 +59,8 @@ def register(subparsers: Any) -> None:
         "--method",
         default="auto",
         metavar="METHOD",
-        help=f"bounding method: {', '.join(METHODS)} (default auto)",
+        help=f"bounding method: {', '.join(METHODS)} (default auto; the old names "
+        f"{', '.join(DEPRECATED_METHODS)} still work)",
     )
     parser.add_argument(
         "--subdivide",
@@ -120,96 +119,19 @@ def _positive_int(text: str, what: str, allow_zero: bool = False) -> int:
     return value
 
 
-# ----------------------------------------------------------------------------- Monte Carlo
-@dataclass
-class MonteCarloCheck:
-    """Streaming Monte Carlo check of one bound, in batches.
-
-    Attributes
-    ----------
-    samples : int
-        Parameter vectors per configuration (uniform draws plus box corners).
-    outside : ndarray, shape (N,)
-        Samples outside the position, orientation or transform bound.
-    hull : Interval, shape (N, 3)
-        Sample hull of the positions.
-    points : ndarray, shape (N, S', 3)
-        The first positions (at most :data:`PLOT_POINTS`), for plots.
-    """
-
-    samples: int
-    outside: npt.NDArray[np.intp]
-    hull_lo: npt.NDArray[np.float64]
-    hull_hi: npt.NDArray[np.float64]
-    points: npt.NDArray[np.float64]
-
-    def overestimation(self, position: Any) -> list[list[float | None]]:
-        """``bound width / hull width`` per configuration and axis; ``None`` where the
-        hull is flat (width zero or at rounding-noise level)."""
-        hw = self.hull_hi - self.hull_lo
-        bw = position.hi - position.lo
-        scale = np.maximum(1.0, np.max(np.abs(self.hull_hi), axis=-1, keepdims=True))
-        ok = hw > HULL_NOISE * scale
-        ratio = np.where(ok, bw / np.where(ok, hw, 1.0), np.nan)
-        return [[None if not math.isfinite(v) else float(v) for v in row] for row in ratio]
-
-
-def monte_carlo_check(
-    chain: Any, configs: npt.NDArray[np.float64], samples: int, bounds: Any, progress: Any
-) -> MonteCarloCheck:
-    """Push ``samples`` uniform parameter vectors (and the box corners, in the first batch)
-    through the point kinematics in batches, counting samples outside ``bounds``."""
-    from premo.analysis.montecarlo import MonteCarlo, rotation_vectors, sample_parameters
-    from premo.interval.ctx import fp
-
-    Q = chain.configs_internal(configs)
-    gen = np.random.default_rng(0)
-    n = Q.shape[0]
-    rnom, _ = chain.pose(fp, chain.nominal_parameters, Q)
-    Rn = np.stack([np.stack([np.broadcast_to(e, (n,)) for e in row], -1) for row in rnom], -2)
-    outside = np.zeros(n, dtype=np.intp)
-    lo = np.full((n, 3), np.inf)
-    hi = np.full((n, 3), -np.inf)
-    kept: list[npt.NDArray[np.float64]] = []
-    total = 0
-    done = 0
-    first = True
-    while done < samples:
-        batch = min(MC_CHUNK, samples - done)
-        P = sample_parameters(chain, batch, gen, corners=first)
-        rot, t = chain.pose(fp, P[None, :, :], Q[:, None, :])
-        shape = (n, P.shape[0])
-        R = np.stack([np.stack([np.broadcast_to(e, shape) for e in row], -1) for row in rot], -2)
-        tv = np.stack([np.broadcast_to(e, shape) for e in t], axis=-1)
-        T = np.zeros((*shape, 4, 4))
-        T[..., :3, :3] = R
-        T[..., :3, 3] = tv
-        T[..., 3, 3] = 1.0
-        err = rotation_vectors(R @ np.swapaxes(Rn, -1, -2)[:, None])
-        mc = MonteCarlo(positions=tv, orientation_errors=err, transforms=T)
-        outside += mc.outside(bounds.position, bounds.orientation_error, bounds.transform)
-        lo = np.minimum(lo, tv.min(axis=1))
-        hi = np.maximum(hi, tv.max(axis=1))
-        have = sum(k.shape[1] for k in kept)
-        if have < PLOT_POINTS:
-            kept.append(tv[:, : PLOT_POINTS - have])
-        total += P.shape[0]
-        done += batch
-        first = False
-        if progress is not None:
-            progress(batch)
-    return MonteCarloCheck(total, outside, lo, hi, np.concatenate(kept, axis=1))
-
-
 # ----------------------------------------------------------------------------- the command
 def run_analyze(args: argparse.Namespace) -> int:
     """Bound, check and rank; print a report or JSON; optionally plot."""
     import premo
-    from premo.analysis.bounds import METHODS
+    from premo.analysis.bounds import DEPRECATED_METHODS, METHODS, bounds
     from premo.kinematics.model import bundled_model_path
 
-    if args.method not in METHODS:
-        raise PremoError(f"unknown method {args.method!r}; choose one of {', '.join(METHODS)}")
+    method = args.method
+    if method in DEPRECATED_METHODS:
+        method = DEPRECATED_METHODS[method]
+        print(f"premo: note: --method {args.method} is deprecated, use {method}", file=sys.stderr)
+    elif method not in METHODS:
+        raise PremoError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
     mc_samples = _positive_int(args.mc, "--mc N") if args.mc is not None else None
     split = _positive_int(args.split, "--split K", allow_zero=True)
     path = args.model if args.model is not None else str(bundled_model_path())
@@ -218,10 +140,10 @@ def run_analyze(args: argparse.Namespace) -> int:
     subdivide = parse_subdivide(args.subdivide)
     if subdivide:
         chain.select(list(subdivide))  # unknown names: a PremoError naming the parameters
-    b = chain.bounds(configs, method=args.method, subdivide=subdivide)
+    b = bounds(chain, configs, method=method, subdivide=subdivide)
     mc = None
     if mc_samples is not None:
-        mc = _run_monte_carlo(chain, b, mc_samples, quiet=False)
+        mc = _run_monte_carlo(chain, b, mc_samples)
     sens = None
     if split > 0 and (not args.json or args.plot):
         from premo.analysis.sensitivity import sensitivity
@@ -249,9 +171,11 @@ def run_analyze(args: argparse.Namespace) -> int:
     return 0
 
 
-def _run_monte_carlo(chain: Any, b: Any, samples: int, quiet: bool) -> MonteCarloCheck:
+def _run_monte_carlo(chain: Any, b: Any, samples: int) -> BoundsCheck:
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+
+    from premo.analysis.montecarlo import check_bounds
 
     console = Console(file=sys.stderr)
     with Progress(
@@ -261,23 +185,30 @@ def _run_monte_carlo(chain: Any, b: Any, samples: int, quiet: bool) -> MonteCarl
         TimeRemainingColumn(),
         console=console,
         transient=True,
-        disable=quiet or samples <= MC_CHUNK,
+        disable=samples <= MC_CHUNK,
     ) as bar:
         task = bar.add_task("Monte Carlo", total=samples)
-        return monte_carlo_check(chain, b.configs, samples, b, lambda k: bar.advance(task, k))
+        return check_bounds(chain, b, samples, 0, lambda k: bar.advance(task, k), MC_CHUNK)
 
 
 def _nested(a: npt.NDArray[np.float64]) -> Any:
     return np.asarray(a, dtype=float).tolist()
 
 
-def analysis_report(chain: Any, b: Any, mc: MonteCarloCheck | None) -> dict[str, Any]:
+def _overestimation(mc: BoundsCheck, position: Any) -> list[list[float | None]]:
+    """``bound width / hull width`` per configuration and axis; ``None`` where the hull is
+    flat (:func:`premo.analysis.montecarlo.overestimation`)."""
+    ratio = mc.overestimation(position)
+    return [[None if not math.isfinite(v) else float(v) for v in row] for row in ratio]
+
+
+def analysis_report(chain: Any, b: Any, mc: BoundsCheck | None) -> dict[str, Any]:
     """The ``--json`` object: ``{"model", "units", "results": [...]}`` (see the README).
 
     Lengths in the model's length unit; orientation errors in rad; ``volume`` in length
     unit cubed; ``overestimation`` entries ``null`` where the sample hull is flat.
     """
-    over = mc.overestimation(b.position) if mc is not None else None
+    over = _overestimation(mc, b.position) if mc is not None else None
     results = []
     for i in range(b.configs.shape[0]):
         entry: dict[str, Any] = {
@@ -320,7 +251,7 @@ def _iv(lo: float, hi: float) -> str:
 
 
 def _print_report(
-    chain: Any, path: str, b: Any, mc: MonteCarloCheck | None, sens: Any, plot: str | None
+    chain: Any, path: str, b: Any, mc: BoundsCheck | None, sens: Any, plot: str | None
 ) -> None:
     from rich.console import Console
     from rich.table import Table
@@ -363,7 +294,7 @@ def _print_report(
     console.print(ori)
 
     if mc is not None:
-        over = mc.overestimation(b.position)
+        over = _overestimation(mc, b.position)
         check = Table(
             title=f"Monte Carlo check ({mc.samples} samples per configuration, incl. corners)",
             caption="overestimation = bound width / sample-hull width (an upper estimate); "

@@ -2,31 +2,50 @@
 
 :func:`~premo.design.paving.pave` is the set-inversion engine (SIVIA over a batched
 frontier) and :class:`~premo.design.paving.Paving` its result;
-:mod:`premo.design.contractors` holds expression graphs with natural, centered
-(mean-value) and forward-backward evaluation, and the planar two-link arm of the thesis.
-Dask execution lives in :mod:`premo.design.distributed` and is imported only when asked.
+:mod:`premo.design.graph` holds expression graphs with their natural and centered
+(mean-value) evaluation, :mod:`premo.design.contractors` their forward-backward contraction
+and inverse problems on them (the planar two-link arm of the thesis is built in
+``examples/two_link_arm.py``). Dask execution lives in :mod:`premo.design.distributed` and
+is imported only when asked.
 """
 
-from premo.design.contractors import (
-    Expr,
-    Function,
-    InverseProblem,
-    constant,
-    planar_two_link,
-    variables,
-)
+import warnings
+from typing import Any
+
+from premo.design.contractors import InverseProblem, contract
+from premo.design.graph import Function, Node, constant, cos, sin, sqr, variables
 from premo.design.paving import MODES, Paving, box_difference, largest_box_in_union, pave
 
 __all__ = [
     "MODES",
-    "Expr",
     "Function",
     "InverseProblem",
+    "Node",
     "Paving",
     "box_difference",
     "constant",
+    "contract",
+    "cos",
     "largest_box_in_union",
     "pave",
-    "planar_two_link",
+    "sin",
+    "sqr",
     "variables",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name == "Expr":
+        warnings.warn(
+            "premo.design.Expr is deprecated: it is premo.design.Node (premo.kinematics.expr"
+            ".Expr is the parsed expression of model files)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return Node
+    if name == "planar_two_link":
+        raise AttributeError(
+            "premo.design.planar_two_link moved to the examples: examples/two_link_arm.py "
+            "builds the arm of thesis section 6.1 from premo.design's graph nodes"
+        )
+    raise AttributeError(f"module 'premo.design' has no attribute {name!r}")

@@ -9,14 +9,16 @@ intersection of both is used. One batched interval evaluation per call.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import numpy.typing as npt
 
-from premo.analysis.bounds import _natural, _nominal_rotations, _outputs, config_enclosure
-from premo.analysis.dual import dual_ctx, seed
-from premo.interval import Interval, sets
+from premo.analysis.forms import as_interval
+from premo.analysis.pose import config_enclosure
+from premo.interval import Interval, dual, sets
 from premo.interval import arithmetic as ar
-from premo.interval.ctx import iv
+from premo.interval.ctx import Context, iv
 from premo.kinematics.chain import Chain
 from premo.kinematics.model import Configurations
 
@@ -43,32 +45,28 @@ def position_error(chain: Chain, box: Interval, Q: Configs) -> Interval:
     """
     n = Q.shape[0]
     point_configs = not isinstance(Q, Interval)
-    if isinstance(Q, Configurations):
-        qmid = Q.internal
-    else:
-        qmid = np.asarray(Q.mid) if isinstance(Q, Interval) else np.asarray(Q, dtype=float)
-    rnom = _nominal_rotations(chain, qmid)
-    if not isinstance(Q, Interval):
-        Q = config_enclosure(Q)
+    qe = Q if isinstance(Q, Interval) else config_enclosure(Q)
     full = box.broadcast_to((n, box.shape[-1])) if box.shape[0] != n else box
+    # every parameter that varies in the box, the nominal ones included: the error is
+    # relative to the box centre in all of them
     free = [i for i in range(chain.n_parameters) if np.any(full.hi[:, i] > full.lo[:, i])]
     if not free:
         z = np.zeros((n, 3))
         return Interval(z, z.copy())
-    duals = _outputs(chain, dual_ctx, seed(full, free), Q, rnom)
+
+    def position(ctx: Context, P: Any) -> list[Any]:
+        return chain.position(ctx, P, qe)
+
     c = sets.mid(full)
-    delta = ar.sub(full[:, free], Interval(c[:, free], c[:, free].copy())).T  # (m, n)
-    comps = []
-    for d in duals[12:15]:
-        dx = getattr(d, "dx", None)
-        if dx is None:
-            comps.append(Interval(np.zeros(n), np.zeros(n)))
-            continue
-        comps.append(ar.sum(ar.mul(dx.broadcast_to((len(free), n)), delta), axis=0))
-    err = iv.stack(comps, axis=-1)
+    centre = Interval(c, c.copy())
+    # the mean-value form without its constant term, which cancels exactly
+    terms = dual.linear_terms(dual.jacobian(position, full, free), full, centre, free)
+    zero = Interval(np.zeros(n), np.zeros(n))
+    err = iv.stack([zero if t is None else t for t in terms], axis=-1)
     if point_configs:
-        nat = _natural(chain, full, Q, rnom, (n,))[12:15]
-        fc = _natural(chain, Interval(c, c.copy()), Q, rnom, (n,))[12:15]
+        nat, fc = (
+            [as_interval(o, (n,)) for o in position(iv, P)] for P in (full, centre)
+        )
         err_nat = iv.stack([ar.sub(a, b) for a, b in zip(nat, fc, strict=True)], axis=-1)
         err = sets.intersection(err, err_nat)
     return err

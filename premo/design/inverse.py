@@ -4,11 +4,11 @@ Unknowns are joint values and/or chain parameters (shared named parameters such 
 lengths); every other parameter is a nuisance parameter held as its model interval, and a
 joint's encoder tolerance stays on top of its unknown value. The chain's code, written once
 against an arithmetic context, is traced here into the expression graph of
-:mod:`premo.design.contractors` (a context whose operations build graph nodes), so that the
-paving engine gets the natural form, the mean-value form and the forward-backward
-contractor of the very same kinematics. Tracing needs exact joint axes (the graph has no
-square root for the normalisation); a model with uncertain axes is paved with the chain's
-own interval and mean-value evaluations instead (plain and centered modes).
+:mod:`premo.design.graph` (by the context of :mod:`premo.design.trace`, whose operations
+build graph nodes), so that the paving engine gets the natural form, the mean-value form and
+the forward-backward contractor of the very same kinematics. Tracing needs exact joint axes
+(the graph has no square root for the normalisation); a model with uncertain axes is paved
+with the chain's own interval and mean-value evaluations instead (plain and centered modes).
 """
 
 from __future__ import annotations
@@ -20,82 +20,18 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from premo.design import contractors as dag
-from premo.design.paving import Paving, pave
+from premo.design import graph
+from premo.design.contractors import InverseProblem
+from premo.design.paving import Paving, ProgressCallback, StopCallback, pave
+from premo.design.trace import NodeVector, NotTraceable, graph_ctx
 from premo.errors import PremoError
-from premo.interval import Interval
+from premo.interval import Interval, dual, sets
+from premo.interval import arithmetic as ar
+from premo.interval.ctx import Context, fp, iv
 from premo.kinematics.chain import Chain
+from premo.units import angle_factor
 
 AXES = ("x", "y", "z")
-
-
-class _NotTraceable(Exception):
-    pass
-
-
-class _DagVector:
-    """A list of graph nodes indexed like ``P[..., i]``."""
-
-    def __init__(self, items: Sequence[Any]) -> None:
-        self.items = list(items)
-
-    def __getitem__(self, key: Any) -> Any:
-        i = key[-1] if isinstance(key, tuple) else key
-        return self.items[i]
-
-
-class DagContext:
-    """Arithmetic context whose operations build :mod:`premo.design.contractors` nodes."""
-
-    name = "dag"
-
-    @staticmethod
-    def constant(nominal: float, lo: float, hi: float) -> Any:
-        """A fixed quantity in ``[lo, hi]``: a float, or a constant node of its interval."""
-        if lo == hi:
-            return float(lo)
-        return dag.constant(Interval(np.array(lo), np.array(hi)))
-
-    @staticmethod
-    def sin(x: Any) -> Any:
-        return dag.sin(dag._wrap(x))
-
-    @staticmethod
-    def cos(x: Any) -> Any:
-        return dag.cos(dag._wrap(x))
-
-    @staticmethod
-    def sqr(x: Any) -> Any:
-        return dag.sqr(dag._wrap(x))
-
-    @staticmethod
-    def vers(x: Any) -> Any:
-        # 1 - cos x = 2 sin^2(x/2): no cancellation near 0
-        return 2.0 * dag.sqr(dag.sin(0.5 * dag._wrap(x)))
-
-    @staticmethod
-    def sqrt(x: Any) -> Any:
-        raise _NotTraceable("sqrt")
-
-    @staticmethod
-    def stack(xs: Sequence[Any], axis: int = -1) -> _DagVector:
-        return _DagVector(xs)
-
-    @staticmethod
-    def normalize(v: _DagVector) -> _DagVector:
-        values = [dag._wrap(c).value for c in v.items]
-        if any(c.op != "const" for c in map(dag._wrap, v.items)) or None in values:
-            raise _NotTraceable("uncertain joint axis")
-        from premo.interval.ctx import iv
-
-        known = [x for x in values if x is not None]
-        lo = np.array([float(x.lo) for x in known])
-        hi = np.array([float(x.hi) for x in known])
-        e = iv.normalize(Interval(lo, hi))
-        return _DagVector([dag.constant(e[i]) for i in range(3)])
-
-
-dag_ctx = DagContext()
 
 
 @dataclass(frozen=True)
@@ -201,8 +137,6 @@ def setup_inverse(
 def _scale_interval(chain: Chain, angular: bool) -> Interval:
     """The certified enclosure of the unit factor of a joint value (model unit to
     internal: ``pi/180`` for degrees, 1 for lengths and radians)."""
-    from premo.units import angle_factor
-
     lo, hi = angle_factor(chain.model.angle_unit).enclose() if angular else (1.0, 1.0)
     return Interval(np.array(lo), np.array(hi))
 
@@ -230,8 +164,6 @@ class ChainInverse:
 
     def full_box(self, boxes: Interval) -> Interval:
         """Parameter boxes (B, n) for unknown boxes (B, k), model units to internal."""
-        from premo.interval import arithmetic as ar
-
         chain = self.chain
         b = boxes.shape[0]
         plo = np.repeat(chain.lo[None, :], b, axis=0)
@@ -248,40 +180,22 @@ class ChainInverse:
 
     def inclusion(self, boxes: Interval) -> Interval:
         """Natural enclosure of the targeted position coordinates, (B, m)."""
-        from premo.interval.ctx import iv
+        return iv.stack(self._targeted(iv, self.full_box(boxes)), axis=-1)
 
-        p = self.chain.position(iv, self.full_box(boxes), self.Q0e)
-        return iv.stack([p[a] for a in self.axes], axis=-1)
+    def _targeted(self, ctx: Context, P: Any) -> list[Any]:
+        p = self.chain.position(ctx, P, self.Q0e)
+        return [p[a] for a in self.axes]
 
     def centered(self, boxes: Interval) -> Interval:
         """Mean-value enclosure intersected with the natural one, (B, m)."""
-        from premo.analysis.dual import dual_ctx, seed
-        from premo.interval import arithmetic as ar
-        from premo.interval import sets
-        from premo.interval.ctx import iv
-
         chain = self.chain
         P = self.full_box(boxes)
         free = chain.free_columns(P)
-        centre = chain.centres(P, free)
-        fc = chain.position(iv, centre, self.Q0e)
-        d = chain.position(dual_ctx, seed(P, free), self.Q0e)
-        delta = ar.sub(P[:, free], centre[:, free]).T
-        outs = []
-        for a in self.axes:
-            dx = getattr(d[a], "dx", None)
-            f0 = fc[a] if isinstance(fc[a], Interval) else Interval(fc[a], fc[a])
-            if dx is None:
-                outs.append(f0)
-                continue
-            term = ar.sum(ar.mul(dx.broadcast_to((len(free), boxes.shape[0])), delta), axis=0)
-            outs.append(ar.add(f0, term))
-        return sets.intersection(iv.stack(outs, axis=-1), self.inclusion(boxes))
+        mv, _ = dual.mean_value(self._targeted, P, chain.centres(P, free), free)
+        return sets.intersection(iv.stack(mv, axis=-1), self.inclusion(boxes))
 
     def sample(self, n: int, rng: np.random.Generator) -> npt.NDArray[np.float64]:
         """Unknown points (model units) that reach the target for a sampled nuisance."""
-        from premo.interval.ctx import fp
-
         chain = self.chain
         u = self.lo + (self.hi - self.lo) * rng.random((n, len(self.cols)))
         P = chain.lo + (chain.hi - chain.lo) * rng.random((n, chain.n_parameters))
@@ -303,31 +217,32 @@ def _traced_separator(
 ) -> Any | None:
     """The forward-backward separator of the traced chain, or None if not traceable."""
     n_u = len(cols)
-    var = dag.variables(n_u + chain.n_parameters)
+    var = graph.variables(n_u + chain.n_parameters)
     items: list[Any] = []
     for i in range(chain.n_parameters):
         lo, hi = chain.lo[i], chain.hi[i]
         if lo == hi:
-            items.append(dag.constant(float(lo)))
+            items.append(graph.constant(float(lo)))
         elif not chain.toleranced[i]:
             # a fixed number written in decimal: a constant node of its thin enclosure
-            items.append(dag.constant(Interval(np.array(lo), np.array(hi))))
+            items.append(graph.constant(Interval(np.array(lo), np.array(hi))))
         else:
             items.append(var[n_u + i])
     for u, (kind, col, scale, _) in enumerate(cols):
         # the unit factor (e.g. pi/180) is enclosed, not rounded
-        unknown = var[u] if scale == 1.0 else dag.constant(_scale_interval(chain, True)) * var[u]
+        factor = graph.constant(_scale_interval(chain, True))
+        unknown = var[u] if scale == 1.0 else factor * var[u]
         items[col] = unknown if kind == "parameter" else items[col] + unknown
 
     try:
-        p = chain.position(dag_ctx, _DagVector(items), Q0e)
-    except _NotTraceable:
+        p = chain.position(graph_ctx, NodeVector(items), Q0e)
+    except NotTraceable:
         return None
-    outputs = [dag._wrap(p[a]) for a in axes]
-    fn = dag.Function(outputs, n_u + chain.n_parameters)
+    outputs = [graph.as_node(p[a]) for a in axes]
+    fn = graph.Function(outputs, n_u + chain.n_parameters)
     nuisance = chain.parameter_box()
     # unknown parameters are replaced by the unknown variables: their nuisance slot is unused
-    problem = dag.InverseProblem(fn, n_u, nuisance)
+    problem = InverseProblem(fn, n_u, nuisance)
     return problem.separate
 
 
@@ -339,7 +254,8 @@ def solve_inverse(
     mode: str = "plain",
     max_boxes: int | None = None,
     config: npt.ArrayLike | None = None,
-    progress: bool = False,
+    progress: ProgressCallback | None = None,
+    stop: StopCallback | None = None,
     workers: int | None = None,
     scheduler: str | None = None,
 ) -> Paving:
@@ -351,6 +267,7 @@ def solve_inverse(
     ``workers`` (a local cluster of that many processes) or ``scheduler`` (the address of a
     running Dask scheduler) run each level's frontier on Dask
     (:func:`premo.design.distributed.pave_distributed`); the paving is the same.
+    ``progress`` and ``stop`` are the callbacks of :func:`premo.design.paving.pave`.
     """
     s = setup_inverse(chain, unknowns, target, config)
     if mode == "contract" and s.separate is None:
@@ -364,6 +281,7 @@ def solve_inverse(
         "centered": s.centered,
         "max_boxes": max_boxes,
         "progress": progress,
+        "stop": stop,
     }
     if workers is not None or scheduler is not None:
         from premo.design.distributed import pave_distributed

@@ -1,31 +1,29 @@
-"""Forward-mode derivatives (dual numbers) over interval arithmetic.
+"""Forward-mode derivatives (dual numbers) over interval arithmetic, and the mean-value form.
 
 A :class:`Dual` holds a value ``x`` (an :class:`~premo.interval.Interval` of batch shape S)
 and its gradient ``dx`` with respect to ``m`` chosen parameters (an Interval of shape
-``(m,) + S``). Evaluating the chain's code (written once against a context) on duals whose
-values are the parameter box gives enclosures of the partial derivatives over the whole box:
-the interval Jacobian of the mean-value form
+``(m,) + S``). Evaluating code written once against a context
+(:class:`~premo.interval.ctx.Context`) on duals whose values are a parameter box gives
+enclosures of the partial derivatives over the whole box: the interval Jacobian of the
+mean-value form
 
-    f(X) ⊆ f(c) + sum_j  J_j(X) * (X_j - c_j).
+    f(X) ⊆ f(c) + sum_j  J_j(X) * (X_j - c_j)
 
-:data:`dual_ctx` is the context that runs that code on duals.
+(:func:`mean_value`; :func:`jacobian` and :func:`linear_terms` are its parts). :data:`dual_ctx`
+is the context that runs that code on duals.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
 
-from premo.interval import Interval, as_interval
 from premo.interval import arithmetic as ar
 from premo.interval import elementary as el
-from premo.interval.ctx import iv
-
-
-def _lift(x: Any) -> Any:
-    return x
+from premo.interval.array import Interval, as_interval
+from premo.interval.ctx import Context, iv, unit_constant
 
 
 class Dual:
@@ -108,9 +106,58 @@ class DualContext:
     name = "dual"
 
     @staticmethod
+    def asarray(x: Any) -> Dual:
+        return Dual._coerce(x)
+
+    @staticmethod
     def constant(nominal: float, lo: float, hi: float) -> Any:
         """A fixed quantity in ``[lo, hi]``: an interval without gradient."""
         return iv.constant(nominal, lo, hi)
+
+    @staticmethod
+    def zeros_like(x: Any) -> Dual:
+        return Dual(iv.zeros_like(x.x if isinstance(x, Dual) else x), None)
+
+    @staticmethod
+    def fold(x: Any) -> Any:
+        if isinstance(x, Interval):
+            return iv.fold(x)
+        if not isinstance(x, Dual):
+            return x
+        if x.dx is not None:
+            if not (np.all(x.dx.lo == 0.0) and np.all(x.dx.hi == 0.0)):
+                return x
+            # a known zero gradient: dropped, so products with it skip the gradient work
+            x = Dual(x.x, None)
+        c = unit_constant(x.x)
+        return x if c is None else c
+
+    @staticmethod
+    def meet(x: Any, other: Any) -> Any:
+        # the second enclosure would narrow the value but not its gradient; not worth it
+        return x
+
+    @staticmethod
+    def expm(d: Any, order: int = 5) -> Dual:
+        """``exp(A)`` with the derivative ``L(A, dA)``, the upper right block of
+        ``exp([[A, dA], [0, A]])`` (the Fréchet derivative), both enclosed."""
+        a = Dual._coerce(d)
+        val = iv.expm(a.x, order=order)
+        if a.dx is None:
+            return Dual(val, None)
+        n = a.x.shape[-1]
+        xa = a.x.broadcast_to(a.dx.shape)
+        zero = iv.zeros_like(xa)
+        top = iv.stack([xa, a.dx], axis=-1)  # (..., n, n, 2)
+        bottom = iv.stack([zero, xa], axis=-1)
+        blocks = iv.stack([top, bottom], axis=-3)  # (..., 2, n, n, 2)
+        # (..., 2, n, n, 2) -> (..., 2n, 2n): block row, row, block column, column
+        big = blocks.swapaxes(-1, -2).reshape(*blocks.shape[:-4], 2 * n, 2 * n)
+        return Dual(val, iv.expm(big, order=order)[..., :n, n:])
+
+    @staticmethod
+    def batch(x: Any, shape: tuple[int, ...]) -> Any:
+        return x
 
     @staticmethod
     def sin(d: Dual) -> Dual:
@@ -163,7 +210,7 @@ class DualContext:
         return Dual(val, iv.stack(comps, axis=-1))
 
 
-dual_ctx = DualContext()
+dual_ctx: Context = DualContext()
 
 
 class SeedVector(Dual):
@@ -195,4 +242,115 @@ def seed(box: Interval, free: Sequence[int]) -> Dual:
     return SeedVector(box, Interval(e, e.copy()), free)
 
 
-__all__ = ["Dual", "DualContext", "SeedVector", "dual_ctx", "seed"]
+def gradient(x: Any) -> Interval | None:
+    """The gradient (m, ...) of a value computed on duals; None for a value that does not
+    depend on the seeded parameters (a constant, a plain float or interval)."""
+    return x.dx if isinstance(x, Dual) else None
+
+
+#: code written once against a context: ``f(ctx, P)`` gives outputs for parameters ``P``
+Evaluation = Callable[[Context, Any], Sequence[Any]]
+
+
+def _broadcast(x: Any, shape: tuple[int, ...]) -> Interval:
+    v = x if isinstance(x, Interval) else Interval(np.asarray(x, float), np.asarray(x, float))
+    return v if v.shape == shape else v.broadcast_to(shape)
+
+
+def jacobian(
+    f: Evaluation, box: Interval, free: Sequence[int], shape: tuple[int, ...] | None = None
+) -> list[Interval | None]:
+    """Interval Jacobians of the outputs of ``f`` over the boxes ``box`` (..., n) along the
+    ``free`` columns: per output (m, *shape), or None where it does not depend on them.
+
+    ``shape`` is the batch shape of the outputs when ``f`` broadcasts the boxes against
+    something larger (configurations): the gradient axis leads, so every dual must carry
+    the full batch shape for numpy's trailing-axis broadcasting to line the batch axes up.
+    """
+    full = box if shape is None else box.broadcast_to((*shape, box.shape[-1]))
+    out: list[Interval | None] = []
+    m = len(free)
+    for d in f(dual_ctx, seed(full, free)):
+        dx = gradient(d)
+        if dx is not None and shape is not None and dx.shape != (m, *shape):
+            dx = dx.broadcast_to((m, *shape))
+        out.append(dx)
+    return out
+
+
+def linear_terms(
+    jac: Sequence[Interval | None], box: Interval, centre: Interval, free: Sequence[int]
+) -> list[Interval | None]:
+    """``sum_j J_j (X_j - c_j)`` over the ``free`` columns, per output (None where ``J`` is).
+
+    ``jac`` as from :func:`jacobian`; ``box`` and ``centre`` (..., n), whose batch axes are
+    the trailing ones of the Jacobians' (sub-boxes after configurations).
+    """
+    delta = ar.sub(box[..., list(free)], centre[..., list(free)])  # (..., m)
+    delta_m = delta.transpose(delta.ndim - 1, *range(delta.ndim - 1))  # (m, ...)
+    out: list[Interval | None] = []
+    for dx in jac:
+        if dx is None:
+            out.append(None)
+            continue
+        dm = delta_m.reshape(
+            delta_m.shape[:1] + (1,) * (dx.ndim - delta_m.ndim) + delta_m.shape[1:]
+        )
+        out.append(ar.sum(ar.mul(dx, dm), axis=0))
+    return out
+
+
+def mean_value(
+    f: Evaluation,
+    box: Interval,
+    centre: Interval,
+    free: Sequence[int],
+    shape: tuple[int, ...] | None = None,
+    fc: Sequence[Interval] | None = None,
+) -> tuple[list[Interval], list[Interval | None]]:
+    """The mean-value form of every output of ``f`` on the boxes ``box``, and the Jacobians.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(ctx, P)``: the outputs for parameters ``P`` on context ``ctx``.
+    box : Interval, shape (..., n)
+    centre : Interval, shape (..., n)
+        The expansion points: in ``box``, and equal to it outside the ``free`` columns (the
+        mean value theorem in the free columns then holds for every value of the others).
+    free : sequence of int
+        The columns to differentiate along.
+    shape : tuple, optional
+        The batch shape of the outputs (see :func:`jacobian`); ``box``'s by default.
+    fc : sequence of Interval, optional
+        ``f`` at ``centre`` on intervals, if already computed.
+
+    Returns
+    -------
+    value : list of Interval
+        ``f(c) + sum_j J_j(X) (X_j - c_j)`` per output, batch shape ``shape``.
+    jacobian : list of Interval or None
+        Per output (m, *shape), or None where it does not depend on the free columns.
+    """
+    out_shape = box.shape[:-1] if shape is None else shape
+    if fc is None:
+        fc = [_broadcast(o, out_shape) for o in f(iv, centre)]
+    if not free:
+        return list(fc), [None] * len(fc)
+    jac = jacobian(f, box, free, shape)
+    terms = linear_terms(jac, box, centre, free)
+    return [f0 if t is None else ar.add(f0, t) for f0, t in zip(fc, terms, strict=True)], jac
+
+
+__all__ = [
+    "Dual",
+    "DualContext",
+    "Evaluation",
+    "SeedVector",
+    "dual_ctx",
+    "gradient",
+    "jacobian",
+    "linear_terms",
+    "mean_value",
+    "seed",
+]

@@ -22,7 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from premo.interval import Interval, sets
-from premo.interval.ctx import fp, iv
+from premo.interval.ctx import Context, fp
 from premo.kinematics import joints as J
 from premo.kinematics.model import Configurations, Model
 
@@ -251,8 +251,9 @@ class Chain:
         return self.model.configurations(configs, option)
 
     # ------------------------------------------------------------------ the chain, once
-    def _elements(self, ctx: Any, P: Any, Q: Any) -> list[tuple[str, Any]]:
-        """The chain's transforms in order, base to tool, as closures on ``ctx``."""
+    def _elements(self) -> list[tuple[str, Any]]:
+        """The chain's elements in order, base to tool: ``("fixture", entry)`` and
+        ``("joint", (k, entry))``."""
         fixtures_at: dict[str, list[dict[str, Any]]] = {}
         for f in self._fixtures:
             fixtures_at.setdefault(f["spec"].at, []).append(f)
@@ -264,7 +265,7 @@ class Chain:
         seq.extend(("fixture", f) for f in fixtures_at.get("tool", []))
         return seq
 
-    def _vec(self, ctx: Any, P: Any, field: Field) -> Vec:
+    def _vec(self, ctx: Context, P: Any, field: Field) -> Vec:
         """Components of a field: own parameter, plus its expression where it has one."""
         out = []
         env: dict[str, Any] | None = None
@@ -279,13 +280,13 @@ class Chain:
         # folded here, where an entry depends on the parameters only: the same decision
         # for every configuration of a batch (joints.py folds no configuration-dependent
         # entry, so one configuration's bits never depend on the others)
-        return J.fold_vec(out)
+        return J.fold_vec(ctx, out)
 
     def _joint_parts(
-        self, ctx: Any, P: Any, Q: Any, k: int, entry: dict[str, Any]
+        self, ctx: Context, P: Any, Q: Any, k: int, entry: dict[str, Any]
     ) -> tuple[str, Vec, Vec | None, Any, Any]:
         spec = entry["spec"]
-        comps = J.fold_vec(self._vec(ctx, P, entry["axis"]))
+        comps = J.fold_vec(ctx, self._vec(ctx, P, entry["axis"]))
         if all(type(c) is float for c in comps) and sorted(abs(c) for c in comps) == [0, 0, 1]:
             # an exactly known coordinate axis is its own unit vector: no normalisation
             wv = comps
@@ -299,7 +300,7 @@ class Chain:
         return spec.type, wv, q, theta, pitch
 
     def _element_transform(
-        self, ctx: Any, P: Any, Q: Any, kind: str, item: Any, method: str = "rodrigues"
+        self, ctx: Context, P: Any, Q: Any, kind: str, item: Any, method: str = "rodrigues"
     ) -> tuple[Mat, Vec]:
         if kind == "fixture":
             c = _constants(ctx, item["spec"].center_box)
@@ -307,18 +308,22 @@ class Chain:
         k, entry = item
         jtype, w, q, theta, pitch = self._joint_parts(ctx, P, Q, k, entry)
         if jtype == "prismatic":
-            return J.prismatic(w, theta)
+            return J.prismatic(ctx, w, theta)
         assert q is not None
         if method == "expm":
             return J.screw_expm(ctx, w, q, theta, pitch)
         return J.revolute(ctx, w, q, theta, pitch)
 
-    def pose(self, ctx: Any, P: Any, Q: Any, method: str = "rodrigues") -> tuple[Mat, Vec]:
+    def pose(
+        self, ctx: Context, P: Any, Q: Any, method: str = "rodrigues"
+    ) -> tuple[Mat, Vec]:
         """End-effector pose ``(R, t)`` as entries, for parameters ``P`` and configs ``Q``.
 
         Parameters
         ----------
-        ctx : :data:`premo.interval.ctx.fp` or :data:`~premo.interval.ctx.iv`
+        ctx : Context
+            :data:`premo.interval.ctx.fp` (floats), :data:`~premo.interval.ctx.iv`
+            (intervals), the dual or the expression-graph context.
         P : array or Interval, shape (..., n_parameters)
         Q : array or Interval, shape (..., n_joints)
             Internal units; ``P`` and ``Q`` broadcast against each other.
@@ -327,7 +332,7 @@ class Chain:
             the matrix exponential of the twist (eq. 4.31, method 2).
         """
         g: tuple[Mat, Vec] | None = None
-        for kind, item in self._elements(ctx, P, Q):
+        for kind, item in self._elements():
             element = self._element_transform(ctx, P, Q, kind, item, method)
             g = element if g is None else J.compose(g, element)
         box = self.model.tool.rotation_box
@@ -336,16 +341,16 @@ class Chain:
         tool_rot = [entries[3 * i : 3 * i + 3] for i in range(3)]
         g0 = (tool_rot, self._vec(ctx, P, self._tool))
         rot, trans = g0 if g is None else J.compose(g, g0)
-        if not self._joint_index and ctx is fp:
-            rot = [[_batched(x, Q) for x in row] for row in rot]
-            trans = [_batched(x, Q) for x in trans]
+        if not self._joint_index:
+            rot = [[_batched(ctx, x, Q) for x in row] for row in rot]
+            trans = [_batched(ctx, x, Q) for x in trans]
         return rot, trans
 
-    def position(self, ctx: Any, P: Any, Q: Any) -> Vec:
+    def position(self, ctx: Context, P: Any, Q: Any) -> Vec:
         """End-effector point, propagated tool to base (tighter on intervals than
         ``pose``'s translation; the same map)."""
         p = self._vec(ctx, P, self._tool)
-        for kind, item in reversed(self._elements(ctx, P, Q)):
+        for kind, item in reversed(self._elements()):
             if kind == "fixture":
                 p = J.apply(self._element_transform(ctx, P, Q, kind, item), p)
                 continue
@@ -356,8 +361,8 @@ class Chain:
             else:
                 assert q is not None
                 p = J.revolute_apply(ctx, w, q, theta, p, pitch)
-        if not self._joint_index and ctx is fp:
-            p = [_batched(x, Q) for x in p]
+        if not self._joint_index:
+            p = [_batched(ctx, x, Q) for x in p]
         return p
 
     # ------------------------------------------------------------------ float front end
@@ -384,39 +389,8 @@ class Chain:
         rot, t = self.pose(fp, P, Qb)
         return homogeneous(fp, rot, t)
 
-    def interval_pose(self, P: Interval, Q: Any) -> tuple[Mat, Vec]:
-        """Interval pose entries for a parameter box batch (thesis eq. 4.34)."""
-        return self.pose(iv, P, Q)
 
-    # ------------------------------------------------------------------ analysis front end
-    # (imported on call: kinematics must not import analysis at load time)
-    def bounds(
-        self,
-        configs: npt.ArrayLike | None = None,
-        method: str = "auto",
-        subdivide: Any = None,
-        budget: float | None = None,
-        work: int | None = None,
-    ) -> Any:
-        """Guaranteed pose bounds: see :func:`premo.analysis.bounds.bounds`."""
-        from premo.analysis.bounds import bounds
-
-        return bounds(self, configs, method=method, subdivide=subdivide, budget=budget, work=work)
-
-    def monte_carlo(
-        self,
-        configs: npt.ArrayLike | None = None,
-        samples: int = 1000,
-        rng: Any = 0,
-        parameters: npt.ArrayLike | None = None,
-    ) -> Any:
-        """Sampled poses: see :func:`premo.analysis.montecarlo.monte_carlo`."""
-        from premo.analysis.montecarlo import monte_carlo
-
-        return monte_carlo(self, configs, samples=samples, rng=rng, parameters=parameters)
-
-
-def _constants(ctx: Any, box: Any) -> list[Any]:
+def _constants(ctx: Context, box: Any) -> list[Any]:
     """The entries of a fixed model box (flattened) as constants of ``ctx``: the nominal
     floats for float evaluation, the enclosures for interval evaluation."""
     lo, hi, mid = (
@@ -425,17 +399,17 @@ def _constants(ctx: Any, box: Any) -> list[Any]:
     return [ctx.constant(float(m), float(a), float(b)) for m, a, b in zip(mid, lo, hi, strict=True)]
 
 
-def _batched(x: Any, Q: Any) -> np.ndarray:
-    """Float entry ``x`` broadcast over the batch axes of the configurations ``Q``.
+def _batched(ctx: Context, x: Any, Q: Any) -> Any:
+    """Entry ``x`` for the batch axes of the configurations ``Q``
+    (:meth:`~premo.interval.ctx.Context.batch`).
 
     A chain without joints (fixtures alone) does not depend on ``Q``, but its callers index
     the result per configuration as for any other chain.
     """
-    shape = np.broadcast_shapes(np.shape(x), np.shape(Q)[:-1])
-    return np.broadcast_to(np.asarray(x, dtype=np.float64), shape).copy()
+    return ctx.batch(x, np.shape(Q)[:-1])
 
 
-def homogeneous(ctx: Any, rot: Mat, t: Vec) -> Any:
+def homogeneous(ctx: Context, rot: Mat, t: Vec) -> Any:
     """Stack entries into (..., 4, 4) homogeneous transforms (floats or intervals)."""
     rows = []
     for i in range(3):

@@ -1,10 +1,11 @@
 """Rigid transforms of the chain's elements, written once for floats and intervals.
 
-Every function takes an arithmetic context (:data:`premo.interval.ctx.fp` or
-:data:`~premo.interval.ctx.iv`) and works entry by entry: a rotation is a 3x3 nested list of
-entries and a vector a list of three, each entry an array (or interval array) of the batch
-shape. Keeping the entries apart lets a shared subexpression (``vers * wx * wy``) be computed
-once and lets the interval version skip the structural zeros of a 4x4 matrix.
+Every function takes an arithmetic context (:class:`premo.interval.ctx.Context`: floats,
+intervals, dual numbers or an expression graph) and works entry by entry: a rotation is a
+3x3 nested list of entries and a vector a list of three, each entry an array (or interval
+array) of the batch shape. Keeping the entries apart lets a shared subexpression
+(``vers * wx * wy``) be computed once and lets the interval version skip the structural
+zeros of a 4x4 matrix.
 
 Conventions (space frame, zero configuration; Murray, Li and Sastry's product of
 exponentials as in thesis chapter 4): a revolute joint rotates by its joint value about the
@@ -17,9 +18,7 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
-from premo.interval import Interval, sets
+from premo.interval.ctx import Context
 
 Entry = Any  # an ndarray or an Interval of the batch shape, or an exact Python float
 Vec = list[Entry]
@@ -35,46 +34,23 @@ def _is(x: Entry, c: float) -> bool:
     return type(x) is float and x == c
 
 
-def fold(x: Entry) -> Entry:
-    """An interval entry that is exactly 0, 1 or -1 over the whole batch, as that float.
+def fold(ctx: Context, x: Entry) -> Entry:
+    """An entry that is exactly 0, 1 or -1 over the whole batch, as that float.
 
     The same set, so nothing is lost; it lets the helpers below skip the work (exactly
-    known axis components and axis points are mostly such constants). Dual numbers (any
-    entry with an interval value ``x`` and gradient ``dx``, as in
-    :mod:`premo.analysis.dual`) fold likewise when their gradient is zero.
+    known axis components and axis points are mostly such constants). Each context
+    recognises its own constants (:meth:`~premo.interval.ctx.Context.fold`).
 
     Folding skips rounding steps, so it changes bits: it is applied only to entries that
     depend on the parameters alone (axes, points, the tool point, fixtures), never to
     configuration-dependent ones, whose fold would be decided over the whole batch.
     """
-    if isinstance(x, Interval):
-        return _constant(x, x)
-    if getattr(x, "op", None) == "const" and isinstance(getattr(x, "value", None), Interval):
-        # a constant node of an expression graph (premo.design.contractors)
-        return _constant(x.value, x)
-    value = getattr(x, "x", None)
-    if isinstance(value, Interval) and hasattr(x, "dx"):
-        grad = x.dx
-        if grad is None:
-            return _constant(value, x)
-        if np.all(grad.lo == 0.0) and np.all(grad.hi == 0.0):
-            # a known zero gradient: drop it, so products with it skip the gradient work
-            return _constant(value, type(x)(value, None))
-    return x
+    return ctx.fold(x)
 
 
-def _constant(value: Interval, entry: Entry) -> Entry:
-    if value.lo.size == 0:
-        return entry
-    c = float(value.lo.flat[0])
-    if c in (0.0, 1.0, -1.0) and np.all(value.lo == c) and np.all(value.hi == c):
-        return c
-    return entry
-
-
-def fold_vec(v: Vec) -> Vec:
+def fold_vec(ctx: Context, v: Vec) -> Vec:
     """:func:`fold` on each entry."""
-    return [fold(x) for x in v]
+    return [ctx.fold(x) for x in v]
 
 
 def mul(a: Entry, b: Entry) -> Entry:
@@ -110,7 +86,7 @@ def sub(a: Entry, b: Entry) -> Entry:
     return a - b
 
 
-def sqr(ctx: Any, x: Entry) -> Entry:
+def sqr(ctx: Context, x: Entry) -> Entry:
     """``x**2`` by the context; exact for the floats 0.0, 1.0 and -1.0."""
     if _is(x, 0.0) or _is(x, 1.0):
         return x
@@ -119,7 +95,7 @@ def sqr(ctx: Any, x: Entry) -> Entry:
     return ctx.sqr(x)
 
 
-def rotation_from_axis_angle(ctx: Any, w: Vec, theta: Entry) -> tuple[Mat, Mat]:
+def rotation_from_axis_angle(ctx: Context, w: Vec, theta: Entry) -> tuple[Mat, Mat]:
     """Rodrigues' formula for a unit axis: ``R = I + sin(t) W + (1 - cos(t)) W^2``.
 
     Parameters
@@ -162,17 +138,14 @@ def rotation_from_axis_angle(ctx: Any, w: Vec, theta: Entry) -> tuple[Mat, Mat]:
     return rot, i_minus_r
 
 
-def _unit_complement(ctx: Any, sj: Entry, sk: Entry, si: Entry) -> Entry:
+def _unit_complement(ctx: Context, sj: Entry, sk: Entry, si: Entry) -> Entry:
     """``w_j^2 + w_k^2``, which equals ``1 - w_i^2`` for a unit ``w``.
 
     On intervals both forms enclose the same number for every unit axis of the box, so
     their intersection does too; it is much tighter than either where the axis direction
     is uncertain (the sum forgets that the components lie on the sphere).
     """
-    total = add(sj, sk)
-    if ctx.name != "iv" or not isinstance(total, Interval):
-        return total
-    return sets.intersection(total, sub(1.0, si))
+    return ctx.meet(add(sj, sk), lambda: sub(1.0, si))
 
 
 def matvec(m: Mat, x: Vec) -> Vec:
@@ -196,12 +169,14 @@ def identity() -> Mat:
     return [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
 
 
-def revolute(ctx: Any, w: Vec, q: Vec, theta: Entry, pitch: Entry | None = None) -> tuple[Mat, Vec]:
+def revolute(
+    ctx: Context, w: Vec, q: Vec, theta: Entry, pitch: Entry | None = None
+) -> tuple[Mat, Vec]:
     """Screw motion about axis ``w`` through ``q`` by ``theta`` (thesis eqs. 4.16, 4.23).
 
     Returns ``(R, t)`` with ``t = (I - R) q + pitch * theta * w``.
     """
-    w, q = fold_vec(w), fold_vec(q)
+    w, q = fold_vec(ctx, w), fold_vec(ctx, q)
     rot, imr = rotation_from_axis_angle(ctx, w, theta)
     t = matvec(imr, q)
     if pitch is not None:
@@ -211,7 +186,7 @@ def revolute(ctx: Any, w: Vec, q: Vec, theta: Entry, pitch: Entry | None = None)
 
 
 def revolute_apply(
-    ctx: Any, w: Vec, q: Vec, theta: Entry, p: Vec, pitch: Entry | None = None
+    ctx: Context, w: Vec, q: Vec, theta: Entry, p: Vec, pitch: Entry | None = None
 ) -> Vec:
     """Move the point ``p`` by the screw motion: ``R (p - q) + q (+ pitch theta w)``.
 
@@ -221,7 +196,7 @@ def revolute_apply(
     # p is not folded: past the first joint it depends on the configurations, and a fold
     # decided over the whole batch would make one configuration's bits depend on the
     # others (the tool point it starts from is folded where the chain builds it)
-    w, q = fold_vec(w), fold_vec(q)
+    w, q = fold_vec(ctx, w), fold_vec(ctx, q)
     rot, _ = rotation_from_axis_angle(ctx, w, theta)
     rel = [sub(p[i], q[i]) for i in range(3)]
     out = matvec(rot, rel)
@@ -232,19 +207,19 @@ def revolute_apply(
     return out
 
 
-def prismatic(w: Vec, d: Entry) -> tuple[Mat, Vec]:
+def prismatic(ctx: Context, w: Vec, d: Entry) -> tuple[Mat, Vec]:
     """Translation by ``d`` along the unit axis ``w`` (thesis eq. 4.20)."""
-    w = fold_vec(w)
+    w = fold_vec(ctx, w)
     return identity(), [mul(d, w[0]), mul(d, w[1]), mul(d, w[2])]
 
 
-def fixture(ctx: Any, dx: Entry, dy: Entry, phi: Entry, c: Vec) -> tuple[Mat, Vec]:
+def fixture(ctx: Context, dx: Entry, dy: Entry, phi: Entry, c: Vec) -> tuple[Mat, Vec]:
     """Fixture error ``Trans(d) Rot_z(phi about c)``: ``x -> Rz (x - c) + c + d``."""
     # a fixture depends on the parameters only, so folding its exact zeros (no play) is
     # the same decision for every configuration of a batch
-    dx, dy = fold(dx), fold(dy)
-    s = fold(ctx.sin(phi))
-    v = fold(ctx.vers(phi))
+    dx, dy = ctx.fold(dx), ctx.fold(dy)
+    s = ctx.fold(ctx.sin(phi))
+    v = ctx.fold(ctx.vers(phi))
     cz = sub(1.0, v)
     rot = [[cz, -s, 0.0], [s, cz, 0.0], [0.0, 0.0, 1.0]]
     # t = (I - Rz) c + d
@@ -274,13 +249,14 @@ def apply(transform: tuple[Mat, Vec], p: Vec) -> Vec:
 
 
 def screw_expm(
-    ctx: Any, w: Vec, q: Vec, theta: Entry, pitch: Entry | None = None, order: int = 5
+    ctx: Context, w: Vec, q: Vec, theta: Entry, pitch: Entry | None = None, order: int = 5
 ) -> tuple[Mat, Vec]:
     """Screw motion as the matrix exponential of the twist (thesis eq. 4.31, method 2).
 
     The twist is ``S = [[hat(w) theta, v theta], [0, 0]]`` with ``v = -w x q + pitch w``;
-    on intervals its exponential is enclosed by :func:`premo.interval.expm.expm` (Taylor
-    order ``order``, remainder bound, scaling and squaring), on floats by scipy.
+    its exponential is the context's (:meth:`~premo.interval.ctx.Context.expm`: on
+    intervals enclosed with Taylor order ``order``, remainder bound, scaling and
+    squaring; on floats scipy's).
     """
     wx, wy, wz = w
     v = [wz * q[1] - wy * q[2], wx * q[2] - wz * q[0], wy * q[0] - wx * q[1]]  # -w x q
@@ -294,12 +270,5 @@ def screw_expm(
         [zero, zero, zero, zero],
     ]
     mat = ctx.stack([ctx.stack(r, axis=-1) for r in rows], axis=-2)
-    if ctx.name == "iv":
-        from premo.interval.expm import expm as iexpm
-
-        e = iexpm(mat, order=order)
-    else:
-        from scipy.linalg import expm as sexpm
-
-        e = sexpm(mat)
+    e = ctx.expm(mat, order=order)
     return [[e[..., i, j] for j in range(3)] for i in range(3)], [e[..., i, 3] for i in range(3)]

@@ -138,12 +138,12 @@ def test_large_monte_carlo_keeps_stdout_json(capsys: pytest.CaptureFixture[str])
 def test_ctrl_c_exits_cleanly(
     capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import premo.cli.analyze as analyze
+    import premo.analysis.montecarlo as montecarlo
 
     def interrupted(*args: Any, **kwargs: Any) -> Any:
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(analyze, "monte_carlo_check", interrupted)
+    monkeypatch.setattr(montecarlo, "check_bounds", interrupted)
     assert main(["analyze", TILT, "--mc", "10"]) == 130
     captured = capsys.readouterr()
     assert captured.err.strip() == "premo: interrupted"

@@ -6,9 +6,10 @@ import sys
 
 import numpy as np
 import pytest
+from two_link_arm import planar_two_link
 
 import premo.interval as iv
-from premo.design import pave, planar_two_link
+from premo.design import pave
 from premo.interval import Interval, rounding_mode
 
 distributed = pytest.importorskip("distributed")
@@ -38,7 +39,7 @@ def client():  # type: ignore[no-untyped-def]
 def test_local_cluster_gives_the_single_process_paving(client, mode: str) -> None:  # type: ignore[no-untyped-def]
     from premo.design.distributed import pave_distributed
 
-    kw = {"mode": mode, "contractor": PROBLEM.separate, "progress": False, "chunk": 64}
+    kw = {"mode": mode, "contractor": PROBLEM.separate, "chunk": 64}
     single = pave(PROBLEM.inclusion, X0, TARGET, np.pi / 900, **kw)  # type: ignore[arg-type]
     dist = pave_distributed(PROBLEM.inclusion, X0, TARGET, np.pi / 900, client=client, **kw)  # type: ignore[arg-type]
     assert len(client.scheduler_info()["workers"]) == 2
@@ -56,7 +57,7 @@ def test_budget_is_honoured_on_the_cluster(client) -> None:  # type: ignore[no-u
     from premo.design.distributed import pave_distributed
 
     single = pave(
-        PROBLEM.inclusion, X0, TARGET, np.pi / 1800, max_boxes=300, progress=False, chunk=50
+        PROBLEM.inclusion, X0, TARGET, np.pi / 1800, max_boxes=300, chunk=50
     )
     dist = pave_distributed(
         PROBLEM.inclusion,
@@ -64,7 +65,6 @@ def test_budget_is_honoured_on_the_cluster(client) -> None:  # type: ignore[no-u
         TARGET,
         np.pi / 1800,
         max_boxes=300,
-        progress=False,
         chunk=50,
         client=client,
     )
@@ -104,9 +104,9 @@ def test_paving_on_workers_uses_the_callers_rounding_mode(client) -> None:  # ty
     box = SQUARES[0]
     with rounding_mode("tight"):
         target = iv.sqr(box)
-        single = pave(iv.sqr, box, target, 0.02, progress=False, chunk=4)
-        spread = pave_distributed(iv.sqr, box, target, 0.02, progress=False, chunk=4, client=client)
-    fast = pave(iv.sqr, box, target, 0.02, progress=False, chunk=4)
+        single = pave(iv.sqr, box, target, 0.02, chunk=4)
+        spread = pave_distributed(iv.sqr, box, target, 0.02, chunk=4, client=client)
+    fast = pave(iv.sqr, box, target, 0.02, chunk=4)
     assert spread.evaluated == single.evaluated and spread.levels == single.levels
     assert np.array_equal(_bits(spread.inner), _bits(single.inner))
     assert np.array_equal(_bits(spread.boundary), _bits(single.boundary))

@@ -9,22 +9,29 @@ areas are compared with codac's C++ ``sivia`` / ``SepInverse`` measured on the s
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from refdata import thesis_cases
+from two_link_arm import planar_two_link
 
 from premo.design import (
     Function,
+    InverseProblem,
     Paving,
     box_difference,
+    contract,
+    cos,
     largest_box_in_union,
     pave,
-    planar_two_link,
+    sin,
+    sqr,
     variables,
 )
-from premo.design.contractors import InverseProblem, cos, sin, sqr
+from premo.design.paving import PavingProgress
 from premo.errors import PremoError
 from premo.interval import Interval
 
@@ -110,7 +117,6 @@ def pavings() -> dict[str, Paving]:
             mode=mode,  # type: ignore[arg-type]
             contractor=PROBLEM.separate,
             centered=PROBLEM.centered,
-            progress=False,
         )
         for mode in ("plain", "centered", "contract")
     }
@@ -206,12 +212,10 @@ def test_four_d_paving_grows_like_the_thesis_counts() -> None:
     unknown, grows ~x8 when eps halves (a 3-D boundary), like the thesis's x8.2, with
     counts of the thesis's order.
     """
-    two_d = [
-        pave(PROBLEM.inclusion, X0, TARGET, e, progress=False).evaluated for e in (EPS, EPS / 2)
-    ]
+    two_d = [pave(PROBLEM.inclusion, X0, TARGET, e).evaluated for e in (EPS, EPS / 2)]
     p4 = planar_two_link(unknown_links=True)
     x4 = Interval(np.r_[X0.lo, L - DL], np.r_[X0.hi, L + DL])
-    four_d = [pave(p4.inclusion, x4, TARGET, e, progress=False).evaluated for e in (EPS, EPS / 2)]
+    four_d = [pave(p4.inclusion, x4, TARGET, e).evaluated for e in (EPS, EPS / 2)]
     thesis = 57590 / 7018
     assert 1.8 < two_d[1] / two_d[0] < 3.0
     assert 0.8 * thesis < four_d[1] / four_d[0] < 1.1 * thesis
@@ -219,7 +223,7 @@ def test_four_d_paving_grows_like_the_thesis_counts() -> None:
 
 
 def test_budget_keeps_a_sound_partial_paving() -> None:
-    p = pave(PROBLEM.inclusion, X0, TARGET, EPS, max_boxes=700, progress=False)
+    p = pave(PROBLEM.inclusion, X0, TARGET, EPS, max_boxes=700)
     assert p.evaluated == 700 and p.budget_exhausted and p.unprocessed > 0
     rng = np.random.default_rng(5)
     _check_inner_boxes(p, rng)
@@ -235,7 +239,7 @@ def test_keyboard_interrupt_keeps_a_sound_partial_paving() -> None:
             raise KeyboardInterrupt
         return PROBLEM.inclusion(boxes)
 
-    p = pave(f, X0, TARGET, EPS, progress=False)
+    p = pave(f, X0, TARGET, EPS)
     assert p.interrupted and p.unprocessed > 0 and p.levels == 13
     rng = np.random.default_rng(7)
     if p.n_inner:
@@ -243,27 +247,46 @@ def test_keyboard_interrupt_keeps_a_sound_partial_paving() -> None:
     _check_solutions_covered(p, rng)
 
 
-def test_ctrl_c_signal_stops_between_chunks() -> None:
+def test_stop_callback_stops_between_chunks() -> None:
+    polls = [0]
+
+    def stop() -> bool:
+        polls[0] += 1
+        return polls[0] > 9
+
+    p = pave(PROBLEM.inclusion, X0, TARGET, EPS, stop=stop)
+    # asked before each chunk (here one per level): nine levels were paved, then it stopped
+    assert p.interrupted and p.levels == 8 and p.unprocessed > 0 and polls[0] == 10
+    _check_solutions_covered(p, np.random.default_rng(9))
+    full = pave(PROBLEM.inclusion, X0, TARGET, EPS, stop=lambda: False)
+    assert not full.interrupted and full.unprocessed == 0
+
+
+def test_pave_installs_no_signal_handler() -> None:
     import signal
 
-    calls = [0]
+    handlers = []
 
     def f(boxes: Interval) -> Interval:
-        calls[0] += 1
-        if calls[0] == 9:
-            signal.raise_signal(signal.SIGINT)  # what a Ctrl-C delivers
+        handlers.append(signal.getsignal(signal.SIGINT))
         return PROBLEM.inclusion(boxes)
 
-    p = pave(f, X0, TARGET, EPS, progress=False)
-    # the chunk being computed was finished and kept, then the run stopped
-    assert p.interrupted and p.levels == 8 and calls[0] == 9
-    _check_solutions_covered(p, np.random.default_rng(9))
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    pave(f, X0, TARGET, EPS * 8)
+    # Ctrl-C belongs to the program that calls the library (premo.cli.live for premo's own)
+    assert handlers and all(h is signal.default_int_handler for h in handlers)
 
 
-def test_progress_bar_runs() -> None:
-    p = pave(PROBLEM.inclusion, X0, TARGET, EPS * 8, progress=True)
-    assert p.evaluated > 0
+def test_progress_callback_follows_the_counts() -> None:
+    seen: list[PavingProgress] = []
+    p = pave(PROBLEM.inclusion, X0, TARGET, EPS, progress=seen.append, chunk=300)
+    evaluated = [s.evaluated for s in seen]
+    assert evaluated == sorted(set(evaluated)) and len(seen) > p.levels
+    last = seen[-1]
+    assert (last.evaluated, last.inner, last.boundary) == (p.evaluated, p.n_inner, p.n_boundary)
+    assert last.frontier == 0 and all(s.seconds >= 0 and s.rate >= 0 for s in seen)
+    # the frontier counts the boxes still to evaluate: what each step then evaluated
+    for before, after in itertools.pairwise(seen):
+        assert after.evaluated - before.evaluated <= before.frontier
 
 
 @pytest.mark.parametrize(
@@ -283,7 +306,7 @@ def test_bad_input_is_named(kwargs: dict, match: str) -> None:
     args = {"f": PROBLEM.inclusion, "search_box": X0, "target": TARGET, "eps": EPS}
     args.update(kwargs)
     with pytest.raises(PremoError, match=match):
-        pave(progress=False, **args)
+        pave(**args)
 
 
 def test_problem_checks_its_variable_count() -> None:
@@ -312,7 +335,7 @@ def test_forward_backward_keeps_every_feasible_point(
     centre = vals[rng.integers(0, len(vals))]
     cons = Interval(centre - 0.2, centre + 0.2)
     feasible = np.all((vals > cons.lo + 1e-9) & (vals < cons.hi - 1e-9), axis=1)
-    got = f.contract(box, cons)
+    got = contract(f, box, cons)
     if feasible.any():
         assert np.all(pts[feasible] >= got.lo[0]) and np.all(pts[feasible] <= got.hi[0])
     # the natural and centered forms enclose every sampled value
@@ -380,7 +403,6 @@ def test_one_dimensional_inverse_of_a_square(mode: str) -> None:
         mode=mode,  # type: ignore[arg-type]
         contractor=prob.separate,
         centered=prob.centered,
-        progress=False,
     )
     assert p.inner_volume <= 2.0 + 1e-12
     assert p.inner_volume + p.boundary_volume >= 2.0

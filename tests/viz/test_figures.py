@@ -20,8 +20,8 @@ from matplotlib.image import AxesImage
 from matplotlib.patches import Rectangle
 
 import premo
+from premo.analysis.montecarlo import check_bounds
 from premo.analysis.sensitivity import sensitivity
-from premo.cli.analyze import monte_carlo_check
 from premo.viz.figure import MAX_PIXELS
 
 matplotlib.use("Agg")
@@ -75,7 +75,7 @@ def _analysis(name: str, samples: int = 300) -> tuple[premo.Chain, Figure]:
 
     chain = premo.load_model(EXAMPLES / name)
     b = chain.bounds(method="auto")
-    mc = monte_carlo_check(chain, b.configs, samples, b, None)
+    mc = check_bounds(chain, b, samples)
     sens = sensitivity(chain, b.configs, k=2)
     fig = plot_analysis(b, mc.points, sens, units=chain.model.units, title=chain.model.name)
     return chain, fig
@@ -173,7 +173,7 @@ def _two_link_paving(unknowns: dict[str, tuple[float, float]], config: list[floa
     chain = premo.load_model(EXAMPLES / "two_link_sivia.yaml")
     target = {"x": (1.39, 1.41), "y": (1.19, 1.21)}
     eps = [np.pi / 1800] * len(unknowns)
-    paving = solve_inverse(chain, unknowns, target, eps, config=config, progress=False)
+    paving = solve_inverse(chain, unknowns, target, eps, config=config)
     setup = setup_inverse(chain, unknowns, target, config)
     points = setup.sample(20_000, np.random.default_rng(1))
     return paving, setup, points
