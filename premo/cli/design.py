@@ -16,6 +16,8 @@ from typing import Any
 import numpy as np
 
 from premo.cli.configs import parse_configs
+from premo.cli.inverse import register_inverse
+from premo.cli.options import cluster_options, figure, finite_float, pairs
 from premo.errors import PremoError
 
 
@@ -55,7 +57,7 @@ def register(subparsers: Any) -> None:
     )
     res.add_argument("--joints", metavar="a,b,c", help="joints to synthesize (default: all)")
     res.add_argument("--weights", metavar="a=1,b=2", help="relative tolerances per joint")
-    _cluster_options(res)
+    cluster_options(res)
     res.add_argument("--json", action="store_true", help="print a JSON object")
     res.add_argument(
         "--plot",
@@ -96,83 +98,7 @@ def register(subparsers: Any) -> None:
     tol.add_argument("--json", action="store_true", help="print a JSON object")
     tol.add_argument("--plot", metavar="FILE", help="bar chart of the allocated tolerances")
     tol.set_defaults(func=run_tolerances)
-
-    inv = sub.add_parser(
-        "inverse",
-        help="set-valued inverse kinematics: pave the unknowns for a target box",
-        description="Pave the unknowns (joint values and/or model parameters) into inner "
-        "boxes (every point reaches the target for every admissible nuisance value), "
-        "boundary boxes and discarded ones (SIVIA, thesis 6.2).",
-    )
-    inv.add_argument("model", metavar="MODEL", help="model file (YAML)")
-    inv.add_argument(
-        "--unknowns",
-        required=True,
-        metavar="a=LO:HI,b=LO:HI",
-        help="search ranges, model units (or quantities: theta1=0 deg:90 deg)",
-    )
-    inv.add_argument(
-        "--target",
-        required=True,
-        metavar="x=LO:HI,y=LO:HI[,z=LO:HI]",
-        help="target position box, model length unit (or quantities)",
-    )
-    inv.add_argument(
-        "--eps",
-        required=True,
-        help='smallest box width, one quantity for all unknowns ("0.1 deg") or '
-        'per unknown ("theta1=0.1 deg,l1=1 um")',
-    )
-    inv.add_argument(
-        "--mode",
-        choices=("plain", "contract", "centered"),
-        default="plain",
-        help="inclusion test: natural form, forward-backward contractor, or mean-value form",
-    )
-    inv.add_argument("--max-boxes", type=int, metavar="N", help="budget of evaluated boxes")
-    inv.add_argument(
-        "--config",
-        metavar="V1,V2,...",
-        help="values of the joints that are not unknowns (model units)",
-    )
-    _cluster_options(inv)
-    inv.add_argument("--json", action="store_true", help="print a JSON object")
-    inv.add_argument(
-        "--plot",
-        metavar="FILE",
-        help="the paving zoomed to the solution set (first two unknowns; one unknown as "
-        "intervals on a line) with sampled solutions",
-    )
-    inv.set_defaults(func=run_inverse)
-
-
-def _cluster_options(parser: argparse.ArgumentParser) -> None:
-    group = parser.add_mutually_exclusive_group()
-    group.add_argument(
-        "--workers", type=int, metavar="N", help="run on a local Dask cluster of N worker processes"
-    )
-    group.add_argument(
-        "--scheduler", metavar="ADDRESS", help="run on an existing Dask cluster (tcp://host:8786)"
-    )
-
-
-def _floats(text: str, what: str) -> list[float]:
-    try:
-        return [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise PremoError(f"{what}: expected comma-separated numbers, got {text!r}") from None
-
-
-def _pairs(text: str, what: str) -> dict[str, str]:
-    out: dict[str, str] = {}
-    for item in text.split(","):
-        if not item.strip():
-            continue
-        if "=" not in item:
-            raise PremoError(f"{what}: expected NAME=VALUE items, got {item!r}")
-        k, v = item.split("=", 1)
-        out[k.strip()] = v.strip()
-    return out
+    register_inverse(sub)
 
 
 def run_resolution(args: argparse.Namespace) -> int:
@@ -197,7 +123,7 @@ def run_resolution(args: argparse.Namespace) -> int:
     if args.config_box:
         lo = np.zeros(model.n_joints)
         hi = np.zeros(model.n_joints)
-        for name, rng in _pairs(args.config_box, "--config-box").items():
+        for name, rng in pairs(args.config_box, "--config-box").items():
             if name not in model.joint_names:
                 raise PremoError(
                     f"--config-box: unknown joint {name!r}; joints are: "
@@ -206,7 +132,7 @@ def run_resolution(args: argparse.Namespace) -> int:
             parts = rng.split(":")
             if len(parts) != 2:
                 raise PremoError(f"--config-box: expected {name}=LO:HI, got {name}={rng}")
-            a, b = (_float(v, f"--config-box {name}") for v in parts)
+            a, b = (finite_float(v, f"--config-box {name}") for v in parts)
             if a > b:
                 raise PremoError(f"--config-box: {name}: LO {a} exceeds HI {b}")
             k = model.joint_names.index(name)
@@ -215,7 +141,9 @@ def run_resolution(args: argparse.Namespace) -> int:
     joints = [j.strip() for j in args.joints.split(",")] if args.joints else None
     weights = None
     if args.weights:
-        weights = {k: _float(v, "--weights") for k, v in _pairs(args.weights, "--weights").items()}
+        weights = {
+            k: finite_float(v, "--weights") for k, v in pairs(args.weights, "--weights").items()
+        }
     if args.workers is not None and args.workers < 1:
         raise PremoError(f"--workers: expected a positive number, got {args.workers}")
     result = synthesize_resolution(
@@ -264,12 +192,12 @@ def run_tolerances(args: argparse.Namespace) -> int:
     target = _length(args.target, model, "--target")
     params = [p.strip() for p in args.parameters.split(",") if p.strip()]
     cost = (
-        {k: _float(v, "--cost") for k, v in _pairs(args.cost, "--cost").items()}
+        {k: finite_float(v, "--cost") for k, v in pairs(args.cost, "--cost").items()}
         if args.cost
         else None
     )
     weights = (
-        {k: _float(v, "--weights") for k, v in _pairs(args.weights, "--weights").items()}
+        {k: finite_float(v, "--weights") for k, v in pairs(args.weights, "--weights").items()}
         if args.weights
         else None
     )
@@ -293,7 +221,7 @@ def run_tolerances(args: argparse.Namespace) -> int:
         sys.stdout.write("\n")
     else:
         _print_tolerances(model, target, alloc)
-    _figure(args, "plot_tolerances", alloc)
+    figure(args, "design", "plot_tolerances", alloc)
     return 0
 
 
@@ -357,33 +285,6 @@ def _percent(share: float, digits: int = 4) -> str:
     return f"{100 * share:.{digits}g} %" if share < 1e300 else "far more than 100 %"
 
 
-def _figure(args: argparse.Namespace, name: str, *data: Any, **options: Any) -> None:
-    """Write the ``--plot`` figure ``premo.viz.design.<name>``, after the report: a figure
-    that cannot be written then costs nothing that was printed."""
-    if not args.plot:
-        return
-    from premo.cli.plotfile import write_plot
-    from premo.cli.plotting import use_backend
-
-    sys.stdout.flush()
-    use_backend()
-    from premo.viz import design as viz
-
-    write_plot(args.plot, getattr(viz, name), *data, **options)
-    if not args.json:
-        print(f"figure written to {args.plot}")
-
-
-def _float(text: str, option: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise PremoError(f"{option}: expected a number, got {text!r}") from None
-    if not math.isfinite(value):  # 1e400 reads as inf; nan compares false everywhere
-        raise PremoError(f"{option}: expected a finite number, got {text!r}")
-    return value
-
-
 def _print_resolution(args: argparse.Namespace, model: Any, accuracy: float, result: Any) -> int:
     from premo.interval import Interval
 
@@ -441,7 +342,7 @@ def _print_resolution(args: argparse.Namespace, model: Any, accuracy: float, res
         Console().print(table)
         for line in _resolution_notes(model, accuracy, result):
             print(line)
-    _figure(args, "plot_resolution", result, units=model.units, title=model.name)
+    figure(args, "design", "plot_resolution", result, units=model.units, title=model.name)
     return 0
 
 
@@ -474,116 +375,3 @@ def _resolution_notes(model: Any, accuracy: float, result: Any) -> list[str]:
             "(any joint error keeps the accuracy; no encoder needed)"
         )
     return lines
-
-
-def _quantity(text: str, kind: str, model: Any, option: str) -> float:
-    from premo.units import QuantityError, parse_nearest
-
-    try:
-        return parse_nearest(text, kind, model.length_unit, model.angle_unit)  # type: ignore[arg-type]
-    except QuantityError as exc:
-        raise PremoError(f"{option}: expected {exc}") from None
-
-
-def _ranges(text: str, option: str, kind_of: Any, model: Any) -> dict[str, tuple[float, float]]:
-    out: dict[str, tuple[float, float]] = {}
-    for name, rng in _pairs(text, option).items():
-        parts = rng.split(":")
-        if len(parts) != 2:
-            raise PremoError(f"{option}: expected {name}=LO:HI, got {name}={rng}")
-        kind = kind_of(name)
-        lo, hi = (_quantity(p.strip(), kind, model, f"{option} {name}") for p in parts)
-        if lo > hi:
-            raise PremoError(f"{option}: {name}: LO {lo:g} exceeds HI {hi:g}")
-        out[name] = (lo, hi)
-    return out
-
-
-def run_inverse(args: argparse.Namespace) -> int:
-    """Run ``premo design inverse``."""
-    from premo.design.inverse import solve_inverse
-    from premo.kinematics.chain import load_model
-
-    chain = load_model(args.model)
-    model = chain.model
-
-    def kind_of(name: str) -> str:
-        if name in model.joint_names:
-            return "angle" if model.joints[model.joint_names.index(name)].is_angular else "length"
-        if name in chain.names:
-            k = chain.parameters[chain.names.index(name)].kind
-            return k if k in ("length", "angle") else "number"
-        raise PremoError(
-            f"--unknowns: unknown {name!r}: not a joint "
-            f"({', '.join(model.joint_names)}) nor a parameter of the model"
-        )
-
-    unknowns = _ranges(args.unknowns, "--unknowns", kind_of, model)
-    target = _ranges(args.target, "--target", lambda _n: "length", model)
-    names = list(unknowns)
-    if "=" in args.eps:
-        per = _pairs(args.eps, "--eps")
-        missing = [n for n in names if n not in per]
-        if missing or set(per) - set(names):
-            raise PremoError(f"--eps: give one value per unknown ({', '.join(names)})")
-        eps = [_quantity(per[n], kind_of(n), model, f"--eps {n}") for n in names]
-    else:
-        kinds = {kind_of(n) for n in names}
-        if len(kinds) > 1:
-            raise PremoError(
-                "--eps: unknowns of different kinds need one value each "
-                f"({', '.join(f'{n}=...' for n in names)})"
-            )
-        eps = [_quantity(args.eps, kinds.pop(), model, "--eps")] * len(names)
-    config = parse_configs(chain, [args.config]) if args.config else None
-    if args.workers is not None and args.workers < 1:
-        raise PremoError(f"--workers: expected a positive number, got {args.workers}")
-    paving = solve_inverse(
-        chain,
-        unknowns,
-        target,
-        eps,
-        mode=args.mode,
-        max_boxes=args.max_boxes,
-        config=config,
-        progress=not args.json,
-        workers=args.workers,
-        scheduler=args.scheduler,
-    )
-    report = paving.to_dict()
-    if args.json:
-        json.dump(report, sys.stdout)
-        sys.stdout.write("\n")
-    else:
-        _print_paving(model, names, args.mode, paving)
-    if args.plot:
-        from premo.design.inverse import setup_inverse
-
-        setup = setup_inverse(chain, unknowns, target, config)
-        points = setup.sample(200_000, np.random.default_rng(0))
-        _figure(args, "plot_paving", paving, names, points=points, units=setup.units)
-    return 0
-
-
-def _print_paving(model: Any, names: list[str], mode: str, paving: Any) -> None:
-    from rich.console import Console
-    from rich.table import Table
-
-    table = Table(title=f"{model.name}: paving of {', '.join(names)} ({mode})")
-    table.add_column("quantity")
-    table.add_column("value", justify="right")
-    table.add_row("boxes evaluated", str(paving.evaluated))
-    table.add_row(
-        "inner / boundary / outer", f"{paving.n_inner} / {paving.n_boundary} / {paving.outer}"
-    )
-    table.add_row("inner volume", f"{paving.inner_volume:.6g}")
-    table.add_row("boundary volume", f"{paving.boundary_volume:.6g}")
-    big = paving.largest_inner_box()
-    if big is not None:
-        for i, n in enumerate(names):
-            table.add_row(f"largest inner box: {n}", f"[{big.lo[i]:.6g}, {big.hi[i]:.6g}]")
-            table.add_row(f"  resolution rule side/4: {n}", f"{(big.hi[i] - big.lo[i]) / 4:.4g}")
-    table.add_row("seconds", f"{paving.seconds:.3f}")
-    Console().print(table)
-    if paving.interrupted or paving.budget_exhausted:
-        Console(stderr=True).print("stopped early: unprocessed boxes are kept as boundary")

@@ -1,10 +1,10 @@
 """Pavings on Dask: each level's frontier split into chunks computed by worker processes.
 
 Imported only when asked (``import premo.design.distributed``); nothing else of premo
-imports Dask. The frontier loop is :func:`premo.design.paving.run_frontier`, the same as
-the single-process :func:`~premo.design.paving.pave`: chunks of a level are submitted
-together, gathered, and committed in frontier order, so with the same ``chunk`` the paving
-is identical box for box to the single-process run (and equal as a set of boxes for any
+imports Dask. A distributed paving is :func:`premo.design.paving.pave` with a Dask
+``runner``: the same frontier loop, in which the chunks of a group are submitted together,
+gathered, and committed in frontier order, so with the same ``chunk`` the paving is
+identical box for box to the single-process run (and equal as a set of boxes for any
 ``chunk``). The inclusion function, separator and centered form must be picklable (the
 :class:`~premo.design.contractors.InverseProblem` methods are).
 
@@ -18,21 +18,13 @@ from __future__ import annotations
 import functools
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Unpack
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from premo.design.paving import (
-    ChunkClassifier,
-    ChunkResult,
-    InclusionFunction,
-    Mode,
-    Paving,
-    Separator,
-    classifier,
-    run_frontier,
-)
+from premo.design.chunks import ChunkClassifier, ChunkResult, InclusionFunction
+from premo.design.paving import PaveOptions, Paving, Submit, pave
 from premo.errors import PremoError
 from premo.interval import Interval
 from premo.interval.rounding import Mode as RoundingMode
@@ -74,7 +66,55 @@ class Settings:
             return func(*args)
 
 
-def _client(scheduler: str | None, workers: int | None) -> tuple[Any, list[Any]]:
+class _Cluster:
+    """The Dask client of one call: the one given (left open), or one that joins
+    ``scheduler`` or starts a ``LocalCluster`` of ``workers`` processes when first needed,
+    closed at the end of the ``with`` block."""
+
+    def __init__(self, client: Any, workers: int | None, scheduler: str | None) -> None:
+        self._client = client
+        self._workers = workers
+        self._scheduler = scheduler
+        self._owned: list[Any] = []
+
+    def __enter__(self) -> _Cluster:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for obj in self._owned:
+            obj.close()
+
+    @property
+    def client(self) -> Any:
+        if self._client is None:
+            self._client, self._owned = _connect(self._scheduler, self._workers)
+        return self._client
+
+    def gather(self, futures: list[Any]) -> list[Any]:
+        """The results of ``futures`` in order; a Ctrl-C cancels those still running."""
+        try:
+            return list(self.client.gather(futures))
+        except KeyboardInterrupt:
+            self.client.cancel(futures)
+            raise
+
+    def runner(self, step: ChunkClassifier) -> tuple[Submit, int]:
+        """A :data:`~premo.design.paving.Runner`: the chunks of each group on the workers,
+        four chunks per worker to a group."""
+        client = self.client
+        n_workers = max(1, len(client.scheduler_info().get("workers", {})))
+        remote_step = client.scatter(step, broadcast=True)
+        settings = Settings.capture()
+
+        def submit(jobs: list[tuple[Float, Float]]) -> list[ChunkResult]:
+            return self.gather(
+                [client.submit(_run, settings, remote_step, lo, hi, pure=False) for lo, hi in jobs]
+            )
+
+        return submit, 4 * n_workers
+
+
+def _connect(scheduler: str | None, workers: int | None) -> tuple[Any, list[Any]]:
     """A distributed Client (joining ``scheduler`` or on a new LocalCluster) and what to close."""
     try:
         from distributed import Client, LocalCluster
@@ -99,15 +139,10 @@ def pave_distributed(
     target: Interval | ArrayLike,
     eps: float | ArrayLike,
     *,
-    mode: Mode = "plain",
-    contractor: Separator | None = None,
-    centered: InclusionFunction | None = None,
-    max_boxes: int | None = None,
-    progress: bool = True,
-    chunk: int = 1 << 14,
     client: Any = None,
     workers: int | None = None,
     scheduler: str | None = None,
+    **options: Unpack[PaveOptions],
 ) -> Paving:
     """:func:`~premo.design.paving.pave` with the chunks of each level run on Dask workers.
 
@@ -125,39 +160,11 @@ def pave_distributed(
     -------
     Paving
         Equal to the single-process result; a Ctrl-C cancels the chunks in flight and keeps
-        the partial paving (``interrupted``).
+        the partial paving (``interrupted``). The arguments are checked before a cluster
+        is started.
     """
-    x0, step = classifier(f, search_box, target, eps, mode, contractor, centered, max_boxes)
-    owned: list[Any] = []
-    if client is None:
-        client, owned = _client(scheduler, workers)
-    try:
-        n_workers = max(1, len(client.scheduler_info().get("workers", {})))
-        remote_step = client.scatter(step, broadcast=True)
-        settings = Settings.capture()
-
-        def submit(jobs: list[tuple[Float, Float]]) -> list[ChunkResult]:
-            futures = [
-                client.submit(_run, settings, remote_step, lo, hi, pure=False) for lo, hi in jobs
-            ]
-            try:
-                return list(client.gather(futures))
-            except KeyboardInterrupt:
-                client.cancel(futures)
-                raise
-
-        return run_frontier(
-            step,
-            x0,
-            chunk=chunk,
-            max_boxes=max_boxes,
-            progress=progress,
-            submit=submit,
-            group=4 * n_workers,
-        )
-    finally:
-        for obj in owned:
-            obj.close()
+    with _Cluster(client, workers, scheduler) as cluster:
+        return pave(f, search_box, target, eps, runner=cluster.runner, **options)
 
 
 def _run(settings: Settings, step: ChunkClassifier, lo: Float, hi: Float) -> ChunkResult:
@@ -177,16 +184,5 @@ def map_distributed(
     sweep spread over a cluster). ``func`` and the items must be picklable; the caller's
     :class:`Settings` go with every item."""
     task = functools.partial(Settings.capture().run, func)
-    owned: list[Any] = []
-    if client is None:
-        client, owned = _client(scheduler, workers)
-    try:
-        futures = client.map(task, items, pure=False)
-        try:
-            return list(client.gather(futures))
-        except KeyboardInterrupt:
-            client.cancel(futures)
-            raise
-    finally:
-        for obj in owned:
-            obj.close()
+    with _Cluster(client, workers, scheduler) as cluster:
+        return cluster.gather(cluster.client.map(task, items, pure=False))

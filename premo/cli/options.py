@@ -1,0 +1,77 @@
+"""Option values and outputs that several commands share: NAME=VALUE lists, finite numbers,
+quantities in a model's units, the Dask options and the ``--plot`` figure."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from typing import Any
+
+from premo.errors import PremoError
+
+__all__ = ["cluster_options", "figure", "finite_float", "pairs", "quantity"]
+
+
+def cluster_options(parser: argparse.ArgumentParser) -> None:
+    """``--workers N`` or ``--scheduler ADDRESS``: where a command runs on Dask."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument(
+        "--workers", type=int, metavar="N", help="run on a local Dask cluster of N worker processes"
+    )
+    group.add_argument(
+        "--scheduler", metavar="ADDRESS", help="run on an existing Dask cluster (tcp://host:8786)"
+    )
+
+
+def pairs(text: str, what: str) -> dict[str, str]:
+    """``a=1,b=2`` as ``{"a": "1", "b": "2"}``; empty items are skipped."""
+    out: dict[str, str] = {}
+    for item in text.split(","):
+        if not item.strip():
+            continue
+        if "=" not in item:
+            raise PremoError(f"{what}: expected NAME=VALUE items, got {item!r}")
+        k, v = item.split("=", 1)
+        out[k.strip()] = v.strip()
+    return out
+
+
+def finite_float(text: str, option: str) -> float:
+    """A finite number, or a PremoError naming ``option``."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise PremoError(f"{option}: expected a number, got {text!r}") from None
+    if not math.isfinite(value):  # 1e400 reads as inf; nan compares false everywhere
+        raise PremoError(f"{option}: expected a finite number, got {text!r}")
+    return value
+
+
+def quantity(text: str, kind: str, model: Any, option: str) -> float:
+    """A length, angle or number in the model's units (the nearest float), or a PremoError
+    naming ``option``."""
+    from premo.units import QuantityError, parse_nearest
+
+    try:
+        return parse_nearest(text, kind, model.length_unit, model.angle_unit)  # type: ignore[arg-type]
+    except QuantityError as exc:
+        raise PremoError(f"{option}: expected {exc}") from None
+
+
+def figure(args: argparse.Namespace, module: str, name: str, *data: Any, **options: Any) -> None:
+    """Write the ``--plot`` figure ``premo.viz.<module>.<name>``, after the report: a figure
+    that cannot be written then costs nothing that was printed."""
+    if not args.plot:
+        return
+    import importlib
+
+    from premo.cli.plotfile import write_plot
+    from premo.cli.plotting import use_backend
+
+    sys.stdout.flush()
+    use_backend()
+    viz = importlib.import_module(f"premo.viz.{module}")
+    write_plot(args.plot, getattr(viz, name), *data, **options)
+    if not args.json:
+        print(f"figure written to {args.plot}")
