@@ -1,7 +1,8 @@
 """Precision design, the inverse of precision analysis (thesis chapter 6).
 
 :func:`~premo.design.paving.pave` is the set-inversion engine (SIVIA over a batched
-frontier) and :class:`~premo.design.paving.Paving` its result;
+frontier) and :class:`~premo.design.paving.Paving` its result, with the geometry of box
+unions in :mod:`premo.design.boxes`;
 :mod:`premo.design.graph` holds expression graphs with their natural and centered
 (mean-value) evaluation, :mod:`premo.design.contractors` their forward-backward contraction
 and inverse problems on them (the planar two-link arm of the thesis is built in
@@ -12,9 +13,10 @@ is imported only when asked.
 import warnings
 from typing import Any
 
+from premo.design.boxes import box_difference, largest_box_in_union
 from premo.design.contractors import InverseProblem, contract
 from premo.design.graph import Function, Node, constant, cos, sin, sqr, variables
-from premo.design.paving import MODES, Paving, box_difference, largest_box_in_union, pave
+from premo.design.paving import MODES, Paving, PavingProgress, pave
 
 __all__ = [
     "MODES",
@@ -22,6 +24,7 @@ __all__ = [
     "InverseProblem",
     "Node",
     "Paving",
+    "PavingProgress",
     "box_difference",
     "constant",
     "contract",
