@@ -171,31 +171,9 @@ def synthesize_resolution(
         )
     if not accuracy > 0:
         raise PremoError(f"accuracy must be positive, got {accuracy}")
-    idx = _joint_indices(chain, joints)
-    names = tuple(chain.model.joint_names[i] for i in idx)
-    w = np.array([float((weights or {}).get(n, 1.0)) for n in names])
-    if weights:
-        for k in weights:
-            if k not in names:
-                raise PremoError(
-                    f"weight for {k!r}, which is not among the joints {', '.join(names)}"
-                )
-    if np.any(w <= 0):
-        raise PremoError("weights must be positive")
-    scale = chain.model.angle_scale()
+    idx, names, w = _chosen(chain, joints, weights)
     angular = np.array([chain.model.joints[i].is_angular for i in idx])
-    if isinstance(configs, Interval):
-        # the box's ends as exact numbers in model units, times the enclosed unit factor
-        Qiv = Interval(
-            chain.model.config_enclosure(configs.lo)[0],
-            chain.model.config_enclosure(configs.hi)[1],
-        )
-        Q: Configurations | Interval = Qiv
-        Qmid = np.asarray(Qiv.mid)
-        cfg_out: npt.NDArray[np.float64] | Interval = configs
-    else:
-        cs = chain.configurations(configs)
-        Q, Qmid, cfg_out = cs, cs.internal, cs.model
+    Q, Qmid, cfg_out = _configurations(chain, configs)
     loose = loose_joints(chain, Q, idx, accuracy)
     free = loose.all(axis=1)
     # the budget the rest of the model uses: the error with the chosen joints exact
@@ -211,12 +189,7 @@ def synthesize_resolution(
     # a verified tolerance of half a turn or more admits any angle
     with np.errstate(invalid="ignore"):
         loose = loose | (angular[None, :] & (g_lo[:, None] * w[None, :] >= np.pi))
-    unit = (
-        chain.model.angle_unit
-        if angular.all()
-        else (chain.model.length_unit if not angular.any() else "model units")
-    )
-    to_model = np.array([1 / scale if a else 1.0 for a in angular])
+    unit, to_model = _units(chain, angular)
     return Resolution(
         names,
         w,
@@ -231,6 +204,51 @@ def synthesize_resolution(
         feasible,
         committed,
     )
+
+
+def _chosen(
+    chain: Chain, joints: Sequence[str] | None, weights: Mapping[str, float] | None
+) -> tuple[list[int], tuple[str, ...], npt.NDArray[np.float64]]:
+    """The chosen joints (indices and names) and their weights, checked."""
+    idx = _joint_indices(chain, joints)
+    names = tuple(chain.model.joint_names[i] for i in idx)
+    w = np.array([float((weights or {}).get(n, 1.0)) for n in names])
+    if weights:
+        for k in weights:
+            if k not in names:
+                raise PremoError(
+                    f"weight for {k!r}, which is not among the joints {', '.join(names)}"
+                )
+    if np.any(w <= 0):
+        raise PremoError("weights must be positive")
+    return idx, names, w
+
+
+def _configurations(
+    chain: Chain, configs: npt.ArrayLike | Interval | None
+) -> tuple[Configurations | Interval, npt.NDArray[np.float64], npt.NDArray[np.float64] | Interval]:
+    """The configurations as verified (their enclosures), their internal midpoints, and as
+    the result reports them (model units)."""
+    if isinstance(configs, Interval):
+        # the box's ends as exact numbers in model units, times the enclosed unit factor
+        Qiv = Interval(
+            chain.model.config_enclosure(configs.lo)[0],
+            chain.model.config_enclosure(configs.hi)[1],
+        )
+        return Qiv, np.asarray(Qiv.mid), configs
+    cs = chain.configurations(configs)
+    return cs, cs.internal, cs.model
+
+
+def _units(chain: Chain, angular: npt.NDArray[np.bool_]) -> tuple[str, npt.NDArray[np.float64]]:
+    """The unit of the tolerances and the factors from internal units to it, per joint."""
+    scale = chain.model.angle_scale()
+    unit = (
+        chain.model.angle_unit
+        if angular.all()
+        else (chain.model.length_unit if not angular.any() else "model units")
+    )
+    return unit, np.array([1 / scale if a else 1.0 for a in angular])
 
 
 def _one_chunk(args: tuple[Any, ...]) -> Resolution:
