@@ -95,7 +95,7 @@ def _bending_block(length: FloatArray, entries: tuple[float, ...]) -> FloatArray
 
 
 def _globalize(local: FloatArray, rot: FloatArray) -> FloatArray:
-    return np.asarray(np.einsum("mji,mjk,mkl->mil", rot, local, rot, optimize=True))
+    return np.asarray(rot.transpose(0, 2, 1) @ local @ rot)
 
 
 def assemble(mesh: Mesh, blocks: FloatArray) -> sp.csc_matrix:

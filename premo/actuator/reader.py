@@ -89,6 +89,17 @@ def _expression(text: str) -> Expr:
     return parse(text)
 
 
+@lru_cache(maxsize=1024)
+def _quantity_parts(text: str) -> tuple[str, float, float, str] | None:
+    """Kind, SI value, written magnitude and written unit of a quantity string (None for a
+    bare number or an unknown kind); cached, as sweeps rebuild the same parameters."""
+    found = si_dimension(text)
+    if found is None:
+        return None
+    q: Any = registry().Quantity(text)
+    return found[0], found[1], float(q.magnitude), f"{q.units:~P}"
+
+
 class _Reader:
     """Field-by-field reading of one document, with its units and parameters."""
 
@@ -220,14 +231,10 @@ class _Reader:
         if isinstance(value, str) and self.expression(value, path) is not None:
             return Parameter(self.value(value, path, "number"))
         if isinstance(value, str):
-            found = si_dimension(value)
+            found = _quantity_parts(value)
             if found is not None:
-                kind, si = found
-                scale = self.scales.get(kind, 1.0)
-                q: Any = registry().Quantity(value)
-                written = float(q.magnitude)
-                v = si / scale
-                unit = f"{q.units:~P}"
+                kind, si, written, unit = found
+                v = si / self.scales.get(kind, 1.0)
                 return Parameter(v, unit, v / written if written else 1.0, kind)
         return Parameter(self.value(value, path, "number"))
 

@@ -33,6 +33,9 @@ __all__ = ["DENSE_LIMIT", "FrameModel", "StaticResult", "solve"]
 
 #: systems up to this many free DOFs use dense eigen-solvers (faster than ARPACK there)
 DENSE_LIMIT = 600
+#: buckling factors of frames up to this many free DOFs come from a dense eigensolver,
+#: faster than ARPACK's set-up there
+_DENSE_BUCKLING = 120
 
 
 @dataclass(frozen=True)
@@ -187,7 +190,7 @@ class FrameModel:
             return None
         kg_f = sp.csc_matrix(frame.geometric_stiffness(self.mesh, axial)[self.free][:, self.free])
         mu = None
-        if len(self.free) > 12:
+        if len(self.free) > _DENSE_BUCKLING:
             # the largest eigenvalue of K^-1 (-K_G), with K's factors already at hand;
             # real (the pencil is symmetric with K positive definite)
             op = spla.LinearOperator(
