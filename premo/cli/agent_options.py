@@ -11,6 +11,7 @@ import warnings
 from collections.abc import Callable
 from typing import Any
 
+from premo.cli.options import figure
 from premo.errors import PremoError
 from premo.microagent.results import IRRADIANCE_SCALE
 
@@ -72,18 +73,9 @@ def emit(args: argparse.Namespace, payload: dict[str, Any], lines: list[str]) ->
         print("\n".join(lines))
 
 
-def plot(args: argparse.Namespace, figure: str, *data: Any, **options: Any) -> None:
-    if args.plot:
-        from premo.cli.plotfile import write_plot
-        from premo.cli.plotting import use_backend
-
-        sys.stdout.flush()  # the report is out before the figure can fail
-        use_backend()
-        from premo.viz import agent as viz
-
-        write_plot(args.plot, getattr(viz, figure), *data, **options)
-        if not args.json:
-            print(f"figure written to {args.plot}")
+def plot(args: argparse.Namespace, figure_name: str, /, *data: Any, **options: Any) -> None:
+    """Write the ``--plot`` figure ``premo.viz.agent.<figure_name>`` after the report."""
+    figure(args, "agent", figure_name, *data, **options)
 
 
 def drive_line(agent: Any) -> str:

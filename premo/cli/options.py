@@ -59,8 +59,10 @@ def quantity(text: str, kind: str, model: Any, option: str) -> float:
         raise PremoError(f"{option}: expected {exc}") from None
 
 
-def figure(args: argparse.Namespace, module: str, name: str, *data: Any, **options: Any) -> None:
-    """Write the ``--plot`` figure ``premo.viz.<module>.<name>``, after the report: a figure
+def figure(
+    args: argparse.Namespace, module: str, figure_name: str, /, *data: Any, **options: Any
+) -> None:
+    """Write the ``--plot`` figure ``premo.viz.<module>.<figure_name>``, after the report: a figure
     that cannot be written then costs nothing that was printed."""
     if not args.plot:
         return
@@ -72,6 +74,6 @@ def figure(args: argparse.Namespace, module: str, name: str, *data: Any, **optio
     sys.stdout.flush()
     use_backend()
     viz = importlib.import_module(f"premo.viz.{module}")
-    write_plot(args.plot, getattr(viz, name), *data, **options)
+    write_plot(args.plot, getattr(viz, figure_name), *data, **options)
     if not args.json:
         print(f"figure written to {args.plot}")
