@@ -23,9 +23,9 @@ from premo.kinematics.chain import Chain
 #: a revolute joint whose full-circle error moves the tool by at most this fraction of the
 #: accuracy does not constrain its encoder
 UNCONSTRAINED = 1e-6
-#: halvings of the guaranteed scale tried below the bisection's bracket before giving up
-#: (down to subnormal scales: a nearly used-up budget still gets its tiny tolerance)
-DESCENT_STEPS = 1100
+#: doublings of the number of halvings tried below the bisection's bracket (2**64 halvings
+#: reach 0 from any float: a nearly used-up budget still gets its tiny tolerance)
+HALVING_DOUBLINGS = 64
 
 
 def _value_param(chain: Chain, joint: int) -> int:
@@ -141,8 +141,15 @@ def search(
     gen = np.random.default_rng(rng)
     corners = np.array(list(itertools.product((-1.0, 1.0), repeat=len(idx))))
     unit_err = np.concatenate([corners, gen.uniform(-1.0, 1.0, (samples, len(idx)))])
-    # bracket the sampled violation: grow s until sampling breaks the accuracy
-    s_hi = accuracy * 1e-3 / (1.0 + np.max(np.abs(Qmid), axis=1))
+    # bracket the sampled violation: from a start that is clean (every joint error a
+    # thousandth of the accuracy per unit of reach, shrunk while sampling still breaks it:
+    # a long arm, an extreme weight), grow s until sampling breaks the accuracy
+    s_hi = accuracy * 1e-3 / (1.0 + np.max(np.abs(Qmid), axis=1)) / np.max(w)
+    for _ in range(80):
+        bad = _violated_by_sampling(chain, Qmid, idx, w, s_hi, accuracy, unit_err, loose)
+        if not bad.any():
+            break
+        s_hi = np.where(bad, s_hi / 2, s_hi)
     found = np.zeros(n, dtype=bool)
     for _ in range(80):
         bad = _violated_by_sampling(chain, Qmid, idx, w, s_hi, accuracy, unit_err, loose)
@@ -187,18 +194,34 @@ def _descend(
     n_iter: int,
 ) -> npt.NDArray[np.float64]:
     """The guaranteed scale below ``s_bad`` (which fails) where the accuracy holds with the
-    joints exact: halve until verified, then bisect that octave (0 if it underflows)."""
-    lo = np.zeros_like(s_bad)
-    hi = s_bad.copy()
+    joints exact: the first verified octave ``s_bad * 2**-k`` (k found by doubling, then
+    bisecting, the number of halvings: tens of tests even at subnormal scales), then
+    bisection within it (0 if it underflows)."""
+    k_fail = np.zeros(len(s_bad), dtype=np.int64)
+    k_pass = np.full(len(s_bad), -1, dtype=np.int64)
+    step = np.ones(len(s_bad), dtype=np.int64)
     todo = np.ones(len(s_bad), dtype=bool)
-    for _ in range(DESCENT_STEPS):
+    for _ in range(HALVING_DOUBLINGS):
         if not todo.any():
             break
-        probe = np.where(todo, hi / 2, hi)
+        k = np.where(todo, k_fail + step, k_fail)
+        probe = np.ldexp(s_bad, -k)
         ok = verify(chain, Q, idx, w, probe, accuracy, loose)
-        lo = np.where(todo & ok, probe, lo)
-        hi = np.where(todo & ~ok, probe, hi)
+        k_pass = np.where(todo & ok, k, k_pass)
+        k_fail = np.where(todo & ~ok, k, k_fail)
+        step = np.where(todo & ~ok, 2 * step, step)
         todo &= ~ok & (probe > 0)
+    for _ in range(HALVING_DOUBLINGS):
+        gap = (k_pass >= 0) & (k_pass - k_fail > 1)
+        if not gap.any():
+            break
+        k = np.where(gap, (k_fail + k_pass) // 2, k_pass)
+        ok = verify(chain, Q, idx, w, np.ldexp(s_bad, -k), accuracy, loose)
+        k_pass = np.where(gap & ok, k, k_pass)
+        k_fail = np.where(gap & ~ok, k, k_fail)
+    found = k_pass >= 0
+    lo = np.where(found, np.ldexp(s_bad, -np.maximum(k_pass, 0)), 0.0)
+    hi = np.where(found, np.ldexp(s_bad, -k_fail), s_bad)
     for _ in range(n_iter):
         mid = 0.5 * (lo + hi)
         ok = verify(chain, Q, idx, w, mid, accuracy, loose) & (lo > 0)

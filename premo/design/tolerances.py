@@ -25,6 +25,7 @@ budget.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -44,8 +45,6 @@ from premo.kinematics.chain import Chain
 UNCONSTRAINED_SPAN = 1e6
 #: ... by at most this fraction of the target at first order
 UNCONSTRAINED = 1e-6
-#: halvings of the scale tried below 1 before the search gives up (down to subnormals)
-DESCENT_STEPS = 1100
 
 
 @dataclass(frozen=True)
@@ -284,16 +283,10 @@ def _largest_scale(ok: Callable[[float], bool], rel_tol: float) -> float:
                     "the chosen parameters do not limit the precision (no bound found)"
                 )
     else:
-        for _ in range(DESCENT_STEPS):
-            probe = hi_s / 2
-            if probe == 0.0:
-                return 0.0
-            if ok(probe):
-                lo_s = probe
-                break
-            hi_s = probe
-        else:
+        k = _first_verified_octave(ok)
+        if k is None:
             return 0.0
+        lo_s, hi_s = math.ldexp(1.0, -k), math.ldexp(1.0, 1 - k)
     for _ in range(200):
         if hi_s - lo_s <= rel_tol * hi_s:
             break
@@ -303,6 +296,27 @@ def _largest_scale(ok: Callable[[float], bool], rel_tol: float) -> float:
         else:
             hi_s = mid
     return lo_s
+
+
+def _first_verified_octave(ok: Callable[[float], bool]) -> int | None:
+    """The fewest halvings ``k`` of 1 that pass ``ok`` (1 fails), found by doubling and
+    then bisecting ``k``: tens of tests even for a subnormal answer; None if none does."""
+    k_fail, step = 0, 1
+    while True:
+        k = k_fail + step
+        probe = math.ldexp(1.0, -k)
+        if ok(probe):
+            break
+        if probe == 0.0:
+            return None
+        k_fail, step = k, 2 * step
+    while k - k_fail > 1:
+        mid = (k_fail + k) // 2
+        if ok(math.ldexp(1.0, -mid)):
+            k = mid
+        else:
+            k_fail = mid
+    return k if math.ldexp(1.0, -k) > 0.0 else None
 
 
 def _sampled_scale(

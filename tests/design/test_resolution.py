@@ -224,3 +224,18 @@ def test_a_joint_that_does_not_move_the_tool_is_unconstrained(puma: premo.Chain)
     assert every.unconstrained[:, 3:].all() and not every.unconstrained[:, :3].any()
     arm = synthesize_resolution(puma, ACCURACY, configs, joints=["theta1", "theta2", "theta3"])
     np.testing.assert_allclose(every.tolerance()[:, :3], arm.tolerance(), rtol=2e-3)
+
+
+def test_extreme_weights_leave_one_joint_to_carry_the_budget(puma: premo.Chain) -> None:
+    # theta1 weighted 1e308 times theta2 and theta3: they get subnormal tolerances (found
+    # by the halving search far below the bisection's bracket), and theta1 a tolerance as
+    # close to its sampled bound as in the unweighted design
+    config = np.array([[0.0, -np.pi / 4, np.pi / 2, 0, 0, 0]])
+    joints = ["theta1", "theta2", "theta3"]
+    r = synthesize_resolution(puma, ACCURACY, config, joints=joints, weights={"theta1": 1e308})
+    tol, sampled = r.tolerance()[0], r.sampled_tolerance()[0]
+    assert 0.99 * sampled[0] <= tol[0] <= sampled[0]
+    assert 0 < tol[1] == tol[2] < 1e-300
+    Q = puma.configs_internal(config)
+    assert verify(puma, Q, [0, 1, 2], r.weights, r.scale, ACCURACY)[0]
+    assert not verify(puma, Q, [0, 1, 2], r.weights, 1.01 * r.sampled_upper, ACCURACY)[0]
