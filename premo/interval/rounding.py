@@ -50,12 +50,19 @@ from __future__ import annotations
 
 import contextlib
 import math
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from fractions import Fraction
-from typing import Any, Literal
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
+
+# the elementwise machinery the kernels of this package call through this module
+from premo.interval.kernels import BLOCK as BLOCK
+from premo.interval.kernels import EFT_MAX, EFT_MIN, eft_ok, two_prod_err, two_sum_err
+from premo.interval.kernels import all_true as all_true
+from premo.interval.kernels import any_true as any_true
+from premo.interval.kernels import blockwise as blockwise
 
 Float = NDArray[np.float64]
 Mode = Literal["fast", "tight"]
@@ -65,10 +72,6 @@ MAX = np.finfo(np.float64).max
 #: smallest positive subnormal
 ETA = 2.0**-1074
 _PHI = 2.0**-53 * (1.0 + 2.0**-52)
-_SPLIT = 134217729.0  # 2**27 + 1, Veltkamp's splitter for binary64
-# error-free products are exact when no partial product underflows or overflows
-_EFT_MIN = 2.0**-900
-_EFT_MAX = 2.0**990
 
 #: ulps of the result by which libm results are widened
 LIBM_ULPS = 4.0
@@ -111,55 +114,8 @@ def rounding_mode(mode: Mode) -> Iterator[None]:
 
 
 # ---------------------------------------------------------------------------------------
-# running kernels on cache-sized blocks
-# ---------------------------------------------------------------------------------------
-#: elements per block (measured best: its temporaries stay in L1/L2 and in malloc's heap)
-BLOCK = 8192
-
-
-def blockwise(kernel: Callable[..., tuple[Any, ...]], *arrays: Any) -> tuple[Any, ...]:
-    """Run an elementwise ``kernel`` on large same-shape arrays block by block.
-
-    An interval operation is a dozen elementwise passes over its operands; on arrays much
-    larger than the cache each pass streams through main memory and allocates a full-size
-    temporary. Run on blocks of :data:`BLOCK` elements, the passes stay in cache and the
-    temporaries are small. Small or broadcast operands are passed to ``kernel`` whole.
-    ``kernel`` must be elementwise (entry ``i`` of each result depends on entry ``i`` of
-    the operands only), so both ways give the same bits.
-    """
-    a0 = arrays[0]
-    size = a0.size
-    if size < 4 * BLOCK or any(a.shape != a0.shape for a in arrays):
-        return kernel(*arrays)
-    flats = [np.ravel(a) for a in arrays]
-    first = kernel(*(f[:BLOCK] for f in flats))
-    outs = [np.empty(size, dtype=np.asarray(r).dtype) for r in first]
-    for o, r in zip(outs, first, strict=True):
-        o[:BLOCK] = r
-    for i in range(BLOCK, size, BLOCK):
-        res = kernel(*(f[i : i + BLOCK] for f in flats))
-        for o, r in zip(outs, res, strict=True):
-            o[i : i + BLOCK] = r
-    return tuple(o.reshape(a0.shape) for o in outs)
-
-
-# ---------------------------------------------------------------------------------------
 # one-ulp steps
 # ---------------------------------------------------------------------------------------
-def any_true(m: NDArray[np.bool_] | np.bool_) -> bool:
-    """``m.any()``, without the cost numpy's method has on 0-d values."""
-    if isinstance(m, np.ndarray) and m.ndim:
-        return bool(m.any())
-    return bool(m)
-
-
-def all_true(m: NDArray[np.bool_] | np.bool_) -> bool:
-    """``m.all()``, without the cost numpy's method has on 0-d values."""
-    if isinstance(m, np.ndarray) and m.ndim:
-        return bool(m.all())
-    return bool(m)
-
-
 def step_down(c: Float) -> Float:
     """A float <= the predecessor of ``c``, for lower bounds: Rump's ``c - (phi |c| + eta)``.
 
@@ -288,35 +244,6 @@ def next_up(c: Float) -> Float:
     return r
 
 
-# ---------------------------------------------------------------------------------------
-# error-free transformations
-# ---------------------------------------------------------------------------------------
-def _two_sum_err(a: Float, b: Float, s: Float) -> Float:
-    z = s - a
-    return (a - (s - z)) + (b - z)
-
-
-def _split(a: Float) -> tuple[Float, Float]:
-    c = _SPLIT * a
-    hi = c - (c - a)
-    return hi, a - hi
-
-
-def _two_prod_err(a: Float, b: Float, p: Float) -> Float:
-    ah, al = _split(a)
-    bh, bl = _split(b)
-    return ((ah * bh - p) + ah * bl + al * bh) + al * bl
-
-
-def _eft_ok(p: Float, *ops: Float) -> NDArray[np.bool_]:
-    ap = np.abs(p)
-    ok = (ap >= _EFT_MIN) & (ap <= _EFT_MAX)
-    for x in ops:
-        ax = np.abs(x)
-        ok &= ax <= _EFT_MAX
-    return ok
-
-
 def _directed(r: Float, err: Float, exact_known: NDArray[np.bool_], up: bool) -> Float:
     """Round ``r`` (the nearest result, exact result = r + err) in one direction.
 
@@ -337,7 +264,7 @@ def _add(a: Float, b: Float, up: bool, tight: bool) -> Float:
         s = np.add(a, b)
         if not tight:
             return sum_step_up(s) if up else sum_step_down(s)
-        e = _two_sum_err(a, b, s)
+        e = two_sum_err(a, b, s)
         # TwoSum is exact whenever s does not overflow; e is NaN or inf otherwise
         return _directed(s, e, np.isfinite(e), up)
 
@@ -381,8 +308,8 @@ def _mul(a: Float, b: Float, up: bool) -> Float:
         if _mode == "fast":
             r = next_up(p) if up else next_down(p)
         else:
-            e = _two_prod_err(a, b, p)
-            ok = _eft_ok(p, a, b) & np.isfinite(e)
+            e = two_prod_err(a, b, p)
+            ok = eft_ok(p, a, b) & np.isfinite(e)
             r = _directed(p, e, ok, up)
         # infinite operands give exact infinities, and zeros are exact
         exact = zero | np.isinf(p) & (np.isinf(a) | np.isinf(b))
@@ -422,12 +349,12 @@ def _div(a: Float, b: Float, up: bool) -> Float:
             r = next_up(q) if up else next_down(q)
         else:
             ph = np.multiply(q, b)
-            pe = _two_prod_err(q, b, ph)
+            pe = two_prod_err(q, b, ph)
             # a - q*b is exact (a and q*b are within a factor two of each other)
             rem = (a - ph) - pe
             err = rem * np.sign(b)  # sign of the exact quotient minus q
-            ok = _eft_ok(ph, q, b) & np.isfinite(rem)
-            ok &= (np.abs(a) >= _EFT_MIN) & (np.abs(q) >= _EFT_MIN)
+            ok = eft_ok(ph, q, b) & np.isfinite(rem)
+            ok &= (np.abs(a) >= EFT_MIN) & (np.abs(q) >= EFT_MIN)
             r = _directed(q, err, ok, up)
         exact = (a == 0) & (b != 0) | np.isinf(a) & np.isfinite(b) | np.isinf(b) & np.isfinite(a)
         if any_true(exact):
@@ -452,9 +379,9 @@ def _sqrt(x: Float, up: bool) -> Float:
             r = next_up(s) if up else next_down(s)
         else:
             p = s * s
-            e = _two_prod_err(s, s, p)
+            e = two_prod_err(s, s, p)
             rem = (x - p) - e
-            ok = (x >= _EFT_MIN) & (x <= _EFT_MAX) & np.isfinite(rem)
+            ok = (x >= EFT_MIN) & (x <= EFT_MAX) & np.isfinite(rem)
             r = _directed(s, rem, ok, up)
         exact = (x == 0) | (x == INF)
         if any_true(exact):

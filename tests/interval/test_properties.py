@@ -25,7 +25,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import premo.interval as iv
-from premo.interval import Interval
+from premo.interval import Interval, kernels
 from premo.interval import rounding as rnd
 
 flint = pytest.importorskip("flint")
@@ -404,7 +404,7 @@ def test_blockwise_equals_whole_array(mode: str, monkeypatch: pytest.MonkeyPatch
     ]
     with iv.rounding_mode(mode):  # type: ignore[arg-type]
         blocked = {name: f() for name, f in cases}
-        monkeypatch.setattr(rnd, "BLOCK", 10**9)  # everything in one piece
+        monkeypatch.setattr(kernels, "BLOCK", 10**9)  # everything in one piece
         for name, f in cases:
             whole = f()
             assert blocked[name].shape == shape
