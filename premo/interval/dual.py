@@ -22,7 +22,7 @@ import numpy as np
 
 from premo.interval import arithmetic as ar
 from premo.interval import elementary as el
-from premo.interval.array import Interval, as_interval
+from premo.interval.array import Interval, as_interval, concatenate
 from premo.interval.ctx import Context, iv, unit_constant
 
 
@@ -148,11 +148,8 @@ class DualContext:
         n = a.x.shape[-1]
         xa = a.x.broadcast_to(a.dx.shape)
         zero = iv.zeros_like(xa)
-        top = iv.stack([xa, a.dx], axis=-1)  # (..., n, n, 2)
-        bottom = iv.stack([zero, xa], axis=-1)
-        blocks = iv.stack([top, bottom], axis=-3)  # (..., 2, n, n, 2)
-        # (..., 2, n, n, 2) -> (..., 2n, 2n): block row, row, block column, column
-        big = blocks.swapaxes(-1, -2).reshape(*blocks.shape[:-4], 2 * n, 2 * n)
+        top = concatenate([xa, a.dx], axis=-1)  # (m, ..., n, 2n)
+        big = concatenate([top, concatenate([zero, xa], axis=-1)], axis=-2)
         return Dual(val, iv.expm(big, order=order)[..., :n, n:])
 
     @staticmethod

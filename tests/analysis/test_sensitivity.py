@@ -40,7 +40,10 @@ def test_split_size_equals_the_subdivided_bound(micro: premo.Chain) -> None:
     for src in s.sources:
         b = micro.bounds(None, method="natural", subdivide={src.name: 3})
         np.testing.assert_allclose(src.size, b.volume, rtol=1e-9)
-        assert np.all((src.reduction >= 0) & (src.reduction <= 1))
+        # splitting never enlarges the bound, so the reduction is 1 - size / base as it is
+        # (it is reported clipped to [0, 1]: compare before any clipping could act)
+        assert np.all(src.size <= s.base_size)
+        np.testing.assert_array_equal(src.reduction, 1.0 - src.size / s.base_size)
 
 
 def test_finer_splits_reduce_at_least_as_much(micro: premo.Chain) -> None:
