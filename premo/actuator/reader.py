@@ -16,11 +16,11 @@ from __future__ import annotations
 import functools
 import math
 import os
-import re
 from collections.abc import Mapping, Sequence
 from functools import lru_cache
 from typing import Any
 
+from premo.actuator.fields import MAX_ELEMENTS, FieldReader, show
 from premo.actuator.parts import (
     Beam,
     FixedTemperature,
@@ -42,8 +42,7 @@ from premo.actuator.units import (
     si_dimension,
 )
 from premo.errors import ModelError, PremoError
-from premo.interval.ctx import fp
-from premo.kinematics.expr import FUNCTIONS, Expr, ExpressionError, parse
+from premo.kinematics.expr import FUNCTIONS
 from premo.yamlfile import check_keys, read_yaml
 
 __all__ = ["MAX_ELEMENTS", "build", "read_document", "written_value"]
@@ -64,8 +63,6 @@ TOP_KEYS = (
 )
 MATERIAL_KEYS = ("E", "nu", "density", "alpha", "k", "resistivity")
 BEAM_KEYS = ("from", "to", "width", "thickness", "elements", "temperature_rise", "name")
-#: most elements one beam may have (a typo of 1e6 would otherwise take minutes)
-MAX_ELEMENTS = 10_000
 _MATERIAL_KINDS = {
     "E": "pressure",
     "nu": "number",
@@ -85,11 +82,6 @@ def read_document(source: str | os.PathLike[str] | Mapping[str, Any]) -> tuple[A
 
 
 @lru_cache(maxsize=1024)
-def _expression(text: str) -> Expr:
-    return parse(text)
-
-
-@lru_cache(maxsize=1024)
 def _quantity_parts(text: str) -> tuple[str, float, float, str] | None:
     """Kind, SI value, written magnitude and written unit of a quantity string (None for a
     bare number or an unknown kind); cached, as sweeps rebuild the same parameters."""
@@ -100,103 +92,8 @@ def _quantity_parts(text: str) -> tuple[str, float, float, str] | None:
     return found[0], found[1], float(q.magnitude), f"{q.units:~P}"
 
 
-class _Reader:
-    """Field-by-field reading of one document, with its units and parameters."""
-
-    def __init__(self, source: str) -> None:
-        self.source = source
-        self.scales = {"length": 1.0, "force": 1.0, "angle": 1.0}
-        self.units = {"length": "m", "force": "N", "angle": "rad"}
-        self.params: dict[str, Parameter] = {}
-
-    def scale(self, kind: str) -> float | None:
-        """The SI value of a bare number of this kind (None: the unit must be stated)."""
-        if kind == "stiffness":
-            return self.scales["force"] / self.scales["length"]
-        if kind in ("temperature", "number"):
-            return 1.0
-        return self.scales.get(kind)
-
-    def fail(self, path: str, expected: str) -> ModelError:
-        return ModelError(self.source, path, f"expected {expected}")
-
-    def mapping(
-        self, obj: Any, path: str, keys: Sequence[str], required: Sequence[str] = ()
-    ) -> Mapping[str, Any]:
-        if not isinstance(obj, Mapping):
-            raise self.fail(path, f"a mapping with keys {', '.join(keys)} (got {_show(obj)})")
-        check_keys(obj, keys, self.source, path)
-        for key in required:
-            if key not in obj:
-                raise self.fail(f"{path}.{key}" if path else key, "this key (it is required)")
-        return obj
-
-    def sequence(self, obj: Any, path: str, what: str) -> Sequence[Any]:
-        if not isinstance(obj, list | tuple):
-            raise self.fail(path, f"a list of {what} (got {_show(obj)})")
-        return obj
-
-    def text(self, obj: Any, path: str) -> str:
-        if not isinstance(obj, str) or not obj.strip():
-            raise self.fail(path, f"a non-empty string (got {_show(obj)})")
-        return obj
-
-    # -- numbers ------------------------------------------------------------------------
-
-    def value(self, obj: Any, path: str, kind: str) -> float:
-        """A number, a quantity string or an expression over the parameters, in SI."""
-        scale = self.scale(kind)
-        expr = self.expression(obj, path)
-        try:
-            if expr is not None:
-                env = {k: p.value for k, p in self.params.items()}
-                try:
-                    result = float(expr.evaluate(fp, env))
-                except (ZeroDivisionError, OverflowError, ValueError) as exc:
-                    raise QuantityError(f"an expression with a value ({obj!r}: {exc})") from None
-                if not math.isfinite(result):
-                    raise QuantityError(f"an expression with a finite value (got {obj!r})")
-                return result * (1.0 if scale is None else scale)
-            return quantity_si(obj, kind, scale)
-        except QuantityError as exc:
-            raise self.fail(path, str(exc)) from None
-
-    def positive(self, obj: Any, path: str, kind: str, zero: bool = False) -> float:
-        v = self.value(obj, path, kind)
-        if v < 0 or (v == 0 and not zero):
-            bound = ">= 0" if zero else "> 0"
-            raise self.fail(path, f"a value {bound} (got {obj!r})")
-        return v
-
-    def expression(self, obj: Any, path: str) -> Expr | None:
-        """An expression if ``obj`` is a text naming a parameter, else None."""
-        if not isinstance(obj, str) or not self.params:
-            return None
-        names = set(re.findall(r"[^\W\d]\w*", obj))
-        if not names & set(self.params):
-            return None
-        try:
-            expr = _expression(obj)
-        except (ExpressionError, ValueError) as exc:
-            raise self.fail(path, f"an arithmetic expression ({exc})") from None
-        unknown = sorted(expr.names - set(self.params))
-        if unknown:
-            known = ", ".join(self.params)
-            raise self.fail(path, f"an expression over {known} (unknown name {unknown[0]!r})")
-        return expr
-
-    def vector(self, obj: Any, path: str, kind: str) -> tuple[float, float]:
-        if not isinstance(obj, list | tuple) or len(obj) != 2:
-            raise self.fail(path, f"a pair [x, y] (got {_show(obj)})")
-        return self.value(obj[0], f"{path}[0]", kind), self.value(obj[1], f"{path}[1]", kind)
-
-    def count(self, obj: Any, path: str) -> int:
-        v = self.value(obj, path, "number")
-        if v != int(v) or not 1 <= v <= MAX_ELEMENTS:
-            raise self.fail(path, f"a whole number of elements from 1 to {MAX_ELEMENTS}")
-        return int(v)
-
-    # -- sections -----------------------------------------------------------------------
+class _Reader(FieldReader):
+    """The sections of one netlist document."""
 
     def read_units(self, obj: Any) -> None:
         spec = self.mapping(obj, "units", ("length", "force", "angle"))
@@ -206,13 +103,13 @@ class _Reader:
                 unit = spec[key]
                 if not isinstance(unit, str) or unit not in table:
                     known = ", ".join(table)
-                    raise self.fail(f"units.{key}", f"one of {known} (got {_show(unit)})")
+                    raise self.fail(f"units.{key}", f"one of {known} (got {show(unit)})")
                 self.units[key] = unit
                 self.scales[key] = table[unit]
 
     def read_parameters(self, obj: Any, overrides: Mapping[str, float | str]) -> None:
         if not isinstance(obj, Mapping):
-            raise self.fail("parameters", f"a mapping of names to values (got {_show(obj)})")
+            raise self.fail("parameters", f"a mapping of names to values (got {show(obj)})")
         for name, value in obj.items():
             path = f"parameters.{name}"
             if not isinstance(name, str) or not name.isidentifier() or name in (*FUNCTIONS, "pi"):
@@ -265,19 +162,13 @@ class _Reader:
 
     def nodes(self, obj: Any) -> dict[str, tuple[float, float]]:
         if not isinstance(obj, Mapping) or not obj:
-            raise self.fail("nodes", f"a mapping of node names to [x, y] (got {_show(obj)})")
+            raise self.fail("nodes", f"a mapping of node names to [x, y] (got {show(obj)})")
         out: dict[str, tuple[float, float]] = {}
         for name, xy in obj.items():
             if not isinstance(name, str) or not name:
                 raise self.fail("nodes", f"node names that are strings (got {name!r})")
             out[name] = self.vector(xy, f"nodes.{name}", "length")
         return out
-
-    def node(self, obj: Any, path: str, nodes: Mapping[str, Any]) -> str:
-        if not isinstance(obj, str) or obj not in nodes:
-            known = ", ".join(list(nodes)[:12])
-            raise self.fail(path, f"a node name ({known}; got {_show(obj)})")
-        return obj
 
     def beam(self, obj: Any, path: str, doc: Mapping[str, Any], nodes: Mapping[str, Any]) -> Beam:
         spec = self.mapping(obj, path, BEAM_KEYS, ("from", "to", "width"))
@@ -299,7 +190,7 @@ class _Reader:
         rise = spec.get("temperature_rise")
         name = spec.get("name", "")
         if not isinstance(name, str):
-            raise self.fail(f"{path}.name", f"a string (got {_show(name)})")
+            raise self.fail(f"{path}.name", f"a string (got {show(name)})")
         return Beam(
             start,
             end,
@@ -341,7 +232,7 @@ class _Reader:
         kinds = ("laser", "current", "fixed")
         if not isinstance(obj, Mapping) or len(obj) != 1:
             one = ", ".join(kinds)
-            raise self.fail(path, f"a mapping with one key of {one} (got {_show(obj)})")
+            raise self.fail(path, f"a mapping with one key of {one} (got {show(obj)})")
         check_keys(obj, kinds, self.source, path)
         kind, spec = next(iter(obj.items()))
         at = f"{path}.{kind}"
@@ -368,7 +259,7 @@ class _Reader:
             spec = self.mapping(spec, at, ("current", "between"), ("current", "between"))
             pair = spec["between"]
             if not isinstance(pair, list | tuple) or len(pair) != 2:
-                raise self.fail(f"{at}.between", f"two anchors [a, b] (got {_show(pair)})")
+                raise self.fail(f"{at}.between", f"two anchors [a, b] (got {show(pair)})")
             a, b = (self.node(n, f"{at}.between[{j}]", nodes) for j, n in enumerate(pair))
             for j, n in enumerate((a, b)):
                 if n not in anchors:
@@ -397,7 +288,7 @@ def build(doc: Any, source: str, overrides: Mapping[str, float | str]) -> Netlis
     r.read_parameters(spec.get("parameters", {}), overrides)
     name = spec.get("name", os.path.basename(source))
     if not isinstance(name, str):
-        raise r.fail("name", f"a string (got {_show(name)})")
+        raise r.fail("name", f"a string (got {show(name)})")
     material = r.material(spec["material"])
     nodes = r.nodes(spec["nodes"])
     anchor_list = r.sequence(spec["anchors"], "anchors", "node names")
@@ -436,11 +327,6 @@ def build(doc: Any, source: str, overrides: Mapping[str, float | str]) -> Netlis
         document=doc,
         rebuild=functools.partial(build, doc, source),
     )
-
-
-def _show(obj: Any) -> str:
-    text = repr(obj)
-    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def written_value(netlist: Netlist, name: str, text: str, option: str) -> float:
