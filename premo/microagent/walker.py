@@ -219,67 +219,93 @@ def walk_quasi_static(
     out_c = np.zeros(samples.size, dtype=int)
     events: list[tuple[float, str]] = []
     body_name = ("dimple", "foot")
-
-    def sliding_contraction(r: FloatArray, sign: int) -> FloatArray:
-        return ch.deflection(r) - sign * limits[sign][1] / ch.stiffness(r)
-
     for ta, tb in monotone_pieces(rise, rate, duration):
         ra, rb = rise(np.array([ta, tb]))
         sign = 1 if rb > ra else -1
         if state.mode == -sign:
             state.mode = 0
             events.append((t_offset + ta, "stick"))
-        t_slip = np.inf
         s_stuck = state.contraction
         if state.mode == 0:
-            target = sign * limits[sign][0]
-
-            def excess(
-                t: float, s_stuck: float = s_stuck, target: float = target, sign: int = sign
-            ) -> float:
-                r = rise(np.array([t]))
-                return sign * (float(ch.force(r, s_stuck)[0]) - target)
-
-            if np.isfinite(target) and excess(tb) >= 0.0:
-                t_slip = ta if excess(ta) >= 0.0 else brentq(excess, ta, tb, xtol=1e-16)
+            t_slip = _slip_start(ch, rise, sign * limits[sign][0], s_stuck, sign, ta, tb)
+            if np.isfinite(t_slip):
                 state.mode = sign
                 events.append((t_offset + t_slip, f"{body_name[limits[sign][2]]} slips"))
         else:
             t_slip = ta
-        # positions within the piece: stuck before t_slip, sliding after
-        body = limits[sign][2]
-        base_d, base_f = state.dimple, state.foot
-
-        def positions(
-            ts: FloatArray,
-            base_d: float = base_d,
-            base_f: float = base_f,
-            s0: float = s_stuck,
-            t_slip: float = t_slip,
-            sign: int = sign,
-            body: int = body,
-        ) -> tuple[FloatArray, FloatArray]:
-            # sliding only moves s one way; the clamp keeps rounding from stepping backwards
-            slid = sign * np.maximum(sign * sliding_contraction(rise(ts), sign), sign * s0)
-            s = np.where(ts >= t_slip, slid, s0)
-            ds = s - s0
-            # the slipping body moves; the stuck one stays
-            if body == 1:
-                return np.full_like(ts, base_d), base_f + ds
-            return base_d - ds, np.full_like(ts, base_f)
-
+        piece = _Piece(
+            ch,
+            rise,
+            limits[sign][1],
+            state.dimple,
+            state.foot,
+            s_stuck,
+            t_slip,
+            sign,
+            limits[sign][2],
+        )
         if samples.size:
             sel = (samples >= ta) & (samples <= tb)
             if np.any(sel):
-                out_d[sel], out_f[sel] = positions(samples[sel])
+                out_d[sel], out_f[sel] = piece.positions(samples[sel])
                 # a sample at a piece end belongs to the piece that starts there
                 slides = sel & (samples >= t_slip) & (samples < tb)
-                out_c[slides] = 1 if body == 1 else 2
-        end_d, end_f = positions(np.array([tb]))
+                out_c[slides] = 1 if piece.body == 1 else 2
+        end_d, end_f = piece.positions(np.array([tb]))
         state.dimple, state.foot = float(end_d[0]), float(end_f[0])
     return WalkTrace(
         times=t_offset + samples, dimple=out_d, foot=out_f, events=events, contacts=out_c
     )
+
+
+def _slip_start(
+    ch: Chevron,
+    rise: RiseFunction,
+    target: float,
+    s_stuck: float,
+    sign: int,
+    ta: float,
+    tb: float,
+) -> float:
+    """When, in the monotone piece ``[ta, tb]``, the force of the stuck walker (contraction
+    ``s_stuck``) reaches the slip threshold ``target`` (signed, N); ``inf`` if it does not."""
+
+    def excess(t: float) -> float:
+        r = rise(np.array([t]))
+        return sign * (float(ch.force(r, s_stuck)[0]) - target)
+
+    if not (np.isfinite(target) and excess(tb) >= 0.0):
+        return np.inf
+    return ta if excess(ta) >= 0.0 else float(brentq(excess, ta, tb, xtol=1e-16))
+
+
+@dataclass(frozen=True)
+class _Piece:
+    """One monotone piece of a quasi-static phase: stuck until ``t_slip``, then sliding at
+    the kinetic threshold ``kinetic`` (N) with ``body`` (0 dimple, 1 foot) moving."""
+
+    chevron: Chevron
+    rise: RiseFunction
+    kinetic: float
+    base_d: float
+    base_f: float
+    s0: float
+    t_slip: float
+    sign: int
+    body: int
+
+    def positions(self, ts: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Dimple and foot positions at times ``ts`` of the piece."""
+        ch, sign, r = self.chevron, self.sign, self.rise(ts)
+        sliding = ch.deflection(r) - sign * self.kinetic / ch.stiffness(r)
+        # sliding only moves s one way; the clamp keeps rounding from stepping backwards
+        slid = sign * np.maximum(sign * sliding, sign * self.s0)
+        s = np.where(ts >= self.t_slip, slid, self.s0)
+        ds = s - self.s0
+        # the slipping body moves; the stuck one stays
+        if self.body == 1:
+            return np.full_like(ts, self.base_d), self.base_f + ds
+        return self.base_d - ds, np.full_like(ts, self.base_f)
 
 
 def walk_dynamic(
