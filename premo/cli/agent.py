@@ -328,14 +328,14 @@ def run_peak(args: argparse.Namespace) -> int:
         agent = agent_of(args)
         lo, hi = _frequency_range(args)
         try:
-            fp = peak_frequency(agent, lo, hi)
+            f_peak = peak_frequency(agent, lo, hi)
         except PremoError as exc:  # no interior peak within the range the options give
             raise PremoError(f"--from/--to: {exc}") from None
-        v, w = agent.with_drive(frequency=fp).steady_velocity()
+        v, w = agent.with_drive(frequency=f_peak).steady_velocity()
         emit(
             args,
             {
-                "peak_frequency": fp,
+                "peak_frequency": f_peak,
                 "unit": "Hz",
                 "forward_velocity": v,
                 "angular_velocity": w,
@@ -344,7 +344,7 @@ def run_peak(args: argparse.Namespace) -> int:
             },
             [
                 drive_line(agent),
-                f"peak frequency {fp:.6g} Hz: forward velocity "
+                f"peak frequency {f_peak:.6g} Hz: forward velocity "
                 f"{v * 1e6:.5g} um/s, angular velocity {w * 1e3:.5g} mrad/s",
             ],
         )
@@ -355,7 +355,7 @@ def run_peak(args: argparse.Namespace) -> int:
                 sweep(agent, "frequency", np.geomspace(lo, hi, 80)),
                 drive=agent.model.drive,
                 name=agent.model.name,
-                peak=(fp, v),
+                peak=(f_peak, v),
             )
         return 0
 

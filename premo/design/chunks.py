@@ -15,7 +15,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from premo import interval as iv
+from premo import interval
 from premo.design.boxes import box_difference
 from premo.errors import PremoError
 from premo.interval import Interval
@@ -89,7 +89,7 @@ class ChunkClassifier:
         if self.mode == "contract":
             assert self.contractor is not None
             out_c, in_c = self.contractor(boxes, y)
-            rem = iv.intersection(out_c, in_c)
+            rem = interval.intersection(out_c, in_c)
             rem_empty = np.asarray(np.isnan(rem.lo).any(axis=-1), dtype=bool)
             out_empty = np.asarray(np.isnan(out_c.lo).any(axis=-1), dtype=bool)
             rem = Interval(
@@ -108,7 +108,7 @@ class ChunkClassifier:
             )
         if self.mode == "centered":
             assert self.centered is not None
-            ys = iv.intersection(ys, self.centered(boxes))
+            ys = interval.intersection(ys, self.centered(boxes))
         # column by column: reductions over a short last axis are slow in numpy
         is_in = np.ones(boxes.shape[0], dtype=bool)
         is_out = np.zeros(boxes.shape[0], dtype=bool)
@@ -148,7 +148,7 @@ def _bisect(lo: Float, hi: Float, ratio: Float) -> tuple[tuple[Float, Float], tu
 
 def check_box(box: Interval | ArrayLike, name: str) -> Interval:
     """A nonempty, bounded box of shape (n,) or a PremoError naming ``name``."""
-    b = box if isinstance(box, Interval) else iv.as_interval(box)
+    b = box if isinstance(box, Interval) else interval.as_interval(box)
     if b.ndim != 1 or b.shape[0] == 0:
         raise PremoError(f"{name} must be a box of shape (n,), got shape {b.shape}")
     if np.isnan(b.lo).any() or not (np.isfinite(b.lo).all() and np.isfinite(b.hi).all()):

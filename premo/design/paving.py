@@ -39,7 +39,7 @@ from typing import Any, TypedDict
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from premo import interval as iv
+from premo import interval
 from premo.design.boxes import box_difference, largest_box_in_union, points_in_boxes
 from premo.design.chunks import (
     MODES,
@@ -196,12 +196,12 @@ class Paving:
     @property
     def inner_volume(self) -> float:
         """Total volume of the inner boxes (they do not overlap but may share faces)."""
-        return _total(iv.volume(self.inner)) if self.n_inner else 0.0
+        return _total(interval.volume(self.inner)) if self.n_inner else 0.0
 
     @property
     def boundary_volume(self) -> float:
         """Total volume of the boundary boxes."""
-        return _total(iv.volume(self.boundary)) if self.n_boundary else 0.0
+        return _total(interval.volume(self.boundary)) if self.n_boundary else 0.0
 
     def largest_inner_box(self) -> Interval | None:
         """An axis-aligned box inscribed in the union of the inner boxes (None if none).

@@ -24,7 +24,7 @@ import re
 from dataclasses import dataclass
 from fractions import Fraction
 
-from premo.interval import rounding
+from premo.interval import rounding as r
 
 __all__ = ["PI", "DecimalFloat", "Exact", "parse_decimal"]
 
@@ -163,12 +163,12 @@ class Exact:
 
     def enclose(self) -> tuple[float, float]:
         """The binary64 enclosure ``(lo, hi)``, rounded outward once."""
-        return rounding.fraction_down(self.lo), rounding.fraction_up(self.hi)
+        return r.fraction_down(self.lo), r.fraction_up(self.hi)
 
     def nearest(self) -> float:
         """The float nearest the midpoint: the nominal value for floats (Monte Carlo,
         plots), the nearest float to the exact value where that is rational."""
-        return rounding.fraction_nearest((self.lo + self.hi) / 2)
+        return r.fraction_nearest((self.lo + self.hi) / 2)
 
 
 PI = Exact(_PI_80, _PI_80 + Fraction(1, 10**80))
