@@ -118,11 +118,6 @@ class Agent:
             self.model.index(self.model.actuator_right),
         )
 
-    @classmethod
-    def from_model(cls, model: AgentModel) -> Agent:
-        """Build an agent (network and walkers) from a validated model."""
-        return cls(model)
-
     def with_drive(
         self,
         irradiance: float | None = None,
