@@ -137,7 +137,7 @@ GRAPH = import_graph()
 #: modules that belong to the terminal: only the command line imports them
 TERMINAL = {"rich", "signal"}
 #: library modules known to draw on the terminal still (work in progress elsewhere)
-KNOWN_TERMINAL = {"premo.actuator.sweep"}
+KNOWN_TERMINAL: set[str] = set()
 
 
 def external_imports(path: Path) -> set[str]:
@@ -197,12 +197,6 @@ def test_the_library_leaves_the_terminal_to_the_command_line() -> None:
     assert not wrong, "\n".join(wrong)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="premo.actuator.sweep (issue 10, in progress) draws a rich progress bar; it "
-    "belongs in premo.cli.actuator, the sweep taking a progress callback. When this passes, "
-    "remove the mark and empty KNOWN_TERMINAL.",
-)
 def test_known_terminal_imports_are_gone() -> None:
     assert not _terminal_imports(KNOWN_TERMINAL)
 

@@ -15,7 +15,7 @@ Outputs are named ``KIND[:ARG]``:
 ===================  =====  ==============================================================
 
 Each point rebuilds the netlist from its parsed document with the parameter changed (no file
-or pint parsing), assembles and solves it; 200 points of a chevron take well under a second.
+or pint parsing), assembles and solves it; 200 points of a chevron take about a second.
 ``mapper`` spreads chunks of points over workers (the CLI passes Dask's, as in ``premo
 design``); the result is the same in any order of completion.
 """
@@ -175,7 +175,7 @@ def sweep(
     *,
     direction: Sequence[float] | None = None,
     second_order: bool = False,
-    progress: bool = False,
+    progress: Callable[[int, int], None] | None = None,
     mapper: Callable[[Callable[..., Any], list[Any]], list[Any]] | None = None,
 ) -> SweepResult:
     """Every output at every value of a netlist parameter.
@@ -194,8 +194,8 @@ def sweep(
         For deflections, forces and stiffness (default: each node's own).
     second_order : bool
         Solve with the geometric stiffness.
-    progress : bool
-        A rich progress bar on stderr.
+    progress : callable, optional
+        ``progress(done, total)`` after each point (the command line draws a bar with it).
     mapper : callable, optional
         ``mapper(func, items) -> [func(item) for item in items]`` on workers.
 
@@ -217,7 +217,11 @@ def sweep(
         items = [(netlist, parameter, c, parsed, d, second_order) for c in chunks]
         points = [p for part in mapper(_chunk, items) for p in part]
     else:
-        points = _run_local(netlist, parameter, vals, parsed, d, second_order, progress)
+        points = []
+        for k, v in enumerate(vals):
+            points.extend(_chunk((netlist, parameter, [v], parsed, d, second_order)))
+            if progress is not None:
+                progress(k + 1, len(vals))
     table = np.array([p[0] for p in points], dtype=float).T.reshape(len(parsed), len(vals))
     warns = tuple(
         f"{parameter}={v:g}: {w}" for v, (_, ws) in zip(vals, points, strict=True) for w in ws
@@ -232,29 +236,3 @@ def sweep(
         table,
         warns,
     )
-
-
-def _run_local(
-    netlist: Netlist,
-    parameter: str,
-    vals: FloatArray,
-    parsed: list[Output],
-    direction: tuple[float, ...] | None,
-    second_order: bool,
-    progress: bool,
-) -> list[tuple[list[float], list[str]]]:
-    if not progress:
-        return _chunk((netlist, parameter, vals, parsed, direction, second_order))
-    from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
-
-    out = []
-    columns = (BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
-    with Progress(
-        f"sweep {parameter}", *columns, console=Console(stderr=True), transient=True
-    ) as bar:
-        task = bar.add_task("sweep", total=len(vals))
-        for v in vals:
-            out.extend(_chunk((netlist, parameter, [v], parsed, direction, second_order)))
-            bar.advance(task)
-    return out

@@ -1,7 +1,8 @@
 """Quantities of netlist files and actuator options, in SI floats (pint).
 
 The actuator models are physics, not guarantees: every value is read once into the nearest
-SI float. A netlist states its length, force and angle units (``units: {length: um}``);
+SI float, through premo's one pint registry (:func:`premo.units.registry`). A netlist states
+its length, force and angle units (``units: {length: um}``);
 bare numbers in those fields are in those units, bare temperatures are kelvin, and every
 material constant must state its unit, as in agent files.
 """
@@ -9,11 +10,12 @@ material constant must state its unit, as in agent files.
 from __future__ import annotations
 
 import math
-import unicodedata
 from functools import lru_cache
 from typing import Any
 
 import pint
+
+from premo.units import registry, stray_character
 
 __all__ = [
     "ANGLE_UNITS",
@@ -56,29 +58,9 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
     "number": ("", "0.5"),
 }
 
-#: symbols that belong in a unit; pint's tokenizer silently drops any other symbol
-_UNIT_SYMBOLS = frozenset("°²³·µ")
-
 
 class QuantityError(ValueError):
     """Text that is not a quantity of the expected kind; the message says what was expected."""
-
-
-@lru_cache(maxsize=1)
-def registry() -> pint.UnitRegistry:
-    """The pint registry of :mod:`premo.actuator` (created once, about 0.3 s)."""
-    return pint.UnitRegistry()
-
-
-def _stray(text: str) -> str | None:
-    for ch in text:
-        if ch.isascii():
-            if ch.isprintable():
-                continue
-        elif unicodedata.category(ch)[0] in "LN" or ch in _UNIT_SYMBOLS:
-            continue
-        return f"U+{ord(ch):04X} ({unicodedata.name(ch, 'unnamed')})"
-    return None
 
 
 def si_dimension(text: str) -> tuple[str, float] | None:
@@ -102,7 +84,7 @@ def si_dimension(text: str) -> tuple[str, float] | None:
 
 @lru_cache(maxsize=4096)
 def _parse(text: str) -> Any:
-    stray = _stray(text)
+    stray = stray_character(text)
     if stray is not None:
         raise QuantityError(f"unexpected character {stray} in {text!r}")
     try:

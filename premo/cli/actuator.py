@@ -7,9 +7,11 @@ load is a result with a warning (on stderr, and in the JSON's ``warnings``), not
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import sys
+from collections.abc import Callable, Iterator
 from typing import Any
 
 from premo.errors import PremoError
@@ -118,6 +120,25 @@ def _common(p: argparse.ArgumentParser, plot: str) -> None:
     p.add_argument("--second-order", action="store_true", help="include the geometric stiffness")
     p.add_argument("--json", action="store_true", help="one JSON object on stdout (SI units)")
     p.add_argument("--plot", metavar="FILE", help=plot)
+
+
+@contextlib.contextmanager
+def _progress(label: str, enabled: bool) -> Iterator[Callable[[int, int], None] | None]:
+    """A rich progress bar on stderr, advanced by the callback it yields."""
+    if not enabled:
+        yield None
+        return
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+    columns = (BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+    with Progress(label, *columns, console=Console(stderr=True), transient=True) as bar:
+        task = bar.add_task(label, total=None)
+
+        def advance(done: int, total: int) -> None:
+            bar.update(task, completed=done, total=total)
+
+        yield advance
 
 
 def _finite(x: Any) -> Any:
@@ -331,16 +352,17 @@ def run_sweep(args: argparse.Namespace) -> int:
         from premo.design.distributed import map_distributed
 
         mapper = functools.partial(map_distributed, workers=args.workers, scheduler=args.scheduler)
-    res = sweep(
-        netlist,
-        args.param,
-        np.linspace(start, stop, args.num),
-        outputs,
-        direction=_direction(args.direction),
-        second_order=args.second_order,
-        progress=not args.json,
-        mapper=mapper,
-    )
+    with _progress(f"sweep {args.param}", enabled=not args.json and mapper is None) as bar:
+        res = sweep(
+            netlist,
+            args.param,
+            np.linspace(start, stop, args.num),
+            outputs,
+            direction=_direction(args.direction),
+            second_order=args.second_order,
+            progress=bar,
+            mapper=mapper,
+        )
     payload = {
         "parameter": res.parameter,
         "unit": res.unit,

@@ -11,9 +11,9 @@ import premo
 from premo.units import quantity, registry
 
 PACKAGE = Path(premo.__file__).resolve().parent
-#: premo.actuator (issue 10) still reads netlists through a registry of its own; it is to
-#: move onto premo.units, and then this exemption goes
-NOT_YET = ("actuator",)
+#: packages still reading units through a registry of their own (none: premo.actuator
+#: reads netlists through premo.units too)
+NOT_YET: tuple[str, ...] = ()
 
 
 def _registry_calls(path: Path) -> list[int]:
