@@ -175,7 +175,7 @@ def _resolve_splits(chain: Chain, subdivide: Mapping[str, int] | None) -> dict[i
         if int(k) < 1:
             raise PremoError(f"subdivision of {name!r} needs k >= 1 parts, got {k}")
         for i in chain.select([name]):
-            if chain.hi[i] > chain.lo[i]:
+            if chain.toleranced[i]:
                 splits[i] = int(k)
     return splits
 

@@ -1,9 +1,13 @@
 """The guarantee test shared by the design problems: is the position error within bounds?
 
-For parameter boxes ``X`` (nominal values ``c`` at the box centres) and configurations ``q``
-(points or boxes), the error ``f(q, x) - f(q, c)`` over ``x in X`` is enclosed by the
-mean-value form ``sum_j J_j([q], X) (X_j - c_j)`` (its constant term cancels exactly) and,
-at point configurations, also by the natural extension ``f([q], X) - f([q], c)``; the
+For parameter boxes ``X`` and configurations ``q`` (points or boxes), the error is the
+deviation of the end-effector point from the one at the box centre ``c`` in the parameters
+that vary (:meth:`~premo.kinematics.chain.Chain.free_columns`), the others (fixed numbers,
+held as their thin enclosures) at one common value ``p``: ``f(q, x, p) - f(q, c, p)``. It
+is enclosed by the mean-value form ``sum_j J_j([q], X) (X_j - c_j)`` over the free
+parameters (its constant term cancels exactly, for every ``p``) and, at point
+configurations, also by the natural extension ``f([q], X) - f([q], C)`` (``C``: the
+centre in the free parameters, the box in the others, :meth:`Chain.centres`); the
 intersection of both is used. One batched interval evaluation per call.
 """
 
@@ -33,7 +37,8 @@ def position_error(chain: Chain, box: Interval, Q: Configs) -> Interval:
     ----------
     chain : Chain
     box : Interval, shape (N, n_parameters)
-        Internal units; the error is taken relative to the box centres.
+        Internal units; the error is taken relative to the box centres in the parameters
+        that vary (see the module docstring).
     Q : Configurations, ndarray or Interval, shape (N, n_joints)
         Point configurations (:meth:`Chain.configurations`: the enclosures of their exact
         values), internal floats taken as exact, or an interval box of them (internal).
@@ -41,15 +46,14 @@ def position_error(chain: Chain, box: Interval, Q: Configs) -> Interval:
     Returns
     -------
     Interval, shape (N, 3)
-        Contains ``f(q, x) - f(q, mid(box))`` for every ``q`` in ``Q`` and ``x`` in ``box``.
+        Contains ``f(q, x, p) - f(q, c, p)`` for every ``q`` in ``Q``, ``x`` in ``box`` and
+        fixed value ``p`` in its enclosure.
     """
     n = Q.shape[0]
     point_configs = not isinstance(Q, Interval)
     qe = Q if isinstance(Q, Interval) else config_enclosure(Q)
     full = box.broadcast_to((n, box.shape[-1])) if box.shape[0] != n else box
-    # every parameter that varies in the box, the nominal ones included: the error is
-    # relative to the box centre in all of them
-    free = [i for i in range(chain.n_parameters) if np.any(full.hi[:, i] > full.lo[:, i])]
+    free = chain.free_columns(full)
     if not free:
         z = np.zeros((n, 3))
         return Interval(z, z.copy())
@@ -57,8 +61,7 @@ def position_error(chain: Chain, box: Interval, Q: Configs) -> Interval:
     def position(ctx: Context, P: Any) -> list[Any]:
         return chain.position(ctx, P, qe)
 
-    c = sets.mid(full)
-    centre = Interval(c, c.copy())
+    centre = chain.centres(full, free)
     # the mean-value form without its constant term, which cancels exactly
     terms = dual.linear_terms(dual.jacobian(position, full, free), full, centre, free)
     zero = Interval(np.zeros(n), np.zeros(n))
