@@ -123,17 +123,9 @@ class FloatContext:
     def asarray(x: Any) -> Any:
         return np.asarray(x, dtype=np.float64)
 
-    @staticmethod
-    def sin(x: Any) -> Any:
-        return np.sin(x)
-
-    @staticmethod
-    def cos(x: Any) -> Any:
-        return np.cos(x)
-
-    @staticmethod
-    def sqrt(x: Any) -> Any:
-        return np.sqrt(x)
+    sin = staticmethod(np.sin)
+    cos = staticmethod(np.cos)
+    sqrt = staticmethod(np.sqrt)
 
     @staticmethod
     def sqr(x: Any) -> Any:
@@ -194,21 +186,10 @@ class IntervalContext:
     def asarray(x: Any) -> Interval:
         return as_interval(x)
 
-    @staticmethod
-    def sin(x: Any) -> Interval:
-        return el.sin(x)
-
-    @staticmethod
-    def cos(x: Any) -> Interval:
-        return el.cos(x)
-
-    @staticmethod
-    def sqrt(x: Any) -> Interval:
-        return ar.sqrt(x)
-
-    @staticmethod
-    def sqr(x: Any) -> Interval:
-        return ar.sqr(x)
+    sin = staticmethod(el.sin)
+    cos = staticmethod(el.cos)
+    sqrt = staticmethod(ar.sqrt)
+    sqr = staticmethod(ar.sqr)
 
     @staticmethod
     def vers(x: Any) -> Interval:
