@@ -15,6 +15,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, cast
 
+from premo.interval.ctx import Elementwise
 from premo.interval.exact import PI, Exact, parse_decimal
 
 FUNCTIONS = ("sin", "cos", "sqrt")
@@ -49,9 +50,9 @@ class Expr:
             if isinstance(n, ast.Name) and n.id not in FUNCTIONS and n.id not in CONSTANTS
         )
 
-    def evaluate(self, ctx: Any, env: dict[str, Any]) -> Any:
-        """Evaluate with ``ctx`` (``fp``, ``iv`` or the dual context); ``env`` maps names
-        to values of that context. Constants enter through ``ctx.constant``: the nearest
+    def evaluate(self, ctx: Elementwise, env: dict[str, Any]) -> Any:
+        """Evaluate with ``ctx`` (``fp``, ``iv``, the dual or the graph context); ``env``
+        maps names to values of that context. Constants enter through ``ctx.constant``: the nearest
         float on floats, the enclosure of the decimal written on intervals."""
         return _eval(self.tree, ctx, env, self.literals)
 
@@ -138,7 +139,7 @@ def _check(node: ast.AST, text: str) -> None:
     )
 
 
-def _int_power(ctx: Any, x: Any, n: int) -> Any:
+def _int_power(ctx: Elementwise, x: Any, n: int) -> Any:
     if n == 0:
         return 1.0
     if n < 0:
@@ -151,7 +152,16 @@ def _int_power(ctx: Any, x: Any, n: int) -> Any:
     return result
 
 
-def _eval(node: ast.AST, ctx: Any, env: dict[str, Any], lits: dict[Any, Literal]) -> Any:
+def _call(ctx: Elementwise, name: str, arg: Any) -> Any:
+    """The function ``name`` of :data:`FUNCTIONS` on the context."""
+    if name == "sin":
+        return ctx.sin(arg)
+    if name == "cos":
+        return ctx.cos(arg)
+    return ctx.sqrt(arg)
+
+
+def _eval(node: ast.AST, ctx: Elementwise, env: dict[str, Any], lits: dict[Any, Literal]) -> Any:
     if isinstance(node, ast.Constant):
         span = _span(node)
         if span not in lits:  # a tree built by hand, not by parse()
@@ -181,5 +191,5 @@ def _eval(node: ast.AST, ctx: Any, env: dict[str, Any], lits: dict[Any, Literal]
         return a / b
     if isinstance(node, ast.Call):
         arg = _eval(node.args[0], ctx, env, lits)
-        return getattr(ctx, node.func.id)(arg)  # type: ignore[attr-defined]
+        return _call(ctx, cast(ast.Name, node.func).id, arg)
     raise ExpressionError("unreachable: unchecked expression node")
