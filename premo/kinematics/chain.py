@@ -15,7 +15,6 @@ an enclosure of every pose reachable for ``P`` in its box.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -24,50 +23,13 @@ import numpy.typing as npt
 from premo.interval import Interval, sets
 from premo.interval.ctx import Context, fp
 from premo.kinematics import joints as J
+from premo.kinematics.layout import Field, Parameter, ParameterLayout
 from premo.kinematics.model import Configurations, Model
 
 Mat = J.Mat
 Vec = J.Vec
 
-
-@dataclass(frozen=True)
-class Field:
-    """Where a model field lives in the parameter vector: one index per component, and per
-    component an optional expression over the named parameters added to it."""
-
-    index: tuple[int, ...]
-    exprs: tuple[Any, ...]
-
-
-@dataclass(frozen=True)
-class Parameter:
-    """One scalar uncertain parameter of a chain.
-
-    Attributes
-    ----------
-    name : str
-        ``"<element>.<field>[.<component>]"``, e.g. ``"theta.axis.x"``, ``"x.value"``.
-    element : str
-        The joint, ``"tool"`` or the fixture it belongs to.
-    kind : str
-        ``"direction"``, ``"length"``, ``"angle"`` or ``"pitch"`` (length per rad).
-    lo, hi : float
-        The box, internal units (rad for angles; joint values are deviations from the
-        commanded configuration): an outward enclosure of the exact values written.
-    nominal : float
-        The float nearest the value written (the midpoint of a ``[lo, hi]`` pair).
-    fixed : bool
-        Whether the exact value written is one number: the box is then only its binary64
-        enclosure, and the parameter is not one a user varies (no tolerance).
-    """
-
-    name: str
-    element: str
-    kind: str
-    lo: float
-    hi: float
-    nominal: float
-    fixed: bool = False
+__all__ = ["Chain", "Field", "Parameter", "homogeneous", "load_model"]
 
 
 class Chain:
@@ -81,90 +43,12 @@ class Chain:
 
     def __init__(self, model: Model) -> None:
         self.model = model
-        params: list[Parameter] = []
-        self._joint_index: list[dict[str, Any]] = []
-
-        # shared named parameters first; a field component written as an expression over
-        # them is evaluated from P, plus its own tolerance parameter
-        self._named: dict[str, int] = {}
-        for npar in model.parameters:
-            self._named[npar.name] = len(params)
-            nominal = 0.5 * npar.lo + 0.5 * npar.hi if npar.nominal is None else npar.nominal
-            params.append(
-                Parameter(npar.name, "parameters", npar.kind, npar.lo, npar.hi, nominal, npar.fixed)
-            )
-
-        def add_vec(element: str, field: str, kind: str, box: Any) -> Field:
-            out = []
-            for i, c in enumerate("xyz"):
-                out.append(len(params))
-                params.append(
-                    Parameter(
-                        f"{element}.{field}.{c}",
-                        element,
-                        kind,
-                        float(box.lo[i]),
-                        float(box.hi[i]),
-                        float(box.nominal[i]),
-                        bool(box.fixed[i]),
-                    )
-                )
-            exprs = tuple(box.exprs) if box.exprs else (None, None, None)
-            return Field(tuple(out), exprs)
-
-        def add_scalar(
-            element: str,
-            field: str,
-            kind: str,
-            lo: float,
-            hi: float,
-            nominal: float = 0.0,
-            fixed: bool = False,
-        ) -> int:
-            params.append(
-                Parameter(f"{element}.{field}", element, kind, float(lo), float(hi), nominal, fixed)
-            )
-            return len(params) - 1
-
-        for j in model.joints:
-            entry: dict[str, Any] = {"spec": j}
-            entry["axis"] = add_vec(j.name, "axis", "direction", j.axis)
-            if j.type != "prismatic":
-                entry["point"] = add_vec(j.name, "point", "length", j.point)
-            if j.type == "helical":
-                k_pitch = add_scalar(
-                    j.name,
-                    "pitch",
-                    "pitch",
-                    float(j.pitch.lo),
-                    float(j.pitch.hi),
-                    float(j.pitch.nominal),
-                    bool(j.pitch.fixed),
-                )
-                entry["pitch"] = Field((k_pitch,), tuple(j.pitch.exprs) or (None,))
-            kind = "angle" if j.type != "prismatic" else "length"
-            assert j.value is not None
-            entry["value"] = add_scalar(
-                j.name,
-                "value",
-                kind,
-                float(j.value.lo),
-                float(j.value.hi),
-                float(j.value.nominal),
-                bool(j.value.fixed),
-            )
-            self._joint_index.append(entry)
-        self._tool = add_vec("tool", "point", "length", model.tool.point)
-        self._fixtures: list[dict[str, Any]] = []
-        for f in model.fixtures:
-            self._fixtures.append(
-                {
-                    "spec": f,
-                    "dx": add_scalar(f.name, "d.x", "length", -f.d_max, f.d_max),
-                    "dy": add_scalar(f.name, "d.y", "length", -f.d_max, f.d_max),
-                    "phi": add_scalar(f.name, "theta", "angle", -f.theta_max, f.theta_max),
-                }
-            )
+        layout = ParameterLayout(model)
+        self._named = layout.named
+        self._joint_index = layout.joints
+        self._tool = layout.tool
+        self._fixtures = layout.fixtures
+        params = layout.parameters
         self.parameters: tuple[Parameter, ...] = tuple(params)
         self.lo = np.array([p.lo for p in params])
         self.hi = np.array([p.hi for p in params])
@@ -314,9 +198,7 @@ class Chain:
             return J.screw_expm(ctx, w, q, theta, pitch)
         return J.revolute(ctx, w, q, theta, pitch)
 
-    def pose(
-        self, ctx: Context, P: Any, Q: Any, method: str = "rodrigues"
-    ) -> tuple[Mat, Vec]:
+    def pose(self, ctx: Context, P: Any, Q: Any, method: str = "rodrigues") -> tuple[Mat, Vec]:
         """End-effector pose ``(R, t)`` as entries, for parameters ``P`` and configs ``Q``.
 
         Parameters
