@@ -32,7 +32,7 @@ MODELS = [
     "two_link_length_error",
     "fixture_stackup",
 ]
-METHODS = ["natural", "mean-value", "expm", "adaptive", "auto"]
+METHODS = ["natural", "mean-value", "expm", "auto"]
 
 
 @pytest.fixture(scope="module")

@@ -102,7 +102,7 @@ def test_fixture_stackup_contains_corners_and_is_within_thesis_bound(
 def test_screw_joint_method1_tighter_than_method2(chains: dict[str, premo.Chain]) -> None:
     c = chains["screw_joint"]
     assert thesis()["forward"]["screw_joint_methods"]["reported"]["method1_tighter"]
-    m1 = c.bounds(None, method="rodrigues")
+    m1 = c.bounds(None, method="natural")
     m2 = c.bounds(None, method="expm")
     assert m1.configs.shape[0] == 9
     w1 = sets.wid(m1.transform)[:, :3, :].reshape(9, -1).sum(axis=1)
