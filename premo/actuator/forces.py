@@ -77,8 +77,7 @@ def _check_node(model: FrameModel, node: str, option: str) -> None:
         raise PremoError(f"{option}: expected a node of {net.source} ({known}; got {node!r})")
     if node in net.anchors:
         raise PremoError(
-            f"{option}: expected a node that is not an anchor ({node!r} is clamped in "
-            f"{net.source})"
+            f"{option}: expected a node that is not an anchor ({node!r} is clamped in {net.source})"
         )
 
 
