@@ -4,9 +4,9 @@ An :class:`Interval` is an array of closed real intervals held as two float64 en
 arrays; every operation of this package returns an enclosure of the exact set image, with
 endpoints rounded outward in :mod:`premo.interval.rounding` (and only there). This package
 imports numpy and nothing else of premo (scipy only in the float context's matrix
-exponential, :mod:`premo.interval.ctx`, on use). The arithmetic contexts (:mod:`~premo.
-interval.ctx`) and the dual numbers (:mod:`~premo.interval.dual`, :mod:`~premo.interval.
-sparse_dual`) run code written once on floats, intervals and derivatives.
+exponential, on use). The arithmetic contexts (:mod:`premo.interval.ctx`) and the dual
+numbers (:mod:`premo.interval.dual`, :mod:`premo.interval.sparse_dual`) run code written
+once on floats, intervals and derivatives.
 
 Operation names follow the standard: ``add sub mul div recip sqr sqrt pown exp log sin cos
 tan asin acos atan atan2 abs min max``, ``intersection convex_hull``, predicates ``is_empty
