@@ -436,6 +436,9 @@ def crossover_frequency(
     A coarse grid brackets the first sign change; :func:`scipy.optimize.brentq` then finds the
     root of ``omega(f)`` to 1e-6 relative. Raises :class:`PremoError` when there is none.
     """
+    # at least 25 grid points per decade, so that a wide range does not step over the sign
+    # change (the default 200-5000 Hz keeps its 40)
+    num = max(num, math.ceil(25 * math.log10(high / low)) + 1)
     freqs = np.geomspace(low, high, num)
     ang = sweep(agent, "frequency", freqs).angular_velocity
     for i in range(num - 1):

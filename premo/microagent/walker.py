@@ -38,6 +38,9 @@ from premo.microagent.chevron import Chevron
 from premo.microagent.contact import Contact, integrate_stick_slip
 
 FloatArray = NDArray[np.float64]
+#: root-search iterations: enough for bisection across the whole float range (a pulse period
+#: of 1e30 s puts a millisecond slip 150 halvings into its phase)
+_ITER = 2200
 #: beam temperature rise within one laser phase: ``(times since phase start) -> rises``
 RiseFunction = Callable[[FloatArray], FloatArray]
 
@@ -174,7 +177,9 @@ def monotone_pieces(
         a, b = rs[i], rs[i + 1]
         if a == 0.0 or a * b >= 0.0:
             continue
-        root = brentq(lambda t: float(rate(np.array([t]))[0]), ts[i], ts[i + 1], xtol=1e-15)
+        root = brentq(
+            lambda t: float(rate(np.array([t]))[0]), ts[i], ts[i + 1], xtol=1e-15, maxiter=_ITER
+        )
         if cuts[-1] < root < duration:
             cuts.append(float(root))
     cuts.append(duration)
@@ -276,7 +281,7 @@ def _slip_start(
 
     if not (np.isfinite(target) and excess(tb) >= 0.0):
         return np.inf
-    return ta if excess(ta) >= 0.0 else float(brentq(excess, ta, tb, xtol=1e-16))
+    return ta if excess(ta) >= 0.0 else float(brentq(excess, ta, tb, xtol=1e-16, maxiter=_ITER))
 
 
 @dataclass(frozen=True)
