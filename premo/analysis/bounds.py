@@ -38,7 +38,7 @@ import numpy as np
 import numpy.typing as npt
 
 from premo.analysis import refine
-from premo.analysis.forms import Outputs, evaluate
+from premo.analysis.forms import DEPRECATED_METHODS, METHODS, Outputs, evaluate, method_name
 from premo.analysis.pose import config_enclosure
 from premo.errors import PremoError
 from premo.interval import Interval, sets
@@ -46,31 +46,6 @@ from premo.interval import arithmetic as ar
 from premo.interval import elementary as el
 from premo.interval.ctx import iv
 from premo.kinematics.chain import Chain
-
-#: the bounding methods
-METHODS = ("auto", "natural", "mean-value", "expm")
-#: old names of methods, each the same code path as its new one
-DEPRECATED_METHODS = {"rodrigues": "natural", "adaptive": "auto"}
-
-
-def method_name(method: str) -> str:
-    """The method ``method`` names: itself, or the new name of a deprecated one (with a
-    :class:`DeprecationWarning`).
-
-    Raises
-    ------
-    premo.errors.PremoError
-        If ``method`` is no method.
-    """
-    if method in METHODS:
-        return method
-    if method in DEPRECATED_METHODS:
-        new = DEPRECATED_METHODS[method]
-        warnings.warn(
-            f"method {method!r} is deprecated: it is {new!r}", DeprecationWarning, stacklevel=3
-        )
-        return new
-    raise PremoError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
 
 
 @dataclass(frozen=True)

@@ -14,6 +14,7 @@ broadcast against each other to the batch ``shape`` of the outputs, and return
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from typing import Any
 
@@ -28,6 +29,32 @@ from premo.kinematics.chain import Chain
 
 #: the enclosures :func:`evaluate` computes
 FORMS = ("natural", "expm", "mean-value")
+
+#: the bounding methods
+METHODS = ("auto", "natural", "mean-value", "expm")
+#: old names of methods, each the same code path as its new one
+DEPRECATED_METHODS = {"rodrigues": "natural", "adaptive": "auto"}
+
+
+def method_name(method: str) -> str:
+    """The method ``method`` names: itself, or the new name of a deprecated one (with a
+    :class:`DeprecationWarning`).
+
+    Raises
+    ------
+    premo.errors.PremoError
+        If ``method`` is no method.
+    """
+    if method in METHODS:
+        return method
+    if method in DEPRECATED_METHODS:
+        new = DEPRECATED_METHODS[method]
+        warnings.warn(
+            f"method {method!r} is deprecated: it is {new!r}", DeprecationWarning, stacklevel=3
+        )
+        return new
+    raise PremoError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+
 
 Outputs = PoseOutputs[Interval]
 Jacobian = PoseOutputs[Interval | None]
@@ -121,6 +148,7 @@ def evaluate(chain: Chain, boxes: Interval, Q: Configs, method: str) -> Outputs:
     :meth:`Chain.configurations`), or internal floats taken as exact. ``method``: one of
     :data:`FORMS` (``mean-value`` is intersected with the natural extension).
     """
+    method = method_name(method)
     qb, rn = config_inputs(chain, Q)
     Qb, rnom = qb[:, None, :], rn[:, None]  # (N, 1, nj), (N, 1, 3, 3)
     shape = (len(Q), boxes.shape[0])
@@ -142,11 +170,14 @@ def widths(outs: Outputs) -> npt.NDArray[np.float64]:
 
 
 __all__ = [
+    "DEPRECATED_METHODS",
     "FORMS",
+    "METHODS",
     "as_interval",
     "evaluate",
     "intersect",
     "mean_value",
+    "method_name",
     "natural",
     "natural_and_centre",
     "widths",

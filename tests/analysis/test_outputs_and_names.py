@@ -154,3 +154,14 @@ def test_the_streaming_check_samples_what_monte_carlo_samples(puma: AnalysedChai
 def test_kinematics_knows_no_analysis(puma: AnalysedChain) -> None:
     assert isinstance(puma, Chain) and premo.Chain is AnalysedChain
     assert not hasattr(Chain, "bounds") and not hasattr(Chain, "monte_carlo")
+
+
+def test_evaluate_takes_the_old_name_of_natural_too(puma: AnalysedChain) -> None:
+    box = puma.parameter_box().reshape(1, -1)
+    Q = puma.configurations(None)
+    with pytest.warns(DeprecationWarning, match="'rodrigues' is deprecated"):
+        old = evaluate(puma, box, Q, "rodrigues")
+    new = evaluate(puma, box, Q, "natural")
+    assert all(_same(a, b) for a, b in zip(old, new, strict=True))
+    with pytest.raises(PremoError, match="unknown enclosure 'auto'"):
+        evaluate(puma, box, Q, "auto")
