@@ -165,6 +165,43 @@ def _shape_from_cost(
     return target * np.exp(x)
 
 
+def _per_name(
+    chain: Chain, idx: Sequence[int], values: Mapping[str, float] | None, what: str
+) -> npt.NDArray[np.float64]:
+    """Per allocated parameter, the value of ``values`` for its name or a prefix of it (1
+    where none is given)."""
+    names = [chain.names[i] for i in idx]
+    out = np.ones(len(idx))
+    for key, v in (values or {}).items():
+        hit = [k for k, nm in enumerate(names) if nm == key or nm.startswith(key + ".")]
+        if not hit:
+            raise PremoError(
+                f"{what} for {key!r}, which is not among the allocated "
+                f"parameters {', '.join(names)}"
+            )
+        if not v > 0:
+            raise PremoError(f"{what} for {key!r} must be positive, got {v}")
+        out[hit] = float(v)
+    return out
+
+
+def _unconstrained(
+    chain: Chain,
+    idx: Sequence[int],
+    g: npt.NDArray[np.float64],
+    target: float,
+    ok_box: Callable[[npt.NDArray[np.float64]], bool],
+) -> npt.NDArray[np.bool_]:
+    """The allocated parameters that need no tolerance (see the module docstring)."""
+    # at first order, over its whole span, the parameter moves the tool by a negligible
+    # part of the target at every configuration (rounding-level sensitivities included)
+    span = UNCONSTRAINED_SPAN * np.maximum(1.0, np.abs(chain.nominal_parameters[idx]))
+    flat = np.max(g, axis=0) * span <= UNCONSTRAINED * target
+    if flat.any() and not ok_box(np.where(flat, np.inf, 0.0)):
+        flat[:] = False  # an effect of higher order: allocate them like the others
+    return np.asarray(flat, dtype=bool)
+
+
 def allocate_tolerances(
     chain: Chain,
     target: float,
@@ -198,26 +235,7 @@ def allocate_tolerances(
         raise PremoError("name at least one parameter to allocate")
     idx = chain.select(parameters)
     names = tuple(chain.names[i] for i in idx)
-
-    def per_name(m: Mapping[str, float] | None, what: str) -> npt.NDArray[np.float64]:
-        out = np.ones(len(idx))
-        for key, v in (m or {}).items():
-            hit = [
-                k
-                for k, i in enumerate(idx)
-                if chain.names[i] == key or chain.names[i].startswith(key + ".")
-            ]
-            if not hit:
-                raise PremoError(
-                    f"{what} for {key!r}, which is not among the allocated "
-                    f"parameters {', '.join(names)}"
-                )
-            if not v > 0:
-                raise PremoError(f"{what} for {key!r} must be positive, got {v}")
-            out[hit] = float(v)
-        return out
-
-    c = per_name(cost, "cost")
+    c = _per_name(chain, idx, cost, "cost")
     cs = chain.configurations(configs)  # the guarantee uses their exact enclosures
     Q = cs.internal
     n = Q.shape[0]
@@ -227,12 +245,7 @@ def allocate_tolerances(
         return bool(np.all(within(chain, _box(chain, idx, tol, n), cs, target)))
 
     g = _sensitivities(chain, idx, Q, target)
-    # at first order, over its whole span, the parameter moves the tool by a negligible
-    # part of the target at every configuration (rounding-level sensitivities included)
-    span = UNCONSTRAINED_SPAN * np.maximum(1.0, np.abs(chain.nominal_parameters[idx]))
-    flat = np.max(g, axis=0) * span <= UNCONSTRAINED * target
-    if flat.any() and not ok_box(np.where(flat, np.inf, 0.0)):
-        flat[:] = False  # an effect of higher order: allocate them like the others
+    flat = _unconstrained(chain, idx, g, target, ok_box)
     free = np.where(flat, np.inf, 0.0)
     err = position_error(chain, _box(chain, idx, free, n), cs)
     committed = float(np.max(np.maximum(np.abs(err.lo), np.abs(err.hi))))
@@ -246,7 +259,7 @@ def allocate_tolerances(
         )
     active = ~flat
     if weights:
-        shape = per_name(weights, "weight")
+        shape = _per_name(chain, idx, weights, "weight")
     else:
         shape = np.zeros(len(idx))
         shape[active] = _shape_from_cost(g[:, active], c[active], target)
