@@ -200,37 +200,47 @@ def sensitivity(
     axes = tuple(int(a) for a in np.flatnonzero(np.any(widths > NOISE * scale, axis=0)))
     base_size = _size(base_pos, axes)
     groups = source_groups(chain, by)
-
-    jac_mag = _position_jacobian_magnitude(chain, Q, box) if first_order and groups else None
-    par_w = chain.hi - chain.lo
-    sources: list[Source] = []
     for name, idx in groups.items():
         if k ** len(idx) > MAX_SUBBOXES:
             raise PremoError(
                 f"splitting source {name!r} ({len(idx)} parameters) into {k} parts each "
                 f"needs {k ** len(idx)} sub-boxes; at most {MAX_SUBBOXES} are allowed"
             )
-        boxes = subdivided_box(box, dict.fromkeys(idx, k))
-        outs = evaluate(chain, boxes, Q, "natural")
-        pos = sets.intersection(_position(outs), base_pos)
-        size = _size(pos, axes)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            red = np.where(
-                base_size > 0, 1.0 - size / np.where(base_size > 0, base_size, 1), np.nan
-            )
-        fo = (
-            np.sum(jac_mag[:, :, idx] * par_w[idx], axis=-1)
-            if jac_mag is not None
-            else np.full((len(Q), 3), np.nan)
-        )
-        sources.append(
-            Source(name, tuple(chain.names[i] for i in idx), size, np.clip(red, 0.0, 1.0), fo)
-        )
+    jac_mag = _position_jacobian_magnitude(chain, Q, box) if first_order and groups else None
+    sources = [
+        _source(chain, Q, name, idx, k, (base_pos, base_size, axes), jac_mag)
+        for name, idx in groups.items()
+    ]
     if first_order:
         sources.sort(key=lambda s: (-s.mean_first_order, -s.mean_reduction))
     else:
         sources.sort(key=lambda s: -s.mean_reduction)
     return Sensitivity(k, Q.model, axes, base_size, tuple(sources))
+
+
+def _source(
+    chain: Chain,
+    Q: Configurations,
+    name: str,
+    idx: list[int],
+    k: int,
+    base: tuple[Interval, npt.NDArray[np.float64], tuple[int, ...]],
+    jac_mag: npt.NDArray[np.float64] | None,
+) -> Source:
+    """The measures of one source: its parameters ``idx`` split in ``k`` parts each
+    against the unsplit ``base`` (position box, its size, the measured axes), and its
+    first-order contribution from the Jacobian magnitudes (NaN without them)."""
+    base_pos, base_size, axes = base
+    boxes = subdivided_box(chain.parameter_box(), dict.fromkeys(idx, k))
+    pos = sets.intersection(_position(evaluate(chain, boxes, Q, "natural")), base_pos)
+    size = _size(pos, axes)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        red = np.where(base_size > 0, 1.0 - size / np.where(base_size > 0, base_size, 1), np.nan)
+    if jac_mag is None:
+        fo = np.full((len(Q), 3), np.nan)
+    else:
+        fo = np.sum(jac_mag[:, :, idx] * (chain.hi - chain.lo)[idx], axis=-1)
+    return Source(name, tuple(chain.names[i] for i in idx), size, np.clip(red, 0.0, 1.0), fo)
 
 
 def _position(outs: Outputs) -> Interval:
