@@ -131,6 +131,49 @@ def _refine(
     return boxes, owner[parent2]
 
 
+def _evaluate(
+    chain: Chain,
+    boxes: Interval,
+    q: Interval,
+    rnom: Float,
+    owner: Index,
+    free: Sequence[int],
+) -> tuple[Index, Interval, Jacobian]:
+    """One round's evaluation of the flat batch: the segment starts (one per
+    configuration), each configuration's hull of its sub-boxes' enclosures (the natural
+    extension and the mean-value form intersected), and the Jacobians."""
+    shape = (owner.size,)
+    nat, fc = natural_and_centre(chain, boxes, q, rnom, shape, free)
+    mv, jac = mean_value(chain, boxes, q, rnom, shape, fc, free)
+    starts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
+    return starts, _segment_hull(intersect(nat, mv), starts), jac
+
+
+class _Best:
+    """Each configuration's bound so far, its size, and the rounds it has stalled."""
+
+    def __init__(self, n: int) -> None:
+        self.lo = np.full((N_ENTRIES, n), np.nan)
+        self.hi = np.full((N_ENTRIES, n), np.nan)
+        self.size = np.full(n, np.inf)
+        self.stalled = np.zeros(n, dtype=np.intp)
+        self.ref = np.ones((n, 6))
+
+    def record(self, conf: Index, hull: Interval, first: bool) -> tuple[Float, Index]:
+        """Take a round's hulls of the configurations ``conf`` (intersected with their
+        bounds so far); return their widths (A, 6) and stalled-round counts (A,)."""
+        if not first:
+            hull = sets.intersection(hull, Interval(self.lo[:, conf], self.hi[:, conf]))
+        w = output_widths(PoseOutputs.from_entries([hull[i] for i in range(N_ENTRIES)]))
+        if first:
+            self.ref = np.where(w > 0, w, 1.0)  # the first round's widths scale the later ones
+        size = np.sum(w / self.ref[conf], axis=1)
+        self.stalled[conf] = np.where(size < self.size[conf] * 0.99, 0, self.stalled[conf] + 1)
+        self.lo[:, conf], self.hi[:, conf] = hull.lo, hull.hi
+        self.size[conf] = np.minimum(size, self.size[conf])
+        return w, self.stalled[conf]
+
+
 def adaptive(
     chain: Chain,
     Q: Configs,
@@ -166,39 +209,22 @@ def adaptive(
     qb, rnom = config_inputs(chain, Q)
     free = chain.free_columns(box.reshape(1, -1))
     widths0 = sets.wid(box[free]) if free else np.zeros(0)
-    best_lo = np.full((N_ENTRIES, n), np.nan)
-    best_hi = np.full((N_ENTRIES, n), np.nan)
-    best_size = np.full(n, np.inf)
-    stalled = np.zeros(n, dtype=np.intp)
-    ref = np.ones((n, 6))
+    best = _Best(n)
     owner = np.arange(n)
     boxes = Interval(np.repeat(box.lo[None], n, axis=0), np.repeat(box.hi[None], n, axis=0))
     first = True
     while owner.size:
-        q, rn, shape = qb[owner], rnom[owner], (owner.size,)
-        nat, fc = natural_and_centre(chain, boxes, q, rn, shape, free)
-        mv, jac = mean_value(chain, boxes, q, rn, shape, fc, free)
-        starts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
+        starts, hull, jac = _evaluate(chain, boxes, qb[owner], rnom[owner], owner, free)
         conf = owner[starts]  # the configurations of this round, one per segment
-        hull = _segment_hull(intersect(nat, mv), starts)
-        if not first:
-            hull = sets.intersection(hull, Interval(best_lo[:, conf], best_hi[:, conf]))
-        w = output_widths(PoseOutputs.from_entries([hull[i] for i in range(N_ENTRIES)]))
-        if first:
-            ref = np.where(w > 0, w, 1.0)  # the first round's widths scale the later ones
-        size = np.sum(w / ref[conf], axis=1)
-        stalled[conf] = np.where(size < best_size[conf] * 0.99, 0, stalled[conf] + 1)
-        best_lo[:, conf], best_hi[:, conf] = hull.lo, hull.hi
-        best_size[conf] = np.minimum(size, best_size[conf])
+        w, stalled = best.record(conf, hull, first)
         counts = np.diff(np.r_[starts, owner.size])
-        done = (stalled[conf] >= patience) | (fan * fan * counts * (len(free) + 2) > work)
+        done = (stalled >= patience) | (fan * fan * counts * (len(free) + 2) > work)
         if first:
             done |= _first_order_tight(jac, widths0, w)
         if not free or done.all():
             break
-        go = np.repeat(~done, counts)
-        rows = np.flatnonzero(go)
-        score = _scores(jac, sets.wid(boxes[:, free]), ref[owner])[rows]
+        rows = np.flatnonzero(np.repeat(~done, counts))
+        score = _scores(jac, sets.wid(boxes[:, free]), best.ref[owner])[rows]
         boxes, owner = _refine(boxes[rows], owner[rows], score, free, fan)
         first = False
-    return PoseOutputs.from_entries([Interval(best_lo[i], best_hi[i]) for i in range(N_ENTRIES)])
+    return PoseOutputs.from_entries([Interval(best.lo[i], best.hi[i]) for i in range(N_ENTRIES)])
