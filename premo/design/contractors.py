@@ -253,24 +253,7 @@ class InverseProblem:
             inside &= (nat.lo[:, j] >= tgt.lo[j]) & (nat.hi[:, j] <= tgt.hi[j])
             outside |= (nat.hi[:, j] < tgt.lo[j]) | (nat.lo[:, j] > tgt.hi[j])
             outside |= np.isnan(nat.lo[:, j])
-        open_ = ~(inside | outside)
-        # only the constraints a box's natural image can meet are contracted, in one batch:
-        # the target for undecided boxes, a half-space of the complement where the image
-        # reaches it (elsewhere that contraction is empty)
-        groups: list[tuple[int, NDArray[np.intp], Float, Float]] = []
-        rows = np.flatnonzero(open_)
-        groups.append((-1, rows, tgt.lo, tgt.hi))
-        for j in range(m):
-            for side in (0, 1):
-                reach = nat.lo[:, j] <= tgt.lo[j] if side == 0 else nat.hi[:, j] >= tgt.hi[j]
-                rows = np.flatnonzero(open_ & reach)
-                lo_c = np.full(m, -np.inf)
-                hi_c = np.full(m, np.inf)
-                if side == 0:
-                    hi_c[j] = tgt.lo[j]
-                else:
-                    lo_c[j] = tgt.hi[j]
-                groups.append((j, rows, lo_c, hi_c))
+        groups = _constraint_groups(nat, tgt, ~(inside | outside))
         idx = np.concatenate([g[1] for g in groups])
         cons = Interval(
             np.concatenate([np.broadcast_to(g[2], (len(g[1]), m)) for g in groups]),
@@ -294,6 +277,29 @@ class InverseProblem:
                 i_lo[rows] = np.fmin(i_lo[rows], part.lo)
                 i_hi[rows] = np.fmax(i_hi[rows], part.hi)
         return Interval(o_lo, o_hi), Interval(i_lo, i_hi)
+
+
+Group = tuple[int, NDArray[np.intp], Float, Float]
+
+
+def _constraint_groups(nat: Interval, tgt: Interval, open_: Bool) -> list[Group]:
+    """The contractions :meth:`InverseProblem.separate` runs, as (output or -1, rows,
+    constraint lo, hi): only the constraints a box's natural image ``nat`` (B, m) can meet,
+    the target for the undecided (``open_``) boxes, and each half-space of its complement
+    for the undecided boxes whose image reaches it (elsewhere that contraction is empty)."""
+    m = nat.shape[-1]
+    groups: list[Group] = [(-1, np.flatnonzero(open_), tgt.lo, tgt.hi)]
+    for j in range(m):
+        for side in (0, 1):
+            reach = nat.lo[:, j] <= tgt.lo[j] if side == 0 else nat.hi[:, j] >= tgt.hi[j]
+            lo_c = np.full(m, -np.inf)
+            hi_c = np.full(m, np.inf)
+            if side == 0:
+                hi_c[j] = tgt.lo[j]
+            else:
+                lo_c[j] = tgt.hi[j]
+            groups.append((j, np.flatnonzero(open_ & reach), lo_c, hi_c))
+    return groups
 
 
 __all__ = ["InverseProblem", "contract", "contract_centered"]
