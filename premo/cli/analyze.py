@@ -153,7 +153,7 @@ def run_analyze(args: argparse.Namespace) -> int:
         json.dump(analysis_report(chain, b, mc), sys.stdout, indent=1)
         sys.stdout.write("\n")
     else:
-        _print_report(chain, path, b, mc, sens, None)
+        _print_report(chain, path, b, mc, sens)
     if args.plot:
         # after the report: a figure that cannot be written must not take the report along
         from premo.cli.plotfile import write_plot
@@ -250,11 +250,8 @@ def _iv(lo: float, hi: float) -> str:
     return f"[{_g(lo)}, {_g(hi)}]"
 
 
-def _print_report(
-    chain: Any, path: str, b: Any, mc: BoundsCheck | None, sens: Any, plot: str | None
-) -> None:
+def _print_report(chain: Any, path: str, b: Any, mc: BoundsCheck | None, sens: Any) -> None:
     from rich.console import Console
-    from rich.table import Table
 
     model = chain.model
     length, angle = model.length_unit, model.angle_unit
@@ -263,74 +260,83 @@ def _print_report(
         f"[bold]{model.name}[/bold] ({path}): method {b.method}, {b.configs.shape[0]} "
         f"configuration(s), {chain.n_parameters} parameters, {b.seconds * 1e3:.1f} ms"
     )
-    cfg_head = f"config ({', '.join(model.joint_names)})" if model.joints else "config"
     joint_units = [angle if j.is_angular else length for j in model.joints]
     if joint_units:
         console.print(f"configurations in {', '.join(joint_units)}")
+    head = f"config ({', '.join(model.joint_names)})" if model.joints else "config"
+    # a model of fixtures alone has one configuration, the empty one
+    rows = [", ".join(_g(v) for v in c) or "(no joints)" for c in b.configs]
+    for table in _bound_tables(b, head, rows, length):
+        console.print(table)
+    if mc is not None:
+        console.print(_check_table(mc, b, head, rows))
+        if np.any(mc.outside > 0):
+            console.print("[bold red]samples outside the bound: please report this[/bold red]")
+    if sens is not None and sens.sources:
+        console.print(_sources_table(sens, length))
 
-    def cfg(i: int) -> str:
-        # a model of fixtures alone has one configuration, the empty one
-        return ", ".join(_g(v) for v in b.configs[i]) or "(no joints)"
+
+def _bound_tables(b: Any, head: str, rows: list[str], length: str) -> list[Any]:
+    """The position and the orientation-error bounds, one row per configuration."""
+    from rich.table import Table
 
     pos = Table(title=f"Guaranteed position bounds ({length})")
-    pos.add_column(cfg_head)
+    pos.add_column(head)
     for c in ("x", "y", "z"):
         pos.add_column(c, justify="right")
     pos.add_column(f"volume ({length}^3)", justify="right")
-    for i in range(b.configs.shape[0]):
-        p = b.position
-        pos.add_row(
-            cfg(i), *(_iv(p.lo[i, k], p.hi[i, k]) for k in range(3)), _g(float(b.volume[i]))
-        )
-    console.print(pos)
-
+    p, o = b.position, b.orientation_error
+    for i, row in enumerate(rows):
+        pos.add_row(row, *(_iv(p.lo[i, k], p.hi[i, k]) for k in range(3)), _g(float(b.volume[i])))
     ori = Table(title="Guaranteed orientation error bounds (rad, rotation vector of R R_nom^T)")
-    ori.add_column(cfg_head)
+    ori.add_column(head)
     for c in ("about x", "about y", "about z"):
         ori.add_column(c, justify="right")
-    for i in range(b.configs.shape[0]):
-        o = b.orientation_error
-        ori.add_row(cfg(i), *(_iv(o.lo[i, k], o.hi[i, k]) for k in range(3)))
-    console.print(ori)
+    for i, row in enumerate(rows):
+        ori.add_row(row, *(_iv(o.lo[i, k], o.hi[i, k]) for k in range(3)))
+    return [pos, ori]
 
-    if mc is not None:
-        over = _overestimation(mc, b.position)
-        check = Table(
-            title=f"Monte Carlo check ({mc.samples} samples per configuration, incl. corners)",
-            caption="overestimation = bound width / sample-hull width (an upper estimate); "
-            "- where the sample hull is flat",
-        )
-        check.add_column(cfg_head)
-        check.add_column("outside", justify="right")
-        for c in ("x", "y", "z"):
-            check.add_column(f"over. {c}", justify="right")
-        for i in range(b.configs.shape[0]):
-            ok = "0" if mc.outside[i] == 0 else f"[bold red]{int(mc.outside[i])}[/bold red]"
-            check.add_row(cfg(i), ok, *("-" if v is None else f"{v:.4f}" for v in over[i]))
-        console.print(check)
-        if np.any(mc.outside > 0):
-            console.print("[bold red]samples outside the bound: please report this[/bold red]")
 
-    if sens is not None and sens.sources:
-        st = Table(
-            title=f"Error sources, ranked (each split alone into {sens.k} parts, natural "
-            "extension)",
-            caption=f"reduction of the position-bound {sens.size_label}, mean over "
-            f"configurations; first order = sum |J_j| w_j over x, y, z ({length})",
+def _check_table(mc: BoundsCheck, b: Any, head: str, rows: list[str]) -> Any:
+    """The Monte Carlo check: samples outside and overestimation per configuration."""
+    from rich.table import Table
+
+    over = _overestimation(mc, b.position)
+    check = Table(
+        title=f"Monte Carlo check ({mc.samples} samples per configuration, incl. corners)",
+        caption="overestimation = bound width / sample-hull width (an upper estimate); "
+        "- where the sample hull is flat",
+    )
+    check.add_column(head)
+    check.add_column("outside", justify="right")
+    for c in ("x", "y", "z"):
+        check.add_column(f"over. {c}", justify="right")
+    for i, row in enumerate(rows):
+        ok = "0" if mc.outside[i] == 0 else f"[bold red]{int(mc.outside[i])}[/bold red]"
+        check.add_row(row, ok, *("-" if v is None else f"{v:.4f}" for v in over[i]))
+    return check
+
+
+def _sources_table(sens: Any, length: str) -> Any:
+    """The error sources, ranked."""
+    from rich.table import Table
+
+    st = Table(
+        title=f"Error sources, ranked (each split alone into {sens.k} parts, natural extension)",
+        caption=f"reduction of the position-bound {sens.size_label}, mean over "
+        f"configurations; first order = sum |J_j| w_j over x, y, z ({length})",
+    )
+    st.add_column("rank", justify="right")
+    st.add_column("source")
+    st.add_column("parameters", justify="right")
+    st.add_column("reduction", justify="right")
+    st.add_column(f"first order ({length})", justify="right")
+    for r, s in enumerate(sens.sources, start=1):
+        st.add_row(
+            str(r),
+            s.name,
+            str(len(s.parameters)),
+            f"{100 * s.mean_reduction:.1f} %",
+            _g(s.mean_first_order),
         )
-        st.add_column("rank", justify="right")
-        st.add_column("source")
-        st.add_column("parameters", justify="right")
-        st.add_column("reduction", justify="right")
-        st.add_column(f"first order ({length})", justify="right")
-        for r, s in enumerate(sens.sources, start=1):
-            st.add_row(
-                str(r),
-                s.name,
-                str(len(s.parameters)),
-                f"{100 * s.mean_reduction:.1f} %",
-                _g(s.mean_first_order),
-            )
-        console.print(st)
-    if plot:
-        console.print(f"figure written to {plot}")
+    return st
