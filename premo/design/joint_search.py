@@ -9,6 +9,7 @@ distributed run gives the same numbers.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 
@@ -116,31 +117,20 @@ def _violated_by_sampling(
     return np.any(err > accuracy, axis=(1, 2))
 
 
-def search(
+def _sampled_bound(
     chain: Chain,
-    Q: Configs,
     Qmid: npt.NDArray[np.float64],
     idx: Sequence[int],
     w: npt.NDArray[np.float64],
     accuracy: float,
+    unit_err: npt.NDArray[np.float64],
     loose: npt.NDArray[np.bool_],
-    possible: npt.NDArray[np.bool_],
-    rel_tol: float,
-    samples: int,
-    rng: int,
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """Guaranteed and sampled scale per configuration (0 where ``possible`` is False or
-    nothing could be verified)."""
-    n = Q.shape[0]
-    free = loose.all(axis=1)
-    # one fixed set of unit joint errors (box corners and uniform draws) for every test,
-    # and per-configuration iterations only, so that a configuration's answer does not
-    # depend on the others (a chunked or distributed run gives the same numbers)
-    import itertools
-
-    gen = np.random.default_rng(rng)
-    corners = np.array(list(itertools.product((-1.0, 1.0), repeat=len(idx))))
-    unit_err = np.concatenate([corners, gen.uniform(-1.0, 1.0, (samples, len(idx)))])
+    free: npt.NDArray[np.bool_],
+    n_iter: int,
+) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Per configuration: whether sampling breaks the accuracy at some scale, the last
+    scale of the bracket, and the smallest breaking scale found by bisection."""
+    n = Qmid.shape[0]
     # bracket the sampled violation: from a start that is clean (every joint error a
     # thousandth of the accuracy per unit of reach, shrunk while sampling still breaks it:
     # a long arm, an extreme weight), grow s until sampling breaks the accuracy
@@ -157,7 +147,6 @@ def search(
         if (found | free).all():
             break
         s_hi = np.where(found, s_hi, s_hi * 2.0)
-    n_iter = math.ceil(math.log2(1 / rel_tol)) + 1
     # sampled upper bound: bisect between the last clean and the first violating s
     up_lo, up_hi = np.where(found, s_hi / 2, s_hi), s_hi.copy()
     for _ in range(n_iter):
@@ -165,6 +154,35 @@ def search(
         bad = _violated_by_sampling(chain, Qmid, idx, w, mid, accuracy, unit_err, loose)
         up_hi = np.where(found & bad, mid, up_hi)
         up_lo = np.where(found & ~bad, mid, up_lo)
+    return found, s_hi, up_hi
+
+
+def search(
+    chain: Chain,
+    Q: Configs,
+    Qmid: npt.NDArray[np.float64],
+    idx: Sequence[int],
+    w: npt.NDArray[np.float64],
+    accuracy: float,
+    loose: npt.NDArray[np.bool_],
+    possible: npt.NDArray[np.bool_],
+    rel_tol: float,
+    samples: int,
+    rng: int,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Guaranteed and sampled scale per configuration (0 where ``possible`` is False or
+    nothing could be verified)."""
+    free = np.asarray(loose.all(axis=1), dtype=bool)
+    # one fixed set of unit joint errors (box corners and uniform draws) for every test,
+    # and per-configuration iterations only, so that a configuration's answer does not
+    # depend on the others (a chunked or distributed run gives the same numbers)
+    gen = np.random.default_rng(rng)
+    corners = np.array(list(itertools.product((-1.0, 1.0), repeat=len(idx))))
+    unit_err = np.concatenate([corners, gen.uniform(-1.0, 1.0, (samples, len(idx)))])
+    n_iter = math.ceil(math.log2(1 / rel_tol)) + 1
+    found, s_hi, up_hi = _sampled_bound(
+        chain, Qmid, idx, w, accuracy, unit_err, loose, free, n_iter
+    )
     sampled = np.where(found, up_hi, np.inf)
     # guaranteed s: bisection below the sampled bound, to rel_tol of it
     g_hi = np.where(found, up_hi, s_hi)
