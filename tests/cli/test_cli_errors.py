@@ -356,5 +356,6 @@ def test_a_drive_far_faster_than_the_time_constants(capsys: pytest.CaptureFixtur
     assert rc == 0 and err == []
     sweep = json.loads(out)
     assert sweep["forward_velocity"][0] > 0 and sweep["forward_velocity"][1:] == [0.0, 0.0]
-    rc, out, err = run(capsys, "agent", "crossover", "--to", "1e308")
+    # far above the crossover (1.2 kHz) the angular velocity keeps one sign: an answer
+    rc, out, err = run(capsys, "agent", "crossover", "--from", "1e5", "--to", "1e30")
     one_error(rc, err, "--from/--to", "does not change sign")
