@@ -100,6 +100,21 @@ def _unit(direction: Sequence[float]) -> tuple[float, float]:
     return float(d[0] / norm), float(d[1] / norm)
 
 
+def _linear_forces(
+    node: str,
+    d: Any,
+    delta: float,
+    stiffness: float,
+    buckling_factor: float | None,
+    warns: list[str],
+) -> ForceResult:
+    """Linear theory: blocked, heating and cooling force are all ``stiffness * delta``."""
+    force = stiffness * delta
+    return ForceResult(
+        node, d, delta, force, force, force, stiffness, buckling_factor, tuple(warns), False
+    )
+
+
 def forces(
     netlist: Netlist | FrameModel,
     node: str,
@@ -132,35 +147,11 @@ def forces(
     delta = free.along(node, d)
     warns = list(free.warnings)
     if not second_order or (free.buckling_factor is not None and free.buckling_factor <= 1):
-        force = stiffness * delta
-        return ForceResult(
-            node,
-            d,
-            delta,
-            force,
-            force,
-            force,
-            stiffness,
-            free.buckling_factor,
-            tuple(warns),
-            False,
-        )
+        return _linear_forces(node, d, delta, stiffness, free.buckling_factor, warns)
     found = _second_order_forces(model, unit, stiffness * delta, delta, free.u)
     if found is None:
         warns.append("the geometric stiffness is singular in a blocked state: linear forces")
-        force = stiffness * delta
-        return ForceResult(
-            node,
-            d,
-            delta,
-            force,
-            force,
-            force,
-            stiffness,
-            free.buckling_factor,
-            tuple(warns),
-            False,
-        )
+        return _linear_forces(node, d, delta, stiffness, free.buckling_factor, warns)
     heating, cooling = found
     return ForceResult(
         node,
