@@ -52,11 +52,22 @@ class Laser:
     gap: str = "2 um"
 
 
-@dataclass(frozen=True)
-class BimorphSpec:
-    """Table 7.3 parameters of the bimorph (lengths in um unless a unit is given)."""
+@dataclass(frozen=True, kw_only=True)
+class _Layer:
+    """What every generated design shares: anchors, the structural layer, the mesh, the
+    optional laser drive and the material."""
 
     w_anchor: str = "20"
+    thickness: str = "2 um"
+    elements: int = 8
+    laser: Laser | None = None
+    material: dict[str, str | float] = field(default_factory=lambda: dict(MATERIAL))
+
+
+@dataclass(frozen=True, kw_only=True)
+class BimorphSpec(_Layer):
+    """Table 7.3 parameters of the bimorph (lengths in um unless a unit is given)."""
+
     l_short: str = "100"
     l_thick: str = "140"
     w_thick: str = "11"
@@ -64,30 +75,21 @@ class BimorphSpec:
     w_thin: str = "4"
     w_gap: str = "2"
     w_short: str = "4"
-    thickness: str = "2 um"
     T_high: str = "600 K"
     T_low: str = "T_high/4"
-    elements: int = 8
-    laser: Laser | None = None
-    material: dict[str, str | float] = field(default_factory=lambda: dict(MATERIAL))
 
 
-@dataclass(frozen=True)
-class ChevronSpec:
+@dataclass(frozen=True, kw_only=True)
+class ChevronSpec(_Layer):
     """Table 7.3 / A.4 parameters of the chevron (lengths in um unless a unit is given)."""
 
     beams: int = 1
-    w_anchor: str = "20"
     angle: str = "1 deg"
     l_beam: str = "140"
     w_beam: str = "2.5"
     w_gap: str = "2.5"
     w_center: str = "5"
-    thickness: str = "2 um"
     T: str = "600 K"
-    elements: int = 8
-    laser: Laser | None = None
-    material: dict[str, str | float] = field(default_factory=lambda: dict(MATERIAL))
 
 
 def _number(text: str) -> Any:
