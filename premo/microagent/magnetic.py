@@ -1,0 +1,232 @@
+"""Magnetically driven micro-agent (thesis 7.7.2): fields, forces, equilibria.
+
+A permanent-magnet cube (the agent) lies on an arena; under the arena a cylindrical driver
+magnet on the tip of an xy-theta stage pulls it. Fields, forces and torques come from
+magpylib (``magpylib.getFT``: meshed target, finite-difference field gradient); premo writes
+no field formula. Two pole arrangements:
+
+* ``vertical``: both magnetized along z, attracting; the problem is axisymmetric about the
+  driver's axis, so the agent settles above it and the stage's theta does nothing;
+* ``horizontal``: the driver magnetized along its own x axis (turned by theta), so theta
+  turns the agent. The field is strongest near the driver's north and south edges, which
+  gives the two minima the agent snaps between.
+
+In both the agent is a free magnet: its moment lies along the driver's field at its centre.
+
+Forces are tabulated once on a grid in the driver's frame (:class:`ForceMap`) and
+interpolated, because a drive simulation asks for thousands of them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+from scipy.interpolate import RegularGridInterpolator
+
+from premo.errors import PremoError
+
+__all__ = ["ARRANGEMENTS", "ForceMap", "MagneticSetup", "equilibria", "force_torque"]
+
+#: the two pole arrangements of thesis 7.7.2
+ARRANGEMENTS = ("vertical", "horizontal")
+#: standard gravity, m/s^2
+GRAVITY = 9.80665
+#: cells of the meshed agent cube along each side (magpylib's ``meshing``)
+MESH = (4, 4, 4)
+
+
+@dataclass(frozen=True)
+class MagneticSetup:
+    """The agent, the driver and the arena, SI units.
+
+    ``arena_thickness`` is the gap between the driver's top face and the agent's bottom face;
+    ``drag`` is the lumped viscous coefficient of the sliding contact (N s/m), the only term
+    that makes the quasi-static agent's speed finite; ``arena_size`` the side of the square
+    arena centred on the stage origin.
+    """
+
+    agent_side: float = 500e-6
+    agent_remanence: float = 1.3
+    agent_mass: float = 0.94e-6
+    driver_diameter: float = 1.5e-3
+    driver_height: float = 1.0e-3
+    driver_remanence: float = 1.3
+    arena_thickness: float = 0.5e-3
+    arena_size: float = 20e-3
+    friction_static: float = 0.3
+    friction_kinetic: float = 0.25
+    drag: float = 0.05
+    arrangement: str = "vertical"
+
+    def __post_init__(self) -> None:
+        if self.arrangement not in ARRANGEMENTS:
+            raise PremoError(
+                f"arrangement: expected one of {', '.join(ARRANGEMENTS)}, got {self.arrangement!r}"
+            )
+
+    def with_arrangement(self, arrangement: str) -> MagneticSetup:
+        """The same set-up with the other pole arrangement."""
+        return replace(self, arrangement=arrangement)
+
+    @property
+    def agent_height(self) -> float:
+        """Height of the agent's centre above the driver's top face (m)."""
+        return self.arena_thickness + self.agent_side / 2
+
+    @property
+    def weight(self) -> float:
+        """The agent's weight (N)."""
+        return self.agent_mass * GRAVITY
+
+
+def _driver(setup: MagneticSetup) -> Any:
+    import magpylib as magpy
+
+    pol = (0.0, 0.0, setup.driver_remanence)
+    if setup.arrangement == "horizontal":
+        pol = (setup.driver_remanence, 0.0, 0.0)
+    return magpy.magnet.Cylinder(
+        dimension=(setup.driver_diameter, setup.driver_height),
+        polarization=pol,
+        position=(0.0, 0.0, -setup.driver_height / 2),
+    )
+
+
+def _agent_moments(centres: np.ndarray, driver: Any) -> np.ndarray:
+    """Unit directions (n, 3) of the agent's moment: along the driver's field at each centre.
+
+    A free magnet turns (and the cube tumbles) until its moment lies along the field, where
+    the torque vanishes and the energy -m.B is lowest for the field's strength.
+    """
+    field = np.atleast_2d(driver.getB(centres))
+    norm = np.linalg.norm(field, axis=1, keepdims=True)
+    return np.where(norm > 0.0, field / np.where(norm > 0.0, norm, 1.0), [0.0, 0.0, 1.0])
+
+
+def force_torque(
+    setup: MagneticSetup, points: np.ndarray, theta: float = 0.0
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Force and torque on the agent, and its heading, for agent positions ``points``.
+
+    Parameters
+    ----------
+    setup : MagneticSetup
+    points : ndarray, shape (n, 2)
+        Agent centres relative to the driver's axis in the stage frame (m).
+    theta : float
+        The driver's rotation (rad); only the horizontal arrangement feels it.
+
+    Returns
+    -------
+    force, torque : ndarray, shape (n, 3)
+        On the agent, in the stage frame (N, N m; torque about the agent's centre).
+    heading : ndarray, shape (n,)
+        In-plane angle of the agent's moment (rad, stage frame).
+    """
+    import magpylib as magpy
+
+    pts = np.atleast_2d(np.asarray(points, dtype=float))
+    c, s = math.cos(theta), math.sin(theta)
+    # into the driver's frame, where the driver is magnetized along +x or +z
+    local = pts @ np.array([[c, -s], [s, c]])
+    centres = np.column_stack([local, np.full(len(local), setup.agent_height)])
+    driver = _driver(setup)
+    pol = setup.agent_remanence * _agent_moments(centres, driver)
+    # the heading of a moment along z (above the vertical driver's axis) is taken as 0
+    flat = np.hypot(pol[:, 0], pol[:, 1]) < 1e-9 * setup.agent_remanence
+    heading = np.where(flat, 0.0, np.arctan2(pol[:, 1], pol[:, 0]))
+    agents = [
+        magpy.magnet.Cuboid(dimension=(setup.agent_side,) * 3, polarization=p, position=q)
+        for p, q in zip(pol, centres, strict=True)
+    ]
+    f, t = magpy.getFT(driver, agents, meshing=MESH, eps=1e-5 * setup.agent_side, squeeze=False)
+    f, t = f.reshape(-1, 3), t.reshape(-1, 3)
+    rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    return f @ rot.T, t @ rot.T, heading + theta
+
+
+@dataclass(frozen=True)
+class ForceMap:
+    """Force on the agent tabulated over a square grid in the driver's frame (theta = 0).
+
+    ``lateral(p, theta)`` and ``normal(p, theta)`` interpolate the in-plane force and the
+    downward pull at agent positions relative to the driver, in the stage frame.
+    """
+
+    setup: MagneticSetup
+    axis: np.ndarray
+    fx: RegularGridInterpolator
+    fy: RegularGridInterpolator
+    fz: RegularGridInterpolator
+    heading: RegularGridInterpolator
+
+    @classmethod
+    def build(cls, setup: MagneticSetup, half_width: float = 3e-3, num: int = 41) -> ForceMap:
+        """Tabulate ``num x num`` forces on ``[-half_width, half_width]^2``."""
+        axis = np.linspace(-half_width, half_width, num)
+        gx, gy = np.meshgrid(axis, axis, indexing="ij")
+        force, _, heading = force_torque(setup, np.column_stack([gx.ravel(), gy.ravel()]))
+        grid = force.reshape(num, num, 3)
+
+        def interp(values: np.ndarray) -> RegularGridInterpolator:
+            return RegularGridInterpolator((axis, axis), values, bounds_error=False, fill_value=0.0)
+
+        head = heading.reshape(num, num)
+        return cls(
+            setup,
+            axis,
+            interp(grid[..., 0]),
+            interp(grid[..., 1]),
+            interp(grid[..., 2]),
+            interp(head),
+        )
+
+    @property
+    def half_width(self) -> float:
+        """Half the side of the tabulated square (m)."""
+        return float(self.axis[-1])
+
+    def _local(self, p: np.ndarray, theta: float) -> np.ndarray:
+        c, s = math.cos(theta), math.sin(theta)
+        return np.atleast_2d(p) @ np.array([[c, -s], [s, c]])
+
+    def lateral(self, p: np.ndarray, theta: float = 0.0) -> np.ndarray:
+        """In-plane force (n, 2) on the agent at ``p`` (n, 2) relative to the driver (N)."""
+        q = self._local(p, theta)
+        f = np.column_stack([self.fx(q), self.fy(q)])
+        c, s = math.cos(theta), math.sin(theta)
+        return f @ np.array([[c, s], [-s, c]])
+
+    def normal(self, p: np.ndarray, theta: float = 0.0) -> np.ndarray:
+        """Contact force (n,) pressing the agent on the arena: weight plus downward pull (N)."""
+        return self.setup.weight - self.fz(self._local(p, theta))
+
+
+def equilibria(fmap: ForceMap, starts: int = 24, steps: int = 400) -> np.ndarray:
+    """Stable frictionless equilibria (m, 2) of the agent, driver frame, theta = 0.
+
+    The agent is let slide along the in-plane force from ``starts`` points on a ring of
+    half the driver's diameter (plus the axis) until the force vanishes; the end points
+    are merged within a tenth of the agent's side.
+    """
+    setup = fmap.setup
+    ring = 0.5 * setup.driver_diameter
+    angles = np.linspace(0.0, 2 * math.pi, starts, endpoint=False) + 0.1
+    p = np.vstack([[1e-6, 1e-6], ring * np.column_stack([np.cos(angles), np.sin(angles)])])
+    # a step of one grid cell at the largest force, so that no start jumps a minimum
+    cell = float(fmap.axis[1] - fmap.axis[0])
+    for _ in range(steps):
+        f = fmap.lateral(p)
+        scale = np.abs(f).max()
+        if scale == 0.0:
+            break
+        p = np.clip(p + 0.2 * cell * f / scale, -fmap.half_width, fmap.half_width)
+    out: list[np.ndarray] = []
+    for q in p:
+        inside = abs(q).max() < fmap.half_width * 0.99
+        if inside and all(np.hypot(*(q - r)) > setup.agent_side / 10 for r in out):
+            out.append(q)
+    return np.array(out).reshape(-1, 2)

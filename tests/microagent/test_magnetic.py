@@ -1,0 +1,114 @@
+"""Magnetic driving (thesis 7.7.2): magpylib forces against the dipole limit and symmetry."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from premo.errors import PremoError
+from premo.microagent.magnetic import ForceMap, MagneticSetup, equilibria, force_torque
+
+MU0 = 4e-7 * math.pi
+#: relative error of the 4x4x4 cube mesh against a turned cube
+MESH_ERROR = 3e-3
+
+
+def _moments(s: MagneticSetup) -> tuple[float, float]:
+    driver = s.driver_remanence * math.pi * (s.driver_diameter / 2) ** 2 * s.driver_height / MU0
+    return driver, s.agent_remanence * s.agent_side**3 / MU0
+
+
+@pytest.mark.parametrize("arrangement", ["vertical", "horizontal"])
+def test_far_field_matches_dipoles(arrangement: str) -> None:
+    """On the axis, 20 mm up: coaxial dipoles attract with 3 mu0 m1 m2 / (2 pi r^4), side by
+    side antiparallel ones with half of it (the agent lines up with the field either way)."""
+    s = MagneticSetup(arena_thickness=20e-3, arrangement=arrangement)
+    r = s.agent_height + s.driver_height / 2
+    m1, m2 = _moments(s)
+    coaxial = 3 * MU0 * m1 * m2 / (2 * math.pi * r**4)
+    expected = coaxial if arrangement == "vertical" else coaxial / 2
+    force, torque, _ = force_torque(s, np.zeros((1, 2)))
+    assert force[0, 2] == pytest.approx(-expected, rel=0.01)
+    assert abs(force[0, :2]).max() < 1e-6 * expected
+    assert abs(torque).max() < 1e-6 * expected * s.agent_side
+
+
+def test_bad_arrangement() -> None:
+    with pytest.raises(PremoError, match="arrangement"):
+        MagneticSetup(arrangement="diagonal")
+
+
+offsets = st.floats(-2e-3, 2e-3)
+angles = st.floats(-math.pi, math.pi)
+
+
+@settings(max_examples=15, deadline=None)
+@given(offsets, offsets, angles)
+def test_rotating_the_driver_rotates_the_force(x: float, y: float, theta: float) -> None:
+    """Turning the driver and the agent's position together turns the force with them."""
+    for arrangement in ("vertical", "horizontal"):
+        s = MagneticSetup(arrangement=arrangement)
+        c, si = math.cos(theta), math.sin(theta)
+        rot = np.array([[c, -si], [si, c]])
+        f0, _, _ = force_torque(s, np.array([[x, y]]))
+        f1, _, _ = force_torque(s, (rot @ [x, y])[None], theta)
+        scale = abs(f0).max() + 1e-9
+        assert np.allclose(f1[0, :2], rot @ f0[0, :2], atol=1e-6 * scale)
+        assert f1[0, 2] == pytest.approx(f0[0, 2], rel=1e-6, abs=1e-9 * scale)
+
+
+@settings(max_examples=15, deadline=None)
+@given(offsets, offsets, angles)
+def test_vertical_is_axisymmetric(x: float, y: float, theta: float) -> None:
+    """Vertical poles: theta changes nothing, and the lateral force points at the axis."""
+    s = MagneticSetup()
+    f0, _, _ = force_torque(s, np.array([[x, y]]))
+    f1, _, _ = force_torque(s, np.array([[x, y]]), theta)
+    # the meshed cube keeps its sides along the driver's axes, so a turned driver sees the
+    # cells in another place: agreement to the mesh's error, a few parts in a thousand
+    scale = abs(f0).max()
+    assert np.allclose(f0, f1, rtol=0, atol=MESH_ERROR * scale)
+    cross = f0[0, 0] * y - f0[0, 1] * x
+    assert abs(cross) <= MESH_ERROR * scale * math.hypot(x, y) + 1e-15
+    assert f0[0, 0] * x + f0[0, 1] * y <= 1e-12  # attracted towards the axis
+
+
+@settings(max_examples=15, deadline=None)
+@given(offsets, offsets)
+def test_horizontal_mirror_symmetry(x: float, y: float) -> None:
+    """Horizontal poles: mirroring the agent across the driver's magnetization axis (y -> -y)
+    or across its mid-plane (x -> -x) mirrors the force."""
+    s = MagneticSetup(arrangement="horizontal")
+    f = force_torque(s, np.array([[x, y], [x, -y], [-x, y]]))[0]
+    scale = abs(f).max() + 1e-12
+    assert np.allclose(f[1], f[0] * [1, -1, 1], atol=1e-6 * scale)
+    assert np.allclose(f[2], f[0] * [-1, 1, 1], atol=1e-6 * scale)
+
+
+@pytest.fixture(scope="module")
+def maps() -> dict[str, ForceMap]:
+    return {a: ForceMap.build(MagneticSetup(arrangement=a)) for a in ("vertical", "horizontal")}
+
+
+def test_vertical_settles_on_the_axis(maps: dict[str, ForceMap]) -> None:
+    eq = equilibria(maps["vertical"])
+    assert eq.shape == (1, 2)
+    assert np.hypot(*eq[0]) < 0.05 * maps["vertical"].setup.agent_side
+
+
+def test_horizontal_has_two_minima_near_the_edges(maps: dict[str, ForceMap]) -> None:
+    """Two minima, mirror images, near the N and S edges; the pull there is lower."""
+    fmap = maps["horizontal"]
+    eq = equilibria(fmap)
+    assert eq.shape == (2, 2)
+    xs = np.sort(eq[:, 0])
+    radius = fmap.setup.driver_diameter / 2
+    assert xs[0] == pytest.approx(-xs[1], abs=0.05 * fmap.setup.agent_side)
+    assert 0.4 * radius < xs[1] < 1.2 * radius
+    assert abs(eq[:, 1]).max() < 0.1 * fmap.setup.agent_side
+    pull_v = maps["vertical"].normal(np.zeros((1, 2)))[0]
+    assert fmap.normal(eq).max() < 0.7 * pull_v
