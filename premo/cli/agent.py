@@ -8,7 +8,8 @@ Sub-commands (AGENT is an agent YAML file; without it the bundled default agent 
 * ``crossover [AGENT]``: the frequency where the angular velocity changes sign;
 * ``peak [AGENT]``: the frequency of the largest forward velocity;
 * ``trajectory [AGENT] --frequency F [F ...]``: steady-state paths on the plane;
-* ``fit-tau DATA.csv``: first-order time constant from deflection vs laser on-time.
+* ``fit-tau DATA.csv``: first-order time constant from deflection vs laser on-time;
+* ``tracking LOG.csv``: velocity vs vibration frequency from tracked poses (7.7.1, app. D).
 
 Values take units (``"1.1 kHz"``, ``"0.4 W/mm^2"``, ``"20 ms"``); a bare number is read in the
 unit that ``--help`` states. Every command has ``--json`` and ``--plot FILE``; warnings
@@ -24,11 +25,15 @@ from typing import Any
 
 import numpy as np
 
+from premo.cli import agent_vibration
 from premo.cli.agent_options import agent_of, drive_line, emit, plot, run_with_warnings, si
 from premo.errors import PremoError
 
 #: the sub-commands of ``premo agent``, as its help lists them
-SUBCOMMANDS = ("simulate", "sweep", "crossover", "peak", "trajectory", "fit-tau")
+SUBCOMMANDS = (
+    *("simulate", "sweep", "crossover", "peak", "trajectory", "fit-tau"),
+    *agent_vibration.SUBCOMMANDS,
+)
 
 
 def _add_common(p: argparse.ArgumentParser, agent: bool = True, drive: bool = True) -> None:
@@ -194,6 +199,7 @@ def register(subparsers: Any) -> None:
     ft.add_argument("--level", type=float, default=0.95, help="confidence level (0.95)")
     _add_common(ft, agent=False, drive=False)
     ft.set_defaults(func=run_fit_tau)
+    agent_vibration.register(sub)
 
 
 # ------------------------------------------------------------------------------ commands
