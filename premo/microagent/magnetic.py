@@ -56,8 +56,8 @@ class MagneticSetup:
     driver_remanence: float = 1.3
     arena_thickness: float = 0.5e-3
     arena_size: float = 20e-3
-    friction_static: float = 0.3
-    friction_kinetic: float = 0.25
+    friction_static: float = 0.1
+    friction_kinetic: float = 0.08
     drag: float = 0.05
     arrangement: str = "vertical"
 
