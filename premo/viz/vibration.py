@@ -10,6 +10,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from premo.microagent.vibration import VibrationSweep
 from premo.microagent.vibration_log import Estimate, Peak, TrackingResult
 from premo.viz.figure import new_figure, save
 
@@ -49,4 +50,24 @@ def plot_tracking(result: TrackingResult, title: str = "", path: str | None = No
     for ax in (top, bottom):
         ax.grid(alpha=0.3)
     top.set_title(title or f"{result.level * 100:g} % confidence intervals", fontsize=9)
+    return save(fig, path)
+
+
+def plot_vibration_sweep(
+    sweep: VibrationSweep, modes: list[float], path: str | None = None
+) -> Figure:
+    """Simulated drift speed (um/s) and angular velocity (deg/s) versus frequency, with the
+    legs' mode frequencies marked."""
+    fig = new_figure(7.0, 5.6)
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    top.plot(sweep.frequencies, sweep.speed * 1e6, "C0")
+    bottom.plot(sweep.frequencies, np.degrees(sweep.omega), "C1")
+    top.set_ylabel("speed [µm/s]")
+    bottom.set_ylabel("angular velocity [deg/s]")
+    bottom.set_xlabel("vibration frequency [Hz]")
+    for ax in (top, bottom):
+        for f in modes:
+            ax.axvline(f, color="0.6", ls=":", lw=1)
+        ax.grid(alpha=0.3)
+    top.set_title("lumped model; dotted: leg modes", fontsize=9)
     return save(fig, path)

@@ -79,3 +79,42 @@ def test_binary_and_options(capsys: pytest.CaptureFixture[str], tmp_path: Path) 
     ):
         assert main(["agent", "tracking", LOG, option, value]) == 2
         assert capsys.readouterr().err.startswith(f"premo: error: {words}")
+
+
+def test_vibration_sweep_peaks_at_the_leg_modes(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    from premo.actuator.generators import serpentine
+    from premo.actuator.modes import modes
+    from premo.actuator.netlist import load_netlist
+
+    # the leg's modes computed here directly; the sweep must report them and peak at them
+    expect = modes(load_netlist(serpentine()), count=2).frequencies
+    png = tmp_path / "sweep.png"
+    argv = ["agent", "vibration", "sweep", "--from", "15 kHz", "--to", "40 kHz", "--num", "101"]
+    assert main([*argv, "--json", "--plot", str(png)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["leg_modes"] == pytest.approx(list(expect), rel=1e-8)
+    # the second leg is detuned by --mismatch (2 %): a peak lies between a mode and its
+    # detuned copy, to within the 250 Hz grid
+    step = 250.0
+    for peak, f in zip(sorted(out["speed_peaks"][:2]), expect, strict=True):
+        assert f - step <= peak <= 1.02 * f + step
+    assert max(abs(w) for w in out["omega"]) > 0  # the detuned second leg turns the agent
+    assert png.stat().st_size > 10_000
+
+
+def test_vibration_sweep_reads_a_log_and_refuses_bad_options(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["agent", "vibration", "sweep", "--data", LOG, "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["speed_peaks"][0]["frequency"] == 3700.0
+    for extra, words in (
+        (["--from", "5 kHz", "--to", "1 kHz"], "--from/--to: expected 0 < A < B"),
+        (["--foot", "knee"], "--foot: expected a node of the serpentine leg, got 'knee'"),
+        (["--radius", "3 s"], "--radius"),
+    ):
+        assert main(["agent", "vibration", "sweep", "--num", "3", *extra]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith(f"premo: error: {words}")
+        assert err.count("\n") == 1
