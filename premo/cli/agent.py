@@ -26,12 +26,13 @@ from typing import Any
 import numpy as np
 
 from premo.cli import agent_vibration
+from premo.cli.agent_magnetic import register_magnetic
 from premo.cli.agent_options import agent_of, drive_line, emit, plot, run_with_warnings, si
 from premo.errors import PremoError
 
 #: the sub-commands of ``premo agent``, as its help lists them
 SUBCOMMANDS = (
-    *("simulate", "sweep", "crossover", "peak", "trajectory", "fit-tau"),
+    *("simulate", "sweep", "crossover", "peak", "trajectory", "fit-tau", "magnetic"),
     *agent_vibration.SUBCOMMANDS,
 )
 
@@ -199,6 +200,7 @@ def register(subparsers: Any) -> None:
     ft.add_argument("--level", type=float, default=0.95, help="confidence level (0.95)")
     _add_common(ft, agent=False, drive=False)
     ft.set_defaults(func=run_fit_tau)
+    register_magnetic(sub)
     agent_vibration.register(sub)
 
 
