@@ -42,7 +42,7 @@ def register_magnetic(sub: Any) -> None:
         metavar="FILE|figure8",
         help="CSV of way points 'x [unit]','y [unit]'[,'theta [unit]'], or figure8 (default)",
     )
-    p.add_argument("--speed", default="10", metavar="V", help="driver speed (mm/s if bare; 10)")
+    p.add_argument("--speed", default="1", metavar="V", help="driver speed (mm/s if bare; 1)")
     p.add_argument(
         "--stage", metavar="MODEL", help="stage model file (default: the bundled xy-theta stage)"
     )

@@ -39,6 +39,7 @@ def test_horizontal_report_and_plot(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert main(argv) == 0
     text = capsys.readouterr().out
     assert text.count("equilibrium at") == 2 and "largest speed" in text
+    assert "snap at t = " in text  # the two minima at the default 1 mm/s
     assert figure.stat().st_size > 0
 
 
@@ -104,3 +105,25 @@ def test_bad_input_is_one_line(
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and needle in err[0]
+
+
+def test_stage_error_holds_monte_carlo_poses() -> None:
+    """Every sampled pose of the bundled stage puts an agent 0.47 mm off the driver's axis
+    inside the guaranteed box."""
+    import premo
+    from premo.kinematics.model import bundled_model_path
+
+    model = bundled_model_path()
+    r = np.array([0.47e-3, 0.0])
+    box = stage_error(model, r)
+    chain = premo.load_model(str(model))
+    t = chain.monte_carlo(samples=4000).transforms[0]
+    nominal = chain.bounds().nominal[0]
+    mm = 1e-3
+    agent = t[:, :2, 3] * mm + t[:, :2, :2] @ r
+    error = agent - (nominal[:2, 3] * mm + nominal[:2, :2] @ r)
+    assert (error[:, 0] >= box["x_m"][0]).all() and (error[:, 0] <= box["x_m"][1]).all()
+    assert (error[:, 1] >= box["y_m"][0]).all() and (error[:, 1] <= box["y_m"][1]).all()
+    assert np.hypot(*error.T).max() <= box["radius_m"]
+    # the box is not loose: the samples reach most of it
+    assert np.abs(error[:, 0]).max() > 0.5 * box["x_m"][1]
