@@ -87,6 +87,12 @@ def _register_vibration(sub: Any) -> None:
     add("--radius", default="100 um", help="legs' distance from the centre (m if bare; 100 um)")
     add("--mismatch", type=float, default=0.02, help="relative detuning of the second leg (0.02)")
     add("--level", type=float, default=0.95, help="with --data: confidence level (0.95)")
+    add(
+        "--log",
+        metavar="FILE.csv",
+        help="also write the pose a 60 fps camera would log during each dwell (a tracking CSV)",
+    )
+    add("--dwell", default="1 s", help="with --log: time at each frequency (s if bare; 1 s)")
     add("--json", action="store_true", help="print one JSON object (SI units)")
     add("--plot", metavar="FILE", help="write a figure (PNG, PDF, SVG)")
     sw.set_defaults(func=run_vibration_sweep, min_frames=3)
@@ -219,6 +225,8 @@ def run_vibration_sweep(args: argparse.Namespace) -> int:
     freqs, feet = leg_modes(args)
     agent = vibration_agent(args, freqs, feet)
     res = sweep(agent, np.linspace(low, high, args.num))
+    if args.log:
+        _write_log(args, res)
 
     def peaks(values: Any) -> list[float]:
         found = find_peaks(res.frequencies, [Estimate(v, v, v) for v in values])
@@ -241,3 +249,22 @@ def run_vibration_sweep(args: argparse.Namespace) -> int:
         print("\n".join(lines))
     figure(args, "vibration", "plot_vibration_sweep", res, freqs)
     return 0
+
+
+def _write_log(args: argparse.Namespace, res: Any) -> None:
+    from premo.microagent.vibration import pose_log
+    from premo.microagent.vibration_log import write_tracking_csv
+    from premo.units import parse_si
+
+    dwell = parse_si(args.dwell, "s", "--dwell")
+    if not 3 / 60 <= dwell <= 600:
+        raise PremoError(
+            f"--dwell: expected 0.05 s to 600 s (3 frames or more), got {args.dwell!r}"
+        )
+    note = ("SIMULATED by 'premo agent vibration sweep' (lumped model), not a measurement",)
+    try:
+        write_tracking_csv(args.log, pose_log(res, dwell), note)
+    except OSError as exc:
+        raise PremoError(
+            f"--log {args.log!r}: the log could not be written ({exc.strerror})"
+        ) from None

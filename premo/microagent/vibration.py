@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 from scipy.optimize import minimize
 
 from premo.errors import PremoError
+from premo.microagent.vibration_log import TrackingLog
 
 FloatArray = NDArray[np.float64]
 GRAVITY = 9.80665
@@ -201,3 +202,28 @@ def sweep(agent: VibrationAgent, frequencies: FloatArray) -> VibrationSweep:
         raise PremoError("frequencies: expected a 1-D array of positive values")
     rows = np.array([drift(agent, float(x)) for x in f]).reshape(-1, 4)
     return VibrationSweep(f, rows[:, 0], rows[:, 1], rows[:, 2], rows[:, 3])
+
+
+def pose_log(result: VibrationSweep, dwell: float = 1.0, fps: float = 60.0) -> TrackingLog:
+    """The pose a camera at ``fps`` would see during a ``dwell`` s at each frequency of
+    ``result``, starting at the origin with theta 0 and moving at the sweep's body-frame
+    drift: a circular arc per dwell, integrated exactly frame by frame (no noise; theta
+    wrapped to (-pi, pi] as a camera reports it)."""
+    if not (dwell > 0 and fps > 0):
+        raise PremoError(f"dwell and fps: expected positive values, got {dwell} and {fps}")
+    per = max(round(dwell * fps), 3)
+    n = per * result.frequencies.size
+    dt = 1.0 / fps
+    rep = [np.repeat(v, per) for v in (result.vx, result.vy, result.omega)]
+    half = rep[2] * dt / 2
+    theta = np.r_[0.0, np.cumsum(rep[2][:-1] * dt)]
+    # over a frame, the integral of R(theta + omega s) ds is dt sinc(omega dt / 2) R(mid-frame)
+    mid = theta + half
+    k = dt * np.sinc(half / np.pi)
+    dx = k * (rep[0] * np.cos(mid) - rep[1] * np.sin(mid))
+    dy = k * (rep[0] * np.sin(mid) + rep[1] * np.cos(mid))
+    x = np.r_[0.0, np.cumsum(dx[:-1])]
+    y = np.r_[0.0, np.cumsum(dy[:-1])]
+    wrapped = np.angle(np.exp(1j * theta))
+    time = np.arange(n, dtype=float) * dt
+    return TrackingLog(time, x, y, wrapped.astype(float), np.repeat(result.frequencies, per))

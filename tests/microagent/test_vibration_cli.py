@@ -118,3 +118,23 @@ def test_vibration_sweep_reads_a_log_and_refuses_bad_options(
         err = capsys.readouterr().err
         assert err.startswith(f"premo: error: {words}")
         assert err.count("\n") == 1
+
+
+def test_vibration_sweep_log_is_a_tracking_csv(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    from premo.microagent.vibration_log import analyse_log, read_tracking_csv
+
+    log = tmp_path / "sim.csv"
+    argv = ["agent", "vibration", "sweep", "--from", "10 kHz", "--to", "30 kHz", "--num", "5"]
+    assert main([*argv, "--acceleration", "20", "--log", str(log), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    back = read_tracking_csv(log)
+    assert back.time.size == 5 * 60
+    fit = analyse_log(back)
+    for seg, omega in zip(fit.segments, out["omega"], strict=True):
+        # a camera at 60 fps follows turning below half a turn per frame
+        assert abs(omega) < math.pi * 60
+        assert seg.omega.value == pytest.approx(omega, rel=1e-6, abs=1e-9)
+    assert main([*argv, "--log", str(tmp_path / "no" / "x.csv")]) == 2
+    assert "--log" in capsys.readouterr().err

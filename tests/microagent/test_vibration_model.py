@@ -108,3 +108,23 @@ def test_bad_agents_are_refused(kwargs: dict, words: str) -> None:
         VibrationAgent(**kwargs)
     with pytest.raises(PremoError, match="positive"):
         sweep(one_leg(mode(F1, (1, 0))), np.array([100.0, -1.0]))
+
+
+def test_pose_log_round_trips_through_the_tracking_analysis() -> None:
+    from premo.microagent.vibration import pose_log
+    from premo.microagent.vibration_log import analyse_log
+
+    # a straight walker (one leg under the centre): the fitted velocities are the drift
+    res = sweep(one_leg(mode(F1, (0.6, 0.8)), acceleration=5.0), np.array([6000.0, F1, 25000.0]))
+    fit = analyse_log(pose_log(res, dwell=0.5))
+    for seg, vx, vy in zip(fit.segments, res.vx, res.vy, strict=True):
+        assert seg.vx.value == pytest.approx(vx, rel=1e-9)
+        assert seg.vy.value == pytest.approx(vy, rel=1e-9)
+    # turning at 2 rad/s: theta is linear in time, so omega is recovered, and a constant
+    # body-frame velocity draws a circle about (-vy, vx) / omega of radius |v| / omega
+    vx, vy = float(res.vx[1]), float(res.vy[1])
+    turn = type(res)(res.frequencies[1:2], res.vx[1:2], res.vy[1:2], np.array([2.0]), res.speed[:1])
+    log = pose_log(turn, dwell=1.0)
+    assert analyse_log(log).segments[0].omega.value == pytest.approx(2.0, rel=1e-9)
+    radius = np.hypot(log.x + vy / 2.0, log.y - vx / 2.0)
+    np.testing.assert_allclose(radius, math.hypot(vx, vy) / 2.0, rtol=1e-9)
