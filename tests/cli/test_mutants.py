@@ -25,7 +25,8 @@ from premo.cli.main import main
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 MODEL_FILES = sorted(EXAMPLES.glob("*.yaml"))
-AGENT_FILES = sorted((EXAMPLES / "agents").glob("*.yaml"))
+# laser agents only: magnetic.yaml is the other format, of `premo agent magnetic`
+AGENT_FILES = sorted(p for p in (EXAMPLES / "agents").glob("*.yaml") if p.name != "magnetic.yaml")
 SEED = int(os.environ.get("PREMO_MUTANT_SEED", "20261216"))
 #: mutants per model file and per agent file
 PER_MODEL = 70
