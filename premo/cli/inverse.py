@@ -17,7 +17,7 @@ import numpy as np
 
 from premo.cli.configs import parse_configs
 from premo.cli.live import PavingMonitor
-from premo.cli.options import cluster_options, figure, pairs, quantity
+from premo.cli.options import cluster_options, exact_range, figure, pairs, quantity
 from premo.errors import PremoError
 
 __all__ = ["register_inverse", "run_inverse"]
@@ -92,14 +92,16 @@ def _kinds(chain: Any) -> Callable[[str], str]:
     return kind_of
 
 
-def _ranges(text: str, option: str, kind_of: Any, model: Any) -> dict[str, tuple[float, float]]:
+def _ranges(
+    text: str, option: str, kind_of: Any, model: Any, inward: bool = False
+) -> dict[str, tuple[float, float]]:
     out: dict[str, tuple[float, float]] = {}
     for name, rng in pairs(text, option).items():
         parts = rng.split(":")
         if len(parts) != 2:
             raise PremoError(f"{option}: expected {name}=LO:HI, got {name}={rng}")
         kind = kind_of(name)
-        lo, hi = (quantity(p.strip(), kind, model, f"{option} {name}") for p in parts)
+        lo, hi = exact_range(parts[0], parts[1], kind, model, f"{option} {name}", inward)
         if lo > hi:
             raise PremoError(f"{option}: {name}: LO {lo:g} exceeds HI {hi:g}")
         out[name] = (lo, hi)
@@ -132,7 +134,9 @@ def run_inverse(args: argparse.Namespace) -> int:
     model = chain.model
     kind_of = _kinds(chain)
     unknowns = _ranges(args.unknowns, "--unknowns", kind_of, model)
-    target = _ranges(args.target, "--target", lambda _n: "length", model)
+    # the search box outward (it holds every solution), the target inward (a box proven
+    # inside it is inside the target written)
+    target = _ranges(args.target, "--target", lambda _n: "length", model, inward=True)
     names = list(unknowns)
     eps = _eps(args.eps, names, kind_of, model)
     config = parse_configs(chain, [args.config]) if args.config else None

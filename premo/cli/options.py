@@ -59,6 +59,28 @@ def quantity(text: str, kind: str, model: Any, option: str) -> float:
         raise PremoError(f"{option}: expected {exc}") from None
 
 
+def exact_range(
+    lo_text: str, hi_text: str, kind: str, model: Any, option: str, inward: bool
+) -> tuple[float, float]:
+    """``LO:HI`` in the model's units, read exactly and rounded once: outward for a search
+    box (it then holds every solution), inward for a target (a box proven inside it is then
+    inside what was written)."""
+    from premo.units import QuantityError, angle_factor, parse_exact
+
+    ends = []
+    for text in (lo_text, hi_text):
+        try:
+            value = parse_exact(text.strip(), kind, model.length_unit, model.angle_unit)  # type: ignore[arg-type]
+        except QuantityError as exc:
+            raise PremoError(f"{option}: expected {exc}") from None
+        ends.append(value / angle_factor(model.angle_unit) if kind == "angle" else value)
+    lo_pair, hi_pair = ends[0].enclose(), ends[1].enclose()
+    lo, hi = (lo_pair[1], hi_pair[0]) if inward else (lo_pair[0], hi_pair[1])
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise PremoError(f"{option}: expected finite values, got {lo_text}:{hi_text}")
+    return lo, hi
+
+
 def figure(
     args: argparse.Namespace, module: str, figure_name: str, /, *data: Any, **options: Any
 ) -> None:

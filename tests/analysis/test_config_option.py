@@ -116,3 +116,19 @@ def test_design_commands_accept_what_analyze_accepts(capsys: pytest.CaptureFixtu
         "--json",
     )
     assert rc == 0, err
+
+
+def test_inverse_ranges_round_the_safe_way() -> None:
+    # the search box outward, the target inward: 0.1 and 0.2 are no binary numbers
+    from fractions import Fraction
+
+    from premo.cli.options import exact_range
+
+    model = premo.load_model(PPR).model
+    lo, hi = exact_range("0.1", "0.2", "length", model, "--target", inward=True)
+    assert Fraction(lo) >= Fraction(1, 10) and Fraction(hi) <= Fraction(2, 10)
+    lo, hi = exact_range("0.1", "0.2", "length", model, "--unknowns", inward=False)
+    assert Fraction(lo) <= Fraction(1, 10) and Fraction(hi) >= Fraction(2, 10)
+    # angles in the model's unit (deg here), from any unit written
+    lo, hi = exact_range("-pi/4 rad", "1 deg", "angle", model, "--unknowns", inward=False)
+    assert mpmath.mpf(lo) <= -45 and mpmath.mpf(hi) >= 1
