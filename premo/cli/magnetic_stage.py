@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-import premo.interval as iv
+import premo.interval as interval
 from premo.errors import PremoError
 
 __all__ = ["stage_error"]
@@ -51,16 +51,16 @@ def stage_error(model: str | Path, offset: np.ndarray) -> dict[str, Any]:
         raise PremoError(f"{model}: units.length: expected m, mm, um or nm, got {unit!r}")
     b = chain.bounds(method="auto")
     nominal = np.asarray(b.nominal)[0, :2, 3]
-    moved = iv.sub(b.position[0, :2], nominal)
+    moved = interval.sub(b.position[0, :2], nominal)
     # |delta| over the whole rotation-error vector: tilts count too
-    angle = iv.sup(iv.norm2(b.orientation_error[0]))
+    angle = interval.sup(interval.norm2(b.orientation_error[0]))
     radius = float(np.hypot(*offset)) / _METRES[unit]
-    swing = iv.sup(iv.mul(iv.interval(float(angle)), iv.interval(radius)))
-    error = iv.add(moved, iv.interval(-float(swing), float(swing)))
-    scale = iv.interval(_METRES[unit])
-    error = iv.mul(error, scale)
+    swing = interval.sup(interval.mul(interval.interval(float(angle)), interval.interval(radius)))
+    error = interval.add(moved, interval.interval(-float(swing), float(swing)))
+    scale = interval.interval(_METRES[unit])
+    error = interval.mul(error, scale)
     lo, hi = np.asarray(error.lo), np.asarray(error.hi)
-    far = iv.sup(iv.norm2(iv.interval(np.maximum(abs(lo), abs(hi)))))
+    far = interval.sup(interval.norm2(interval.interval(np.maximum(abs(lo), abs(hi)))))
     return {
         "stage": chain.model.name,
         "x_m": [float(lo[0]), float(hi[0])],

@@ -19,11 +19,11 @@ import numpy as np
 from premo.errors import PremoError
 from premo.microagent.magnetic import ForceMap, equilibria
 
-__all__ = ["Drive", "figure8", "largest_speed", "simulate", "timed"]
+__all__ = ["MagneticDrive", "figure8", "largest_speed", "simulate", "timed"]
 
 
 @dataclass
-class Drive:
+class MagneticDrive:
     """A simulated drive: driver and agent over time, tracking error, snaps, loss.
 
     ``error`` is the distance from the agent to the nearest frictionless equilibrium of the
@@ -96,8 +96,8 @@ def _nearest(minima: np.ndarray, rel: np.ndarray, theta: float) -> tuple[int, fl
 
 def simulate(
     fmap: ForceMap, times: np.ndarray, driver: np.ndarray, theta: np.ndarray | None = None
-) -> Drive:
-    """Drive the agent: the driver at ``driver`` (n, 2) with turn ``theta`` at ``times``.
+) -> MagneticDrive:
+    """MagneticDrive the agent: the driver at ``driver`` (n, 2) with turn ``theta`` at ``times``.
 
     The agent starts at rest in the driver's first minimum. Each interval between samples
     is cut into steps over which the driver moves at most a twentieth of the agent's side.
@@ -140,7 +140,9 @@ def simulate(
             jump_from = agent.copy()
         out_agent.append(agent.copy())
         out_error.append(error)
-    return Drive(times, driver, theta, np.array(out_agent), np.array(out_error), lost, jumps)
+    return MagneticDrive(
+        times, driver, theta, np.array(out_agent), np.array(out_error), lost, jumps
+    )
 
 
 def _world(p: np.ndarray, theta: float) -> np.ndarray:

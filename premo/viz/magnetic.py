@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from premo.microagent.magnetic_drive import Drive
+from premo.microagent.magnetic_drive import MagneticDrive
 from premo.viz.figure import new_figure, save
 
 __all__ = ["plot_drive"]
 
 
-def plot_drive(drive: Drive, title: str = "", path: str | None = None) -> Figure:
+def plot_drive(drive: MagneticDrive, title: str = "", path: str | None = None) -> Figure:
     """The driver's and the agent's paths (mm), and the tracking error over time."""
     fig = new_figure(7.0, 7.0)
     top, bottom = fig.subplots(2, 1, height_ratios=(2, 1))
