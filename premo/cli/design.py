@@ -17,7 +17,7 @@ import numpy as np
 
 from premo.cli.configs import parse_configs
 from premo.cli.inverse import register_inverse
-from premo.cli.options import cluster_options, figure, finite_float, pairs
+from premo.cli.options import cluster_options, exact_range, figure, finite_float, pairs
 from premo.errors import PremoError
 
 
@@ -132,10 +132,12 @@ def run_resolution(args: argparse.Namespace) -> int:
             parts = rng.split(":")
             if len(parts) != 2:
                 raise PremoError(f"--config-box: expected {name}=LO:HI, got {name}={rng}")
-            a, b = (finite_float(v, f"--config-box {name}") for v in parts)
+            k = model.joint_names.index(name)
+            kind = "angle" if model.joints[k].is_angular else "length"
+            # outward: the guarantee then covers every configuration of the box written
+            a, b = exact_range(parts[0], parts[1], kind, model, f"--config-box {name}", False)
             if a > b:
                 raise PremoError(f"--config-box: {name}: LO {a} exceeds HI {b}")
-            k = model.joint_names.index(name)
             lo[k], hi[k] = a, b
         configs = Interval(lo[None, :], hi[None, :])
     joints = [j.strip() for j in args.joints.split(",")] if args.joints else None

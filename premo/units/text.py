@@ -234,6 +234,8 @@ def _foreign(name: str) -> bool:
 def _unit(name: str, parser: _Parser) -> ExactQuantity:
     if name == "pi":
         return ExactQuantity(PI)
+    if name.lower() in ("nan", "inf", "infinity"):
+        raise parser.error(f"{name!r} is no finite number")
     found = _resolve(name)
     if found is None and _foreign(name):
         return ExactQuantity(ONE, (0, 0), foreign=True)

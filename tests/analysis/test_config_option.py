@@ -132,3 +132,26 @@ def test_inverse_ranges_round_the_safe_way() -> None:
     # angles in the model's unit (deg here), from any unit written
     lo, hi = exact_range("-pi/4 rad", "1 deg", "angle", model, "--unknowns", inward=False)
     assert mpmath.mpf(lo) <= -45 and mpmath.mpf(hi) >= 1
+
+
+def test_config_box_is_enclosed_outward(capsys: pytest.CaptureFixture[str]) -> None:
+    # --config-box ends read exactly in any unit, the box rounded outward
+    rc, out, err = run(
+        capsys,
+        "design",
+        "resolution",
+        PUMA,
+        "--accuracy",
+        "100 um",
+        "--joints",
+        "theta1",
+        "--config-box",
+        "theta2=-0.1:0.1 rad",
+        "--json",
+    )
+    assert rc == 0, err
+    assert json.loads(out)["feasible"] is True
+    rc, _, err = run(
+        capsys, "design", "resolution", PUMA, "--accuracy", "100 um", "--config-box", "theta2=0:inf"
+    )
+    assert rc == 2 and "finite" in err
