@@ -112,3 +112,27 @@ def test_horizontal_has_two_minima_near_the_edges(maps: dict[str, ForceMap]) -> 
     assert abs(eq[:, 1]).max() < 0.1 * fmap.setup.agent_side
     pull_v = maps["vertical"].normal(np.zeros((1, 2)))[0]
     assert fmap.normal(eq).max() < 0.7 * pull_v
+
+
+@settings(max_examples=10, deadline=None)
+@given(offsets, offsets, angles)
+def test_the_free_agent_feels_no_turning_torque(x: float, y: float, theta: float) -> None:
+    """Lined up with the field, the agent is not turned about z: |T_z| below a thousandth of
+    m |B|, the torque that a moment across the field would feel."""
+    import magpylib as magpy
+
+    for arrangement in ("vertical", "horizontal"):
+        s = MagneticSetup(arrangement=arrangement)
+        _, torque, _ = force_torque(s, np.array([[x, y]]), theta)
+        c, si = math.cos(theta), math.sin(theta)
+        local = [c * x + si * y, -si * x + c * y, s.agent_height]
+        pol = (
+            (0, 0, s.driver_remanence) if arrangement == "vertical" else (s.driver_remanence, 0, 0)
+        )
+        driver = magpy.magnet.Cylinder(
+            dimension=(s.driver_diameter, s.driver_height),
+            polarization=pol,
+            position=(0, 0, -s.driver_height / 2),
+        )
+        field = float(np.linalg.norm(driver.getB(local)))
+        assert abs(torque[0, 2]) <= 1e-3 * _moments(s)[1] * field
