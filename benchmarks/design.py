@@ -206,8 +206,7 @@ def four_d_counts() -> tuple[int, int]:
     p4 = planar_two_link(unknown_links=True)
     x4 = Interval(np.r_[X0.lo, LINK.lo, LINK.lo], np.r_[X0.hi, LINK.hi, LINK.hi])
     first, second = (
-        pave(p4.inclusion, x4, TARGET, EPS[e]).evaluated
-        for e in ("pi/1800", "pi/3600")
+        pave(p4.inclusion, x4, TARGET, EPS[e]).evaluated for e in ("pi/1800", "pi/3600")
     )
     return first, second
 

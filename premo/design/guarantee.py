@@ -67,9 +67,7 @@ def position_error(chain: Chain, box: Interval, Q: Configs) -> Interval:
     zero = Interval(np.zeros(n), np.zeros(n))
     err = iv.stack([zero if t is None else t for t in terms], axis=-1)
     if point_configs:
-        nat, fc = (
-            [as_interval(o, (n,)) for o in position(iv, P)] for P in (full, centre)
-        )
+        nat, fc = ([as_interval(o, (n,)) for o in position(iv, P)] for P in (full, centre))
         err_nat = iv.stack([ar.sub(a, b) for a, b in zip(nat, fc, strict=True)], axis=-1)
         err = sets.intersection(err, err_nat)
     return err

@@ -56,9 +56,7 @@ def test_local_cluster_gives_the_single_process_paving(client, mode: str) -> Non
 def test_budget_is_honoured_on_the_cluster(client) -> None:  # type: ignore[no-untyped-def]
     from premo.design.distributed import pave_distributed
 
-    single = pave(
-        PROBLEM.inclusion, X0, TARGET, np.pi / 1800, max_boxes=300, chunk=50
-    )
+    single = pave(PROBLEM.inclusion, X0, TARGET, np.pi / 1800, max_boxes=300, chunk=50)
     dist = pave_distributed(
         PROBLEM.inclusion,
         X0,
