@@ -202,7 +202,7 @@ def test_prismatic_point_and_tolerance_end_to_end(
 
 def test_parameters_and_expression_constants_are_enclosed() -> None:
     spec = {
-        "name": "shared",
+        "name": "two expressions over one parameter",
         "units": {"length": "mm", "angle": "rad"},
         "parameters": {"l1": {"nominal": "0.1 mm", "tol": "1e-17 mm"}},
         "joints": [{"name": "x", "type": "prismatic", "axis": [1, 0, 0]}],
