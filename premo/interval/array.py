@@ -25,6 +25,14 @@ Float = NDArray[np.float64]
 IntervalLike = Union["Interval", ArrayLike]
 
 
+def _operand(other: object) -> bool:
+    """Whether ``other`` is something interval arithmetic takes (an interval, an array, a
+    number or a nested sequence of them). Any other type (a dual number, a graph node)
+    gets ``NotImplemented``, so that its own reflected operator runs: an interval
+    constant times a dual is then a dual, not a failed conversion."""
+    return isinstance(other, Interval | np.ndarray | np.generic | int | float | list | tuple)
+
+
 class Interval:
     """An array of closed real intervals (IEEE 1788 bare intervals).
 
@@ -140,27 +148,43 @@ class Interval:
         return self
 
     def __add__(self, other: IntervalLike) -> Interval:
+        if not _operand(other):
+            return NotImplemented
         return OPERATORS.add(self, other)
 
     def __radd__(self, other: IntervalLike) -> Interval:
+        if not _operand(other):
+            return NotImplemented
         return OPERATORS.add(other, self)
 
     def __sub__(self, other: IntervalLike) -> Interval:
+        if not _operand(other):
+            return NotImplemented
         return OPERATORS.sub(self, other)
 
     def __rsub__(self, other: IntervalLike) -> Interval:
+        if not _operand(other):
+            return NotImplemented
         return OPERATORS.sub(other, self)
 
     def __mul__(self, other: IntervalLike) -> Interval:
+        if not _operand(other):
+            return NotImplemented
         return OPERATORS.mul(self, other)
 
     def __rmul__(self, other: IntervalLike) -> Interval:
+        if not _operand(other):
+            return NotImplemented
         return OPERATORS.mul(other, self)
 
     def __truediv__(self, other: IntervalLike) -> Interval:
+        if not _operand(other):
+            return NotImplemented
         return OPERATORS.div(self, other)
 
     def __rtruediv__(self, other: IntervalLike) -> Interval:
+        if not _operand(other):
+            return NotImplemented
         return OPERATORS.div(other, self)
 
     def __pow__(self, n: int) -> Interval:
@@ -172,9 +196,13 @@ class Interval:
         return OPERATORS.abs(self)
 
     def __matmul__(self, other: IntervalLike) -> Interval:
+        if not _operand(other):
+            return NotImplemented
         return OPERATORS.matmul(self, other)
 
     def __rmatmul__(self, other: IntervalLike) -> Interval:
+        if not _operand(other):
+            return NotImplemented
         return OPERATORS.matmul(other, self)
 
     # ---------------------------------------------------------------- numeric accessors

@@ -158,22 +158,27 @@ class DualContext:
 
     @staticmethod
     def sin(d: Dual) -> Dual:
+        d = Dual._coerce(d)  # a constant (an expression's sin(1)) has no gradient
         return d.chain(el.sin(d.x), el.cos(d.x))
 
     @staticmethod
     def cos(d: Dual) -> Dual:
+        d = Dual._coerce(d)
         return d.chain(el.cos(d.x), ar.neg(el.sin(d.x)))
 
     @staticmethod
     def vers(d: Dual) -> Dual:
+        d = Dual._coerce(d)
         return d.chain(iv.vers(d.x), el.sin(d.x))
 
     @staticmethod
     def sqr(d: Dual) -> Dual:
+        d = Dual._coerce(d)
         return d.chain(ar.sqr(d.x), ar.mul(d.x, 2.0))
 
     @staticmethod
     def sqrt(d: Dual) -> Dual:
+        d = Dual._coerce(d)
         s = ar.sqrt(d.x)
         return d.chain(s, ar.div(0.5, s))
 

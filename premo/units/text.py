@@ -126,9 +126,10 @@ class _Parser:
         while (tok := self.peek()) is not None and tok[1] in "+-" and tok[0] == "op":
             self.take()
             r = self.product()
-            if r.dims != q.dims:
+            if r.dims != q.dims or r.foreign != q.foreign:
                 raise self.error("a sum of quantities of different dimensions")
-            q = ExactQuantity(q.value + r.value if tok[1] == "+" else q.value - r.value, q.dims)
+            value = q.value + r.value if tok[1] == "+" else q.value - r.value
+            q = ExactQuantity(value, q.dims, q.foreign)
         return q
 
     def product(self) -> ExactQuantity:
@@ -149,7 +150,7 @@ class _Parser:
         if tok is not None and tok[0] == "op" and tok[1] in "+-":
             self.take()
             q = self.unary()
-            return ExactQuantity(-q.value, q.dims) if tok[1] == "-" else q
+            return ExactQuantity(-q.value, q.dims, q.foreign) if tok[1] == "-" else q
         return self.power()
 
     def power(self) -> ExactQuantity:
@@ -164,7 +165,7 @@ class _Parser:
                 raise self.error("an integer exponent")
             n = sign * int(tok[1])
             try:
-                return ExactQuantity(q.value**n, (q.dims[0] * n, q.dims[1] * n))
+                return ExactQuantity(q.value**n, (q.dims[0] * n, q.dims[1] * n), q.foreign)
             except (OverflowError, ZeroDivisionError) as exc:
                 raise self.error(str(exc)) from None
         return q
