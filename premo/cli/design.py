@@ -204,7 +204,20 @@ def run_tolerances(args: argparse.Namespace) -> int:
         else None
     )
     alloc = allocate_tolerances(chain, target, params, _configs(args, chain), cost, weights)
-    report = {
+    report = tolerances_report(alloc, target)
+    if args.json:
+        json.dump(report, sys.stdout)
+        sys.stdout.write("\n")
+    else:
+        _print_tolerances(model, target, alloc)
+    figure(args, "design", "plot_tolerances", alloc)
+    return 0
+
+
+def tolerances_report(alloc: Any, target: float) -> dict[str, Any]:
+    """The ``--json`` object of ``premo design tolerances`` (also a part of ``premo report``)
+    for an allocation within ``target`` (model length unit)."""
+    return {
         # null where there is no number: unconstrained (any value) or infeasible
         "tolerances": {
             n: (float(t) if np.isfinite(t) else None)
@@ -218,13 +231,6 @@ def run_tolerances(args: argparse.Namespace) -> int:
         "committed_error": alloc.committed,
         "budget_used": _finite(_share(alloc.committed, target)),
     }
-    if args.json:
-        json.dump(report, sys.stdout)
-        sys.stdout.write("\n")
-    else:
-        _print_tolerances(model, target, alloc)
-    figure(args, "design", "plot_tolerances", alloc)
-    return 0
 
 
 def _print_tolerances(model: Any, target: float, alloc: Any) -> None:
@@ -288,6 +294,26 @@ def _percent(share: float, digits: int = 4) -> str:
 
 
 def _print_resolution(args: argparse.Namespace, model: Any, accuracy: float, result: Any) -> int:
+    report = resolution_report(model, args.accuracy, accuracy, result)
+    if args.json:
+        json.dump(report, sys.stdout)
+        sys.stdout.write("\n")
+    else:
+        from rich.console import Console
+
+        from premo.cli.tables import resolution_table
+
+        table = resolution_table(model, accuracy, result)
+        Console().print(table)
+        for line in _resolution_notes(model, accuracy, result):
+            print(line)
+    figure(args, "design", "plot_resolution", result, units=model.units, title=model.name)
+    return 0
+
+
+def resolution_report(model: Any, text: str, accuracy: float, result: Any) -> dict[str, Any]:
+    """The ``--json`` object of ``premo design resolution`` (also a part of ``premo report``):
+    ``text`` is the accuracy as written, ``accuracy`` the float the guarantee is within."""
     from premo.interval import Interval
 
     tol = result.tolerance()
@@ -307,12 +333,12 @@ def _print_resolution(args: argparse.Namespace, model: Any, accuracy: float, res
             for i, j in enumerate(result.joints)
         }
 
-    report: dict[str, Any] = {
+    return {
         "model": model.name,
         "units": model.units,
         # as the user wrote it (the nearest float); the guarantee holds within the float
         # below it when the decimal is no binary number
-        "accuracy": _nearest_length(args.accuracy, model),
+        "accuracy": _nearest_length(text, model),
         "feasible": bool(np.all(result.feasible)),
         "results": [
             {
@@ -332,20 +358,6 @@ def _print_resolution(args: argparse.Namespace, model: Any, accuracy: float, res
             for k in range(len(tol))
         ],
     }
-    if args.json:
-        json.dump(report, sys.stdout)
-        sys.stdout.write("\n")
-    else:
-        from rich.console import Console
-
-        from premo.cli.tables import resolution_table
-
-        table = resolution_table(model, accuracy, result)
-        Console().print(table)
-        for line in _resolution_notes(model, accuracy, result):
-            print(line)
-    figure(args, "design", "plot_resolution", result, units=model.units, title=model.name)
-    return 0
 
 
 def _resolution_notes(model: Any, accuracy: float, result: Any) -> list[str]:

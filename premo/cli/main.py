@@ -18,7 +18,7 @@ from premo import __version__
 from premo.errors import PremoError
 
 #: command modules of premo.cli, in the order ``premo --help`` lists them
-COMMAND_MODULES: tuple[str, ...] = ("model", "analyze", "agent", "design", "actuator")
+COMMAND_MODULES: tuple[str, ...] = ("model", "analyze", "agent", "design", "actuator", "report")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -58,6 +58,13 @@ def check_plot_path(path: str, option: str = "--plot") -> None:
             f"{option} {path!r}: expected a file name ending in one of "
             f".{', .'.join(formats)}; got {got}"
         )
+    check_writable(path, option)
+
+
+def check_writable(path: str, option: str) -> None:
+    """Refuse an output path that is a folder, lies in a missing folder or cannot be
+    written (one :class:`PremoError` line naming ``option``)."""
+    target = Path(path)
     if target.is_dir():
         raise PremoError(f"{option} {path!r}: expected a file name, got a folder")
     folder = target.parent
