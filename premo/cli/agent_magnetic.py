@@ -72,6 +72,8 @@ def _path(args: argparse.Namespace, arena: float) -> tuple[np.ndarray, np.ndarra
 
 
 def _report(result: dict[str, Any]) -> list[str]:
+    from premo.microagent.magnetic_drive import SPEED_RANGE
+
     d, eq = result["drive"], result["equilibria"]
     lines = [
         f"{result['arrangement']} poles, path {result['path']}, {result['speed_m_s'] * 1e3:g} mm/s"
@@ -94,17 +96,20 @@ def _report(result: dict[str, Any]) -> list[str]:
             f"snap at t = {j['t_s']:.4g} s: minimum {j['from']} -> {j['to']}, "
             f"agent travel {j['travel_m'] * 1e6:.4g} um"
         )
-    v = result["largest_speed_m_s"]
-    lines.append(
-        "lost even at 0.1 mm/s"
-        if v is None
-        else f"largest speed it still follows: {v * 1e3:.4g} mm/s"
-    )
+    v, (low, high) = result["largest_speed_m_s"], SPEED_RANGE
+    if v is None:
+        lines.append(f"lost even at {low * 1e3:g} mm/s, the lowest speed tried")
+    elif v >= high:
+        lines.append(f"follows even at {high * 1e3:g} mm/s, the highest speed tried")
+    else:
+        lines.append(f"largest speed it still follows: {v * 1e3:.4g} mm/s")
     s = result["stage_error"]
     lines.append(
-        f"stage precision ({s['stage']}): agent error x [{s['x_m'][0] * 1e6:.4g}, "
-        f"{s['x_m'][1] * 1e6:.4g}] um, y [{s['y_m'][0] * 1e6:.4g}, {s['y_m'][1] * 1e6:.4g}] um, "
-        f"at most {s['radius_m'] * 1e6:.4g} um (guaranteed)"
+        f"stage precision ({s['stage']}, {s['configurations']} configuration(s)): agent error "
+        f"x [{s['x_m'][0] * 1e6:.4g}, {s['x_m'][1] * 1e6:.4g}] um, "
+        f"y [{s['y_m'][0] * 1e6:.4g}, {s['y_m'][1] * 1e6:.4g}] um, "
+        f"at most {s['radius_m'] * 1e6:.4g} um (guaranteed; the tool's z error "
+        f"[{s['z_m'][0] * 1e6:.4g}, {s['z_m'][1] * 1e6:.4g}] um changes the gap, not counted)"
     )
     return lines
 
@@ -113,7 +118,7 @@ def run_magnetic(args: argparse.Namespace) -> int:
     """Run ``premo agent magnetic``."""
     from premo.cli.magnetic_stage import stage_error
     from premo.kinematics.model import bundled_model_path
-    from premo.microagent.magnetic import ForceMap, equilibria
+    from premo.microagent.magnetic import ForceMap, equilibria, equilibrium_box
     from premo.microagent.magnetic_drive import largest_speed, simulate, timed
     from premo.units import parse_si
 
@@ -125,6 +130,7 @@ def run_magnetic(args: argparse.Namespace) -> int:
     times = timed(points, speed)
     fmap = ForceMap.build(setup)
     minima = equilibria(fmap)
+    boxes = [equilibrium_box(setup, q) for q in minima]
     drive = simulate(fmap, times, points, theta)
     pulls = fmap.normal(minima)
     result = {
@@ -133,18 +139,17 @@ def run_magnetic(args: argparse.Namespace) -> int:
         "speed_m_s": speed,
         "equilibria": [
             {
-                "x_m": float(q[0]),
-                "y_m": float(q[1]),
+                "x_m": float(lo[0] + hi[0]) / 2,
+                "y_m": float(lo[1] + hi[1]) / 2,
+                "box_m": [lo.tolist(), hi.tolist()],
                 "pull_N": float(n),
                 "friction_N": float(setup.friction_static * n),
             }
-            for q, n in zip(minima, pulls, strict=True)
+            for (lo, hi), n in zip(boxes, pulls, strict=True)
         ],
         "drive": drive.to_dict(),
         "largest_speed_m_s": largest_speed(fmap, points, theta),
-        "stage_error": stage_error(
-            args.stage or bundled_model_path(), minima[int(np.argmin(np.hypot(*minima.T)))]
-        ),
+        "stage_error": stage_error(args.stage or bundled_model_path(), boxes, setup.agent_height),
     }
     emit(args, result, _report(result))
     figure(args, "magnetic", "plot_drive", drive, title=f"{setup.arrangement} poles")

@@ -25,10 +25,18 @@ from typing import Any
 
 import numpy as np
 from scipy.interpolate import RegularGridInterpolator
+from scipy.optimize import brentq
 
 from premo.errors import PremoError
 
-__all__ = ["ARRANGEMENTS", "ForceMap", "MagneticSetup", "equilibria", "force_torque"]
+__all__ = [
+    "ARRANGEMENTS",
+    "ForceMap",
+    "MagneticSetup",
+    "equilibria",
+    "equilibrium_box",
+    "force_torque",
+]
 
 #: the two pole arrangements of thesis 7.7.2
 ARRANGEMENTS = ("vertical", "horizontal")
@@ -230,3 +238,56 @@ def equilibria(fmap: ForceMap, starts: int = 24, steps: int = 400) -> np.ndarray
         if inside and all(np.hypot(*(q - r)) > setup.agent_side / 10 for r in out):
             out.append(q)
     return np.array(out).reshape(-1, 2)
+
+
+def equilibrium_box(
+    setup: MagneticSetup, approx: np.ndarray, width: float = 1e-9
+) -> tuple[np.ndarray, np.ndarray]:
+    """A box ``(lo, hi)`` (m, driver frame, theta = 0) that holds the frictionless
+    equilibrium near ``approx`` (a point of :func:`equilibria`), from magpylib's force
+    itself rather than the interpolated map (whose minima are off by a few um).
+
+    The box rests on the set-up's symmetry and on the intermediate value theorem. Vertical
+    poles are axisymmetric: the lateral force vanishes on the axis, which is the box; a
+    minimum off the axis is a ring, and the box is the square around the ring, its radius
+    bracketed along the ray. Horizontal poles are symmetric under ``y -> -y``, so the force
+    along y vanishes on the x axis and a minimum near it lies on it; along the axis the
+    force's x component is evaluated on both ends of the box and changes sign there, so a
+    zero lies inside.
+
+    Raises
+    ------
+    PremoError
+        If the force does not change sign within a tenth of the agent's side of
+        ``approx``, or a horizontal minimum lies off the x axis (no symmetry to use).
+    """
+    q = np.asarray(approx, dtype=float)
+    reach = setup.agent_side / 10
+    if setup.arrangement == "vertical" and math.hypot(*q) < reach:
+        return np.zeros(2), np.zeros(2)
+    if setup.arrangement == "horizontal" and abs(q[1]) >= reach:
+        raise PremoError(
+            f"the horizontal minimum at ({q[0]:.4g}, {q[1]:.4g}) m lies off the x axis, "
+            "where premo cannot enclose it"
+        )
+    # the line: the ray through q (vertical) or the x axis (horizontal), and the force along it
+    u = q / math.hypot(*q) if setup.arrangement == "vertical" else np.array([1.0, 0.0])
+    t0 = float(q @ u)
+
+    def along(t: float) -> float:
+        return float(force_torque(setup, (t * u)[None])[0][0, :2] @ u)
+
+    a, b = t0 - reach, t0 + reach
+    if not along(a) * along(b) < 0.0:
+        raise PremoError(f"no equilibrium found within {reach:g} m of ({q[0]:.4g}, {q[1]:.4g}) m")
+    root = float(brentq(along, a, b, xtol=width / 4))
+    # checked by evaluation whatever brentq did: a sign change across [lo, hi]
+    for w in width * 10.0 ** np.arange(6):
+        lo, hi = max(a, root - w), min(b, root + w)
+        if along(lo) * along(hi) <= 0.0:
+            break
+    else:
+        lo, hi = a, b
+    if setup.arrangement == "vertical":
+        return np.full(2, -hi), np.full(2, hi)
+    return np.array([lo, 0.0]), np.array([hi, 0.0])

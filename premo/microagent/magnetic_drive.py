@@ -19,7 +19,10 @@ import numpy as np
 from premo.errors import PremoError
 from premo.microagent.magnetic import ForceMap, equilibria
 
-__all__ = ["MagneticDrive", "figure8", "largest_speed", "simulate", "timed"]
+__all__ = ["SPEED_RANGE", "MagneticDrive", "figure8", "largest_speed", "simulate", "timed"]
+
+#: the driver speeds (m/s) between which :func:`largest_speed` searches
+SPEED_RANGE = (1e-4, 10.0)
 
 
 @dataclass
@@ -154,8 +157,8 @@ def largest_speed(
     fmap: ForceMap,
     points: np.ndarray,
     theta: np.ndarray | None = None,
-    low: float = 1e-4,
-    high: float = 10.0,
+    low: float = SPEED_RANGE[0],
+    high: float = SPEED_RANGE[1],
     rounds: int = 14,
 ) -> float | None:
     """The largest driver speed (m/s) at which the agent follows ``points`` to the end.

@@ -138,3 +138,27 @@ def test_the_free_agent_feels_no_turning_torque(x: float, y: float, theta: float
         )
         field = float(np.linalg.norm(driver.getB(local)))
         assert abs(torque[0, 2]) <= 1e-2 * _moments(s)[1] * field
+
+
+@pytest.mark.parametrize(
+    ("arrangement", "approx"), [("vertical", (2e-6, -1e-6)), ("horizontal", (-0.46e-3, 3e-6))]
+)
+def test_equilibrium_box_holds_the_force_zero(arrangement: str, approx: tuple[float, ...]) -> None:
+    """An independent 2-D root search of magpylib's lateral force (in um, from 20 um away)
+    lands inside the equilibrium box, which is at most 2 nm wide."""
+    from scipy.optimize import root
+
+    from premo.microagent.magnetic import equilibrium_box
+
+    s = MagneticSetup(arrangement=arrangement)
+    lo, hi = equilibrium_box(s, np.array(approx))
+    assert (hi - lo).max() <= 2.000001e-9
+
+    def lateral(u: np.ndarray) -> np.ndarray:
+        return force_torque(s, (u * 1e-6)[None])[0][0, :2] * 1e3
+
+    start = np.array(approx) * 1e6 + [20.0, -20.0]
+    sol = root(lateral, start, method="hybr", options={"xtol": 1e-12, "eps": 1e-3})
+    found = sol.x * 1e-6
+    assert np.abs(lateral(sol.x)).max() < 1e-6  # below 1 nN: a zero of the force
+    assert (found >= lo - 1e-12).all() and (found <= hi + 1e-12).all()

@@ -12,7 +12,8 @@ import pytest
 from premo.cli.magnetic_stage import stage_error
 from premo.cli.main import main
 
-EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "agents" / "magnetic.yaml"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLE = EXAMPLES / "agents" / "magnetic.yaml"
 
 
 def _csv(tmp_path: Path, text: str) -> str:
@@ -43,32 +44,52 @@ def test_horizontal_report_and_plot(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert figure.stat().st_size > 0
 
 
-def _stage(tmp_path: Path, theta_tol_deg: float) -> Path:
+def _stage(tmp_path: Path, axis: str, tol_deg: float) -> Path:
+    """An xy-theta stage whose only play is a revolute joint about ``axis`` (x or z)."""
     model = tmp_path / "stage.yaml"
+    turn = "[0, 0, 1]" if axis == "z" else "[1, 0, 0]"
     model.write_text(
-        "name: theta play only\nunits: {length: mm, angle: deg}\njoints:\n"
+        "name: one play only\nunits: {length: mm, angle: deg}\njoints:\n"
         "  - {name: x, type: prismatic, axis: [1, 0, 0]}\n"
         "  - {name: y, type: prismatic, axis: [0, 1, 0]}\n"
-        "  - {name: theta, type: revolute, axis: [0, 0, 1], point: [0, 0, 0],\n"
-        f"     value_tol: {theta_tol_deg}}}\n"
+        f"  - {{name: turn, type: revolute, axis: {turn}, point: [0, 0, 0],\n"
+        f"     value_tol: {tol_deg}}}\n"
         "tool: {point: [0, 0, 0]}\n"
     )
     return model
 
 
+def _point(x: float, y: float) -> tuple[np.ndarray, np.ndarray]:
+    p = np.array([x, y])
+    return p, p
+
+
 def test_stage_rotation_error_swings_the_offset_agent(tmp_path: Path) -> None:
-    """Only the theta joint has play (1 deg): an agent on the axis does not move, one 0.47 mm
-    off it swings by |r| delta at most and by the chord of the play at least."""
-    model = _stage(tmp_path, 1.0)
+    """Only theta has play (1 deg): an agent on the axis does not move, one 0.47 mm off it
+    swings by |r| delta at most and by the chord of the play at least."""
+    model = _stage(tmp_path, "z", 1.0)
     delta = math.radians(1.0)
-    on_axis = stage_error(model, np.zeros(2))
+    on_axis = stage_error(model, [_point(0.0, 0.0)], 0.75e-3)
     assert on_axis["radius_m"] < 1e-15
     r = 0.47e-3
-    off = stage_error(model, np.array([r, 0.0]))
+    off = stage_error(model, [_point(r, 0.0)], 0.75e-3)
     assert off["angle_rad"] == pytest.approx(delta, rel=1e-9)
     assert off["y_m"][1] >= r * math.sin(delta)
     assert off["y_m"][1] <= r * delta * (1 + 1e-9)
+    # the x error is the cosine's, 1 - cos(delta) of r, not |r| delta
+    assert off["x_m"][0] >= -r * delta**2
     assert off["radius_m"] <= math.sqrt(2) * r * delta * (1 + 1e-9)
+
+
+def test_stage_tilt_moves_the_agent_through_its_height(tmp_path: Path) -> None:
+    """A tilt play about x (0.1 deg) moves an agent on the driver's axis along y through its
+    height above the top face: by h sin(delta) at least, h delta at most."""
+    model = _stage(tmp_path, "x", 0.1)
+    delta, h = math.radians(0.1), 0.75e-3
+    box = stage_error(model, [_point(0.0, 0.0)], h)
+    assert h * math.sin(delta) <= box["y_m"][1] <= h * delta * (1 + 1e-9)
+    assert box["y_m"][0] == pytest.approx(-box["y_m"][1], rel=1e-9)
+    assert abs(box["x_m"][0]) < 1e-18 and abs(box["x_m"][1]) < 1e-18
 
 
 @pytest.mark.parametrize(
@@ -107,23 +128,33 @@ def test_bad_input_is_one_line(
     assert len(err) == 1 and needle in err[0]
 
 
-def test_stage_error_holds_monte_carlo_poses() -> None:
-    """Every sampled pose of the bundled stage puts an agent 0.47 mm off the driver's axis
-    inside the guaranteed box."""
+@pytest.mark.parametrize("model", ["xytheta_stage", "microassembly_5dof.yaml"])
+def test_stage_error_holds_monte_carlo_poses(model: str) -> None:
+    """Monte Carlo poses of the stage (every configuration, tilts and z play included) with
+    the agent anywhere in its two equilibrium boxes (the horizontal minima, widened to 2 um)
+    put the agent inside the guaranteed error box; and the samples reach most of it."""
     import premo
     from premo.kinematics.model import bundled_model_path
 
-    model = bundled_model_path()
-    r = np.array([0.47e-3, 0.0])
-    box = stage_error(model, r)
-    chain = premo.load_model(str(model))
-    t = chain.monte_carlo(samples=4000).transforms[0]
-    nominal = chain.bounds().nominal[0]
-    mm = 1e-3
-    agent = t[:, :2, 3] * mm + t[:, :2, :2] @ r
-    error = agent - (nominal[:2, 3] * mm + nominal[:2, :2] @ r)
-    assert (error[:, 0] >= box["x_m"][0]).all() and (error[:, 0] <= box["x_m"][1]).all()
-    assert (error[:, 1] >= box["y_m"][0]).all() and (error[:, 1] <= box["y_m"][1]).all()
-    assert np.hypot(*error.T).max() <= box["radius_m"]
-    # the box is not loose: the samples reach most of it
-    assert np.abs(error[:, 0]).max() > 0.5 * box["x_m"][1]
+    path = bundled_model_path() if model == "xytheta_stage" else EXAMPLES / model
+    h, rx = 0.75e-3, 0.477e-3
+    boxes = [(np.array([rx - 1e-6, 0.0]), np.array([rx + 1e-6, 0.0]))]
+    boxes.append((-boxes[0][1], -boxes[0][0]))
+    box = stage_error(path, boxes, h)
+    chain = premo.load_model(str(path))
+    mc = chain.monte_carlo(samples=3000).transforms  # (configurations, samples, 4, 4)
+    nominal = chain.bounds().nominal
+    rng = np.random.default_rng(7)
+    mm = 1e-3  # both models are in mm
+    reached = np.zeros(2)
+    for t, t0 in zip(mc, nominal, strict=True):
+        sign = rng.choice([-1.0, 1.0], size=len(t))
+        q = np.column_stack([sign * rng.uniform(rx - 1e-6, rx + 1e-6, len(t)), 0 * sign])
+        q = np.column_stack([q, np.full(len(t), h)]) / mm
+        agent = (t[:, :3, 3] + np.einsum("nij,nj->ni", t[:, :3, :3], q)) * mm
+        error = (agent - (t0[:3, 3] + np.einsum("ij,nj->ni", t0[:3, :3], q)) * mm)[:, :2]
+        assert (error[:, 0] >= box["x_m"][0]).all() and (error[:, 0] <= box["x_m"][1]).all()
+        assert (error[:, 1] >= box["y_m"][0]).all() and (error[:, 1] <= box["y_m"][1]).all()
+        assert np.hypot(*error.T).max() <= box["radius_m"]
+        reached = np.maximum(reached, np.abs(error).max(axis=0))
+    assert (reached > 0.5 * np.array([box["x_m"][1], box["y_m"][1]])).all()
