@@ -77,6 +77,12 @@ class Bounds:
     nominal: npt.NDArray[np.float64]
     seconds: float
 
+    def _repr_html_(self) -> str:
+        """Notebook form: a table per configuration and an inline plot."""
+        from premo.analysis.html import bounds_html
+
+        return bounds_html(self)
+
     @property
     def volume(self) -> npt.NDArray[np.float64]:
         """Position-box volume (the thesis's volumetric error), model length unit cubed."""

@@ -42,6 +42,12 @@ class AnalysedChain(Chain):
         """Sampled poses: see :func:`premo.analysis.montecarlo.monte_carlo`."""
         return monte_carlo(self, configs, samples=samples, rng=rng, parameters=parameters)
 
+    def _repr_html_(self) -> str:
+        """Notebook form: the parameter table."""
+        from premo.analysis.html import chain_html
+
+        return chain_html(self)
+
 
 def load_model(source: Any) -> AnalysedChain:
     """Load and validate a model file (or mapping) and build its :class:`AnalysedChain`.

@@ -218,6 +218,12 @@ class Paving:
         inner = points_in_boxes(p, self.inner)
         return inner, inner | points_in_boxes(p, self.boundary)
 
+    def _repr_html_(self) -> str:
+        """Notebook form: the counts and a picture of the boxes."""
+        from premo.design.paving_html import paving_html
+
+        return paving_html(self)
+
     def to_dict(self) -> dict[str, Any]:
         """The JSON form of ``premo design inverse`` (boxes as endpoint lists)."""
         big = self.largest_inner_box()

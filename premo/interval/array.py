@@ -135,6 +135,12 @@ class Interval:
             return f"Interval({float(self.lo)!r}, {float(self.hi)!r})"
         return f"Interval(lo={np.array2string(self.lo)}, hi={np.array2string(self.hi)})"
 
+    def _repr_html_(self) -> str:
+        """Notebook form: ``[lo, hi]`` with the width, a table for arrays."""
+        from premo.interval.html import interval_html
+
+        return interval_html(self.lo, self.hi)
+
     # equality of intervals as sets is premo.interval.equal; == would be ambiguous
     __hash__ = None  # type: ignore[assignment]
 
