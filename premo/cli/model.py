@@ -21,7 +21,7 @@ def register(subparsers: Any) -> None:
     """Add the ``model`` command and its ``check`` sub-command."""
     parser = subparsers.add_parser(
         "model",
-        help="model files: validate and list parameters",
+        help="model files: validate and list parameters, URDF in and out",
         description="Work with manipulator model files.",
     )
     sub = parser.add_subparsers(dest="model_command", metavar="SUBCOMMAND", required=True)
@@ -34,6 +34,9 @@ def register(subparsers: Any) -> None:
     check.add_argument("file", nargs="?", metavar="FILE", help="model file (YAML)")
     check.add_argument("--json", action="store_true", help="print a JSON object")
     check.set_defaults(func=run_check)
+    from premo.cli.model_urdf import register as register_urdf
+
+    register_urdf(sub)
 
 
 def model_report(model: Model) -> dict[str, Any]:

@@ -89,7 +89,22 @@ class ModelReader(ValueReader):
             else Box.point(0.0)
         )
         value_tol, offset, value = self._joint_value(spec, path, jtype)
-        return JointSpec(name, jtype, axis, point, pitch, value_tol, offset, value)
+        limits = self._limits(spec, path, jtype) if "limits" in spec else None
+        return JointSpec(name, jtype, axis, point, pitch, value_tol, offset, value, limits)
+
+    def _limits(self, spec: Mapping[str, Any], path: str, jtype: JointType) -> tuple[float, float]:
+        """``limits: [lower, upper]`` of the commanded value, enclosed outward, internal
+        units."""
+        where = f"{path}.limits"
+        obj = spec["limits"]
+        if not isinstance(obj, list | tuple) or len(obj) != 2:
+            raise self.fail(where, f"a [lower, upper] pair (got {describe(obj)})")
+        kind: Kind = "length" if jtype == "prismatic" else "angle"
+        lo = self.exact(obj[0], f"{where}[0]", kind).enclose()[0]
+        hi = self.exact(obj[1], f"{where}[1]", kind).enclose()[1]
+        if lo > hi:
+            raise self.fail(where, f"lower <= upper (got {describe(obj)})")
+        return lo, hi
 
     def _joint_keys(
         self, obj: Mapping[str, Any], path: str, jtype: JointType
@@ -97,7 +112,7 @@ class ModelReader(ValueReader):
         """The required and optional keys of a joint of type `jtype`; a key that only
         other types have is refused as such."""
         common = ("name", "type", "axis")
-        optional = ["axis_tol", "value_tol", "value_offset"]
+        optional = ["axis_tol", "value_tol", "value_offset", "limits"]
         required: tuple[str, ...] = common
         if jtype in ("revolute", "helical"):
             required = (*required, "point")

@@ -165,6 +165,9 @@ class JointSpec(ArrayFields):
     value : Box
         ``()`` the enclosure of the exact ``value_offset +- value_tol``; by default the
         box of the two floats above.
+    limits : tuple of float or None
+        ``(lower, upper)`` range of the commanded joint value, internal units (rad or
+        model length unit; the outward enclosure of what is written), or None.
     """
 
     name: str
@@ -175,6 +178,7 @@ class JointSpec(ArrayFields):
     value_tol: float
     value_offset: float = 0.0
     value: Box | None = None
+    limits: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         if self.value is None:
