@@ -18,7 +18,15 @@ from premo import __version__
 from premo.errors import PremoError
 
 #: command modules of premo.cli, in the order ``premo --help`` lists them
-COMMAND_MODULES: tuple[str, ...] = ("model", "analyze", "agent", "design", "actuator", "report")
+COMMAND_MODULES: tuple[str, ...] = (
+    "model",
+    "analyze",
+    "agent",
+    "design",
+    "actuator",
+    "report",
+    "task",
+)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -228,6 +228,30 @@ class Chain:
             trans = [_batched(ctx, x, Q) for x in trans]
         return rot, trans
 
+    def link_pose(
+        self, ctx: Context, P: Any, Q: Any, joint: int | None, tool: bool = False
+    ) -> tuple[Mat, Vec]:
+        """Pose ``(R, t)`` of the frame that joint ``joint`` carries (its link, with the
+        fixtures mounted after it), in the space frame; the identity for ``None`` (the world,
+        before any base fixture); :meth:`pose` (the tool frame) when ``tool``.
+
+        A part on a link is where two poses meet in a task: frames on the same chain share
+        the elements up to their common link, so their relative pose comes from one
+        parameter vector ``P`` with those elements correlated.
+        """
+        if tool:
+            return self.pose(ctx, P, Q)
+        g: tuple[Mat, Vec] = (J.identity(), [0.0, 0.0, 0.0])
+        if joint is None:
+            return g
+        for kind, item in self._elements():
+            if kind == "fixture" and item["spec"].at == "tool":
+                break
+            if kind == "joint" and item[0] > joint:
+                break
+            g = J.compose(g, self._element_transform(ctx, P, Q, kind, item))
+        return g
+
     def position(self, ctx: Context, P: Any, Q: Any) -> Vec:
         """End-effector point, propagated tool to base (tighter on intervals than
         ``pose``'s translation; the same map)."""
