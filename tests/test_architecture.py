@@ -31,7 +31,8 @@ ALLOWED: dict[str, set[str]] = {
     "kinematics": _FOUNDATION,
     "analysis": _FOUNDATION | {"kinematics"},
     "design": _FOUNDATION | {"kinematics", "analysis"},
-    "microagent": {"errors", "units", "yamlfile"},
+    # interval: guaranteed bounds on the thermal network over a tolerance box (robustness_swing)
+    "microagent": {"errors", "interval", "units", "yamlfile"},
     "actuator": _FOUNDATION | {"kinematics"},
     "viz": _MATHS,
     "cli": _MATHS | {"viz", "premo"},
@@ -221,12 +222,12 @@ def test_function_level_and_relative_imports_are_read(tmp_path: Path) -> None:
 def test_imports_up_the_layers_are_found() -> None:
     graph = {
         "premo.kinematics.chain": {"premo.analysis.bounds", "premo.interval.array"},
-        "premo.microagent.agent": {"premo.interval"},
+        "premo.microagent.agent": {"premo.kinematics"},
         "premo.cli.main": {"premo.viz.agent", "premo.design.paving"},
     }
     assert against_the_layers(graph) == [
         "premo.kinematics.chain imports premo.analysis.bounds",
-        "premo.microagent.agent imports premo.interval",
+        "premo.microagent.agent imports premo.kinematics",
     ]
 
 

@@ -28,11 +28,13 @@ import numpy as np
 from premo.cli import agent_vibration
 from premo.cli.agent_magnetic import register_magnetic
 from premo.cli.agent_options import agent_of, drive_line, emit, plot, run_with_warnings, si
+from premo.cli.agent_robustness import register_robustness
 from premo.errors import PremoError
 
 #: the sub-commands of ``premo agent``, as its help lists them
 SUBCOMMANDS = (
     *("simulate", "sweep", "crossover", "peak", "trajectory", "fit-tau", "magnetic"),
+    "robustness",
     *agent_vibration.SUBCOMMANDS,
 )
 
@@ -201,6 +203,7 @@ def register(subparsers: Any) -> None:
     _add_common(ft, agent=False, drive=False)
     ft.set_defaults(func=run_fit_tau)
     register_magnetic(sub)
+    register_robustness(sub)
     agent_vibration.register(sub)
 
 
@@ -221,16 +224,28 @@ def run_simulate(args: argparse.Namespace) -> int:
             )
         sim = agent.simulate(duration, model=args.model, start=args.start)
         x, y, psi = sim.pose[-1]
-        v_mean = sim.mean_forward_velocity
+        v_mean, w_mean = sim.mean_forward_velocity, sim.mean_angular_velocity
+        v_ss, w_ss = agent.steady_velocity(model=args.model)
         lines = [
             drive_line(agent),
             f"simulated {sim.times[-1] * 1e3:.4g} ms ({args.model}, start {args.start}), "
             f"{len(sim.events)} stick-slip events",
             f"peak temperature      {sim.temperatures.max():10.4f} K",
-            f"mean forward velocity {v_mean * 1e6:10.4f} um/s",
+            f"time-series average over the run (start-up included): forward "
+            f"{v_mean * 1e6:.4f} um/s, angular {w_mean * 1e3:.4f} mrad/s",
+            f"periodic steady state (whole periods after the transient): forward "
+            f"{v_ss * 1e6:.4f} um/s, angular {w_ss * 1e3:.4f} mrad/s",
             f"final pose            x {x * 1e9:.4f} nm, y {y * 1e9:.4f} nm, heading {psi:.4g} rad",
         ]
-        emit(args, sim.to_dict(), lines)
+        report = sim.to_dict()
+        report["periodic_steady_state"] = {
+            "forward_velocity": v_ss,
+            "angular_velocity": w_ss,
+            "velocity_unit": "m/s",
+            "angular_velocity_unit": "rad/s",
+            "over": "one whole period after two, from the exact periodic thermal state",
+        }
+        emit(args, report, lines)
         plot(args, "plot_simulation", sim, agent.model)
         return 0
 
@@ -271,7 +286,11 @@ def run_sweep(args: argparse.Namespace) -> int:
         unit, shown = result.reported_unit, result.reported_values
         i = int(np.argmax(result.forward_velocity))
         label = f"{kind} [{unit}]" if unit else kind
-        lines = [drive_line(agent), f"{label:>20} {'forward [um/s]':>15} {'angular [mrad/s]':>17}"]
+        lines = [
+            drive_line(agent, swept=kind),
+            "periodic-steady-state velocities (whole periods after the transient)",
+            f"{label:>20} {'forward [um/s]':>15} {'angular [mrad/s]':>17}",
+        ]
         for val, v, w in zip(shown, result.forward_velocity, result.angular_velocity, strict=True):
             lines.append(f"{val:20.6g} {v * 1e6:15.5f} {w * 1e3:17.5f}")
         lines.append(

@@ -78,9 +78,16 @@ def plot(args: argparse.Namespace, figure_name: str, /, *data: Any, **options: A
     figure(args, "agent", figure_name, *data, **options)
 
 
-def drive_line(agent: Any) -> str:
+def drive_line(agent: Any, swept: str | None = None) -> str:
+    """The drive and the agent, with ``swept`` (a drive parameter) shown as swept."""
     d = agent.model.drive
-    return (
-        f"drive: {d.frequency:.6g} Hz, duty {d.duty:.3g}, "
-        f"{d.irradiance * IRRADIANCE_SCALE:.6g} W/mm^2 ({agent.model.name})"
-    )
+    parts = {
+        "frequency": f"{d.frequency:.6g} Hz",
+        "duty": f"duty {d.duty:.3g}",
+        "irradiance": f"{d.irradiance * IRRADIANCE_SCALE:.6g} W/mm^2",
+    }
+    if swept in parts:
+        parts[swept] = f"{swept} swept"
+    readings = agent.model.readings
+    note = "" if readings == type(readings)() else f"; {readings.label()}"
+    return f"drive: {', '.join(parts.values())} ({agent.model.name}{note})"

@@ -30,6 +30,11 @@ is accepted only where the value is dimensionless. The format (see
       tilt_rest, tilt_contracted: angle
     body: {track: length, leg_length: length, shuttle_width: length}
     laser: {irradiance: power/area, frequency: frequency | period: time, duty: number}
+    model:                            # optional: readings of the thesis model (defaults first)
+      conduction: half-sections | eq7.8
+      heat_transfer: multiplier | gap
+      rotation: kinematic | eq7.21
+    material.absorptance: number      # optional, replaces (1 - R)(1 - exp(-alpha H)) of eq. 7.4
 
 Every error names the file and the field, e.g. ``agent.yaml: sections[2].air_gap: ...``.
 Files are read by :mod:`premo.yamlfile`, as model files are: a duplicate key or malformed YAML
@@ -48,12 +53,14 @@ from typing import Any
 from premo.errors import ModelError
 from premo.microagent.agentmodel import (
     GROUPS,
+    READINGS,
     SIDES,
     AgentModel,
     AirLink,
     ContactSpec,
     Drive,
     Material,
+    Readings,
     Section,
 )
 from premo.units import parse_quantity
@@ -77,11 +84,12 @@ __all__ = [
 KEYS: dict[str, tuple[str, ...]] = {
     "": (
         *("name", "thickness", "ambient", "max_temperature", "material", "sections"),
-        *("links", "air_links", "actuators", "contacts", "body", "laser"),
+        *("links", "air_links", "actuators", "contacts", "body", "laser", "model"),
     ),
     "material": (
         *("density", "specific_heat", "conductivity", "youngs_modulus", "thermal_expansion"),
         *("reflectivity", "absorption", "gold_reflectivity", "air_conductivity"),
+        "absorptance",
     ),
     "sections[]": (
         *("name", "group", "side", "length", "width", "count", "air_gap", "h_scale"),
@@ -93,6 +101,7 @@ KEYS: dict[str, tuple[str, ...]] = {
     "contact": ("static_friction", "dynamic_friction", "adhesion"),
     "body": ("track", "leg_length", "shuttle_width"),
     "laser": ("irradiance", "frequency", "period", "duty"),
+    "model": tuple(READINGS),
 }
 
 
@@ -167,7 +176,21 @@ def _material(r: _Reader, data: Any) -> Material:
             m, "gold_reflectivity", "", "material", positive=False, bounds=(0.0, 1.0)
         ),
         air_conductivity=r.quantity(m, "air_conductivity", "W/(m*K)", "material"),
+        absorptance=(
+            r.quantity(m, "absorptance", "", "material", bounds=(0.0, 1.0))
+            if "absorptance" in m
+            else None
+        ),
     )
+
+
+def _readings(r: _Reader, data: Any) -> Readings:
+    """The ``model:`` section: one choice per reading, the first (today's) by default."""
+    if data is None:
+        return Readings()
+    d = r.mapping(data, "model", "model")
+    chosen = {k: r.string(d, k, "model", choices) for k, choices in READINGS.items() if k in d}
+    return Readings(**chosen)
 
 
 def _sections(r: _Reader, raw_sections: Any) -> list[Section]:
@@ -349,6 +372,7 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
         leg_length=r.quantity(b, "leg_length", "m", "body"),
         shuttle_width=r.quantity(b, "shuttle_width", "m", "body"),
         drive=drive,
+        readings=_readings(r, top.get("model")),
     )
 
 

@@ -10,15 +10,23 @@ from dataclasses import dataclass, replace
 
 GROUPS = ("body", "beams", "foot")
 SIDES = ("left", "right", "center")
+#: the readings of the thesis's model that an agent file may choose (``model:``), default first
+READINGS = {
+    "conduction": ("half-sections", "eq7.8"),
+    "heat_transfer": ("multiplier", "gap"),
+    "rotation": ("kinematic", "eq7.21"),
+}
 
 __all__ = [
     "GROUPS",
+    "READINGS",
     "SIDES",
     "AgentModel",
     "AirLink",
     "ContactSpec",
     "Drive",
     "Material",
+    "Readings",
     "Section",
 ]
 
@@ -36,6 +44,42 @@ class Material:
     absorption: float
     gold_reflectivity: float
     air_conductivity: float
+    #: opt-in absorbed share of the irradiance on bare silicon, replacing eq. 7.4's
+    #: ``(1 - R)(1 - exp(-alpha H))`` (an opaque film, a reflective substrate); None: eq. 7.4
+    absorptance: float | None = None
+
+
+@dataclass(frozen=True)
+class Readings:
+    """Which reading of the thesis's model an agent uses (the ``model:`` section).
+
+    Attributes
+    ----------
+    conduction : {"half-sections", "eq7.8"}
+        Conduction between linked sections: two half-sections in series, or eq. 7.8 as
+        written, ``k A_j / dx_j`` with the contact area ``A_j = H min(N_a W_a, N_b W_b)`` and
+        the mean (centre-to-centre) distance ``dx_j = (L_a + L_b) / 2``.
+    heat_transfer : {"multiplier", "gap"}
+        What ``h_scale`` changes: it multiplies the substrate conductance, or it changes ``h =
+        k_air / dz`` through the gap (``dz / h_scale``), with the shape factor of eq. 7.7
+        recomputed for that gap.
+    rotation : {"kinematic", "eq7.21"}
+        The heading: ``(v_R - v_L) / track`` of the two walkers, or eq. 7.21 integrated, the
+        drive torque against the friction moment of the three contacts.
+    """
+
+    conduction: str = "half-sections"
+    heat_transfer: str = "multiplier"
+    rotation: str = "kinematic"
+
+    def __post_init__(self) -> None:
+        for key, choices in READINGS.items():
+            if getattr(self, key) not in choices:
+                raise ValueError(f"{key} must be one of {', '.join(choices)}")
+
+    def label(self) -> str:
+        """A short text, e.g. ``conduction half-sections, heat transfer multiplier, ...``."""
+        return ", ".join(f"{k.replace('_', ' ')} {getattr(self, k)}" for k in READINGS)
 
 
 @dataclass(frozen=True)
@@ -110,6 +154,7 @@ class AgentModel:
     leg_length: float
     shuttle_width: float
     drive: Drive
+    readings: Readings = Readings()
 
     def section(self, name: str) -> Section:
         """The section called ``name``."""

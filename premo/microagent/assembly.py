@@ -7,13 +7,17 @@ holds the result.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
 from premo.microagent.agentmodel import AgentModel
 from premo.microagent.chevron import Chevron
 from premo.microagent.contact import Contact
-from premo.microagent.optics import absorbed_flux, check_biot
+from premo.microagent.optics import absorbed_fraction, check_biot
 from premo.microagent.thermal import ThermalNetwork, lin_chiao_shape_factor
 from premo.microagent.walker import Walker
 
@@ -21,7 +25,14 @@ FloatArray = NDArray[np.float64]
 #: the two walkers of an agent, in the order of every per-side array
 SIDE_NAMES = ("left", "right")
 
-__all__ = ["SIDE_NAMES", "build_network", "build_walkers", "section_masses"]
+__all__ = [
+    "SIDE_NAMES",
+    "NetworkInputs",
+    "build_network",
+    "build_walkers",
+    "network_parts",
+    "section_masses",
+]
 
 
 def section_masses(model: AgentModel) -> FloatArray:
@@ -30,49 +41,117 @@ def section_masses(model: AgentModel) -> FloatArray:
     return np.array([rho * s.count * s.length * s.width * h for s in model.sections])
 
 
+@dataclass(frozen=True)
+class NetworkInputs:
+    """What the RC network depends on, per section (shape (n,)) and for the laser.
+
+    The arrays are float arrays or :class:`premo.interval.Interval` arrays: the network is
+    assembled by the same code in both cases (guaranteed bounds over a tolerance box in
+    :mod:`premo.microagent.robustness_swing`).
+    """
+
+    length: Any
+    width: Any
+    air_gap: Any
+    h_scale: Any
+    gold_fraction: Any
+    absorptance: Any  # absorbed share of the irradiance on bare silicon
+    irradiance: Any  # W/m^2
+
+    @classmethod
+    def of(cls, model: AgentModel, irradiance: float | None = None) -> NetworkInputs:
+        """The inputs of ``model`` as float arrays (``irradiance`` default: the file's)."""
+
+        def col(name: str) -> FloatArray:
+            return np.array([float(getattr(s, name)) for s in model.sections])
+
+        mat = model.material
+        share = mat.absorptance
+        if share is None:
+            share = (1.0 - mat.reflectivity) * float(
+                absorbed_fraction(model.thickness, mat.absorption)
+            )
+        return cls(
+            length=col("length"),
+            width=col("width"),
+            air_gap=col("air_gap"),
+            h_scale=col("h_scale"),
+            gold_fraction=col("gold_fraction"),
+            absorptance=share,
+            irradiance=model.drive.irradiance if irradiance is None else irradiance,
+        )
+
+
+def network_parts(
+    model: AgentModel, x: NetworkInputs, minimum: Callable[[Any, Any], Any] = np.minimum
+) -> tuple[Any, Any, Any]:
+    """Heat capacities (n,), conductance matrix (n, n) and laser powers (n,) of the network.
+
+    Capacities ``rho c V`` (eq. 7.9); substrate conductance ``k_air S A / dz`` with the
+    Lin-Chiao shape factor ``S`` (eqs. 7.6-7.7), times ``h_scale`` (reading ``multiplier``) or
+    with ``dz / h_scale`` in place of ``dz`` (reading ``gap``); links through silicon as two
+    half-sections ``(L/2) / (k N W H)`` in series, or eq. 7.8 as written (see
+    :class:`~premo.microagent.agentmodel.Readings`); air links ``k_air l H / gap``; laser
+    power ``A G a`` with the absorbed share ``a`` of bare silicon, scaled on the gold share by
+    ``(1 - R_gold) / (1 - R)``. ``minimum`` is the elementwise minimum of the arrays' kind.
+    """
+    mat, h, read = model.material, model.thickness, model.readings
+    counts = np.array([float(s.count) for s in model.sections])
+    area = counts * x.length * x.width
+    caps = area * (mat.density * mat.specific_heat * h)
+    gap = x.air_gap if read.heat_transfer == "multiplier" else x.air_gap / x.h_scale
+    sub = area * lin_chiao_shape_factor(h, x.width, gap) * mat.air_conductivity / gap
+    if read.heat_transfer == "multiplier":
+        sub = sub * x.h_scale
+    gold = (1.0 - mat.gold_reflectivity) / (1.0 - mat.reflectivity)
+    powers = area * x.absorptance * x.irradiance * (1.0 - x.gold_fraction * (1.0 - gold))
+    a = np.array([model.index(p) for p, _ in model.links], dtype=int)
+    b = np.array([model.index(q) for _, q in model.links], dtype=int)
+    across = counts * x.width * (mat.conductivity * h)  # k N W H of each section
+    if read.conduction == "half-sections":
+        g_si = 1.0 / (0.5 * x.length[a] / across[a] + 0.5 * x.length[b] / across[b])
+    else:
+        g_si = minimum(across[a], across[b]) / (0.5 * (x.length[a] + x.length[b]))
+    n, m = len(model.sections), len(model.links)
+    inc = np.zeros((m + len(model.air_links), n))
+    inc[np.arange(m), a] = 1.0
+    inc[np.arange(m), b] = -1.0
+    g_air = []
+    for k, link in enumerate(model.air_links):
+        inc[m + k, model.index(link.a)] = 1.0
+        inc[m + k, model.index(link.b)] = -1.0
+        g_air.append(mat.air_conductivity * link.facing_length * h / link.gap)
+    g = g_si if not g_air else _concat(g_si, np.array(g_air))
+    cond = sub[:, None] * np.eye(n) + inc.T @ (g[:, None] * inc)
+    return caps, cond, powers
+
+
+def _concat(a: Any, b: FloatArray) -> Any:
+    if isinstance(a, np.ndarray):
+        return np.concatenate([a, b])
+    from premo.interval import as_interval, concatenate
+
+    return concatenate([a, as_interval(b)])
+
+
 def build_network(model: AgentModel, irradiance: float | None = None) -> ThermalNetwork:
     """The RC network of the agent under ``irradiance`` (W/m^2; default the file's).
 
-    Capacities ``rho c V``; substrate conductance ``h_scale k_air S A / dz`` with the
-    Lin-Chiao shape factor ``S`` (eqs. 7.6-7.7, 7.9); a link between sections ``a`` and ``b``
-    has the series resistance of half of each, ``(L/2) / (k N W H)`` (eq. 7.8), an air link the
-    conductance ``k_air l H / gap`` of the facing length ``l`` across the gap; absorbed powers
-    from eq. (7.2) over the full thickness, with the reflectivity of the gold-coated share of
-    the top face. Warns when a section's Biot number exceeds 0.1.
+    See :func:`network_parts` for the terms (thesis eqs. 7.2-7.9 and the readings of the
+    agent's ``model:`` section). Warns when a section's Biot number exceeds 0.1.
     """
-    mat, h = model.material, model.thickness
-    g_irr = model.drive.irradiance if irradiance is None else irradiance
-    n = len(model.sections)
-    caps = np.empty(n)
-    cond = np.zeros((n, n))
-    powers = np.empty(n)
-    for i, s in enumerate(model.sections):
-        area = s.count * s.length * s.width
-        caps[i] = mat.density * mat.specific_heat * area * h
-        shape = lin_chiao_shape_factor(h, s.width, s.air_gap)
-        cond[i, i] = s.h_scale * mat.air_conductivity * shape * area / s.air_gap
+    mat = model.material
+    for s in model.sections:
         check_biot(
             s.air_gap / s.h_scale,
-            h,
+            model.thickness,
             mat.air_conductivity,
             mat.conductivity,
             where=f"{model.source}: section {s.name}",
         )
-        refl = s.gold_fraction * mat.gold_reflectivity + (1 - s.gold_fraction) * mat.reflectivity
-        powers[i] = area * absorbed_flux(g_irr, refl, mat.absorption, h)
-    pairs: list[tuple[str, str, float]] = []
-    for a_name, b_name in model.links:
-        sa, sb = model.section(a_name), model.section(b_name)
-        res = sum(0.5 * s.length / (mat.conductivity * s.count * s.width * h) for s in (sa, sb))
-        pairs.append((a_name, b_name, 1.0 / res))
-    for link in model.air_links:
-        pairs.append((link.a, link.b, mat.air_conductivity * link.facing_length * h / link.gap))
-    for a_name, b_name, g in pairs:
-        a, b = model.index(a_name), model.index(b_name)
-        cond[a, b] -= g
-        cond[b, a] -= g
-        cond[a, a] += g
-        cond[b, b] += g
+    caps, cond, powers = network_parts(model, NetworkInputs.of(model, irradiance))
+    # the incidence form leaves rounding-level asymmetry; the network wants G symmetric
+    cond = 0.5 * (cond + cond.T)
     return ThermalNetwork(caps, cond, powers, tuple(s.name for s in model.sections))
 
 

@@ -74,8 +74,15 @@ class Simulation:
 
     @property
     def mean_forward_velocity(self) -> float:
-        """Mean advance of the two sides over the simulated time, m/s."""
+        """Mean advance of the two sides over the simulated time, m/s: a time-series
+        average that includes the start-up transient (the periodic steady state is
+        :meth:`premo.microagent.agent.Agent.steady_velocity`)."""
         return float(0.5 * (self.dimple[-1] + self.foot[-1]).mean() / self.times[-1])
+
+    @property
+    def mean_angular_velocity(self) -> float:
+        """Heading change over the simulated time, rad/s (start-up transient included)."""
+        return float((self.pose[-1, 2] - self.pose[0, 2]) / self.times[-1])
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON form of ``premo agent simulate``: the drive, summary values and the
@@ -94,6 +101,13 @@ class Simulation:
             "duration": float(self.times[-1]),
             "time_unit": "s",
             "mean_forward_velocity": self.mean_forward_velocity,
+            "time_series_average": {
+                "forward_velocity": self.mean_forward_velocity,
+                "angular_velocity": self.mean_angular_velocity,
+                "velocity_unit": "m/s",
+                "angular_velocity_unit": "rad/s",
+                "over": "the whole run, start-up transient included",
+            },
             "velocity_unit": "m/s",
             "final_pose": {
                 "x": float(x),
