@@ -84,6 +84,9 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--plot", default=None, metavar="FILE", help="write a figure (PNG, ...)")
+    from premo.cli.analyze_map import add_options
+
+    add_options(parser)
     parser.set_defaults(func=run_analyze)
 
 
@@ -140,6 +143,10 @@ def run_analyze(args: argparse.Namespace) -> int:
     subdivide = parse_subdivide(args.subdivide)
     if subdivide:
         chain.select(list(subdivide))  # unknown names: a PremoError naming the parameters
+    from premo.cli import analyze_map
+
+    if analyze_map.wants(args):
+        return analyze_map.run(args, chain, method, configs, subdivide, mc_samples)
     b = bounds(chain, configs, method=method, subdivide=subdivide)
     mc = None
     if mc_samples is not None:
