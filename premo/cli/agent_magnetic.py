@@ -80,9 +80,12 @@ def _report(result: dict[str, Any]) -> list[str]:
     ]
     for e in eq:
         lines.append(
-            f"equilibrium at ({e['x_m'] * 1e3:+.3f}, {e['y_m'] * 1e3:+.3f}) mm from the axis, "
-            f"pull {e['pull_N'] * 1e3:.3g} mN, friction limit {e['friction_N'] * 1e3:.3g} mN"
+            f"equilibrium at ({e['x_m'] * 1e3:+.3f}, {e['y_m'] * 1e3:+.3f}) mm from the axis"
+            + ("" if e["box_m"] else " (force map only, not proven by magpylib's force)")
+            + f", pull {e['pull_N'] * 1e3:.3g} mN, friction limit {e['friction_N'] * 1e3:.3g} mN"
         )
+    if not eq:
+        lines.append("no stable equilibrium: the driver's field holds the agent nowhere")
     lines.append(
         "followed to the end"
         if d["followed"]
@@ -104,6 +107,9 @@ def _report(result: dict[str, Any]) -> list[str]:
     else:
         lines.append(f"largest speed it still follows: {v * 1e3:.4g} mm/s")
     s = result["stage_error"]
+    if s is None:
+        lines.append("stage precision: no proven equilibrium, so no agent error to bound")
+        return lines
     lines.append(
         f"stage precision ({s['stage']}, {s['configurations']} configuration(s)): agent error "
         f"x [{s['x_m'][0] * 1e6:.4g}, {s['x_m'][1] * 1e6:.4g}] um, "
@@ -112,6 +118,19 @@ def _report(result: dict[str, Any]) -> list[str]:
         f"[{s['z_m'][0] * 1e6:.4g}, {s['z_m'][1] * 1e6:.4g}] um changes the gap, not counted)"
     )
     return lines
+
+
+def _equilibrium(setup: Any, approx: np.ndarray, box: Any, pull: float) -> dict[str, Any]:
+    """One minimum in the JSON: magpylib's (the box's centre) where it is proven, else the
+    force map's, with ``box_m`` null."""
+    centre = approx if box is None else (box[0] + box[1]) / 2
+    return {
+        "x_m": float(centre[0]),
+        "y_m": float(centre[1]),
+        "box_m": None if box is None else [box[0].tolist(), box[1].tolist()],
+        "pull_N": pull,
+        "friction_N": float(setup.friction_static * max(pull, 0.0)),
+    }
 
 
 def run_magnetic(args: argparse.Namespace) -> int:
@@ -130,26 +149,24 @@ def run_magnetic(args: argparse.Namespace) -> int:
     times = timed(points, speed)
     fmap = ForceMap.build(setup)
     minima = equilibria(fmap)
-    boxes = [equilibrium_box(setup, q) for q in minima]
+    boxes = [equilibrium_box(setup, q, fmap.cell) for q in minima]
     drive = simulate(fmap, times, points, theta)
-    pulls = fmap.normal(minima)
+    proven = [b for b in boxes if b is not None]
     result = {
         "arrangement": setup.arrangement,
         "path": args.path,
         "speed_m_s": speed,
         "equilibria": [
-            {
-                "x_m": float(lo[0] + hi[0]) / 2,
-                "y_m": float(lo[1] + hi[1]) / 2,
-                "box_m": [lo.tolist(), hi.tolist()],
-                "pull_N": float(n),
-                "friction_N": float(setup.friction_static * n),
-            }
-            for (lo, hi), n in zip(boxes, pulls, strict=True)
+            _equilibrium(setup, q, box, float(n))
+            for q, box, n in zip(minima, boxes, fmap.normal(minima), strict=True)
         ],
         "drive": drive.to_dict(),
         "largest_speed_m_s": largest_speed(fmap, points, theta),
-        "stage_error": stage_error(args.stage or bundled_model_path(), boxes, setup.agent_height),
+        "stage_error": (
+            stage_error(args.stage or bundled_model_path(), proven, setup.agent_height)
+            if proven
+            else None
+        ),
     }
     emit(args, result, _report(result))
     figure(args, "magnetic", "plot_drive", drive, title=f"{setup.arrangement} poles")

@@ -172,8 +172,13 @@ class ForceMap:
     heading: RegularGridInterpolator
 
     @classmethod
-    def build(cls, setup: MagneticSetup, half_width: float = 3e-3, num: int = 41) -> ForceMap:
-        """Tabulate ``num x num`` forces on ``[-half_width, half_width]^2``."""
+    def build(
+        cls, setup: MagneticSetup, half_width: float | None = None, num: int = 41
+    ) -> ForceMap:
+        """Tabulate ``num x num`` forces on ``[-half_width, half_width]^2``; by default 3 mm,
+        or twice the driver's diameter where that is wider (the agent is lost beyond it)."""
+        if half_width is None:
+            half_width = max(3e-3, 2 * setup.driver_diameter)
         axis = np.linspace(-half_width, half_width, num)
         gx, gy = np.meshgrid(axis, axis, indexing="ij")
         force, _, heading = force_torque(setup, np.column_stack([gx.ravel(), gy.ravel()]))
@@ -196,6 +201,11 @@ class ForceMap:
     def half_width(self) -> float:
         """Half the side of the tabulated square (m)."""
         return float(self.axis[-1])
+
+    @property
+    def cell(self) -> float:
+        """The grid's spacing (m)."""
+        return float(self.axis[1] - self.axis[0])
 
     def _local(self, p: np.ndarray, theta: float) -> np.ndarray:
         c, s = math.cos(theta), math.sin(theta)
@@ -221,11 +231,13 @@ def equilibria(fmap: ForceMap, starts: int = 24, steps: int = 400) -> np.ndarray
     are merged within a tenth of the agent's side.
     """
     setup = fmap.setup
+    if not np.abs(fmap.lateral(np.column_stack([fmap.axis, fmap.axis[::-1]]))).max() > 0.0:
+        return np.zeros((0, 2))  # no field reaches the agent: nothing holds it
     ring = 0.5 * setup.driver_diameter
     angles = np.linspace(0.0, 2 * math.pi, starts, endpoint=False) + 0.1
     p = np.vstack([[1e-6, 1e-6], ring * np.column_stack([np.cos(angles), np.sin(angles)])])
     # a step of one grid cell at the largest force, so that no start jumps a minimum
-    cell = float(fmap.axis[1] - fmap.axis[0])
+    cell = fmap.cell
     for _ in range(steps):
         f = fmap.lateral(p)
         scale = np.abs(f).max()
@@ -241,35 +253,26 @@ def equilibria(fmap: ForceMap, starts: int = 24, steps: int = 400) -> np.ndarray
 
 
 def equilibrium_box(
-    setup: MagneticSetup, approx: np.ndarray, width: float = 1e-9
-) -> tuple[np.ndarray, np.ndarray]:
+    setup: MagneticSetup, approx: np.ndarray, reach: float, width: float = 1e-9
+) -> tuple[np.ndarray, np.ndarray] | None:
     """A box ``(lo, hi)`` (m, driver frame, theta = 0) that holds the frictionless
-    equilibrium near ``approx`` (a point of :func:`equilibria`), from magpylib's force
-    itself rather than the interpolated map (whose minima are off by a few um).
+    equilibrium within ``reach`` (m) of ``approx`` (a point of :func:`equilibria`), from
+    magpylib's force itself rather than the interpolated map (whose minima are off by a few
+    um); ``None`` where no equilibrium could be proven there.
 
     The box rests on the set-up's symmetry and on the intermediate value theorem. Vertical
     poles are axisymmetric: the lateral force vanishes on the axis, which is the box; a
     minimum off the axis is a ring, and the box is the square around the ring, its radius
     bracketed along the ray. Horizontal poles are symmetric under ``y -> -y``, so the force
-    along y vanishes on the x axis and a minimum near it lies on it; along the axis the
-    force's x component is evaluated on both ends of the box and changes sign there, so a
-    zero lies inside.
-
-    Raises
-    ------
-    PremoError
-        If the force does not change sign within a tenth of the agent's side of
-        ``approx``, or a horizontal minimum lies off the x axis (no symmetry to use).
+    along y vanishes on the x axis and a minimum near it lies on it (one off the axis gets
+    ``None``); along the axis the force's x component is evaluated at both ends of the box
+    and has opposite signs there, so a zero lies inside.
     """
     q = np.asarray(approx, dtype=float)
-    reach = setup.agent_side / 10
     if setup.arrangement == "vertical" and math.hypot(*q) < reach:
         return np.zeros(2), np.zeros(2)
     if setup.arrangement == "horizontal" and abs(q[1]) >= reach:
-        raise PremoError(
-            f"the horizontal minimum at ({q[0]:.4g}, {q[1]:.4g}) m lies off the x axis, "
-            "where premo cannot enclose it"
-        )
+        return None
     # the line: the ray through q (vertical) or the x axis (horizontal), and the force along it
     u = q / math.hypot(*q) if setup.arrangement == "vertical" else np.array([1.0, 0.0])
     t0 = float(q @ u)
@@ -277,14 +280,18 @@ def equilibrium_box(
     def along(t: float) -> float:
         return float(force_torque(setup, (t * u)[None])[0][0, :2] @ u)
 
+    def sides(a: float, b: float) -> float:
+        # a product of signs, not of forces: tiny forces would underflow to 0
+        return float(np.sign(along(a)) * np.sign(along(b)))
+
     a, b = t0 - reach, t0 + reach
-    if not along(a) * along(b) < 0.0:
-        raise PremoError(f"no equilibrium found within {reach:g} m of ({q[0]:.4g}, {q[1]:.4g}) m")
+    if not sides(a, b) < 0.0:
+        return None
     root = float(brentq(along, a, b, xtol=width / 4))
     # checked by evaluation whatever brentq did: a sign change across [lo, hi]
     for w in width * 10.0 ** np.arange(6):
         lo, hi = max(a, root - w), min(b, root + w)
-        if along(lo) * along(hi) <= 0.0:
+        if sides(lo, hi) <= 0.0:
             break
     else:
         lo, hi = a, b

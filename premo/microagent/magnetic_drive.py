@@ -86,11 +86,13 @@ def _relax(fmap: ForceMap, rel: np.ndarray, theta: float, sliding: bool, dt: flo
         return np.zeros(2), False
     # capped at twice the driver's largest step: the agent can catch up with a slow driver,
     # and cannot leap over a minimum
-    travel = min(excess / s.drag * dt, 0.1 * s.agent_side)
+    travel = min(excess / s.drag * dt, 0.1 * max(s.agent_side, fmap.cell))
     return travel * force / size, True
 
 
 def _nearest(minima: np.ndarray, rel: np.ndarray, theta: float) -> tuple[int, float]:
+    if not len(minima):  # nothing holds the agent: its distance from the driver's axis
+        return 0, float(math.hypot(*rel))
     c, s = math.cos(theta), math.sin(theta)
     world = minima @ np.array([[c, s], [-s, c]])
     d = np.hypot(*(world - rel).T)
@@ -100,15 +102,19 @@ def _nearest(minima: np.ndarray, rel: np.ndarray, theta: float) -> tuple[int, fl
 def simulate(
     fmap: ForceMap, times: np.ndarray, driver: np.ndarray, theta: np.ndarray | None = None
 ) -> MagneticDrive:
-    """MagneticDrive the agent: the driver at ``driver`` (n, 2) with turn ``theta`` at ``times``.
+    """Drive the agent: the driver at ``driver`` (n, 2) with turn ``theta`` at ``times``.
 
-    The agent starts at rest in the driver's first minimum. Each interval between samples
-    is cut into steps over which the driver moves at most a twentieth of the agent's side.
+    The agent starts at rest in the driver's first minimum (on the driver's axis where
+    there is none: then nothing holds it, and it is lost once the driver leaves). Each
+    interval between samples is cut into steps over which the driver moves at most a
+    twentieth of the agent's side, or of the force map's cell where that is larger (the
+    force changes on the cell's scale, so a smaller agent needs no finer steps).
     """
     theta = np.zeros(len(times)) if theta is None else np.asarray(theta, dtype=float)
     minima = equilibria(fmap)
-    side = fmap.setup.agent_side
-    agent = driver[0] + _world(minima[0], float(theta[0]))
+    side = max(fmap.setup.agent_side, fmap.cell)
+    start = minima[0] if len(minima) else np.zeros(2)
+    agent = driver[0] + _world(start, float(theta[0]))
     sliding = False
     which = 0
     out_agent, out_error, jumps = [agent.copy()], [0.0], []

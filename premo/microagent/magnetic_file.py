@@ -70,6 +70,10 @@ def magnetic_from_dict(data: Any, source: str = "<dict>") -> MagneticSetup:
                     raise ModelError(source, path, f"expected a positive value, got {raw[key]!r}")
                 values[ATTRIBUTE[path]] = value
     setup = MagneticSetup(**values)
+    if setup.agent_side > setup.driver_diameter:
+        # magpylib meshes the agent 4x4x4: against a finer mesh 0.6 % off at a side equal
+        # to the driver's diameter, 8 % at twice it
+        raise ModelError(source, "agent.side", "expected at most driver.diameter")
     if setup.friction_kinetic > setup.friction_static:
         raise ModelError(
             source, "contact.kinetic_friction", "expected at most contact.static_friction"

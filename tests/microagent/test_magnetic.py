@@ -151,7 +151,9 @@ def test_equilibrium_box_holds_the_force_zero(arrangement: str, approx: tuple[fl
     from premo.microagent.magnetic import equilibrium_box
 
     s = MagneticSetup(arrangement=arrangement)
-    lo, hi = equilibrium_box(s, np.array(approx))
+    box = equilibrium_box(s, np.array(approx), 50e-6)
+    assert box is not None
+    lo, hi = box
     assert (hi - lo).max() <= 2.000001e-9
 
     def lateral(u: np.ndarray) -> np.ndarray:
@@ -162,3 +164,14 @@ def test_equilibrium_box_holds_the_force_zero(arrangement: str, approx: tuple[fl
     found = sol.x * 1e-6
     assert np.abs(lateral(sol.x)).max() < 1e-6  # below 1 nN: a zero of the force
     assert (found >= lo - 1e-12).all() and (found <= hi + 1e-12).all()
+
+
+def test_no_equilibrium_without_a_field() -> None:
+    """A driver 1e-30 m high has no field: nothing holds the agent; and a point that is not
+    an equilibrium is not proven to be one."""
+    from premo.microagent.magnetic import equilibrium_box
+
+    weak = MagneticSetup(driver_height=1e-30)
+    assert equilibria(ForceMap.build(weak, num=5)).shape == (0, 2)
+    # 0.3 mm off the axis the default field pulls the agent inwards on both sides of the box
+    assert equilibrium_box(MagneticSetup(), np.array([0.3e-3, 0.0]), 50e-6) is None

@@ -106,6 +106,7 @@ def test_stage_tilt_moves_the_agent_through_its_height(tmp_path: Path) -> None:
         (["AGENT"], "driver:\n  diameter: 2 kg\n", "driver.diameter"),
         (["AGENT"], "arrangement: diagonal\n", "arrangement"),
         (["AGENT"], "agnet: {}\n", "agnet"),
+        (["AGENT"], "agent:\n  side: 2 mm\n", "agent.side"),
     ],
 )
 def test_bad_input_is_one_line(
@@ -158,3 +159,19 @@ def test_stage_error_holds_monte_carlo_poses(model: str) -> None:
         assert np.hypot(*error.T).max() <= box["radius_m"]
         reached = np.maximum(reached, np.abs(error).max(axis=0))
     assert (reached > 0.5 * np.array([box["x_m"][1], box["y_m"][1]])).all()
+
+
+def test_an_agent_nothing_holds_is_an_answer(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A driver without a field (1e-30 m high) holds the agent nowhere: exit 0, no
+    equilibrium, no stage error to bound, and the agent is lost once the driver leaves."""
+    agent = tmp_path / "agent.yaml"
+    agent.write_text("driver:\n  height: 1e-30 m\n")
+    path = _csv(tmp_path, "x [mm],y [mm]\n0,0\n4,0\n")
+    assert main(["agent", "magnetic", str(agent), "--path", path, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["equilibria"] == [] and out["stage_error"] is None
+    assert out["drive"]["lost_at_s"] is not None and out["largest_speed_m_s"] is None
+    assert main(["agent", "magnetic", str(agent), "--path", path]) == 0
+    assert "holds the agent nowhere" in capsys.readouterr().out
