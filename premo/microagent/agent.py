@@ -26,6 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import brentq, minimize_scalar
 
 from premo.errors import PremoError
+from premo.microagent import rotation
 from premo.microagent.agentmodel import AgentModel
 from premo.microagent.assembly import SIDE_NAMES, build_network, build_walkers
 from premo.microagent.results import PARAMS, Simulation, Sweep, Trajectory
@@ -242,8 +243,13 @@ class Agent:
         lever = self.model.leg_length + 0.5 * self.model.shuttle_width
         torque = (forces[:, 0] - forces[:, 1]) * np.cos(beta) * lever
         rec.events.sort(key=lambda e: e[0])
+        times = np.concatenate(rec.times)
+        pose = pose_from_tracks(0.5 * (d_all + f_all), self.model.track)
+        if self.model.readings.rotation == "eq7.21":
+            psi = rotation.heading(self.model, self.walkers, times, forces)
+            pose = rotation.pose_with_heading(0.25 * (d_all + f_all).sum(axis=1), psi)
         return Simulation(
-            times=np.concatenate(rec.times),
+            times=times,
             temperatures=temp_all,
             section_names=tuple(s.name for s in self.model.sections),
             deflections=defl,
@@ -251,7 +257,7 @@ class Agent:
             torque=torque,
             dimple=d_all,
             foot=f_all,
-            pose=pose_from_tracks(0.5 * (d_all + f_all), self.model.track),
+            pose=pose,
             laser=np.concatenate(rec.lasers),
             contacts=np.stack([np.concatenate(c) for c in rec.contacts], axis=1),
             events=rec.events,
@@ -269,7 +275,14 @@ class Agent:
         initial value after one slip each way, so the last of ``cycles`` periods is returned.
         """
         sides = self.side_velocities(model, cycles, check_temperature)
-        return differential_drive(sides[0], sides[1], self.model.track)
+        v, w = differential_drive(sides[0], sides[1], self.model.track)
+        if self.model.readings.rotation == "eq7.21":
+            # the heading of eq. 7.21 over the last of the periods, from the periodic state
+            sim = self.simulate(cycles * self.model.drive.period, model, "periodic")
+            last = sim.times >= (cycles - 1) * self.model.drive.period * (1 - 1e-12)
+            psi = sim.pose[last, 2]
+            w = float(psi[-1] - psi[0]) / float(sim.times[last][-1] - sim.times[last][0])
+        return v, w
 
     def side_velocities(
         self, model: str = "quasi-static", cycles: int = 3, check_temperature: bool = True
@@ -409,6 +422,8 @@ def sweep(
         )
     fwd = 0.5 * sides.sum(axis=1)
     ang = (sides[:, 1] - sides[:, 0]) / agent.model.track
+    if agent.model.readings.rotation == "eq7.21":
+        ang = np.array([drive_with(agent, param, v).steady_velocity(model)[1] for v in vals])
     return Sweep(param, vals, fwd, ang, sides)
 
 

@@ -312,19 +312,27 @@ def robustness(
 def sensitivity(
     model: AgentModel, tolerances: Tolerances, readings: Readings, runner: Runner | None = None
 ) -> list[Sensitivity]:
-    """One-at-a-time crossover at each end of every factor's range, largest effect first."""
+    """One-at-a-time crossover at each end of every draw's range (factors drawn together move
+    together), largest effect first."""
     factors = tolerances.factors
     nominal = np.array([f.nominal for f in factors])
-    rows = []
+    groups: dict[int, list[int]] = {}
     for k, f in enumerate(factors):
-        for end in (f.low, f.high):
+        groups.setdefault(f.draw, []).append(k)
+    rows = []
+    for members in groups.values():
+        for end in ("low", "high"):
             v = nominal.copy()
-            v[k] = end
+            v[members] = [getattr(factors[k], end) for k in members]
             rows.append(v)
     job = (model, factors, np.array(rows), readings, (SEARCH[0],))
     ev = (runner or _in_process)(_evaluate_chunk, [job])[0]
     out = [
-        Sensitivity(f.name, float(ev.crossover[2 * k]), float(ev.crossover[2 * k + 1]))
-        for k, f in enumerate(factors)
+        Sensitivity(
+            "+".join(factors[k].name for k in members),
+            float(ev.crossover[2 * i]),
+            float(ev.crossover[2 * i + 1]),
+        )
+        for i, members in enumerate(groups.values())
     ]
     return sorted(out, key=lambda s: -abs(s.effect))

@@ -8,6 +8,7 @@ The format (``examples/agents/tolerances/mems.yaml`` is a commented example)::
         sections: all | [name, ...]                                 # default all
         tolerance: 0.25 um     # +- this (units of the parameter), or
         relative: 0.1          # +- this fraction of the nominal value
+        together: false        # true: one draw moves every listed one (one process step)
       - parameter: friction | adhesion                              # per contact
         contacts: all | [dimple, foot]
         relative: 0.1          # friction: mu_s and mu_d scaled together
@@ -18,7 +19,8 @@ The format (``examples/agents/tolerances/mems.yaml`` is a commented example)::
       heat_transfer: [multiplier, gap]
     operating_frequencies: [800 Hz, 1600 Hz]   # optional (default 0.8 and 1.25 x crossover)
 
-Each listed section or contact is drawn independently. Every error names the file and the
+Each listed section or contact is drawn independently, unless ``together: true``: then one
+draw (a fraction of each one's tolerance) moves them all. Every error names the file and the
 field (``tol.yaml: parameters[2].tolerance: expected a non-negative ...``).
 """
 
@@ -56,7 +58,7 @@ PARAMETERS: dict[str, tuple[str, str, bool]] = {
 SAMPLED_READINGS = ("conduction", "heat_transfer")
 DISTRIBUTIONS = ("uniform", "normal")
 _TOP = ("distribution", "parameters", "readings", "operating_frequencies")
-_ENTRY = ("parameter", "sections", "contacts", "tolerance", "relative")
+_ENTRY = ("parameter", "sections", "contacts", "tolerance", "relative", "together")
 
 __all__ = [
     "DISTRIBUTIONS",
@@ -79,6 +81,8 @@ class Factor:
     nominal: float
     low: float
     high: float
+    #: index of the draw this factor follows (factors drawn together share one)
+    draw: int = -1
 
     @property
     def name(self) -> str:
@@ -100,13 +104,14 @@ class Tolerances:
         """Factor values, shape (samples, factors): uniform in the box, or normal with the
         tolerance as 3 sigma, truncated at it (every draw lies in the box)."""
         rng = np.random.default_rng(seed)
-        k = len(self.factors)
+        k = 1 + max(f.draw for f in self.factors)
         if self.distribution == "uniform":
             u = rng.uniform(-1.0, 1.0, (samples, k))
         else:
             u = rng.standard_normal((samples, k)) / 3.0
             while np.any(bad := np.abs(u) > 1.0):
                 u[bad] = rng.standard_normal(int(bad.sum())) / 3.0
+        u = u[:, [f.draw for f in self.factors]]
         lo = np.array([f.low for f in self.factors])
         hi = np.array([f.high for f in self.factors])
         nom = np.array([f.nominal for f in self.factors])
@@ -167,6 +172,7 @@ def model_with(model: AgentModel, factors: tuple[Factor, ...], values: FloatArra
 class _Reader:
     def __init__(self, source: str, model: AgentModel) -> None:
         self.source, self.model = source, model
+        self.draws = 0
 
     def fail(self, field: str, expected: str) -> ModelError:
         return ModelError(self.source, field, expected)
@@ -219,6 +225,9 @@ class _Reader:
             raise self.fail(f"{field}.{key}", f"expected a non-negative tolerance, got {d[key]!r}")
         if name == "friction" and key == "tolerance":
             raise self.fail(f"{field}.tolerance", "friction takes a 'relative' tolerance")
+        together = d.get("together", False)
+        if not isinstance(together, bool):
+            raise self.fail(f"{field}.together", f"expected true or false, got {together!r}")
         out = []
         for t in targets:
             nom = _nominal(self.model, name, t)
@@ -233,7 +242,9 @@ class _Reader:
                 )
             if name in ("gold_fraction", "absorptance") and high > 1.0:
                 raise self.fail(f"{field}.{key}", f"{name} of {t or 'the film'} would pass 1")
-            out.append(Factor(name, t, nom, low, high))
+            out.append(Factor(name, t, nom, low, high, self.draws))
+            self.draws += 0 if together else 1
+        self.draws += 1 if together else 0
         return out
 
 

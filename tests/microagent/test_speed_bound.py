@@ -22,6 +22,7 @@ from dataclasses import replace
 from typing import Any
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -124,3 +125,24 @@ def test_thesis_constants_cap_the_speed_below_mm_per_s(
     assert 2.0e-4 < bound < 3.0e-4  # 0.24 mm/s: "of the order of mm/s" is out of reach
     res = sweep(default_agent, "frequency", FREQUENCIES)
     assert np.all(res.side_velocities <= bound)
+
+
+def test_opaque_film_meets_its_own_bound(default_agent: Agent) -> None:
+    # material.absorptance (a departure from eq. 7.4, issue 11): an opaque film absorbs all
+    # the non-reflected light, 1 - R = 0.7 of it, 7.1x eq. 7.4's share; the bound follows
+    model = default_agent.model
+    opaque = replace(model, material=replace(model.material, absorptance=0.7))
+    mat, h = model.material, model.thickness
+    rate = model.drive.irradiance * 0.7 / (h * mat.density * mat.specific_heat)
+    slope = model.section(model.actuator_left).length * mat.thermal_expansion
+    bound = model.drive.duty * rate * slope / math.sin(model.initial_angle)
+    assert 1.6e-3 < bound < 1.8e-3  # about 1.7 mm/s
+    assert bound / _speed_bound(model, slope / mat.thermal_expansion) == pytest.approx(
+        0.7 / ((1 - mat.reflectivity) * -math.expm1(-mat.absorption * h)), rel=1e-12
+    )
+    res = sweep(Agent(opaque), "frequency", FREQUENCIES)
+    assert np.all(res.side_velocities <= bound)
+    assert (
+        res.forward_velocity.max()
+        > sweep(default_agent, "frequency", FREQUENCIES).forward_velocity.max()
+    )

@@ -1,0 +1,87 @@
+# premo agent file: the most robust steering design found for issue 19 (see
+# docs/guide-agent-readings.md). It differs from the thesis-calibrated default in the right
+# beam set only: 12 beams instead of 8, on a 2 um air gap (a Poly-1 layer in PolyMUMPs, against
+# 2.75 um under the left beams) and no h_scale, and 63.8 % gold on the frame feeding them. The
+# stiffer right actuator keeps walking at higher frequencies (its friction losses F/k are
+# smaller), the lower gap and the gold lower its swing at low frequencies, so the two sides'
+# velocity curves cross at a clear angle instead of touching. It misses the thesis's peak
+# (1362 Hz here against about 1100 Hz) and its crossover exists in 89 % of MEMS-tolerance
+# samples (61 % under the eq. 7.8 reading), short of the 99 % target.
+#
+# Below: the header of the default agent it was derived from.
+#
+# Every dimensional value states its unit (pint syntax). Materials: thesis table 7.5.
+# Geometry: chosen for premo (the thesis gives no drawing with dimensions) so that, at the
+# thesis drive (2 ms period, 50 % duty, 0.4 W/mm^2), the forward velocity peaks near 1.1 kHz
+# and the angular velocity of this asymmetric design changes sign near 1.2 kHz (thesis
+# section 7.5.5). `premo agent ... --symmetric` uses the same agent with equal air gaps,
+# unit heat-transfer scales and no gold.
+#
+# The asymmetry follows thesis 7.5.5: the right beams have their heat-transfer coefficient
+# reduced by 10 % (h_scale 0.9), and the frame section that feeds those slower beams is partly
+# gold-coated so that the two sides' temperature swings balance ("the side with smaller h").
+# The thesis names that frame section Frame-L; here it is frame_R, the frame on the side of
+# the reduced-h beams (coating the opposite side gives no crossover in this network).
+# gold_fraction sets the crossover frequency, the adhesion forces the velocity peak.
+name: robust-3dof
+thickness: 1.5 um            # polysilicon structural layer H (table 7.5)
+ambient: 300 K               # substrate temperature T_inf
+max_temperature: 900 K       # warn above this (material limit of section 7.5.5)
+
+material:                    # table 7.5
+  density: 2330 kg/m^3
+  specific_heat: 700 J/(kg*K)
+  conductivity: 130 W/(m*K)
+  youngs_modulus: 169 GPa
+  thermal_expansion: 2.6e-6 1/K
+  reflectivity: 0.3          # silicon at 800 nm
+  absorption: 1e5 1/m        # silicon at 800 nm
+  gold_reflectivity: 0.97    # Au-Cr film near 800 nm
+  air_conductivity: 0.026 W/(m*K)
+
+# Lumped control volumes (fig. 7.28). group: mass split of fig. 7.29 (body -> m1 at the
+# dimple, foot -> m2 at the feet, beams half to each); side: which walker it belongs to.
+sections:
+  - {name: frame_L, group: body, side: left, length: 300 um, width: 80 um, air_gap: 4 um}
+  - {name: frame_R, group: body, side: right, length: 300 um, width: 80 um, air_gap: 4 um,
+     gold_fraction: 0.638}      # Au-Cr on this share of the frame feeding the stiffer beams
+  - {name: beams_L, group: beams, side: left, length: 200 um, width: 3 um, count: 8,
+     air_gap: 2.75 um}
+  - {name: beams_R, group: beams, side: right, length: 200 um, width: 3 um, count: 12,
+     air_gap: 2 um}             # 12 beams on the 2 um gap
+  - {name: shuttle, group: foot, side: center, length: 200 um, width: 20 um, air_gap: 2 um}
+  - {name: legs_L, group: foot, side: left, length: 200 um, width: 10 um, air_gap: 2 um}
+  - {name: legs_R, group: foot, side: right, length: 200 um, width: 10 um, air_gap: 2 um}
+
+links:                       # conduction paths between neighbouring sections (eq. 7.8)
+  - [frame_L, frame_R]
+  - [frame_L, beams_L]
+  - [frame_R, beams_R]
+  - [beams_L, shuttle]
+  - [beams_R, shuttle]
+  - [shuttle, legs_L]
+  - [shuttle, legs_R]
+
+air_links: []                # conduction across in-plane air gaps, e.g.
+#  - {between: [beams_L, frame_L], gap: 2 um, facing_length: 200 um}
+
+actuators:                   # chevron beam sets driving the left and right legs
+  left: beams_L
+  right: beams_R
+  initial_angle: 0.0175 rad  # theta0 (table 7.5)
+
+contacts:
+  dimple: {static_friction: 0.31, dynamic_friction: 0.3, adhesion: 2.0 uN}
+  foot: {static_friction: 0.31, dynamic_friction: 0.3, adhesion: 1.0 uN}   # each foot
+  tilt_rest: 0.0375 rad      # surface inclination (table 7.5)
+  tilt_contracted: 0.0375 rad
+
+body:
+  track: 300 um              # distance between the two feet
+  leg_length: 200 um         # L_L of eq. 7.21
+  shuttle_width: 20 um       # W_s1 of eq. 7.21
+
+laser:
+  irradiance: 0.4 W/mm^2
+  period: 2 ms
+  duty: 0.5

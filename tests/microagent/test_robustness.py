@@ -1,0 +1,135 @@
+"""``premo agent robustness``: tolerance files, sampling, guaranteed swing bounds, errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from premo.errors import ModelError
+from premo.microagent.agent import Agent
+from premo.microagent.agentfile import load_agent
+from premo.microagent.agentmodel import Readings
+from premo.microagent.robustness import evaluate, robustness
+from premo.microagent.robustness_file import tolerances_from_dict
+from premo.microagent.robustness_swing import swing_bounds
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "agents"
+NETWORK_BOX = {
+    "parameters": [
+        {"parameter": "air_gap", "sections": ["beams_L", "beams_R", "frame_R"],
+         "tolerance": "0.25 um"},
+        {"parameter": "width", "sections": ["beams_R"], "tolerance": "0.2 um"},
+        {"parameter": "gold_fraction", "sections": ["frame_R"], "tolerance": 0.02},
+        {"parameter": "absorptance", "relative": 0.05},
+        {"parameter": "friction", "contacts": "all", "relative": 0.1, "together": True},
+    ]
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("readings", [Readings(), Readings("eq7.8", "gap")])
+def test_interval_bounds_contain_every_sampled_swing(readings: Readings) -> None:
+    model = replace(load_agent(EXAMPLES / "thesis_calibrated.yaml"), readings=readings)
+    tol = tolerances_from_dict(NETWORK_BOX, model)
+    values = tol.draw(40, seed=7)
+    # the box's corners too: the extreme swings sit there for a monotone response
+    corners = np.array([[f.low for f in tol.factors], [f.high for f in tol.factors]])
+    freqs = (700.0, 1500.0)
+    ev = evaluate(model, tol.factors, np.vstack([values, corners]), readings, freqs)
+    bounds = swing_bounds(model, tol.factors, freqs)
+    assert np.all(ev.swings >= bounds.low) and np.all(ev.swings <= bounds.high)
+    assert "friction[dimple]" not in bounds.factors  # friction does not enter the network
+
+
+def test_draws_stay_in_the_box_and_follow_the_seed() -> None:
+    model = load_agent(EXAMPLES / "thesis_calibrated.yaml")
+    for dist in ("uniform", "normal"):
+        tol = tolerances_from_dict({**NETWORK_BOX, "distribution": dist}, model)
+        a, b = tol.draw(500, seed=3), tol.draw(500, seed=3)
+        np.testing.assert_array_equal(a, b)
+        lo = np.array([f.low for f in tol.factors])
+        hi = np.array([f.high for f in tol.factors])
+        assert np.all((a >= lo) & (a <= hi))
+        # friction of the dimple and the foot drawn together: one factor for both
+        k = [f.name for f in tol.factors].index("friction[dimple]")
+        np.testing.assert_array_equal(a[:, k], a[:, k + 1])
+
+
+def test_robustness_of_the_thesis_calibrated_agent() -> None:
+    agent = Agent(load_agent(EXAMPLES / "thesis_calibrated.yaml"))
+    tol = tolerances_from_dict({**NETWORK_BOX, "readings": {"conduction": ["half-sections"]}},
+                               agent.model)  # fmt: skip
+    res = robustness(agent, tol, samples=30, seed=1)
+    (s,) = res.summaries
+    assert res.nominal_crossover == pytest.approx(1199.15, abs=0.01)
+    assert 0.0 <= s.crossover_probability <= 1.0
+    found = s.evaluation.crossover[np.isfinite(s.evaluation.crossover)]
+    if found.size:
+        assert s.crossover["p05"] <= s.crossover["median"] <= s.crossover["p95"]
+    # the gold fraction moves the thesis-calibrated crossover most among finite effects
+    finite = [x for x in res.sensitivity if np.isfinite(x.effect)]
+    assert finite[0].factor in ("gold_fraction[frame_R]", "air_gap[frame_R]")
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "premo", "agent", "robustness", *args],
+        capture_output=True, text=True, check=False,
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("parameters:\n  - {parameter: air_gapp, tolerance: 1 um}\n",
+         r"parameters\[0\]\.parameter: expected one of air_gap"),
+        ("parameters:\n  - {parameter: width, sections: [beams_L], tolerance: 3 um}\n",
+         r"parameters\[0\]\.tolerance: width of beams_L would reach"),
+        ("parameters:\n  - {parameter: width, tolerance: -1 um}\n",
+         r"parameters\[0\]\.tolerance: expected a non-negative tolerance"),
+        ("parameters:\n  - {parameter: air_gap, tolerance: 0.1}\n",
+         r"parameters\[0\]\.tolerance: expected a quantity with units"),
+        ("parameters:\n  - {parameter: air_gap, tolerance: 0.1 um, sections: [beam]}\n",
+         r"parameters\[0\]\.sections: unknown section 'beam'"),
+        ("parameters:\n  - {parameter: friction, relative: 0.1, tolerence: 1}\n",
+         r"unknown key 'tolerence'"),
+        ("parameters: []\nreadings: {conduction: [literal]}\n",
+         r"parameters: expected a non-empty list"),
+    ],
+)  # fmt: skip
+def test_bad_tolerance_files_get_one_line(tmp_path: Path, text: str, message: str) -> None:
+    path = tmp_path / "tol.yaml"
+    path.write_text(text)
+    res = _cli("--tolerances", str(path), "--samples", "2")
+    assert res.returncode == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in res.stderr
+    assert str(path) in lines[0]
+    import re
+
+    assert re.search(message, lines[0]), lines[0]
+    with pytest.raises(ModelError):
+        tolerances_from_dict(__import__("yaml").safe_load(text), load_agent())
+
+
+def test_cli_json(tmp_path: Path) -> None:
+    path = tmp_path / "tol.yaml"
+    path.write_text(
+        "parameters:\n  - {parameter: air_gap, sections: [beams_R], tolerance: 0.05 um}\n"
+        "operating_frequencies: [900 Hz, 1500 Hz]\n"
+    )
+    res = _cli(str(EXAMPLES / "thesis_calibrated.yaml"), "--tolerances", str(path),
+               "--samples", "8", "--json")  # fmt: skip
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    (r,) = out["readings"]
+    assert out["operating_frequencies"] == [900.0, 1500.0] and out["frequency_unit"] == "Hz"
+    low, high = np.array(r["swing_guaranteed"]["low"]), np.array(r["swing_guaranteed"]["high"])
+    assert np.all(low <= np.array(r["swing_sampled"]["low"]))
+    assert np.all(np.array(r["swing_sampled"]["high"]) <= high)
+    assert out["sensitivity"][0]["factor"] == "air_gap[beams_R]"
