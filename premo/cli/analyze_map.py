@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from premo.cli.options import cluster_options, quantity
+from premo.cli.options import cluster_options, joint_limits, quantity
 from premo.errors import PremoError
 
 #: Monte Carlo samples of ``--gaussian`` when ``--mc`` is not given
@@ -37,7 +37,7 @@ def add_options(parser: argparse.ArgumentParser) -> None:
         default=None,
         metavar="a=LO:HI:N,...",
         help="precision map: sweep one or two joints over N values each (model units or "
-        "quantities), the others at --config or 0",
+        "quantities; a=limits:N sweeps the joint's limits), the others at --config or 0",
     )
     parser.add_argument(
         "--accuracy",
@@ -123,15 +123,22 @@ def _axes(text: str, chain: Any) -> list[Any]:
         name, sep, spec = item.partition("=")
         name = name.strip()
         parts = spec.split(":")
+        if parts[0].strip() == "limits" and len(parts) == 2:
+            parts = ["limits", "", parts[1]]
         if not sep or len(parts) != 3:
-            raise PremoError(f"--grid: expected NAME=LO:HI:N items, got {item.strip()!r}")
+            raise PremoError(
+                f"--grid: expected NAME=LO:HI:N or NAME=limits:N items, got {item.strip()!r}"
+            )
         if name not in model.joint_names:
             raise PremoError(
                 f"--grid: unknown joint {name!r}; joints are: {', '.join(model.joint_names)}"
             )
         kind = "angle" if model.joints[model.joint_names.index(name)].is_angular else "length"
-        lo = quantity(parts[0], kind, model, f"--grid {name} LO")
-        hi = quantity(parts[1], kind, model, f"--grid {name} HI")
+        if parts[0] == "limits":
+            lo, hi = joint_limits(model, name, "--grid")
+        else:
+            lo = quantity(parts[0], kind, model, f"--grid {name} LO")
+            hi = quantity(parts[1], kind, model, f"--grid {name} HI")
         if lo > hi:
             raise PremoError(f"--grid {name}: LO {lo:g} exceeds HI {hi:g}")
         try:

@@ -17,7 +17,14 @@ import numpy as np
 
 from premo.cli.configs import parse_configs
 from premo.cli.inverse import register_inverse
-from premo.cli.options import cluster_options, exact_range, figure, finite_float, pairs
+from premo.cli.options import (
+    cluster_options,
+    exact_range,
+    figure,
+    finite_float,
+    joint_limits,
+    pairs,
+)
 from premo.errors import PremoError
 
 
@@ -53,7 +60,8 @@ def register(subparsers: Any) -> None:
     res.add_argument(
         "--config-box",
         metavar="a=LO:HI,...",
-        help="verify over a box of configurations; joints not named stay at 0",
+        help="verify over a box of configurations (NAME=limits: the joint's limits in the "
+        "model); joints not named stay at 0",
     )
     res.add_argument("--joints", metavar="a,b,c", help="joints to synthesize (default: all)")
     res.add_argument("--weights", metavar="a=1,b=2", help="relative tolerances per joint")
@@ -130,12 +138,16 @@ def run_resolution(args: argparse.Namespace) -> int:
                     f"{', '.join(model.joint_names)}"
                 )
             parts = rng.split(":")
-            if len(parts) != 2:
+            if len(parts) != 2 and rng != "limits":
                 raise PremoError(f"--config-box: expected {name}=LO:HI, got {name}={rng}")
             k = model.joint_names.index(name)
             kind = "angle" if model.joints[k].is_angular else "length"
             # outward: the guarantee then covers every configuration of the box written
-            a, b = exact_range(parts[0], parts[1], kind, model, f"--config-box {name}", False)
+            a, b = (
+                joint_limits(model, name, "--config-box")
+                if rng == "limits"
+                else exact_range(parts[0], parts[1], kind, model, f"--config-box {name}", False)
+            )
             if a > b:
                 raise PremoError(f"--config-box: {name}: LO {a} exceeds HI {b}")
             lo[k], hi[k] = a, b

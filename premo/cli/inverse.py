@@ -17,7 +17,14 @@ import numpy as np
 
 from premo.cli.configs import parse_configs
 from premo.cli.live import PavingMonitor
-from premo.cli.options import cluster_options, exact_range, figure, pairs, quantity
+from premo.cli.options import (
+    cluster_options,
+    exact_range,
+    figure,
+    joint_limits,
+    pairs,
+    quantity,
+)
 from premo.errors import PremoError
 
 __all__ = ["register_inverse", "run_inverse"]
@@ -37,7 +44,8 @@ def register_inverse(sub: Any) -> None:
         "--unknowns",
         required=True,
         metavar="a=LO:HI,b=LO:HI",
-        help="search ranges, model units (or quantities: theta1=0 deg:90 deg)",
+        help="search ranges, model units (or quantities: theta1=0 deg:90 deg; "
+        "theta1=limits: the joint's limits in the model)",
     )
     inv.add_argument(
         "--target",
@@ -98,6 +106,9 @@ def _ranges(
     out: dict[str, tuple[float, float]] = {}
     for name, rng in pairs(text, option).items():
         parts = rng.split(":")
+        if rng == "limits" and not inward and name in model.joint_names:
+            out[name] = joint_limits(model, name, option)
+            continue
         if len(parts) != 2:
             raise PremoError(f"{option}: expected {name}=LO:HI, got {name}={rng}")
         kind = kind_of(name)

@@ -10,7 +10,7 @@ from typing import Any
 
 from premo.errors import PremoError
 
-__all__ = ["cluster_options", "figure", "finite_float", "pairs", "quantity"]
+__all__ = ["cluster_options", "figure", "finite_float", "joint_limits", "pairs", "quantity"]
 
 
 def cluster_options(parser: argparse.ArgumentParser) -> None:
@@ -79,6 +79,28 @@ def exact_range(
     if not (math.isfinite(lo) and math.isfinite(hi)):
         raise PremoError(f"{option}: expected finite values, got {lo_text}:{hi_text}")
     return lo, hi
+
+
+def joint_limits(model: Any, name: str, option: str) -> tuple[float, float]:
+    """``NAME=limits``: joint ``name``'s ``limits`` from the model file, in model units
+    (angles in the model's angle unit), rounded outward where converted from rad."""
+    joint = model.joints[model.joint_names.index(name)]
+    if joint.limits is None:
+        raise PremoError(
+            f"{option} {name}=limits: joint {name!r} has no limits in {model.source} "
+            "(give LO:HI, or add limits: [lower, upper] to the joint)"
+        )
+    lo, hi = joint.limits
+    if not joint.is_angular or model.angle_unit == "rad":
+        return float(lo), float(hi)
+    from premo.interval import Interval
+    from premo.interval import arithmetic as ar
+    from premo.units import angle_factor
+
+    # rad to the model's unit in interval arithmetic: the range holds the limits written
+    a, b = angle_factor(model.angle_unit).enclose()
+    out = ar.div(Interval(lo, hi), Interval(a, b))
+    return float(out.lo), float(out.hi)
 
 
 def figure(

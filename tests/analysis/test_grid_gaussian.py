@@ -159,3 +159,58 @@ def test_cli_bad_grid_options(
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and message in err[0], err
+
+
+def test_joint_limits_as_ranges(capsys: pytest.CaptureFixture[str]) -> None:
+    from premo.cli.options import joint_limits
+    from premo.kinematics.model import load_model_spec
+
+    scara = str(Path(__file__).resolve().parents[2] / "examples" / "urdf" / "micro_scara.yaml")
+    argv = ["analyze", scara, "--grid", "shoulder=limits:3,quill_joint=limits:2", "--json"]
+    assert main(argv) == 0
+    grid = json.loads(capsys.readouterr().out)["map"]["grid"]
+    assert [(g["lo"], g["hi"]) for g in grid] == [(-2.0, 2.0), (0.0, 0.02)]  # the URDF limits
+    assert main(["analyze", scara, "--grid", "wrist_joint=limits:3"]) == 2
+    assert "joint 'wrist_joint' has no limits" in capsys.readouterr().err
+    deg = load_model_spec(
+        {
+            **ARM,
+            "units": {"length": "m", "angle": "deg"},
+            "joints": [{**ARM["joints"][0], "value_tol": "1 mrad", "limits": ["-90 deg", 45]}],
+        }
+    )
+    lo, hi = joint_limits(deg, "a", "--x")
+    assert lo <= -90.0 <= lo + 1e-12 and hi - 1e-12 <= 45.0 <= hi  # outward, in deg
+    assert (
+        main(
+            [
+                "design",
+                "resolution",
+                scara,
+                "--accuracy",
+                "10 um",
+                "--config-box",
+                "wrist_joint=limits",
+            ]
+        )
+        == 2
+    )
+    assert "--config-box wrist_joint=limits: joint 'wrist_joint' has no limits" in (
+        capsys.readouterr().err
+    )
+
+
+def test_inverse_unknowns_take_the_joint_limits(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    model = tmp_path / "arm.yaml"
+    urdf = Path(__file__).resolve().parents[1] / "data" / "urdf" / "planar_arm.urdf"
+    assert main(["model", "from-urdf", str(urdf), "--tip", "tool0", "-o", str(model)]) == 0
+    capsys.readouterr()
+    common = ["--target", "x=0.5:0.6,y=0.1:0.3", "--eps", "0.1", "--json"]
+    runs = []
+    for unknowns in ("shoulder=limits,elbow=-1:1", "shoulder=-1.5:1.5,elbow=-1:1"):
+        assert main(["design", "inverse", str(model), "--unknowns", unknowns, *common]) == 0
+        out = json.loads(capsys.readouterr().out)
+        runs.append((out["inner_boxes"], out["boundary_boxes"]))
+    assert runs[0] == runs[1]  # limits: [-1.5, 1.5] in planar_arm.urdf
