@@ -1,8 +1,11 @@
-"""Generated blocks of README.md: find, render, rewrite and check them.
+"""Generated blocks of README.md and of the documentation pages: find, render, rewrite and
+check them.
 
-A block sits between ``<!-- figures:NAME -->`` and ``<!-- /figures:NAME -->`` lines. Its
-text comes from a script (``docs/readme_figures.py`` or a benchmark run with ``--readme``);
-the script's output replaces the block when written and must equal it when checked.
+A block sits between ``<!-- figures:NAME -->`` and ``<!-- /figures:NAME -->`` lines, in
+README.md or in a page ``docs/*.md`` (:data:`FILES`; a block may appear in more than one).
+Its text comes from a script (``docs/readme_figures.py`` or a benchmark run with
+``--readme``); the script's output replaces every copy of the block when written and must
+equal each when checked.
 
 Measured times differ from run to run. A generator marks them with :func:`timing`; such a
 value is written as it is, but a check accepts any value in its place, so a block that holds
@@ -18,6 +21,12 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
+
+
+def files() -> list[Path]:
+    """The files that may hold generated blocks: README.md and the documentation pages."""
+    return [README, *sorted((ROOT / "docs").glob("*.md"))]
+
 
 _OPEN, _CLOSE = "\x00", "\x01"
 #: a block: its markers each on a line of their own
@@ -76,6 +85,15 @@ def blocks(text: str) -> dict[str, str]:
     return {m["name"]: m["body"] for m in _BLOCK.finditer(text)}
 
 
+def every_block() -> dict[str, list[tuple[Path, str]]]:
+    """Each block's copies across :func:`files`: name to (file, body) pairs."""
+    found: dict[str, list[tuple[Path, str]]] = {}
+    for path in files():
+        for name, body in blocks(path.read_text(encoding="utf-8")).items():
+            found.setdefault(name, []).append((path, body))
+    return found
+
+
 def replace(text: str, name: str, generated: str) -> str:
     """``text`` with the body of block ``name`` replaced by ``generated`` (rendered)."""
     body = render(generated)
@@ -114,9 +132,21 @@ def diff(readme_body: str, generated: str, name: str) -> str:
     )
 
 
-def write(updates: dict[str, str], path: Path = README) -> None:
-    """Rewrite the named blocks of the README at ``path``."""
-    text = path.read_text(encoding="utf-8")
-    for name, generated in updates.items():
-        text = replace(text, name, generated)
-    path.write_text(text, encoding="utf-8")
+def write(updates: dict[str, str], path: Path | None = None) -> None:
+    """Rewrite the named blocks in the file at ``path``, or (by default) every copy of them
+    in :func:`files`; a block found nowhere is a KeyError."""
+    targets = [path] if path is not None else files()
+    left = set(updates)
+    for target in targets:
+        text = target.read_text(encoding="utf-8")
+        # a file named explicitly must hold every block (replace() names a missing one)
+        held = (
+            updates if path is not None else {n: g for n, g in updates.items() if n in blocks(text)}
+        )
+        for name, generated in held.items():
+            text = replace(text, name, generated)
+        if held:
+            target.write_text(text, encoding="utf-8")
+        left -= set(held)
+    if left:
+        raise KeyError(f"no file holds the blocks {', '.join(sorted(left))}")

@@ -1,10 +1,11 @@
-"""Regenerate (or check) the numbers README.md quotes.
+"""Regenerate (or check) the numbers README.md and the documentation pages quote.
 
-Each generated block of the README (``<!-- figures:NAME -->`` ... ``<!-- /figures:NAME -->``)
-has a generator here. ``python docs/readme_figures.py`` rewrites every block it has a
-generator for; ``--check`` compares instead and exits with status 1 (printing a diff) where
-the README and the computation disagree; names select blocks. A block whose results still
-agree keeps its measured times unless ``--times`` is given.
+Each generated block (``<!-- figures:NAME -->`` ... ``<!-- /figures:NAME -->``, in README.md
+or a page ``docs/*.md``: :func:`readme_blocks.files`) has a generator here. ``python
+docs/readme_figures.py`` rewrites every block it has a generator for; ``--check`` compares
+instead and exits with status 1 (printing a diff) where the README and the computation
+disagree; names select blocks. A block whose results still agree keeps its measured times
+unless ``--times`` is given.
 
 Blocks that hold measured times are written by the same runs, but a check ignores the times
 (:func:`readme_blocks.timing`); rows that cost more than a few seconds are only compared
@@ -73,24 +74,27 @@ def main(argv: list[str] | None = None) -> int:
         ap.error(f"unknown blocks {', '.join(unknown)}; known: {', '.join(GENERATORS)}")
     names = args.blocks or list(GENERATORS)
     REPEAT["value"] = 3 if not args.check else 1
-    current = rb.blocks(rb.README.read_text(encoding="utf-8"))
+    current = rb.every_block()
     generated = {}
     status = 0
     for name in names:
         if name not in current:
-            print(f"README.md has no block {name}", file=sys.stderr)
+            print(f"neither README.md nor docs/*.md has a block {name}", file=sys.stderr)
             status = 1
             continue
         text = GENERATORS[name](args.full or not args.check)
-        same = rb.matches(current[name], text)
+        same = all(rb.matches(body, text) for _, body in current[name])
         if args.check and not same:
-            print(rb.diff(current[name], text, name), end="")
+            for path, body in current[name]:
+                if not rb.matches(body, text):
+                    print(f"{path.relative_to(rb.ROOT)}:", file=sys.stderr)
+                    print(rb.diff(body, text, name), end="")
             status = 1
         elif not args.check and (args.times or not same):
             generated[name] = text
     if not args.check:
         rb.write(generated)
-        print(f"README.md: rewrote {', '.join(generated) or 'nothing'}", file=sys.stderr)
+        print(f"rewrote {', '.join(generated) or 'nothing'}", file=sys.stderr)
     return status
 
 

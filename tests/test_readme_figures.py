@@ -1,5 +1,6 @@
-"""README.md quotes only numbers that ``docs/readme_figures.py`` regenerates: the check
-fails when a block of the README and the computation disagree (measured times aside)."""
+"""README.md and the documentation pages quote only numbers that ``docs/readme_figures.py``
+regenerates: the check fails when a copy of a block and the computation disagree (measured
+times aside)."""
 
 from __future__ import annotations
 
@@ -26,16 +27,17 @@ blocks = _load("readme_blocks")
 figures.REPEAT["value"] = 1  # a check ignores the times: time each paving once
 
 
-def test_every_generated_block_is_in_the_readme() -> None:
-    found = blocks.blocks(blocks.README.read_text(encoding="utf-8"))
-    assert set(figures.CHECKED) <= set(found)
+def test_every_generated_block_is_in_the_readme_or_the_docs() -> None:
+    assert set(figures.CHECKED) <= set(blocks.every_block())
 
 
 @pytest.mark.parametrize("name", figures.CHECKED)
 def test_readme_block_agrees_with_its_computation(name: str) -> None:
-    current = blocks.blocks(blocks.README.read_text(encoding="utf-8"))[name]
     generated = figures.GENERATORS[name](False)
-    assert blocks.matches(current, generated), blocks.diff(current, generated, name)
+    for path, current in blocks.every_block()[name]:
+        assert blocks.matches(current, generated), f"{path.name}: " + blocks.diff(
+            current, generated, name
+        )
 
 
 def test_check_tells_results_from_times() -> None:
