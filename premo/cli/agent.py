@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from premo.cli import agent_vibration
+from premo.cli.agent_course import register_address, register_course
 from premo.cli.agent_magnetic import register_magnetic
 from premo.cli.agent_options import agent_of, drive_line, emit, plot, run_with_warnings, si
 from premo.cli.agent_robustness import register_robustness
@@ -36,6 +37,7 @@ SUBCOMMANDS = (
     *("simulate", "sweep", "crossover", "peak", "trajectory", "fit-tau", "magnetic"),
     "robustness",
     *agent_vibration.SUBCOMMANDS,
+    *("course", "address"),
 )
 
 
@@ -205,6 +207,8 @@ def register(subparsers: Any) -> None:
     register_magnetic(sub)
     register_robustness(sub)
     agent_vibration.register(sub)
+    register_course(sub)
+    register_address(sub)
 
 
 # ------------------------------------------------------------------------------ commands

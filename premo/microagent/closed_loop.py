@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import bisect
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -111,8 +111,9 @@ class Loop:
         dist2 = lx * lx + ly * ly
         return (2.0 * ly / dist2 if dist2 > 0.0 else 0.0), best
 
-    def run(self, limit: float) -> LoopResult:
-        """Simulate until the last gate, the field's edge or ``limit`` s."""
+    def run(self, limit: float, progress: Callable[[float], None] | None = None) -> LoopResult:
+        """Simulate until the last gate, the field's edge or ``limit`` s; ``progress`` (if
+        given) is called with the agent time now and then."""
         cam, course = self.camera, self.course
         dt = cam.period
         frames = math.ceil(limit / dt)
@@ -133,6 +134,8 @@ class Loop:
             reckon = [0.0, 0.0]
             if k % _BATCH == 0:
                 noise = next(batches)
+                if progress is not None:
+                    progress(t)
             self._observe(est, state, noise[k % _BATCH], k == 0)
             kappa, near = self._pursue(est[0], est[1], est[2], near)
             commands.append(_nearest(kappas, kappa))

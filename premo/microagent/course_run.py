@@ -11,6 +11,7 @@ of the exact advance and heading change.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -169,6 +170,7 @@ def run_course(
     seed: int = 0,
     time_limit: float | None = None,
     table: DriveTable | None = None,
+    progress: Callable[[float, float], None] | None = None,
 ) -> CourseRun:
     """Plan and drive ``course`` in closed loop.
 
@@ -187,6 +189,8 @@ def run_course(
         s; default the course's, else three times the planned time and a minute.
     table : DriveTable, optional
         The controller's drives (default: built from ``model`` alone).
+    progress : callable, optional
+        Called now and then with the agent time simulated and the time limit, s.
 
     Raises
     ------
@@ -208,5 +212,6 @@ def run_course(
     plan = plan_course(table, course, 0.5 * track)
     planned = sum(p.length / table.speed(p.turn / p.radius) for p in plan.pieces if p.length > 0)
     limit = time_limit or course.time_limit or _TIME_FACTOR * planned + 60.0
-    out = Loop(model, table, plan, course, camera, track, seed).run(limit)
+    tick = None if progress is None else (lambda t: progress(t, limit))
+    out = Loop(model, table, plan, course, camera, track, seed).run(limit, tick)
     return CourseRun(course, camera, table, plan, **vars(out))
