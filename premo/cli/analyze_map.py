@@ -237,19 +237,24 @@ def run_grid(args: argparse.Namespace, chain: Any, method: str, base: Any) -> in
 
 
 def _print_map(model: Any, pmap: Any) -> None:
+    from premo.viz.scale import angle_unit, length_unit
+
     unit = model.length_unit if pmap.quantity == "position" else "rad"
+    largest = float(pmap.bound.max())
+    pick = length_unit if pmap.quantity == "position" else angle_unit
+    f, shown = pick(largest, unit)
     grid = " x ".join(f"{a.name} {a.lo:g}..{a.hi:g} ({a.n})" for a in pmap.axes)
     print(f"{model.name}: precision map over {grid}, method {pmap.method}")
     print(
-        f"guaranteed {pmap.quantity} error bound ({unit}): min {pmap.bound.min():.6g}, "
-        f"max {pmap.bound.max():.6g} over {pmap.bound.size} configurations "
+        f"guaranteed {pmap.quantity} error bound ({shown}): min {f * pmap.bound.min():.4g}, "
+        f"max {f * pmap.bound.max():.4g} over {pmap.bound.size} configurations "
         f"({pmap.seconds:.2f} s)"
     )
     if pmap.accuracy is not None:
         good = int(pmap.guaranteed.sum())
         print(
-            f"accuracy {pmap.accuracy:.6g} {unit} guaranteed at {good} of {pmap.bound.size} "
-            f"configurations ({100.0 * good / pmap.bound.size:.1f} %)"
+            f"accuracy {f * pmap.accuracy:.4g} {shown} guaranteed at {good} of "
+            f"{pmap.bound.size} configurations ({100.0 * good / pmap.bound.size:.1f} %)"
         )
 
 
@@ -291,31 +296,32 @@ def _print_gaussian(model: Any, rows: list[dict[str, Any]]) -> None:
     from rich.console import Console
     from rich.table import Table
 
+    from premo.viz.scale import length_unit
+
     console = Console(file=sys.stdout, width=max(110, Console(file=sys.stdout).width))
-    length = model.length_unit
     for row in rows:
         config = ", ".join(f"{v:.6g}" for v in row["config"]) or "(no joints)"
         mc = row["monte_carlo"]
+        centre = np.asarray(row["gaussian"]["mean"])
+        boxes = [
+            np.array([box["lo"], box["hi"]]) - centre
+            for box in (row["guaranteed"], mc["hull"], row["gaussian"]["box"])
+        ]
+        f, shown = length_unit(float(np.max(np.abs(boxes[0]))), model.length_unit)
         table = Table(
-            title=f"{model.name} at ({config}): tool point ({length})",
+            title=f"{model.name} at ({config}): tool point minus the Gaussian mean ({shown})",
             caption=f"3-sigma box: first-order Gaussian, each tolerance as +/- 3 sigma "
             f"(thesis eq. 3.8); {mc['outside_gaussian']} of {mc['samples']} Monte Carlo "
             f"samples (corners included) lie outside it, {mc['outside_guaranteed']} outside "
             "the guaranteed box",
         )
         table.add_column("axis")
+        table.add_column(f"mean ({model.length_unit})", justify="right")
         for col in ("guaranteed", "Monte Carlo hull", "3-sigma box", "3-sigma / hull"):
             table.add_column(col, justify="right")
         for k, axis in enumerate("xyz"):
-            lo, hi = row["guaranteed"]["lo"][k], row["guaranteed"]["hi"][k]
-            hlo, hhi = mc["hull"]["lo"][k], mc["hull"]["hi"][k]
-            glo, ghi = row["gaussian"]["box"]["lo"][k], row["gaussian"]["box"]["hi"][k]
-            ratio = f"{(ghi - glo) / (hhi - hlo):.3f}" if hhi > hlo else "-"
-            table.add_row(
-                axis,
-                f"[{lo:.6g}, {hi:.6g}]",
-                f"[{hlo:.6g}, {hhi:.6g}]",
-                f"[{glo:.6g}, {ghi:.6g}]",
-                ratio,
-            )
+            cells = [f"[{f * b[0, k]:.4g}, {f * b[1, k]:.4g}]" for b in boxes]
+            hull, gauss = boxes[1][:, k], boxes[2][:, k]
+            ratio = f"{np.ptp(gauss) / np.ptp(hull):.3f}" if np.ptp(hull) > 0 else "-"
+            table.add_row(axis, f"{centre[k]:.8g}", *cells, ratio)
         console.print(table)

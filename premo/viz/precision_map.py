@@ -8,6 +8,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from premo.analysis.grid import PrecisionMap
+from premo.viz import scale
 from premo.viz.figure import new_figure, save
 
 __all__ = ["AXES", "plot_precision_map"]
@@ -17,14 +18,11 @@ AXES = ("xy", "xz", "yz")
 
 
 def _scale(pmap: PrecisionMap, length_unit: str) -> tuple[float, str]:
-    """Factor and label of the bound's display unit (um below 1 mm in metre models)."""
+    """Factor and label of the bound's display unit."""
+    largest = float(np.max(pmap.bound))
     if pmap.quantity == "orientation":
-        return 1e3, "mrad"
-    if length_unit == "m" and float(np.max(pmap.bound)) < 1e-3:
-        return 1e6, "um"
-    if length_unit == "m":
-        return 1e3, "mm"
-    return 1.0, length_unit
+        return scale.angle_unit(largest, "rad")
+    return scale.length_unit(largest, length_unit)
 
 
 def plot_precision_map(
@@ -39,6 +37,7 @@ def plot_precision_map(
     configurations where the accuracy is guaranteed circled."""
     length = units["length"]
     factor, unit = _scale(pmap, length)
+    unit = scale.pretty(unit)
     value = pmap.bound * factor
     label = (
         f"guaranteed {'position' if pmap.quantity == 'position' else 'orientation'} error "

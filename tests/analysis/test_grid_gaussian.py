@@ -132,13 +132,18 @@ def test_cli_grid_and_gaussian(tmp_path: Path, capsys: pytest.CaptureFixture[str
     res = json.loads(capsys.readouterr().out)["results"][0]
     assert res["monte_carlo"]["outside_guaranteed"] == 0
     assert res["monte_carlo"]["outside_gaussian"] > 0
+    assert main(["analyze", str(model), "--gaussian", "--config", "0.4,0.9", "--mc", "200"]) == 0
+    text = capsys.readouterr().out
+    assert "tool point minus the Gaussian mean (um)" in " ".join(text.split())
+    assert main([*argv[:4], "--accuracy", "0.3 mm"]) == 0
+    assert "guaranteed at" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize(
     ("extra", "message"),
     [
         (["--grid", "c=0:1:3"], "--grid: unknown joint 'c'; joints are: a, b"),
-        (["--grid", "a=0:1"], "--grid: expected NAME=LO:HI:N items, got 'a=0:1'"),
+        (["--grid", "a=0:1"], "--grid: expected NAME=LO:HI:N or NAME=limits:N items, got 'a=0:1'"),
         (["--grid", "a=1:0:3"], "--grid a: LO 1 exceeds HI 0"),
         (["--grid", "a=0:1:x"], "--grid a: N must be a whole number"),
         (["--grid", "a=0:1:3", "--accuracy", "5 deg"], "--accuracy: expected"),

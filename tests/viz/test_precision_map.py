@@ -38,4 +38,4 @@ def test_map_figure_is_labelled_and_zoomed(tmp_path: Path) -> None:
     # zoomed to the data: the reachable band fills most of the plane drawn
     assert (xy[:, 1].max() - xy[:, 1].min()) > 0.5 * (y1 - y0)
     colorbar = next(ax for ax in fig.get_axes() if ax.get_label() == "<colorbar>")
-    assert "guaranteed position error bound (mm)" in colorbar.get_ylabel()
+    assert "guaranteed position error bound (µm)" in colorbar.get_ylabel()
