@@ -46,6 +46,13 @@ def register_magnetic(sub: Any) -> None:
     p.add_argument(
         "--stage", metavar="MODEL", help="stage model file (default: the bundled xy-theta stage)"
     )
+    p.add_argument(
+        "--grid",
+        type=int,
+        default=41,
+        metavar="N",
+        help="force map points per side (41; fewer is faster and coarser)",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="write a figure (PNG, PDF, SVG)")
     p.set_defaults(func=run_magnetic)
@@ -137,7 +144,7 @@ def run_magnetic(args: argparse.Namespace) -> int:
     """Run ``premo agent magnetic``."""
     from premo.cli.magnetic_stage import stage_error
     from premo.kinematics.model import bundled_model_path
-    from premo.microagent.magnetic import ForceMap, equilibria, equilibrium_box
+    from premo.microagent.magnetic import ForceMap, equilibrium_box
     from premo.microagent.magnetic_drive import largest_speed, simulate, timed
     from premo.units import parse_si
 
@@ -145,10 +152,12 @@ def run_magnetic(args: argparse.Namespace) -> int:
     speed = parse_si(args.speed, "mm/s", "--speed")
     if not speed > 0.0:
         raise PremoError(f"--speed: expected a positive speed, got {args.speed!r}")
+    if args.grid < 5:
+        raise PremoError(f"--grid: expected at least 5 points per side, got {args.grid}")
     points, theta = _path(args, setup.arena_size)
     times = timed(points, speed)
-    fmap = ForceMap.build(setup)
-    minima = equilibria(fmap)
+    fmap = ForceMap.build(setup, num=args.grid)
+    minima = fmap.minima
     boxes = [equilibrium_box(setup, q, fmap.cell) for q in minima]
     drive = simulate(fmap, times, points, theta)
     proven = [b for b in boxes if b is not None]

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -161,14 +162,13 @@ class ForceMap:
     """Force on the agent tabulated over a square grid in the driver's frame (theta = 0).
 
     ``lateral(p, theta)`` and ``normal(p, theta)`` interpolate the in-plane force and the
-    downward pull at agent positions relative to the driver, in the stage frame.
+    downward pull at agent positions relative to the driver, in the stage frame;
+    ``forces(p, theta)`` gives both from one interpolation (the drive's inner loop).
     """
 
     setup: MagneticSetup
     axis: np.ndarray
-    fx: RegularGridInterpolator
-    fy: RegularGridInterpolator
-    fz: RegularGridInterpolator
+    force: RegularGridInterpolator
     heading: RegularGridInterpolator
 
     @classmethod
@@ -187,20 +187,17 @@ class ForceMap:
         def interp(values: np.ndarray) -> RegularGridInterpolator:
             return RegularGridInterpolator((axis, axis), values, bounds_error=False, fill_value=0.0)
 
-        head = heading.reshape(num, num)
-        return cls(
-            setup,
-            axis,
-            interp(grid[..., 0]),
-            interp(grid[..., 1]),
-            interp(grid[..., 2]),
-            interp(head),
-        )
+        return cls(setup, axis, interp(grid), interp(heading.reshape(num, num)))
 
     @property
     def half_width(self) -> float:
         """Half the side of the tabulated square (m)."""
         return float(self.axis[-1])
+
+    @cached_property
+    def minima(self) -> np.ndarray:
+        """:func:`equilibria` of this map, found once (every drive on the map starts there)."""
+        return equilibria(self)
 
     @property
     def cell(self) -> float:
@@ -211,16 +208,19 @@ class ForceMap:
         c, s = math.cos(theta), math.sin(theta)
         return np.atleast_2d(p) @ np.array([[c, -s], [s, c]])
 
+    def forces(self, p: np.ndarray, theta: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`lateral` and :meth:`normal` at once: shapes (n, 2) and (n,), N."""
+        f = self.force(self._local(p, theta))
+        c, s = math.cos(theta), math.sin(theta)
+        return f[:, :2] @ np.array([[c, s], [-s, c]]), self.setup.weight - f[:, 2]
+
     def lateral(self, p: np.ndarray, theta: float = 0.0) -> np.ndarray:
         """In-plane force (n, 2) on the agent at ``p`` (n, 2) relative to the driver (N)."""
-        q = self._local(p, theta)
-        f = np.column_stack([self.fx(q), self.fy(q)])
-        c, s = math.cos(theta), math.sin(theta)
-        return f @ np.array([[c, s], [-s, c]])
+        return self.forces(p, theta)[0]
 
     def normal(self, p: np.ndarray, theta: float = 0.0) -> np.ndarray:
         """Contact force (n,) pressing the agent on the arena: weight plus downward pull (N)."""
-        return self.setup.weight - self.fz(self._local(p, theta))
+        return self.forces(p, theta)[1]
 
 
 def equilibria(fmap: ForceMap, starts: int = 24, steps: int = 400) -> np.ndarray:

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from premo.errors import PremoError
-from premo.microagent.magnetic import ForceMap, equilibria
+from premo.microagent.magnetic import ForceMap
 
 __all__ = ["SPEED_RANGE", "MagneticDrive", "figure8", "largest_speed", "simulate", "timed"]
 
@@ -76,8 +76,9 @@ def timed(points: np.ndarray, speed: float) -> np.ndarray:
 def _relax(fmap: ForceMap, rel: np.ndarray, theta: float, sliding: bool, dt: float) -> Any:
     """One quasi-static step of the agent at ``rel`` from the driver: (move, sliding)."""
     s = fmap.setup
-    force = fmap.lateral(rel[None], theta)[0]
-    normal = max(float(fmap.normal(rel[None], theta)[0]), 0.0)
+    lateral, pressed = fmap.forces(rel[None], theta)
+    force = lateral[0]
+    normal = max(float(pressed[0]), 0.0)
     size = math.hypot(*force)
     if not sliding and size <= s.friction_static * normal:
         return np.zeros(2), False
@@ -111,7 +112,7 @@ def simulate(
     force changes on the cell's scale, so a smaller agent needs no finer steps).
     """
     theta = np.zeros(len(times)) if theta is None else np.asarray(theta, dtype=float)
-    minima = equilibria(fmap)
+    minima = fmap.minima
     side = max(fmap.setup.agent_side, fmap.cell)
     start = minima[0] if len(minima) else np.zeros(2)
     agent = driver[0] + _world(start, float(theta[0]))

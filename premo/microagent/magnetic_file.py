@@ -53,6 +53,9 @@ def magnetic_from_dict(data: Any, source: str = "<dict>") -> MagneticSetup:
         raise ModelError(source, "(top level)", "expected a mapping")
     check_keys(data, ("name", "description", "arrangement", *FIELDS), source, "")
     values: dict[str, Any] = {}
+    for key in ("name", "description"):
+        if key in data and not isinstance(data[key], str):
+            raise ModelError(source, key, f"expected text, got {type(data[key]).__name__}")
     if "arrangement" in data:
         if data["arrangement"] not in ARRANGEMENTS:
             raise ModelError(source, "arrangement", f"expected one of {', '.join(ARRANGEMENTS)}")

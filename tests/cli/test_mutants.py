@@ -1,8 +1,9 @@
 """Mutated model and agent files never crash the CLI: exit 2, one line, no traceback.
 
 Each run draws a fixed, seeded set of mutants (:mod:`file_mutants`) of every example file and
-runs ``premo model check`` (which validates the whole model file) or ``premo agent
-simulate`` (which validates the agent file before simulating 1 us) in-process on each one.
+runs ``premo model check`` (which validates the whole model file), ``premo agent simulate``
+(which validates a laser agent file before simulating 1 us) or ``premo agent magnetic``
+(the magnetic agent file, driven 1 mm on a coarse force map) in-process on each one.
 An invalid mutant must give exit status 2, exactly one line on stderr that names the file,
 no traceback and no numpy RuntimeWarning; a mutant that deletes an optional key must still
 pass. Set ``PREMO_MUTANT_SEED`` to draw another set.
@@ -19,7 +20,7 @@ import tempfile
 import warnings
 from pathlib import Path
 
-from file_mutants import AGENT, MODEL, Mutant, Schema, mutants
+from file_mutants import AGENT, MODEL, Mutant, Path_, Schema, matches, mutants
 
 from premo.cli.main import main
 
@@ -27,10 +28,45 @@ EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 MODEL_FILES = sorted(EXAMPLES.glob("*.yaml"))
 # laser agents only: magnetic.yaml is the other format, of `premo agent magnetic`
 AGENT_FILES = sorted(p for p in (EXAMPLES / "agents").glob("*.yaml") if p.name != "magnetic.yaml")
+MAGNETIC_FILES = [EXAMPLES / "agents" / "magnetic.yaml"]
 SEED = int(os.environ.get("PREMO_MUTANT_SEED", "20261216"))
-#: mutants per model file and per agent file
+#: mutants per model file, per laser agent file and per magnetic agent file
 PER_MODEL = 70
 PER_AGENT = 330
+PER_MAGNETIC = 240
+
+#: every quantity of the magnetic agent format (the ``premo.microagent.magnetic_file``
+#: docstring and README): a size, remanence, mass, friction coefficient or drag, all > 0
+MAGNETIC_QUANTITIES = (
+    "agent.side",
+    "agent.remanence",
+    "agent.mass",
+    "driver.diameter",
+    "driver.height",
+    "driver.remanence",
+    "arena.thickness",
+    "arena.size",
+    "contact.static_friction",
+    "contact.kinetic_friction",
+    "contact.drag",
+)
+
+
+def _magnetic_quantity(path: Path_) -> bool:
+    return matches(path, MAGNETIC_QUANTITIES)
+
+
+#: the magnetic format: names and the arrangement are strings; every key has a default
+#: (a missing field takes the built-in set-up's value), so any deletion stays valid
+MAGNETIC = Schema(
+    kind="magnetic",
+    strings=("name", "description", "arrangement"),
+    optional=("name", "description", "arrangement", "agent", "driver", "arena", "contact")
+    + MAGNETIC_QUANTITIES,
+    frozen=(),
+    positive=_magnetic_quantity,
+    nonzero=_magnetic_quantity,
+)
 
 
 def run_cli(argv: list[str]) -> tuple[int, str, list[str]]:
@@ -87,6 +123,12 @@ def outcomes(kind: str) -> tuple[int, tuple[str, ...]]:
         drawn = draw(MODEL, MODEL_FILES, PER_MODEL)
         target = tmp / "mutant.yaml"
         argv = ["model", "check", str(target)]
+    elif kind == "magnetic":
+        drawn = draw(MAGNETIC, MAGNETIC_FILES, PER_MAGNETIC)
+        target = tmp / "magnetic.yaml"
+        line = tmp / "path.csv"
+        line.write_text("x [mm],y [mm]\n0,0\n1,0\n")
+        argv = ["agent", "magnetic", str(target), "--path", str(line), "--grid", "5", "--json"]
     else:
         drawn = draw(AGENT, AGENT_FILES, PER_AGENT)
         target = tmp / "agent.yaml"
@@ -96,7 +138,8 @@ def outcomes(kind: str) -> tuple[int, tuple[str, ...]]:
         problem = check(m, target, argv)
         if problem is not None:
             failures.append(f"{name}: {m.what}: {problem}")
-    target.unlink(missing_ok=True)
+    for leftover in tmp.iterdir():
+        leftover.unlink()
     tmp.rmdir()
     return len(drawn), tuple(failures)
 
@@ -115,4 +158,10 @@ def test_model_file_mutants() -> None:
 def test_agent_file_mutants() -> None:
     total, failures = outcomes("agent")
     assert total >= 300
+    assert not failures, report(failures, total)
+
+
+def test_magnetic_agent_file_mutants() -> None:
+    total, failures = outcomes("magnetic")
+    assert total >= 200
     assert not failures, report(failures, total)
