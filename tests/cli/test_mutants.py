@@ -61,8 +61,16 @@ def _magnetic_quantity(path: Path_) -> bool:
 MAGNETIC = Schema(
     kind="magnetic",
     strings=("name", "description", "arrangement"),
-    optional=("name", "description", "arrangement", "agent", "driver", "arena", "contact")
-    + MAGNETIC_QUANTITIES,
+    optional=(
+        "name",
+        "description",
+        "arrangement",
+        "agent",
+        "driver",
+        "arena",
+        "contact",
+        *MAGNETIC_QUANTITIES,
+    ),
     frozen=(),
     positive=_magnetic_quantity,
     nonzero=_magnetic_quantity,
