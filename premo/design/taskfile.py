@@ -33,7 +33,7 @@ from premo.kinematics.values import describe
 from premo.units import Kind, QuantityError, parse_exact
 from premo.yamlfile import read_yaml
 
-__all__ = ["CAPTURES", "OPERATIONS", "Camera", "Capture", "Frame", "Step", "Task", "load_task"]
+__all__ = ["CAPTURES", "OPERATIONS", "Capture", "Frame", "Step", "Task", "TaskCamera", "load_task"]
 
 #: operations of a step; ``pick`` checks the part against the tool, ``place`` and
 #: ``insert`` the held part against the part it goes into, ``move`` only reports
@@ -108,7 +108,7 @@ class Step:
 
 
 @dataclass(frozen=True)
-class Camera:
+class TaskCamera:
     """A camera for closed loop: lateral error interval ``+/- resolution`` (model length
     unit), ``+/- angular`` about z (rad, ``nan`` if it does not measure the angle), the
     field of view (full width) and the chain columns of the joints that correct."""
@@ -130,7 +130,7 @@ class Task:
     parts: Mapping[str, Frame]
     grasps: Mapping[str, Frame]
     steps: tuple[Step, ...]
-    camera: Camera | None = None
+    camera: TaskCamera | None = None
     residual: tuple[float, float] | None = None
     samples: int = 2000
     seed: int = 0
@@ -323,7 +323,7 @@ def _step(reader: TaskReader, chain: AnalysedChain, obj: Any, path: str, parts: 
     return Step(name, str(op), config, str(spec["part"]), None if into is None else str(into))
 
 
-def _camera(reader: TaskReader, chain: AnalysedChain, obj: Any) -> Camera:
+def _camera(reader: TaskReader, chain: AnalysedChain, obj: Any) -> TaskCamera:
     path = "sensing.camera"
     spec = reader.mapping(
         obj, path, ("resolution", "field_of_view"), ("angular_resolution", "correction")
@@ -344,7 +344,7 @@ def _camera(reader: TaskReader, chain: AnalysedChain, obj: Any) -> Camera:
                 f"a joint of the model ({', '.join(chain.model.joint_names)}; got {describe(j)})",
             )
         cols.append(chain.names.index(f"{j}.value"))
-    return Camera(res, fov, ang, tuple(cols))
+    return TaskCamera(res, fov, ang, tuple(cols))
 
 
 def _sensing(reader: TaskReader, chain: AnalysedChain, obj: Any) -> tuple[Any, Any]:
