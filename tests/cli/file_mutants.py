@@ -88,6 +88,7 @@ MODEL = Schema(
         "joints[*].value_offset",
         "joints[*].point_tol",
         "joints[*].pitch_tol",
+        "joints[*].limits",
         "tool.point_tol",
         "tool.rotation",
         "parameters.*.tol",

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from file_mutants import Schema, mutants
 
 import premo
 from premo.cli.main import main
@@ -155,3 +156,46 @@ def test_sub_base_gives_the_chain_from_there(capsys: pytest.CaptureFixture[str])
     model = premo.load_model(__import__("yaml").safe_load(report["model"]))
     # elbow axis through (0.3, 0, 0) of upper_arm's frame, tool 0.25 m further on
     np.testing.assert_allclose(model.model.joints[0].point.nominal, [0.3, 0, 0], atol=1e-15)
+
+
+#: the tolerance file format (premo/kinematics/urdf_tolerances.py): the selectors are
+#: strings; every other key may go (a rule then loses a field, the file a section), so a
+#: deletion may leave the file valid or not, and is checked for a clean outcome only
+TOLERANCES = Schema(
+    kind="tolerances",
+    strings=("joints[*].name", "joints[*].type", "joints[*].glob"),
+    optional=(
+        "joints",
+        "tool",
+        "tool.point_tol",
+        "joints[*].value_tol",
+        "joints[*].axis_tol",
+        "joints[*].point_tol",
+    ),
+    frozen=("joints[*].name", "joints[*].glob"),
+    positive=lambda p: False,
+    nonzero=lambda p: False,
+)
+
+
+def test_mutated_tolerance_files_are_one_line(tmp_path: Path) -> None:
+    import contextlib
+    import io
+    import random
+
+    rng = random.Random(20261216)
+    stream = mutants(TOLERANCES, SCARA_TOL.read_bytes(), rng)
+    for k in range(60):
+        mutant = next(stream)
+        path = tmp_path / f"tol{k}.yaml"
+        path.write_bytes(mutant.data)
+        err = io.StringIO()
+        argv = ["model", "from-urdf", str(SCARA), "--tip", "tool", "--tolerances", str(path)]
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
+            status = main([*argv, "-o", str(tmp_path / "m.yaml")])
+        lines = err.getvalue().strip().splitlines()
+        loose = mutant.valid or mutant.what.startswith("delete")
+        assert status in ((0, 2) if loose else (2,)), mutant.what
+        if status == 2:
+            assert len(lines) == 1 and str(path) in lines[0], (mutant.what, lines)
+            assert "Traceback" not in err.getvalue()
