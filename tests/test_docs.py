@@ -14,7 +14,8 @@ A fenced block says what it is, and that says how it is checked:
   also load with :func:`premo.load_model`. ``json``: parsed.
 - ``text``: output or a table, shown as it is (nothing to run).
 
-Any other fence (or none) fails the test, so that no block goes unchecked. The commands run
+Any other fence (or none), and any indented code block, fails the test, so that no block
+goes unchecked. The commands run
 in a temporary folder that holds a link to the repository's ``examples``.
 """
 
@@ -56,6 +57,32 @@ def blocks(text: str) -> list[tuple[str, str, int]]:
         body = "".join(line[indent:] for line in m["body"].splitlines(keepends=True))
         out.append((m["lang"].strip(), body, text.count("\n", 0, m.start()) + 1))
     return out
+
+
+LIST_ITEM = re.compile(r"^\s*([-*+]|\d+\.)\s")
+
+
+def indented_blocks(text: str) -> list[int]:
+    """Line numbers where an indented (unfenced) code block starts: four spaces after a
+    blank line, outside a fence and a list."""
+    found, fence, in_list, blank = [], False, False, True
+    for number, line in enumerate(text.splitlines(), start=1):
+        if line.lstrip().startswith("```"):
+            fence, blank = not fence, False
+            continue
+        if fence:
+            continue
+        if not line.strip():
+            blank = True
+            continue
+        if LIST_ITEM.match(line):
+            in_list = True
+        elif not line.startswith(" "):
+            in_list = False
+        elif line.startswith("    ") and blank and not in_list:
+            found.append(number)
+        blank = False
+    return found
 
 
 def commands(body: str) -> list[tuple[str, list[str]]]:
@@ -157,7 +184,9 @@ def test_every_code_block_runs(page: Path, tmp_path: Path, monkeypatch: pytest.M
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv("MPLBACKEND", "Agg")
     namespace: dict[str, Any] = {"__name__": "__docs__"}
-    for lang, body, line in blocks(page.read_text(encoding="utf-8")):
+    text = page.read_text(encoding="utf-8")
+    assert indented_blocks(text) == [], f"docs/{page.name}: fence these code blocks (lines)"
+    for lang, body, line in blocks(text):
         where = f"docs/{page.name}:{line}"
         assert lang in KINDS, f"{where}: a code block must say one of {', '.join(KINDS)}"
         if lang == "python":
