@@ -1,0 +1,37 @@
+"""Write examples/calibration/puma560_measurements.csv: 50 poses of a Puma 560 whose screws
+deviate from examples/calibration/puma560_toleranced.yaml within its tolerances (seeded),
+encoders +/- 1 urad, a laser tracker +/- 10 um per axis.
+
+    python examples/calibration/make_measurements.py
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from premo.design.calibration import CalibrationProblem
+from premo.design.calibration_data import simulate, write_measurements
+from premo.kinematics.chain import load_model
+
+HERE = Path(__file__).parent
+
+
+def main() -> None:
+    chain = load_model(HERE / "puma560_toleranced.yaml")
+    problem = CalibrationProblem(chain)
+    rng = np.random.default_rng(560)
+    true = chain.nominal_parameters
+    free = list(problem.layout.free)
+    true[free] = problem.prior.lo + (problem.prior.hi - problem.prior.lo) * rng.random(len(free))
+    for axis in problem.layout.axes:
+        true[list(axis)] /= np.linalg.norm(true[list(axis)])
+    configs = rng.uniform(-np.pi, np.pi, (50, chain.n_joints))
+    data = simulate(chain, true, configs, 1e-6, 0.01, rng)
+    write_measurements(HERE / "puma560_measurements.csv", chain.model, data, np.array([1e-6, 0.01]))
+    np.savetxt(HERE / "puma560_true.txt", true[free], header=" ".join(problem.names))
+
+
+if __name__ == "__main__":
+    main()
