@@ -183,6 +183,15 @@ def vibration_agent(args: argparse.Namespace, freqs: list[float], feet: list[Any
         raise PremoError(f"--radius: expected a positive length, got {args.radius!r}")
     if not -0.5 < args.mismatch < 0.5:
         raise PremoError(f"--mismatch: expected a fraction in (-0.5, 0.5), got {args.mismatch}")
+    if not accel > 0:
+        raise PremoError(f"--acceleration: expected a positive value, got {args.acceleration!r}")
+    for option, ok, wanted in (
+        ("--damping", 0 < args.damping < 1, "a ratio in (0, 1)"),
+        ("--friction", 0 < args.friction < math.inf, "a positive finite number"),
+        ("--coupling", 0 <= args.coupling < math.inf, "a finite number >= 0"),
+    ):
+        if not ok:
+            raise PremoError(f"{option}: expected {wanted}, got {getattr(args, option[2:])}")
 
     def leg(y: float, sign: float, detune: float) -> Any:
         return Leg(

@@ -113,6 +113,11 @@ def test_vibration_sweep_reads_a_log_and_refuses_bad_options(
         (["--from", "5 kHz", "--to", "1 kHz"], "--from/--to: expected 0 < A < B"),
         (["--foot", "knee"], "--foot: expected a node of the serpentine leg, got 'knee'"),
         (["--radius", "3 s"], "--radius"),
+        (["--damping", "nan"], "--damping: expected a ratio in (0, 1), got nan"),
+        (["--damping", "1.5"], "--damping: expected a ratio in (0, 1)"),
+        (["--coupling", "-1"], "--coupling: expected a finite number >= 0, got -1.0"),
+        (["--friction", "inf"], "--friction: expected a positive finite number, got inf"),
+        (["--acceleration", "-5"], "--acceleration: expected a positive value, got '-5'"),
     ):
         assert main(["agent", "vibration", "sweep", "--num", "3", *extra]) == 2
         err = capsys.readouterr().err
