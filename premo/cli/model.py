@@ -69,7 +69,9 @@ def model_report(model: Model) -> dict[str, Any]:
             **model.units,
             "pitch": unit_label("pitch", model.length_unit, model.angle_unit),
         },
-        "joints": [{"name": j.name, "type": j.type} for j in model.joints],
+        "joints": [
+            {"name": j.name, "type": j.type, "limits": _limits(j, scale)} for j in model.joints
+        ],
         "tool": {"rotation": model.tool.rotation.tolist()},
         "fixtures": fixtures,
         "configs": model.configs.tolist(),
@@ -88,6 +90,14 @@ def model_report(model: Model) -> dict[str, Any]:
             for r in model.parameter_table()
         ],
     }
+
+
+def _limits(joint: Any, scale: float) -> list[float] | None:
+    """A joint's limits in the model's units (nearest floats, for display), or None."""
+    if joint.limits is None:
+        return None
+    factor = scale if joint.is_angular else 1.0
+    return [joint.limits[0] / factor, joint.limits[1] / factor]
 
 
 def run_check(args: argparse.Namespace) -> int:
@@ -141,3 +151,9 @@ def _print_table(model: Model, report: dict[str, Any]) -> None:
     console = Console(file=sys.stdout, width=max(100, Console(file=sys.stdout).width))
     console.print(f"{model.source}: valid model")
     console.print(table)
+    limited = [j for j in report["joints"] if j["limits"] is not None]
+    if limited:
+        ranges = ", ".join(
+            f"{j['name']} [{_fmt(j['limits'][0])}, {_fmt(j['limits'][1])}]" for j in limited
+        )
+        console.print(f"joint limits (model units): {ranges}")

@@ -159,3 +159,45 @@ def test_to_urdf_refuses_helical_joints() -> None:
         urdf_text(premo.load_model(screw))
     with pytest.raises(PremoError, match="URDF is in metres"):
         urdf_text(premo.load_model("examples/screw_joint.yaml"))
+
+
+def test_limits_are_read_exactly_and_listed_in_model_units(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import json
+
+    import yaml
+
+    from premo.cli.main import main
+
+    model = {
+        "name": "limited",
+        "units": {"length": "mm", "angle": "deg"},
+        "joints": [
+            {
+                "name": "r",
+                "type": "revolute",
+                "axis": [0, 0, 1],
+                "point": [0, 0, 0],
+                "limits": ["-0.5 rad", 90],
+            },
+            {"name": "p", "type": "prismatic", "axis": [1, 0, 0], "limits": ["-2 cm", 5]},
+        ],
+        "tool": {"point": [1, 0, 0]},
+    }
+    joints = premo.load_model(model).model.joints
+    lo, hi = joints[0].limits
+    assert lo <= -0.5 <= lo + 1e-16 and hi - 1e-15 <= np.pi / 2 <= hi  # rad, outward
+    assert joints[1].limits == (-20.0, 5.0)
+    path = tmp_path / "limited.yaml"
+    path.write_text(yaml.safe_dump(model))
+    assert main(["model", "check", str(path), "--json"]) == 0
+    shown = [j["limits"] for j in json.loads(capsys.readouterr().out)["joints"]]
+    assert shown[0] == pytest.approx([-0.5 * 180 / np.pi, 90.0], rel=1e-15)
+    assert shown[1] == [-20.0, 5.0]
+    bad = {**model, "joints": [{**model["joints"][0], "limits": [90, 0]}]}
+    with pytest.raises(ModelError, match=re.escape("joints[0].limits: lower <= upper")):
+        premo.load_model(bad)
+    bad = {**model, "joints": [model["joints"][0], {**model["joints"][1], "limits": 3}]}
+    with pytest.raises(ModelError, match=re.escape("joints[1].limits: a [lower, upper] pair")):
+        premo.load_model(bad)
