@@ -53,6 +53,8 @@ nav:
       - The interval core: guide-interval.md
   - Reference:
       - Model file format: model-format.md
+      - Agent file format: agent-format.md
+      - Actuator netlist format: actuator-format.md
       - How the guarantee is obtained: guarantee.md
   - Development: development.md
   - API:
