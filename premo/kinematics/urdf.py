@@ -115,6 +115,8 @@ def _parse_xml(path: str) -> Any:
         raise _fail(path, "(file)", f"a readable URDF text file ({exc})") from None
     if root.tag != "robot":
         raise _fail(path, f"<{root.tag}> (line {root.sourceline})", "a <robot> root element")
+    if not root.get("name"):
+        raise _fail(path, f"<robot> (line {root.sourceline})", "a name attribute")
     return root
 
 
@@ -166,7 +168,11 @@ def _tree(path: str, root: Any) -> dict[str, Any]:
         _check_joint(path, xml)
     import yourdfpy
 
-    robot = yourdfpy.URDF.load(path, build_scene_graph=False, load_meshes=False).robot
+    try:
+        robot = yourdfpy.URDF.load(path, build_scene_graph=False, load_meshes=False).robot
+    except (ValueError, KeyError, AttributeError, TypeError, IndexError) as exc:
+        # an element this reader does not check (geometry, inertia) that yourdfpy cannot read
+        raise _fail(path, "(file)", f"a URDF that yourdfpy can read ({exc!r})") from None
     parent_of: dict[str, Any] = {}
     for joint in robot.joints:
         for link in (joint.parent, joint.child):

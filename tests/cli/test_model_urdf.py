@@ -102,6 +102,16 @@ LOOP = (
         (('lower="-1.5" upper="1.5"', 'lower="1.5" upper="-1.5"'), "tool0", "lower <= upper"),
         (('<child link="forearm"/>', '<child link="forarm"/>'), "tool0", "no link 'forarm'"),
         (('<robot name="planar_arm">', "<robo>"), "tool0", "well-formed XML"),
+        (('<robot name="planar_arm">', "<robot>"), "tool0", "<robot> (line 5): a name attribute"),
+        (
+            (
+                '<link name="camera"/>',
+                '<link name="camera"><visual><geometry><box size="1 x"/>'
+                "</geometry></visual></link>",
+            ),
+            "tool0",
+            "(file): a URDF that yourdfpy can read",
+        ),
     ],
 )
 def test_bad_urdf_is_one_line(
