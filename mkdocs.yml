@@ -65,3 +65,5 @@ nav:
       - premo.design: api/design.md
       - premo.microagent: api/microagent.md
       - premo.actuator: api/actuator.md
+      - premo.viz: api/viz.md
+      - units, YAML, errors: api/foundation.md
