@@ -4,8 +4,9 @@ A step compares a *moving* frame ``B`` (the part, or the part held in the tool) 
 *reference* frame ``A`` (the tool, or the part it goes into): ``T = T_A^-1 T_B``, written
 in ``A``'s axes. Both poses are computed from the same parameter vector (the chain's
 parameters and the frames' own, :class:`~premo.design.taskfile.Task`), so a joint both
-frames ride on enters both with the same value: the mean-value form over that vector sees
-its effect cancel, where the sum of the two absolute bounds counts it twice.
+frames ride on is the same joint in both. The relative pose is composed from the frames'
+common link on, so the elements up to it cancel exactly (they are not even evaluated);
+the sum of the two absolute bounds counts them twice.
 
 The error is ``t - t_nominal`` (model length unit) and the rotation vector (rad) of
 ``R R_nominal^T``, in ``A``'s axes: six components. :func:`error_bound` encloses them
@@ -62,22 +63,31 @@ def _offset(ctx: Context, X: Any, column: int) -> tuple[J.Mat, J.Vec]:
     return rot, [X[..., column + i] for i in range(3)]
 
 
-def frame_pose(task: Task, ctx: Context, X: Any, Q: Any, path: Path) -> tuple[J.Mat, J.Vec]:
-    """Pose ``(R, t)`` of a frame in the space frame, for task parameters ``X``."""
-    link, offsets = path
+def _link(task: Task, link: str) -> tuple[int, int | str | None]:
+    """A frame's link as the chain names it, with its rank along the chain."""
     names = task.chain.model.joint_names
-    joint = names.index(link) if link in names else None
-    g = task.chain.link_pose(ctx, X, Q, joint, tool=link == "tool")
-    for frame in offsets:
-        g = J.compose(g, _offset(ctx, X, frame.column))
-    return g
+    if link == "base":
+        return -1, None
+    if link == "tool":
+        return len(names), "tool"
+    return names.index(link), names.index(link)
 
 
 def _relative(
     task: Task, ctx: Context, X: Any, Q: Any, paths: tuple[Path, Path]
 ) -> tuple[J.Mat, J.Vec]:
-    """``T_A^-1 T_B`` as ``(R_A^T R_B, R_A^T (t_B - t_A))``."""
-    (ra, ta), (rb, tb) = (frame_pose(task, ctx, X, Q, p) for p in paths)
+    """``T_A^-1 T_B`` as ``(R_A^T R_B, R_A^T (t_B - t_A))``, both poses taken from the
+    frames' common link on (:meth:`~premo.kinematics.chain.Chain.link_transform`): the
+    elements up to it are the same for both and cancel exactly."""
+    links = [_link(task, link) for link, _ in paths]
+    common = min(links, key=lambda rank_link: rank_link[0])[1]
+    poses = []
+    for (_, offsets), (_, link) in zip(paths, links, strict=True):
+        g = task.chain.link_transform(ctx, X, Q, common, link)
+        for frame in offsets:
+            g = J.compose(g, _offset(ctx, X, frame.column))
+        poses.append(g)
+    (ra, ta), (rb, tb) = poses
     rt = [[ra[k][i] for k in range(3)] for i in range(3)]
     return J.matmul(rt, rb), J.matvec(rt, [J.sub(tb[i], ta[i]) for i in range(3)])
 

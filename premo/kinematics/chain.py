@@ -217,40 +217,55 @@ class Chain:
         for kind, item in self._elements():
             element = self._element_transform(ctx, P, Q, kind, item, method)
             g = element if g is None else J.compose(g, element)
-        box = self.model.tool.rotation_box
-        assert box is not None
-        entries = _constants(ctx, box)
-        tool_rot = [entries[3 * i : 3 * i + 3] for i in range(3)]
-        g0 = (tool_rot, self._vec(ctx, P, self._tool))
+        g0 = self._tool_transform(ctx, P)
         rot, trans = g0 if g is None else J.compose(g, g0)
         if not self._joint_index:
             rot = [[_batched(ctx, x, Q) for x in row] for row in rot]
             trans = [_batched(ctx, x, Q) for x in trans]
         return rot, trans
 
-    def link_pose(
-        self, ctx: Context, P: Any, Q: Any, joint: int | None, tool: bool = False
-    ) -> tuple[Mat, Vec]:
-        """Pose ``(R, t)`` of the frame that joint ``joint`` carries (its link, with the
-        fixtures mounted after it), in the space frame; the identity for ``None`` (the world,
-        before any base fixture); :meth:`pose` (the tool frame) when ``tool``.
+    def _tool_transform(self, ctx: Context, P: Any) -> tuple[Mat, Vec]:
+        """``g0``: the tool's rotation and point at the zero configuration."""
+        box = self.model.tool.rotation_box
+        assert box is not None
+        entries = _constants(ctx, box)
+        return [entries[3 * i : 3 * i + 3] for i in range(3)], self._vec(ctx, P, self._tool)
 
-        A part on a link is where two poses meet in a task: frames on the same chain share
-        the elements up to their common link, so their relative pose comes from one
-        parameter vector ``P`` with those elements correlated.
+    def link_transform(
+        self, ctx: Context, P: Any, Q: Any, start: int | str | None, stop: int | str | None
+    ) -> tuple[Mat, Vec]:
+        """The elements after link ``start`` up to link ``stop``, composed: ``(R, t)``.
+
+        A link is a joint index (the joint with the fixtures mounted after it), ``None`` (the
+        world: before any base fixture) or ``"tool"`` (through the tool fixtures and the
+        tool's own transform); ``start`` comes before ``stop`` along the chain (the identity
+        if they are equal). ``link_transform(ctx, P, Q, None, "tool")`` is :meth:`pose`.
+
+        Two frames on one chain share the elements up to their common link. Their relative
+        pose needs only the elements beyond it: the shared ones cancel exactly, where two
+        absolute poses would carry them twice (and, on intervals, not cancel).
         """
-        if tool:
-            return self.pose(ctx, P, Q)
+        seq = self._elements()
         g: tuple[Mat, Vec] = (J.identity(), [0.0, 0.0, 0.0])
-        if joint is None:
-            return g
-        for kind, item in self._elements():
-            if kind == "fixture" and item["spec"].at == "tool":
-                break
-            if kind == "joint" and item[0] > joint:
-                break
+        for kind, item in seq[self._link_end(seq, start) : self._link_end(seq, stop)]:
             g = J.compose(g, self._element_transform(ctx, P, Q, kind, item))
+        if stop == "tool" and start != "tool":
+            g = J.compose(g, self._tool_transform(ctx, P))
         return g
+
+    @staticmethod
+    def _link_end(seq: Sequence[tuple[str, Any]], link: int | str | None) -> int:
+        """Where link ``link`` ends in the element sequence ``seq``."""
+        if link is None:
+            return 0
+        if link == "tool":
+            return len(seq)
+        for i, (kind, item) in enumerate(seq):
+            if (kind == "joint" and item[0] > link) or (
+                kind == "fixture" and item["spec"].at == "tool"
+            ):
+                return i
+        return len(seq)
 
     def position(self, ctx: Context, P: Any, Q: Any) -> Vec:
         """End-effector point, propagated tool to base (tighter on intervals than

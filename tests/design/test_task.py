@@ -12,6 +12,7 @@ import pytest
 import yaml
 from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
 
 from premo.design.taskcheck import REL_TOL, check_task
 from premo.design.taskfile import load_task
@@ -201,3 +202,12 @@ def test_shared_joints_tighter_than_the_naive_sum(
     )
     e = sampled_errors(t, step.config, (a, b), X[:4096])
     assert np.all(e >= rel.lo) and np.all(e <= rel.hi)
+    # independently: the stage x cancels; the part turns with t about its axis through the
+    # origin, the tool stays at (0, 3, 1) on x: t_rel = R(w, angle + e) p - (0, 3, 1)
+    col = {n: i for i, n in enumerate(t.names())}
+    w = X[:, [col[f"t.axis.{c}"] for c in "xyz"]]
+    turn = w / np.linalg.norm(w, axis=1, keepdims=True) * (angle + X[:, [col["t.value"]]])
+    p = X[:, [col[f"p.position.{c}"] for c in "xyz"]]
+    moved = Rotation.from_rotvec(turn).apply(p) - X[:, [col[f"tool.position.{c}"] for c in "xyz"]]
+    nominal = Rotation.from_rotvec([0, 0, angle]).apply([2.0, 0, 0]) - [0, 3, 1]
+    np.testing.assert_allclose(e[:, :3], moved - nominal, atol=1e-12)
