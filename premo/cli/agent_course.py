@@ -121,7 +121,10 @@ def run_course_command(args: argparse.Namespace) -> int:
     course = load_course(args.course)
 
     def work() -> int:
+        from premo.microagent.course_run import check_gates
+
         agent = agent_of(args)
+        check_gates(course, agent.model.track)
         run = _drive(agent, course, camera, args.seed, limit, args.json)
         emit(args, run.to_dict(), _report(run, agent))
         figure(args, "course", "plot_course", run, name=agent.model.name)

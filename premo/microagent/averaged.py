@@ -234,42 +234,47 @@ def _check_axes(freqs: FloatArray, duties: FloatArray, levels: FloatArray) -> No
 class AccuracyPoint:
     """The averaged model against the full quasi-static time series at one drive.
 
-    Velocities in m/s, headings in rad, the drive in SI; ``periods`` laser periods after a
-    step from rest.
+    Velocities in m/s, headings in rad, the drive in SI. Two windows of ``periods`` laser
+    periods each: ``step`` from rest (laser off, ambient temperature) to the drive, and
+    ``settled``, the next ``periods`` periods. Each pair is (full time series, averaged
+    model): the mean forward velocity over the window and the heading change across it.
     """
 
     frequency: float
     duty: float
     irradiance: float
     periods: int
-    full_velocity: float
-    averaged_velocity: float
-    full_heading: float
-    averaged_heading: float
+    step_velocity: tuple[float, float]
+    step_heading: tuple[float, float]
+    settled_velocity: tuple[float, float]
+    settled_heading: tuple[float, float]
 
-    @property
-    def velocity_error(self) -> float:
-        """Relative error of the mean forward velocity (0 when both are 0)."""
-        return _relative(self.averaged_velocity, self.full_velocity)
-
-    @property
-    def heading_error(self) -> float:
-        """Relative error of the heading after the step (0 when both are 0)."""
-        return _relative(self.averaged_heading, self.full_heading)
+    def errors(self) -> dict[str, float]:
+        """Relative error of the averaged model in each of the four values (0 when both
+        are 0)."""
+        return {
+            name: _relative(pair[1], pair[0])
+            for name, pair in (
+                ("step_velocity", self.step_velocity),
+                ("step_heading", self.step_heading),
+                ("settled_velocity", self.settled_velocity),
+                ("settled_heading", self.settled_heading),
+            )
+        }
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON form: the drive (Hz, fraction, W/mm^2) and the two models' values."""
+        """JSON form: the drive (Hz, fraction, W/mm^2), the values (full, averaged) and the
+        relative errors."""
         return {
             "frequency": self.frequency,
             "duty": self.duty,
             "irradiance": self.irradiance * IRRADIANCE_SCALE,
             "periods": self.periods,
-            "full_velocity": self.full_velocity,
-            "averaged_velocity": self.averaged_velocity,
-            "velocity_error": self.velocity_error,
-            "full_heading": self.full_heading,
-            "averaged_heading": self.averaged_heading,
-            "heading_error": self.heading_error,
+            "step_velocity": list(self.step_velocity),
+            "step_heading": list(self.step_heading),
+            "settled_velocity": list(self.settled_velocity),
+            "settled_heading": list(self.settled_heading),
+            "errors": self.errors(),
         }
 
 
@@ -284,6 +289,7 @@ def accuracy(
     model: AveragedModel,
     drives: Sequence[tuple[float, float, float]],
     periods: int = 20,
+    exact: bool = False,
 ) -> list[AccuracyPoint]:
     """The averaged model against :meth:`Agent.simulate` (quasi-static, from ambient).
 
@@ -295,19 +301,38 @@ def accuracy(
     drives : sequence of (frequency, duty, irradiance)
         SI drives inside the grid (off its nodes, to include the interpolation error).
     periods : int
-        Laser periods simulated after the step, >= 1.
+        Laser periods of each window, >= 1.
+    exact : bool
+        Take the steady velocities from the agent's periodic steady state, as the drive
+        table of :mod:`premo.microagent.control` does, instead of the interpolation.
     """
     if periods < 1:
         raise PremoError(f"accuracy: expected at least one period, got {periods}")
     out = []
     for f, d, g in drives:
-        duration = periods / f
-        sim = agent.with_drive(irradiance=g, frequency=f, duty=d).simulate(duration)
-        v, w = model.velocities(f, d, g)
-        v_avg, psi_avg = model.step_response(float(v), float(w), duration)
+        driven = agent.with_drive(irradiance=g, frequency=f, duty=d)
+        window = periods / f
+        sim = driven.simulate(2 * window)
+        if exact:
+            v, w = driven.steady_velocity()
+        else:
+            vi, wi = model.velocities(f, d, g)
+            v, w = float(vi), float(wi)
+        # the sample at the end of the first window: phases start on the period grid
+        k = int(np.argmin(np.abs(sim.times - window)))
+        advance = 0.5 * (sim.dimple + sim.foot).mean(axis=1)
+        heading = sim.pose[:, 2]
+        v_step, psi_step = model.step_response(v, w, window)
         out.append(
             AccuracyPoint(
-                f, d, g, periods, sim.mean_forward_velocity, v_avg, float(sim.pose[-1, 2]), psi_avg
+                f,
+                d,
+                g,
+                periods,
+                (float(advance[k] / sim.times[k]), v_step),
+                (float(heading[k]), psi_step),
+                (float((advance[-1] - advance[k]) / (sim.times[-1] - sim.times[k])), v),
+                (float(heading[-1] - heading[k]), w * window),
             )
         )
     return out

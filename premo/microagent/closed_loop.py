@@ -150,6 +150,8 @@ class Loop:
                 t += h
                 if gates and gates[0].crossed(x0, y0, state[0], state[1]):
                     passed.append((gates.pop(0).name, t))
+                    if not gates:
+                        break
                 if not course.inside(state[0], state[1]):
                     reason = (
                         f"left the field at t = {t:.4g} s, at "

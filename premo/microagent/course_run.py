@@ -28,7 +28,7 @@ from premo.microagent.results import IRRADIANCE_SCALE
 
 FloatArray = NDArray[np.float64]
 
-__all__ = ["CourseRun", "plan_course", "run_course"]
+__all__ = ["CourseRun", "check_gates", "plan_course", "run_course"]
 
 #: the largest planned turning radius, as a share of the field's smaller side
 _RADIUS_SHARE = 0.1
@@ -162,6 +162,24 @@ def _radii_text(radii: dict[int, float]) -> str:
     return f"left {one(radii[1])}, right {one(radii[-1])}"
 
 
+def check_gates(course: Course, track: float) -> None:
+    """Refuse a gate the agent does not fit through (``track``: between its feet, m).
+
+    Raises
+    ------
+    premo.errors.ModelError
+        Naming the gate.
+    """
+    for i, gate in enumerate(course.gates):
+        if gate.width <= track:
+            raise ModelError(
+                course.source,
+                f"gates[{i}]",
+                f"gate {gate.name!r} is unreachable: {gate.width * 1e6:.4g} um wide, "
+                f"not wider than the agent ({track * 1e6:.4g} um between its feet)",
+            )
+
+
 def run_course(
     model: AveragedModel,
     course: Course,
@@ -197,14 +215,7 @@ def run_course(
     premo.errors.ModelError
         A gate narrower than the agent or unreachable within the field.
     """
-    for i, gate in enumerate(course.gates):
-        if gate.width <= track:
-            raise ModelError(
-                course.source,
-                f"gates[{i}]",
-                f"gate {gate.name!r} is unreachable: {gate.width * 1e6:.4g} um wide, "
-                f"not wider than the agent ({track * 1e6:.4g} um between its feet)",
-            )
+    check_gates(course, track)
     table = DriveTable.build(model) if table is None else table
     why = turning_limits(table, course)
     if why is not None:
