@@ -205,6 +205,10 @@ class BoundsCheck:
         The sample hull of the positions.
     points : ndarray, shape (N, S', 3)
         The first positions (at most ``keep`` per configuration), for plots.
+    orientation_lo, orientation_hi : ndarray, shape (N, 3), optional
+        The sample hull of the orientation errors (rad).
+    orientation_points : ndarray, shape (N, S', 3), optional
+        The orientation errors of :attr:`points` (rad).
     """
 
     samples: int
@@ -212,6 +216,9 @@ class BoundsCheck:
     hull_lo: npt.NDArray[np.float64]
     hull_hi: npt.NDArray[np.float64]
     points: npt.NDArray[np.float64]
+    orientation_lo: npt.NDArray[np.float64] | None = None
+    orientation_hi: npt.NDArray[np.float64] | None = None
+    orientation_points: npt.NDArray[np.float64] | None = None
 
     def overestimation(self, position: Interval) -> npt.NDArray[np.float64]:
         """:func:`overestimation` of the position bound against the sample hull."""
@@ -238,9 +245,10 @@ def check_bounds(
     n = Q.shape[0]
     rnom = nominal_rotations(chain, Q)
     outside = np.zeros(n, dtype=np.intp)
-    lo = np.full((n, 3), np.inf)
-    hi = np.full((n, 3), -np.inf)
+    lo, olo = np.full((n, 3), np.inf), np.full((n, 3), np.inf)
+    hi, ohi = np.full((n, 3), -np.inf), np.full((n, 3), -np.inf)
     kept: list[npt.NDArray[np.float64]] = []
+    kept_err: list[npt.NDArray[np.float64]] = []
     total = done = 0
     while done < samples:
         batch = min(chunk, samples - done)
@@ -249,11 +257,15 @@ def check_bounds(
         outside += mc.outside(bounds.position, bounds.orientation_error, bounds.transform)
         lo = np.minimum(lo, mc.positions.min(axis=1))
         hi = np.maximum(hi, mc.positions.max(axis=1))
+        olo = np.minimum(olo, mc.orientation_errors.min(axis=1))
+        ohi = np.maximum(ohi, mc.orientation_errors.max(axis=1))
         have = sum(k.shape[1] for k in kept)
         if have < keep:
             kept.append(mc.positions[:, : keep - have])
+            kept_err.append(mc.orientation_errors[:, : keep - have])
         total += P.shape[0]
         done += batch
         if progress is not None:
             progress(batch)
-    return BoundsCheck(total, outside, lo, hi, np.concatenate(kept, axis=1))
+    points, errors = np.concatenate(kept, axis=1), np.concatenate(kept_err, axis=1)
+    return BoundsCheck(total, outside, lo, hi, points, olo, ohi, errors)

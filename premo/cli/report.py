@@ -135,30 +135,26 @@ def report_data(
     clouds : dict
         ``positions`` and ``orientation_errors``, arrays of shape (N, S, 3), S at most
         :data:`CLOUD_POINTS` (model length unit, rad).
+
+    The Monte Carlo check runs in batches (with a progress bar on stderr beyond one batch),
+    as ``premo analyze --mc``.
     """
     from premo.analysis.bounds import METHODS, bounds
-    from premo.analysis.montecarlo import BoundsCheck
-    from premo.cli.analyze import analysis_report
+    from premo.cli.analyze import _run_monte_carlo, analysis_report
     from premo.cli.model import model_report
 
     if method not in METHODS:
         raise PremoError(f"--method: unknown method {method!r}; choose one of {', '.join(METHODS)}")
     b = bounds(chain, configs, method=method)
-    mc = chain.monte_carlo(b.configs, samples=samples)
-    hull = mc.hull()
-    check = BoundsCheck(
-        mc.samples,
-        mc.outside(b.position, b.orientation_error, b.transform),
-        hull.lo,
-        hull.hi,
-        mc.positions,
-    )
+    check = _run_monte_carlo(chain, b, samples)
+    # check_bounds always fills the orientation fields (they are optional for other makers)
+    assert check.orientation_lo is not None and check.orientation_hi is not None
+    assert check.orientation_points is not None
     analysis = analysis_report(chain, b, check)
-    err = mc.orientation_errors
     for i, entry in enumerate(analysis["results"]):
         entry["monte_carlo"]["orientation_hull"] = {
-            "lo": err[i].min(axis=0).tolist(),
-            "hi": err[i].max(axis=0).tolist(),
+            "lo": check.orientation_lo[i].tolist(),
+            "hi": check.orientation_hi[i].tolist(),
             "unit": "rad",
         }
     data: dict[str, Any] = {
@@ -167,8 +163,8 @@ def report_data(
         "sensitivity": _sensitivity(chain, b.configs, split),
     }
     clouds = {
-        "positions": mc.positions[:, :CLOUD_POINTS],
-        "orientation_errors": err[:, :CLOUD_POINTS],
+        "positions": check.points[:, :CLOUD_POINTS],
+        "orientation_errors": check.orientation_points[:, :CLOUD_POINTS],
     }
     return data, clouds
 

@@ -130,3 +130,28 @@ def test_bad_options(
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "Traceback" not in err[0]
     assert expected in err[0], err[0]
+
+
+def test_monte_carlo_ranges_are_those_of_the_samples(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """The page's sample ranges are the extremes of ``chain.monte_carlo`` (same seed)."""
+    import numpy as np
+
+    import premo
+
+    got = _json(capsys, ["report", "-o", str(tmp_path / "r.html"), "--mc", "300", "--split", "0"])
+    chain = premo.load_model(got["model"]["source"])
+    configs = [r["config"] for r in got["analysis"]["results"]]
+    mc = chain.monte_carlo(configs, samples=300)
+    for i, entry in enumerate(got["analysis"]["results"]):
+        ranges = entry["monte_carlo"]
+        assert ranges["samples"] == mc.samples
+        assert ranges["hull"]["lo"] == mc.positions[i].min(axis=0).tolist()
+        assert ranges["hull"]["hi"] == mc.positions[i].max(axis=0).tolist()
+        assert ranges["orientation_hull"]["lo"] == mc.orientation_errors[i].min(axis=0).tolist()
+        assert ranges["orientation_hull"]["hi"] == mc.orientation_errors[i].max(axis=0).tolist()
+        assert np.all(
+            np.asarray(ranges["orientation_hull"]["hi"])
+            <= entry["bounds"]["orientation_error"]["hi"]
+        )
