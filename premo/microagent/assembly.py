@@ -28,6 +28,7 @@ SIDE_NAMES = ("left", "right")
 __all__ = [
     "SIDE_NAMES",
     "NetworkInputs",
+    "NetworkParts",
     "build_network",
     "build_walkers",
     "network_parts",
@@ -82,10 +83,59 @@ class NetworkInputs:
         )
 
 
+@dataclass(frozen=True)
+class NetworkParts:
+    """The terms of the RC network, per section (float or interval arrays).
+
+    Attributes
+    ----------
+    area : shape (n,)
+        Top-face area ``N L W``, m^2.
+    heat : float
+        Heat capacity per area ``rho c H``, J/(K m^2).
+    substrate : shape (n,)
+        Conductance to the substrate per area, W/(K m^2).
+    power : shape (n,)
+        Absorbed laser power per area with the laser on, W/m^2.
+    links : shape (m,)
+        Conductance of each link, W/K.
+    incidence : ndarray, shape (m, n)
+        +1 and -1 at the two ends of each link.
+    """
+
+    area: Any
+    heat: float
+    substrate: Any
+    power: Any
+    links: Any
+    incidence: FloatArray
+
+    def matrices(self) -> tuple[Any, Any, Any]:
+        """Capacities ``C`` (n,), conductances ``G`` (n, n) and powers ``p`` (n,)."""
+        inc = self.incidence
+        n = inc.shape[1]
+        cond = (self.area * self.substrate)[:, None] * np.eye(n) + inc.T @ (
+            self.links[:, None] * inc
+        )
+        return self.area * self.heat, cond, self.area * self.power
+
+    def rates(self) -> tuple[Any, Any]:
+        """``A = -C^-1 G`` (n, n) and ``b = C^-1 p`` (n,), the area cancelled where it can be
+        (on intervals each cancelled area is one dependency fewer)."""
+        inc = self.incidence
+        n = inc.shape[1]
+        across = inc.T @ (self.links[:, None] * inc)
+        a = (
+            -((self.substrate / self.heat)[:, None] * np.eye(n))
+            - across / (self.area * self.heat)[:, None]
+        )
+        return a, self.power / self.heat
+
+
 def network_parts(
     model: AgentModel, x: NetworkInputs, minimum: Callable[[Any, Any], Any] = np.minimum
-) -> tuple[Any, Any, Any]:
-    """Heat capacities (n,), conductance matrix (n, n) and laser powers (n,) of the network.
+) -> NetworkParts:
+    """The terms of the agent's RC network (thesis eqs. 7.2-7.9).
 
     Capacities ``rho c V`` (eq. 7.9); substrate conductance ``k_air S A / dz`` with the
     Lin-Chiao shape factor ``S`` (eqs. 7.6-7.7), times ``h_scale`` (reading ``multiplier``) or
@@ -97,14 +147,12 @@ def network_parts(
     """
     mat, h, read = model.material, model.thickness, model.readings
     counts = np.array([float(s.count) for s in model.sections])
-    area = counts * x.length * x.width
-    caps = area * (mat.density * mat.specific_heat * h)
     gap = x.air_gap if read.heat_transfer == "multiplier" else x.air_gap / x.h_scale
-    sub = area * lin_chiao_shape_factor(h, x.width, gap) * mat.air_conductivity / gap
+    sub = lin_chiao_shape_factor(h, x.width, gap) * mat.air_conductivity / gap
     if read.heat_transfer == "multiplier":
         sub = sub * x.h_scale
     gold = (1.0 - mat.gold_reflectivity) / (1.0 - mat.reflectivity)
-    powers = area * x.absorptance * x.irradiance * (1.0 - x.gold_fraction * (1.0 - gold))
+    power = x.absorptance * x.irradiance * (1.0 - x.gold_fraction * (1.0 - gold))
     a = np.array([model.index(p) for p, _ in model.links], dtype=int)
     b = np.array([model.index(q) for _, q in model.links], dtype=int)
     across = counts * x.width * (mat.conductivity * h)  # k N W H of each section
@@ -122,8 +170,8 @@ def network_parts(
         inc[m + k, model.index(link.b)] = -1.0
         g_air.append(mat.air_conductivity * link.facing_length * h / link.gap)
     g = g_si if not g_air else _concat(g_si, np.array(g_air))
-    cond = sub[:, None] * np.eye(n) + inc.T @ (g[:, None] * inc)
-    return caps, cond, powers
+    heat = mat.density * mat.specific_heat * h
+    return NetworkParts(counts * x.length * x.width, heat, sub, power, g, inc)
 
 
 def _concat(a: Any, b: FloatArray) -> Any:
@@ -149,7 +197,7 @@ def build_network(model: AgentModel, irradiance: float | None = None) -> Thermal
             mat.conductivity,
             where=f"{model.source}: section {s.name}",
         )
-    caps, cond, powers = network_parts(model, NetworkInputs.of(model, irradiance))
+    caps, cond, powers = network_parts(model, NetworkInputs.of(model, irradiance)).matrices()
     # the incidence form leaves rounding-level asymmetry; the network wants G symmetric
     cond = 0.5 * (cond + cond.T)
     return ThermalNetwork(caps, cond, powers, tuple(s.name for s in model.sections))

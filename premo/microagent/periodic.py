@@ -93,10 +93,14 @@ def beam_extremes(
         rows = np.arange(periods.size)
         for sign, out in ((-1.0, lows), (1.0, highs)):
             k = np.argmax(sign * rise, axis=1)
-            t = _newton_extremum(ts[rows, k], amp, lam, length)
-            refined = base + np.einsum("fn,fn->f", np.exp(-t[:, None] * lam), amp)
-            # Newton only ever improves on the best sample
-            out.append(sign * np.maximum(sign * refined, sign * rise[rows, k]))
+            best = rise[rows, k]
+            inner = np.nonzero((k > 0) & (k < GRID))[0]  # an extremum at a phase end is exact
+            if inner.size:
+                t = _newton_extremum(ts[inner, k[inner]], amp[inner], lam, length[inner])
+                refined = base[inner] + np.einsum("fn,fn->f", np.exp(-t[:, None] * lam), amp[inner])
+                # Newton only ever improves on the best sample
+                best[inner] = sign * np.maximum(sign * refined, sign * best[inner])
+            out.append(best)
     return np.minimum(*lows), np.maximum(*highs)
 
 

@@ -24,7 +24,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import brentq, minimize_scalar
 
 from premo.errors import PremoError
 from premo.microagent import periodic
@@ -75,25 +74,50 @@ def steady_point(agent: Agent, frequency: float) -> tuple[float, float]:
     return 0.5 * (s[0] + s[1]), (s[1] - s[0]) / agent.model.track
 
 
+def _curves(agent: Agent, freqs: FloatArray) -> tuple[FloatArray, FloatArray]:
+    sides = _sides(agent, freqs)
+    return 0.5 * sides.sum(axis=1), (sides[:, 1] - sides[:, 0]) / agent.model.track
+
+
+#: points of each vectorised refinement round, and the rounds (each narrows 16-fold)
+_REFINE, _ROUNDS = 17, 3
+
+
 def _crossover(agent: Agent, freqs: FloatArray, omega: FloatArray) -> float:
+    """The first sign change of ``omega`` on ``freqs``, narrowed on finer grids (each round
+    one vectorised evaluation) and read off linearly within the last step."""
     change = np.nonzero(omega[:-1] * omega[1:] < 0)[0]
     if change.size == 0:
         return math.nan
-    i = int(change[0])
-    return float(brentq(lambda f: steady_point(agent, f)[1], freqs[i], freqs[i + 1], rtol=1e-6))
+    lo, hi = float(freqs[change[0]]), float(freqs[change[0] + 1])
+    for _ in range(_ROUNDS):
+        grid = np.linspace(lo, hi, _REFINE)
+        w = _curves(agent, grid)[1]
+        found = np.nonzero(w[:-1] * w[1:] <= 0)[0]
+        if found.size == 0:  # rounding moved a root of |omega| ~ 1e-20 off the bracket
+            return 0.5 * (lo + hi)
+        k = int(found[0])
+        lo, hi, w_lo, w_hi = grid[k], grid[k + 1], w[k], w[k + 1]
+    return float(lo - w_lo * (hi - lo) / (w_hi - w_lo)) if w_hi != w_lo else 0.5 * (lo + hi)
 
 
 def _peak(agent: Agent, freqs: FloatArray, fwd: FloatArray) -> float:
+    """The interior maximum of ``fwd`` on ``freqs``, narrowed on finer grids and read off the
+    parabola through the best three points."""
     i = int(np.argmax(fwd))
     if i in (0, freqs.size - 1) or fwd[i] <= 0:
         return math.nan
-    res = minimize_scalar(
-        lambda lf: -steady_point(agent, math.exp(lf))[0],
-        bounds=(math.log(freqs[i - 1]), math.log(freqs[i + 1])),
-        method="bounded",
-        options={"xatol": 1e-5},
-    )
-    return float(math.exp(res.x))
+    lo, hi = math.log(freqs[i - 1]), math.log(freqs[i + 1])
+    for _ in range(_ROUNDS):
+        grid = np.linspace(lo, hi, _REFINE)
+        v = _curves(agent, np.exp(grid))[0]
+        k = min(max(int(np.argmax(v)), 1), _REFINE - 2)
+        lo, hi = grid[k - 1], grid[k + 1]
+    a, b, c = v[k - 1], v[k], v[k + 1]
+    step = grid[1] - grid[0]
+    denom = a - 2 * b + c
+    shift = 0.5 * step * (a - c) / denom if denom < 0 else 0.0
+    return float(math.exp(grid[k] + shift))
 
 
 def _swings(agent: Agent, freqs: Sequence[float]) -> FloatArray:

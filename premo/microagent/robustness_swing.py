@@ -7,6 +7,8 @@ adhesion) do not matter. Over the box, with ``A = -C^-1 G`` and ``b = C^-1 p`` a
 matrices assembled by the same code as the float network
 (:func:`premo.microagent.assembly.network_parts`):
 
+- the area of each section cancels from ``A``'s substrate terms and from ``b``
+  (:meth:`~premo.microagent.assembly.NetworkParts.rates`);
 - ``Phi_on, d_on`` enclose ``exp(A t_on)`` and ``int_0^t_on exp(A s) b ds``: the interval
   matrix exponential of the augmented matrix ``[[A, b], [0, 0]] t_on``;
   ``Phi_off`` encloses ``exp(A t_off)``;
@@ -16,8 +18,9 @@ matrices assembled by the same code as the float network
   ``Y`` starts from the hull of float solutions, widened until it maps into itself;
 - the swing ``(I - Phi_off) y`` is then enclosed by interval arithmetic.
 
-The box is split into sub-boxes along its widest factors and the hull of their bounds taken,
-which tightens what the dependency between ``y`` and ``Phi_off`` costs.
+The enclosure widens in proportion to each factor's range (the dependency between ``y`` and
+``Phi_off``, and within the interval matrix exponential): the box is split along the factors
+that widen it most, and the hull of the sub-boxes' bounds taken.
 """
 
 from __future__ import annotations
@@ -91,10 +94,8 @@ def _inputs(model: AgentModel, factors: list[Factor], lo: FloatArray, hi: FloatA
 
 def _periodic_swing(model: AgentModel, x: Any, frequency: float, beams: list[int]) -> Any:
     """Interval enclosure of the two beams' swings (2,) for one sub-box."""
-    caps, cond, powers = network_parts(model, x, minimum=iv.min)
+    a, b = network_parts(model, x, minimum=iv.min).rates()
     n = len(model.sections)
-    a = -(cond / caps[:, None])
-    b = powers / caps
     duty = model.drive.duty
     t_on, t_off = duty / frequency, (1.0 - duty) / frequency
     aug = iv.concatenate(
@@ -128,8 +129,34 @@ def _fixed_point(step: Any, d: Any, model: AgentModel, frequency: float) -> Any:
     )
 
 
+def _box_bounds(
+    model: AgentModel,
+    net: list[Factor],
+    edges: list[list[tuple[float, float]]],
+    frequencies: tuple[float, ...],
+    beams: list[int],
+) -> tuple[FloatArray, FloatArray, int]:
+    """Hull of the sub-boxes' enclosures: the product of each factor's ``edges``."""
+    combos = list(itertools.product(*edges)) if net else [()]
+    low = np.full((len(frequencies), 2), np.inf)
+    high = np.full((len(frequencies), 2), -np.inf)
+    for combo in combos:
+        lo = np.array([c[0] for c in combo])
+        hi = np.array([c[1] for c in combo])
+        x = _inputs(model, net, lo, hi)
+        for i, freq in enumerate(frequencies):
+            s = _periodic_swing(model, x, freq, beams)
+            low[i] = np.minimum(low[i], s.lo)
+            high[i] = np.maximum(high[i], s.hi)
+    return low, high, len(combos)
+
+
 def swing_bounds(
-    model: AgentModel, factors: tuple[Factor, ...], frequencies: tuple[float, ...], splits: int = 2
+    model: AgentModel,
+    factors: tuple[Factor, ...],
+    frequencies: tuple[float, ...],
+    splits: int = 2,
+    split_factors: int = 4,
 ) -> SwingBounds:
     """Guaranteed swing bounds over the box of the network factors among ``factors``.
 
@@ -142,26 +169,24 @@ def swing_bounds(
     frequencies : tuple of float
         Pulse frequencies, Hz.
     splits : int
-        Parts per factor for the three widest (relative) factors.
+        Parts per factor for the ``split_factors`` factors whose own range, alone, gives the
+        widest enclosure (the enclosure widens in proportion to each factor's range).
     """
     net = [f for f in factors if f.parameter in NETWORK and f.high > f.low]
     beams = [model.index(model.actuator_left), model.index(model.actuator_right)]
-    rel = np.array([(f.high - f.low) / max(abs(f.nominal), 1e-300) for f in net])
-    split_on = set(np.argsort(-rel)[: min(3, len(net))].tolist()) if net else set()
-    edges = []
-    for k, f in enumerate(net):
-        parts = splits if k in split_on else 1
-        cuts = np.linspace(f.low, f.high, parts + 1)
-        edges.append(list(itertools.pairwise(cuts)))
-    combos = list(itertools.product(*edges)) if net else [()]
-    low = np.full((len(frequencies), 2), np.inf)
-    high = np.full((len(frequencies), 2), -np.inf)
-    for combo in combos:
-        lo = np.array([c[0] for c in combo])
-        hi = np.array([c[1] for c in combo])
-        x = _inputs(model, net, lo, hi)
-        for i, freq in enumerate(frequencies):
-            s = _periodic_swing(model, x, freq, beams)
-            low[i] = np.minimum(low[i], s.lo)
-            high[i] = np.maximum(high[i], s.hi)
-    return SwingBounds(tuple(frequencies), low, high, tuple(f.name for f in net), len(combos))
+    whole = [[(f.low, f.high)] for f in net]
+    widths = []
+    for k in range(len(net)):
+        alone = [[(g.nominal, g.nominal)] for g in net]
+        alone[k] = whole[k]
+        lo, hi, _ = _box_bounds(model, net, alone, frequencies[:1], beams)
+        widths.append(float(np.max(hi - lo)))
+    chosen = set(np.argsort(widths)[::-1][:split_factors].tolist())
+    edges = [
+        list(itertools.pairwise(np.linspace(f.low, f.high, splits + 1)))
+        if k in chosen
+        else whole[k]
+        for k, f in enumerate(net)
+    ]
+    low, high, boxes = _box_bounds(model, net, edges, frequencies, beams)
+    return SwingBounds(tuple(frequencies), low, high, tuple(f.name for f in net), boxes)
