@@ -216,8 +216,10 @@ def agent_speed(full: bool = False) -> str:
         "`H` and averaged over it. The light that reaches the bottom face leaves the film. The "
         '"95 % within 30 µm" figure of section 7.5.3 describes a thick silicon sample. It only '
         "supports the claim that the temperature is uniform through the thickness. It does "
-        "not say that the film absorbs all the non-reflected light. premo follows eq. 7.4, so "
-        'it has no "opaque" option. With table 7.5 (`H` = 1.5 µm, `α` = 1e5 /m, `R` = 0.3) '
+        "not say that the film absorbs all the non-reflected light. premo follows eq. 7.4 "
+        "by default; the opt-in `material.absorptance` (a departure from eq. 7.4, see "
+        "`docs/guide-agent-readings.md`) replaces `(1−R)(1−e^{−αH})` for an opaque film or a "
+        "reflective substrate. With table 7.5 (`H` = 1.5 µm, `α` = 1e5 /m, `R` = 0.3) "
         f"the film keeps `(1−R)(1−e^{{−αH}})` ≈ {100 * film['kept']:.1f} % of the irradiance. "
         f"Silicon then heats by at most `r` ≈ {film['rate'] * 1e-3:.0f} K/ms at {g:g} W/mm²."
     )
@@ -254,8 +256,12 @@ def agent_speed(full: bool = False) -> str:
         f"W/mm² and {state['base']:.0f} Hz for the default agent), so mm/s would need more "
         "than 10× the thesis irradiance, or constants other than those of table 7.5. An "
         "absorption model that took all "
-        f"non-reflected light as heat would raise `r` by {film['opaque']:.1f}×. That departs "
-        "from eq. 7.4, and premo does not offer it."
+        f"non-reflected light as heat would raise `r` by {film['opaque']:.1f}×: that is "
+        "`material.absorptance: 0.7`, a departure from eq. 7.4, whose own bound is "
+        f"{film['bound'] * film['opaque'] * 1e3:.1f} mm/s (the same test checks it). The thesis "
+        'anticipates "forward velocities in the order of mm/sec" (section 7.8) and "speeds in '
+        'excess of a few mm/second" (section 2.2). Its figures carry no numbers and its '
+        "experiments report no measured speed, so both claims contradict its own model."
     )
     head = rb.wrap("- **Speed.** " + first, 92, "  ")
     facts = _FACTS.format(slope=film["slope"] * 1e6)
