@@ -220,6 +220,8 @@ def _dominant(
         lo, hi = _scaled(task, groups[name], s)
         return fits(error_bound(task, step.config, paths, lo, hi).errors, capture)
 
+    if not ok(0.0):  # even exact, the source leaves too much of the others
+        return Dominant(name, comp, frac, float("inf"))
     s = _largest_scale(ok, 1e-3)
     return Dominant(name, comp, frac, 1.0 / s if s > 0 else float("inf"))
 

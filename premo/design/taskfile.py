@@ -307,7 +307,7 @@ def _step(reader: TaskReader, chain: AnalysedChain, obj: Any, path: str, parts: 
             f"{path}.operation", f"one of {', '.join(OPERATIONS)} (got {describe(op)})"
         )
     for key in ("part", "into"):
-        if key in spec and spec[key] not in parts:
+        if key in spec and (not isinstance(spec[key], str) or spec[key] not in parts):
             raise reader.fail(
                 f"{path}.{key}",
                 f"a part of the task ({', '.join(parts)}; got {describe(spec[key])})",

@@ -126,6 +126,8 @@ class Mode:
 
 
 def _text(errors: Interval, capture: Capture, task: Task) -> str:
+    if not margins(errors, capture):
+        return "the capture limits no component"
     c = worst(errors, capture)
     unit = task.units["length"]
     if c == "radius":
