@@ -26,9 +26,9 @@ import numpy as np
 import numpy.typing as npt
 
 from premo.analysis.sensitivity import source_groups
-from premo.design.taskfile import COMPONENTS, Capture, Step, Task
 from premo.design.taskmodes import Mode, decide, fits, magnitude, margins, radius_bound
 from premo.design.taskpose import ErrorBound, Path, corners, draw, error_bound, pair
+from premo.design.taskspec import COMPONENTS, Capture, Step, Task
 from premo.design.tolerances import _largest_scale
 from premo.interval import Interval
 

@@ -22,8 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from premo.design.taskfile import COMPONENTS, Capture, Step, Task
 from premo.design.taskpose import ErrorBound, Path, error_bound
+from premo.design.taskspec import COMPONENTS, Capture, Step, Task
 from premo.interval import Interval
 from premo.interval import arithmetic as ar
 

@@ -25,7 +25,7 @@ import numpy.typing as npt
 
 from premo.analysis.bounds import _rotation_vector
 from premo.analysis.forms import as_interval
-from premo.design.taskfile import Frame, Step, Task
+from premo.design.taskspec import Frame, Step, Task
 from premo.interval import Interval, dual, sets
 from premo.interval import arithmetic as ar
 from premo.interval.ctx import Context, fp, iv
