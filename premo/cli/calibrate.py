@@ -51,11 +51,18 @@ def register(subparsers: Any) -> None:
     )
     p.add_argument(
         "--eps",
-        default="0.015625",
+        default="0.03125",
         metavar="F",
-        help="paving resolution as a fraction of each paved parameter's width (default 1/64)",
+        help="paving resolution as a fraction of each paved parameter's width (default 1/32)",
     )
     p.add_argument("--max-sweeps", type=int, default=50, metavar="N", help="fixed-point sweeps")
+    p.add_argument(
+        "--lp-sweeps",
+        type=int,
+        default=2,
+        metavar="N",
+        help="final sweeps bounded by linear programming (tighter, slower; default 2)",
+    )
     p.add_argument("--workers", type=int, metavar="N", help="pave on a local Dask cluster")
     p.add_argument("-o", "--output", metavar="FILE", help="write the calibrated model file")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -68,6 +75,8 @@ def _check(args: argparse.Namespace) -> float:
         raise PremoError(f"--outliers: expected a number of measurements >= 0, got {args.outliers}")
     if args.max_sweeps < 1:
         raise PremoError(f"--max-sweeps: expected a positive count, got {args.max_sweeps}")
+    if args.lp_sweeps < 0:
+        raise PremoError(f"--lp-sweeps: expected a count >= 0, got {args.lp_sweeps}")
     if args.workers is not None and args.workers < 1:
         raise PremoError(f"--workers: expected a positive count, got {args.workers}")
     eps = finite_float(args.eps, "--eps")
@@ -108,7 +117,12 @@ def run(args: argparse.Namespace) -> int:
 
     with PavingMonitor(show=not args.json) as monitor:
         result = calibrate(
-            problem, data, q=args.outliers, max_sweeps=args.max_sweeps, stop=monitor.stop
+            problem,
+            data,
+            q=args.outliers,
+            max_sweeps=args.max_sweeps,
+            stop=monitor.stop,
+            polish=args.lp_sweeps,
         )
         ls = compare(problem, data, result.box)
         pavings = []

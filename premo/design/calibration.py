@@ -38,6 +38,7 @@ from numpy.typing import NDArray
 from premo import interval
 from premo.design import graph
 from premo.design.calibration_data import Measurements
+from premo.design.calibration_lp import LinearSystem
 from premo.design.contractors import contract
 from premo.design.trace import GraphContext, NodeVector, NotTraceable
 from premo.errors import PremoError
@@ -47,7 +48,7 @@ from premo.kinematics.chain import Chain
 
 Float = NDArray[np.float64]
 
-__all__ = ["CalibrationProblem", "UnitAxisContext", "hull_relaxed"]
+__all__ = ["CalibrationProblem", "UnitAxisContext", "hull_relaxed", "lp_bounds"]
 
 
 class UnitAxisContext(GraphContext):
@@ -201,13 +202,10 @@ class CalibrationProblem:
         measurements inconsistent with the box on their own."""
         return contract(self.function, rows, self.constraints(data), passes=2, centered=False)
 
-    def linear_bounds(
-        self, rows: Interval, data: Measurements, q: int = 0
-    ) -> tuple[Interval, Interval]:
-        """Bounds (nf,) on the free parameters from all measurements together (see the
-        module docstring), and the same bounds with the ``q`` least favourable measurements
-        dropped per bound (the q-relaxed bounds; equal to the first when ``q == 0``)."""
-        nf, m_rows = self.nf, len(data)
+    def linear_system(self, rows: Interval, data: Measurements) -> LinearSystem:
+        """The mean-value linearisation of all the measurements over the free box of
+        ``rows`` (every row holds the same free box): ``A (x - c) in R``."""
+        nf = self.nf
         box = Interval(rows.lo[0, :nf], rows.hi[0, :nf])
         c = interval.mid(box)
         centre_rows = Interval(rows.lo.copy(), rows.hi.copy())
@@ -220,46 +218,38 @@ class CalibrationProblem:
         d = box - Interval(c, c.copy())  # x - c, (nf,)
         # A d in Y - f(c, U) - (J - A) d: the right-hand side R, (M, m)
         rest = interval.dot(jp - Interval(a, a.copy()), d, axis=-1)
-        cons = self.constraints(data)
-        rhs = cons - fc - rest
-        mult = _multipliers(a.reshape(-1, nf), rhs)
-        exact, relaxed = _bounds(a, rhs, d, mult, m_rows, q, c)
-        if q == 0 and _infeasible(a.reshape(-1, nf), rhs, d):
+        rhs = self.constraints(data) - fc - rest
+        return LinearSystem(a, rhs, c, d)
+
+    def linear_bounds(
+        self, rows: Interval, data: Measurements, q: int = 0
+    ) -> tuple[Interval, Interval]:
+        """Bounds (nf,) on the free parameters from all measurements together (see the
+        module docstring), and the same bounds with the ``q`` least favourable measurements
+        dropped per bound (the q-relaxed bounds; equal to the first when ``q == 0``)."""
+        nf = self.nf
+        s = self.linear_system(rows, data)
+        mult = _multipliers(s.a.reshape(-1, nf), s.rhs)
+        exact, relaxed = _bounds(s.a, s.rhs, s.d, mult, len(data), q, s.c)
+        if q == 0 and s.infeasible():
             empty = Interval(np.full(nf, np.nan), np.full(nf, np.nan))
             return empty, empty
         return exact, relaxed
 
 
-def _infeasible(a: Float, rhs: Interval, d: Interval) -> bool:
-    """Whether ``A d in R`` has no solution ``d`` in the box ``D``, proven by a Farkas
-    certificate: multipliers ``y`` (the duals of the least-violation linear programme)
-    with ``y^T R`` and ``(A^T y)^T D`` disjoint, checked in interval arithmetic."""
-    from scipy.optimize import linprog
-
-    r_lo = np.asarray(rhs.lo).reshape(-1)
-    r_hi = np.asarray(rhs.hi).reshape(-1)
-    ok = np.isfinite(r_lo) & np.isfinite(r_hi)
-    a, r_lo, r_hi = a[ok], r_lo[ok], r_hi[ok]
-    n_rows, nf = a.shape
-    scale = np.maximum(r_hi - r_lo, 1e-300)
-    # minimise the largest violation s (in units of each row's width) over d in D
-    ones = scale[:, None]
-    a_ub = np.block([[a, -ones], [-a, -ones]])
-    b_ub = np.concatenate([r_hi, -r_lo])
-    cost = np.zeros(nf + 1)
-    cost[-1] = 1.0
-    bounds = [(float(lo), float(hi)) for lo, hi in zip(d.lo, d.hi, strict=True)] + [(0, None)]
-    res = linprog(cost, A_ub=a_ub, b_ub=b_ub, bounds=bounds, method="highs")
-    if res.status != 0 or res.fun <= 1e-9:
-        return False
-    lam = -np.asarray(res.ineqlin.marginals)
-    y = lam[:n_rows] - lam[n_rows:]
-    ya = Interval(y, y.copy())
-    rows = Interval(r_lo, r_hi)
-    lhs = interval.dot(ya, rows, axis=-1)
-    u = interval.matmul(Interval(a.T.copy(), a.T.copy()), Interval(y[:, None], y[:, None]))[:, 0]
-    reach = interval.dot(u, d, axis=-1)
-    return bool(lhs.hi < reach.lo or lhs.lo > reach.hi)
+def lp_bounds(system: LinearSystem) -> Interval:
+    """Bounds (n,) on the free parameters from the optimal multipliers of the linear
+    programmes ``min/max x_j`` over the linearised system (certified; tighter than
+    :meth:`CalibrationProblem.linear_bounds`, at 2 n programmes); all NaN when proven
+    infeasible."""
+    n = system.c.shape[0]
+    h = system.support(np.concatenate([np.eye(n), -np.eye(n)]))
+    if np.isneginf(h).any():
+        return Interval(np.full(n, np.nan), np.full(n, np.nan))
+    centre = Interval(system.c, system.c.copy())
+    up = centre + Interval(h[:n], h[:n].copy())
+    down = centre - Interval(h[n:], h[n:].copy())
+    return Interval(np.asarray(down.lo), np.asarray(up.hi))
 
 
 def _multipliers(a: Float, rhs: Interval) -> Float:

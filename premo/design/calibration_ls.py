@@ -83,7 +83,7 @@ def least_squares_fit(problem: CalibrationProblem, data: Measurements) -> Float:
         pos = chain.position(fp, p[None, :], data.q)
         res = np.stack([np.broadcast_to(c, (len(data),)) for c in pos], -1) - data.y
         # a faint pull to the nominal holds the directions the data do not see there
-        return np.concatenate([res.ravel(), 1e-6 * (x - x0) / scale])
+        return np.concatenate([res.ravel(), 1e-4 * (x - x0) / scale])
 
     fit = optimize.least_squares(residuals, x0, x_scale=scale, method="trf", xtol=1e-14)
     n = len(free)

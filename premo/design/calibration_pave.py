@@ -25,13 +25,40 @@ from premo.interval import Interval
 __all__ = ["PairSeparator", "pave_pair"]
 
 
+#: directions of the certified supporting half-planes of a pair's set
+DIRECTIONS = 16
+#: up to this many free parameters each box is also contracted by every measurement (with
+#: more, the other parameters absorb any one measurement and the contraction rarely cuts)
+EACH_MAX = 8
+
+
 class PairSeparator:
-    """The separator of a pair paving (picklable, for Dask workers)."""
+    """The separator of a pair paving (picklable, for Dask workers).
+
+    Two cuts, both sound: the half-planes ``u_k . (a, b) <= h_k`` that bound the pair over
+    the linearised system of all the measurements (certified linear programmes, computed
+    once over the contracted box, which holds every sub-box), and the forward-backward
+    contraction of every measurement on each box (up to :data:`EACH_MAX` free parameters).
+    """
 
     def __init__(
         self, problem: CalibrationProblem, data: Measurements, box: Interval, pair: tuple[int, int]
     ) -> None:
         self.problem, self.data, self.box, self.pair = problem, data, box, pair
+        nf = problem.nf
+        rows = problem.rows(box, data)
+        system = problem.linear_system(rows, data)
+        width = np.asarray(box.hi - box.lo)[list(pair)]
+        angles = np.linspace(0.0, 2 * np.pi, DIRECTIONS, endpoint=False)
+        # directions in the pair's plane, scaled so the polygon is round in box units
+        plane = np.stack([np.cos(angles), np.sin(angles)], axis=-1) / np.where(
+            width > 0, width, 1.0
+        )
+        dirs = np.zeros((DIRECTIONS, nf))
+        dirs[:, pair[0]], dirs[:, pair[1]] = plane[:, 0], plane[:, 1]
+        self.plane = plane
+        self.centre = system.c[list(pair)]
+        self.support = system.support(dirs)
 
     def inclusion(self, boxes: Interval) -> Interval:
         """Unused in contract mode; the engine's signature wants one."""
@@ -40,6 +67,11 @@ class PairSeparator:
     def __call__(self, boxes: Interval, target: Interval) -> tuple[Interval, Interval]:
         p, data = self.problem, self.data
         b, m, nf = boxes.shape[0], len(data), p.nf
+        out_plane = self._outside_halfplanes(boxes)
+        if nf > EACH_MAX:
+            lo_d = np.where(out_plane[:, None], np.nan, boxes.lo)
+            hi_d = np.where(out_plane[:, None], np.nan, boxes.hi)
+            return Interval(lo_d, hi_d), Interval(boxes.lo.copy(), boxes.hi.copy())
         lo = np.repeat(self.box.lo[None, :], b, axis=0)
         hi = np.repeat(self.box.hi[None, :], b, axis=0)
         for u, col in enumerate(self.pair):
@@ -53,12 +85,23 @@ class PairSeparator:
         cols = list(self.pair)
         o_lo = out.lo[:, cols].reshape(b, m, 2)
         o_hi = out.hi[:, cols].reshape(b, m, 2)
-        dead = np.isnan(o_lo).any(axis=(1, 2))
+        dead = np.isnan(o_lo).any(axis=(1, 2)) | out_plane
         new_lo = np.maximum(np.max(o_lo, axis=1), boxes.lo)
         new_hi = np.minimum(np.min(o_hi, axis=1), boxes.hi)
         dead |= np.any(~(new_lo <= new_hi), axis=1)
         new_lo[dead], new_hi[dead] = np.nan, np.nan
         return Interval(new_lo, new_hi), Interval(boxes.lo.copy(), boxes.hi.copy())
+
+    def _outside_halfplanes(self, boxes: Interval) -> NDArray[np.bool_]:
+        """Boxes (B, 2) entirely beyond one of the half-planes (interval arithmetic)."""
+        from premo import interval
+
+        rel = boxes - Interval(self.centre, self.centre.copy())
+        dead = np.zeros(boxes.shape[0], dtype=bool)
+        for u, h in zip(self.plane, self.support, strict=True):
+            low = interval.dot(rel, Interval(u, u.copy()), axis=-1).lo
+            dead |= np.asarray(low > h)
+        return dead
 
 
 def pave_pair(
@@ -67,7 +110,7 @@ def pave_pair(
     box: Interval,
     names: tuple[str, str],
     eps: NDArray[np.float64] | float | None = None,
-    max_boxes: int | None = 4_000,
+    max_boxes: int | None = 2_000,
     **options: Any,
 ) -> Paving:
     """Pave the pair ``names`` of free parameters within ``box`` (the contracted box).

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from premo.design.calibration import CalibrationProblem, hull_relaxed
+from premo.design.calibration import CalibrationProblem, hull_relaxed, lp_bounds
 from premo.design.calibration_data import Measurements
 from premo.interval import Interval
 
@@ -115,6 +115,7 @@ def contract_box(
     max_sweeps: int = 50,
     progress: Progress | None = None,
     stop: Callable[[], bool] | None = None,
+    polish: int = 2,
 ) -> tuple[Interval, int]:
     """Contract ``box`` (the prior by default) to a fixed point; (box, sweeps).
 
@@ -122,7 +123,9 @@ def contract_box(
     relaxation over all the measurements (:class:`CalibrationProblem`); it stops when a
     sweep narrows the total relative width by less than ``tol``, after ``max_sweeps``, or
     when ``stop`` answers true (the box is then still sound). With ``q > 0`` both steps
-    keep what all but at most ``q`` measurements allow.
+    keep what all but at most ``q`` measurements allow. Then up to ``polish`` sweeps bound
+    the parameters by linear programming (:func:`~premo.design.calibration.lp_bounds`;
+    not with ``q > 0``).
     """
     nf = problem.nf
     x = problem.prior[:nf] if box is None else box
@@ -139,7 +142,34 @@ def contract_box(
             progress(sweeps, after / max(float(nf), 1.0))
         if before - after <= tol * max(before, 1e-300) or (stop is not None and stop()):
             break
+    for _ in range(polish if q == 0 else 0):
+        if stop is not None and stop():
+            break
+        before = float(np.sum((x.hi - x.lo) / scale))
+        x = _polish(problem, data, x)
+        sweeps += 1
+        if np.isnan(x.lo).any():
+            break
+        after = float(np.sum((x.hi - x.lo) / scale))
+        if progress is not None:
+            progress(sweeps, after / max(float(nf), 1.0))
+        if before - after <= tol * max(before, 1e-300):
+            break
     return x, sweeps
+
+
+def _polish(problem: CalibrationProblem, data: Measurements, x: Interval) -> Interval:
+    """One sweep with the linear-programming bounds."""
+    nf = problem.nf
+    rows = problem.contract_rows(problem.rows(x, data), data)
+    if np.isnan(rows.lo).any():
+        return _empty(nf)
+    rows.lo[:, :nf], rows.hi[:, :nf] = x.lo, x.hi
+    b = lp_bounds(problem.linear_system(rows, data))
+    lo, hi = np.maximum(b.lo, x.lo), np.minimum(b.hi, x.hi)
+    if np.isnan(b.lo).any() or np.any(~(lo <= hi)):
+        return _empty(nf)
+    return Interval(lo, hi)
 
 
 def _empty(n: int) -> Interval:
@@ -178,7 +208,7 @@ def conflicting_set(
     inconsistent."""
 
     def inconsistent(keep: Sequence[int]) -> bool:
-        box, _ = contract_box(problem, data.subset(list(keep)), max_sweeps=max_sweeps)
+        box, _ = contract_box(problem, data.subset(list(keep)), max_sweeps=max_sweeps, polish=0)
         return bool(np.isnan(box.lo).any())
 
     members = list(range(len(data)))
@@ -207,6 +237,7 @@ def calibrate(
     max_sweeps: int = 50,
     progress: Progress | None = None,
     stop: Callable[[], bool] | None = None,
+    polish: int = 2,
 ) -> Calibration:
     """The free parameters consistent with the measurements (see :func:`contract_box`);
     when none is, the smallest conflicting set of measurements
@@ -215,7 +246,7 @@ def calibrate(
         from premo.errors import PremoError
 
         raise PremoError(f"--outliers: expected 0 <= q < {len(data)} measurements, got {q}")
-    box, sweeps = contract_box(problem, data, None, q, tol, max_sweeps, progress, stop)
+    box, sweeps = contract_box(problem, data, None, q, tol, max_sweeps, progress, stop, polish)
     ok = not bool(np.isnan(box.lo).any())
     conflict = () if ok or q else conflicting_set(problem, data, max_sweeps)
     nf = problem.nf

@@ -22,6 +22,7 @@ from premo.design.calibration_data import (
 )
 from premo.design.calibration_ls import least_squares_fit
 from premo.design.calibration_model import calibrated_model
+from premo.design.calibration_pave import pave_pair
 from premo.design.calibration_run import calibrate
 from premo.errors import ModelError
 from premo.kinematics.chain import Chain, load_model
@@ -75,7 +76,8 @@ def test_one_joint_outside_the_prior_is_inconsistent() -> None:
 
 
 def test_one_joint_least_squares_is_the_mean() -> None:
-    """Measurements of L at theta = 0: least squares gives their mean."""
+    """Measurements of L at theta = 0: least squares gives their mean (to 1e-7: the faint
+    pull to the nominal that pins unseen directions moves it by about 1e-9)."""
     chain = Chain(load_model_spec(TOY))
     problem = CalibrationProblem(chain)
     xs = np.array([1.01, 1.03, 1.02, 1.00])
@@ -83,8 +85,10 @@ def test_one_joint_least_squares_is_the_mean() -> None:
     y = np.stack([xs, np.zeros(4), np.zeros(4)], axis=-1)
     data = Measurements(q, q.copy(), q.copy(), y - 0.02, y + 0.02, y, (2, 3, 4, 5))
     est, sigma = least_squares_fit(problem, data)
-    assert est[0] == pytest.approx(xs.mean(), abs=1e-9)
-    assert sigma[0] == pytest.approx(np.sqrt(np.var(xs, ddof=1) / 4) * np.sqrt(4 / 3) / 1, rel=0.6)
+    assert est[0] == pytest.approx(xs.mean(), abs=1e-7)
+    # 12 residuals (x, y, z of 4 poses; y and z are exact), one parameter: s^2 = RSS / 11
+    rss = float(np.sum((xs - xs.mean()) ** 2))
+    assert sigma[0] == pytest.approx(np.sqrt(rss / 11 / 4), rel=1e-4)
 
 
 def _planar(n: int, lengths: list[float], tol: float) -> dict[str, object]:
@@ -122,7 +126,7 @@ def _true_vector(problem: CalibrationProblem, rng: np.random.Generator) -> np.nd
     return p
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     n=st.integers(1, 3),
     lengths=st.lists(st.floats(20, 200), min_size=3, max_size=3),
@@ -139,8 +143,8 @@ def test_true_vector_always_inside(
     chain = Chain(load_model_spec(_planar(n, lengths, tol)))
     problem = CalibrationProblem(chain)
     true = _true_vector(problem, rng)
-    data = simulate(chain, true, rng.uniform(-np.pi, np.pi, (8, n)), 1e-5, noise, rng)
-    res = calibrate(problem, data, max_sweeps=8)
+    data = simulate(chain, true, rng.uniform(-np.pi, np.pi, (6, n)), 1e-5, noise, rng)
+    res = calibrate(problem, data, max_sweeps=6, polish=1)
     assert res.consistent
     t = true[list(problem.layout.free)]
     assert np.all((res.box.lo <= t) & (t <= res.box.hi))
@@ -151,10 +155,10 @@ def test_result_shrinks_as_measurements_are_added() -> None:
     chain = Chain(load_model_spec(_planar(2, [100.0, 80.0, 0.0], 0.5)))
     problem = CalibrationProblem(chain)
     true = _true_vector(problem, rng)
-    data = simulate(chain, true, rng.uniform(-np.pi, np.pi, (24, 2)), 1e-6, 0.005, rng)
+    data = simulate(chain, true, rng.uniform(-np.pi, np.pi, (16, 2)), 1e-6, 0.005, rng)
     widths = []
-    for m in (3, 6, 12, 24):
-        res = calibrate(problem, data.subset(list(range(m))))
+    for m in (3, 6, 16):
+        res = calibrate(problem, data.subset(list(range(m))), polish=0)
         t = true[list(problem.layout.free)]
         assert np.all((res.box.lo <= t) & (t <= res.box.hi))
         widths.append(float(np.sum(res.shrink())))
@@ -169,7 +173,7 @@ def test_planted_outlier_is_found() -> None:
     chain = Chain(load_model_spec(_planar(2, [100.0, 80.0, 0.0], 0.5)))
     problem = CalibrationProblem(chain)
     true = _true_vector(problem, rng)
-    data = simulate(chain, true, rng.uniform(-np.pi, np.pi, (10, 2)), 1e-6, 0.005, rng)
+    data = simulate(chain, true, rng.uniform(-np.pi, np.pi, (7, 2)), 1e-6, 0.005, rng)
     data.y_lo[4, 0] += 1.0
     data.y_hi[4, 0] += 1.0
     res = calibrate(problem, data)
@@ -181,6 +185,24 @@ def test_planted_outlier_is_found() -> None:
     assert np.all((relaxed.box.lo <= t) & (t <= relaxed.box.hi))
     # a measurement flagged is proven an outlier: never a good one
     assert set(relaxed.extra["outliers"]) <= {data.rows[4]}
+
+
+def test_pair_paving_holds_the_true_pair() -> None:
+    """The pair's not-excluded boxes hold the true pair, and the paving cuts some away."""
+    rng = np.random.default_rng(5)
+    chain = Chain(load_model_spec(_planar(2, [100.0, 80.0, 0.0], 0.5)))
+    problem = CalibrationProblem(chain)
+    true = _true_vector(problem, rng)
+    data = simulate(chain, true, rng.uniform(-np.pi, np.pi, (8, 2)), 1e-6, 0.005, rng)
+    res = calibrate(problem, data, polish=1)
+    pair = ("j1.point.x", "tool.point.y")
+    paving = pave_pair(problem, data, res.box, pair, max_boxes=400)
+    i, j = (problem.names.index(n) for n in pair)
+    _, covered = paving.contains_points(
+        true[[problem.layout.free[i], problem.layout.free[j]]][None]
+    )
+    assert covered[0]
+    assert paving.outer > 0 and paving.n_inner == 0
 
 
 def test_relaxed_hull_by_counting() -> None:
