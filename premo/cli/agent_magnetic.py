@@ -115,14 +115,14 @@ def _report(result: dict[str, Any]) -> list[str]:
         lines.append(f"largest speed it still follows: {v * 1e3:.4g} mm/s")
     s = result["stage_error"]
     if s is None:
-        lines.append("stage precision: no proven equilibrium, so no agent error to bound")
+        lines.append("stage precision: no proven equilibrium over the stage's z error, so no bound")
         return lines
     lines.append(
         f"stage precision ({s['stage']}, {s['configurations']} configuration(s)): agent error "
         f"x [{s['x_m'][0] * 1e6:.4g}, {s['x_m'][1] * 1e6:.4g}] um, "
         f"y [{s['y_m'][0] * 1e6:.4g}, {s['y_m'][1] * 1e6:.4g}] um, "
-        f"at most {s['radius_m'] * 1e6:.4g} um (guaranteed; the tool's z error "
-        f"[{s['z_m'][0] * 1e6:.4g}, {s['z_m'][1] * 1e6:.4g}] um changes the gap, not counted)"
+        f"at most {s['radius_m'] * 1e6:.4g} um (guaranteed; with the gap change of the "
+        f"tool's z error [{s['z_m'][0] * 1e6:.4g}, {s['z_m'][1] * 1e6:.4g}] um)"
     )
     return lines
 
@@ -138,6 +138,21 @@ def _equilibrium(setup: Any, approx: np.ndarray, box: Any, pull: float) -> dict[
         "pull_N": pull,
         "friction_N": float(setup.friction_static * max(pull, 0.0)),
     }
+
+
+def _over_gap(setup: Any, boxes: list[Any], reach: float) -> Any:
+    """The stage composition's ``offsets``: the proven minima over the driver's rise."""
+    from premo.microagent.magnetic import gap_box
+
+    def offsets(low: float, high: float) -> list[Any]:
+        proven = [b for b in boxes if b is not None]
+        if low == high == 0.0:
+            return [(b, b) for b in proven]
+        moved = [gap_box(setup, (b[0] + b[1]) / 2, reach, (low, high)) for b in proven]
+        # a minimum that cannot be followed over the gaps leaves nothing proven
+        return [] if any(m is None for m in moved) else list(zip(proven, moved, strict=True))
+
+    return offsets
 
 
 def run_magnetic(args: argparse.Namespace) -> int:
@@ -160,7 +175,6 @@ def run_magnetic(args: argparse.Namespace) -> int:
     minima = fmap.minima
     boxes = [equilibrium_box(setup, q, fmap.cell) for q in minima]
     drive = simulate(fmap, times, points, theta)
-    proven = [b for b in boxes if b is not None]
     result = {
         "arrangement": setup.arrangement,
         "path": args.path,
@@ -171,10 +185,10 @@ def run_magnetic(args: argparse.Namespace) -> int:
         ],
         "drive": drive.to_dict(),
         "largest_speed_m_s": largest_speed(fmap, points, theta),
-        "stage_error": (
-            stage_error(args.stage or bundled_model_path(), proven, setup.agent_height)
-            if proven
-            else None
+        "stage_error": stage_error(
+            args.stage or bundled_model_path(),
+            _over_gap(setup, boxes, fmap.cell),
+            setup.agent_height,
         ),
     }
     emit(args, result, _report(result))

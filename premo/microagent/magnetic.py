@@ -37,6 +37,7 @@ __all__ = [
     "equilibria",
     "equilibrium_box",
     "force_torque",
+    "gap_box",
 ]
 
 #: the two pole arrangements of thesis 7.7.2
@@ -298,3 +299,26 @@ def equilibrium_box(
     if setup.arrangement == "vertical":
         return np.full(2, -hi), np.full(2, hi)
     return np.array([lo, 0.0]), np.array([hi, 0.0])
+
+
+def gap_box(
+    setup: MagneticSetup, approx: np.ndarray, reach: float, rise: tuple[float, float]
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """:func:`equilibrium_box` over every gap the driver's vertical error allows.
+
+    ``rise`` (m) is the range of the driver's rise above its nominal height, so the gap is
+    ``arena_thickness - rise``. Vertical poles keep their minimum on the axis at every gap.
+    For horizontal poles the box is the hull of the boxes at both ends of the range and at
+    the nominal gap: the minima move monotonically with the gap (in the example, by 0.28 um
+    per um of gap), which this takes for granted and does not prove. ``None`` where a box
+    is not proven, or the driver may rise to the arena.
+    """
+    low, high = rise
+    if not setup.arena_thickness - high > 0.0:
+        return None
+    gaps = {setup.arena_thickness - low, setup.arena_thickness, setup.arena_thickness - high}
+    boxes = [equilibrium_box(replace(setup, arena_thickness=g), approx, reach) for g in gaps]
+    if any(b is None for b in boxes):
+        return None
+    proven = [b for b in boxes if b is not None]
+    return np.min([b[0] for b in proven], axis=0), np.max([b[1] for b in proven], axis=0)

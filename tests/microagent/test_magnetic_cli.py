@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -59,9 +60,10 @@ def _stage(tmp_path: Path, axis: str, tol_deg: float) -> Path:
     return model
 
 
-def _point(x: float, y: float) -> tuple[np.ndarray, np.ndarray]:
+def _point(x: float, y: float) -> Any:
+    """``offsets`` of one equilibrium at (x, y) that no gap moves."""
     p = np.array([x, y])
-    return p, p
+    return lambda low, high: [((p, p), (p, p))]
 
 
 def test_stage_rotation_error_swings_the_offset_agent(tmp_path: Path) -> None:
@@ -69,10 +71,10 @@ def test_stage_rotation_error_swings_the_offset_agent(tmp_path: Path) -> None:
     swings by |r| delta at most and by the chord of the play at least."""
     model = _stage(tmp_path, "z", 1.0)
     delta = math.radians(1.0)
-    on_axis = stage_error(model, [_point(0.0, 0.0)], 0.75e-3)
+    on_axis = stage_error(model, _point(0.0, 0.0), 0.75e-3)
     assert on_axis["radius_m"] < 1e-15
     r = 0.47e-3
-    off = stage_error(model, [_point(r, 0.0)], 0.75e-3)
+    off = stage_error(model, _point(r, 0.0), 0.75e-3)
     assert off["angle_rad"] == pytest.approx(delta, rel=1e-9)
     assert off["y_m"][1] >= r * math.sin(delta)
     assert off["y_m"][1] <= r * delta * (1 + 1e-9)
@@ -86,7 +88,7 @@ def test_stage_tilt_moves_the_agent_through_its_height(tmp_path: Path) -> None:
     height above the top face: by h sin(delta) at least, h delta at most."""
     model = _stage(tmp_path, "x", 0.1)
     delta, h = math.radians(0.1), 0.75e-3
-    box = stage_error(model, [_point(0.0, 0.0)], h)
+    box = stage_error(model, _point(0.0, 0.0), h)
     assert h * math.sin(delta) <= box["y_m"][1] <= h * delta * (1 + 1e-9)
     assert box["y_m"][0] == pytest.approx(-box["y_m"][1], rel=1e-9)
     assert abs(box["x_m"][0]) < 1e-18 and abs(box["x_m"][1]) < 1e-18
@@ -141,7 +143,7 @@ def test_stage_error_holds_monte_carlo_poses(model: str) -> None:
     h, rx = 0.75e-3, 0.477e-3
     boxes = [(np.array([rx - 1e-6, 0.0]), np.array([rx + 1e-6, 0.0]))]
     boxes.append((-boxes[0][1], -boxes[0][0]))
-    box = stage_error(path, boxes, h)
+    box = stage_error(path, lambda low, high: [(b, b) for b in boxes], h)
     chain = premo.load_model(str(path))
     mc = chain.monte_carlo(samples=3000).transforms  # (configurations, samples, 4, 4)
     nominal = chain.bounds().nominal
@@ -175,3 +177,45 @@ def test_an_agent_nothing_holds_is_an_answer(
     assert out["drive"]["lost_at_s"] is not None and out["largest_speed_m_s"] is None
     assert main(["agent", "magnetic", str(agent), "--path", path]) == 0
     assert "holds the agent nowhere" in capsys.readouterr().out
+
+
+def test_gap_play_moves_the_horizontal_minima(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A stage whose only play is 40 um in z changes the gap: the vertical agent stays on
+    the axis (error 0), the horizontal minima move along x, and the error box holds their
+    displacement found by an independent 2-D root search of magpylib's force at both ends."""
+    from scipy.optimize import root
+
+    from premo.microagent.magnetic import MagneticSetup, force_torque
+
+    model = tmp_path / "z.yaml"
+    model.write_text(
+        "name: z play only\nunits: {length: mm, angle: rad}\njoints:\n"
+        "  - {name: z, type: prismatic, axis: [0, 0, 1], value_tol: 0.04}\n"
+        "tool: {point: [0, 0, 0]}\n"
+    )
+    path = _csv(tmp_path, "x [mm],y [mm]\n0,0\n0.5,0\n")
+    argv = ["agent", "magnetic", "--path", path, "--stage", str(model), "--grid", "21", "--json"]
+    boxes = {}
+    for arrangement in ("vertical", "horizontal"):
+        assert main([*argv, "--arrangement", arrangement]) == 0
+        boxes[arrangement] = json.loads(capsys.readouterr().out)["stage_error"]
+    assert boxes["vertical"]["radius_m"] < 1e-15
+    assert boxes["vertical"]["z_m"] == pytest.approx([-4e-5, 4e-5], rel=1e-12)
+
+    def minimum(gap: float) -> float:
+        s = MagneticSetup(arrangement="horizontal", arena_thickness=gap)
+
+        def lateral(u: np.ndarray) -> np.ndarray:
+            return force_torque(s, (u * 1e-6)[None])[0][0, :2] * 1e3
+
+        sol = root(lateral, [480.0, 5.0], method="hybr", options={"xtol": 1e-12, "eps": 1e-3})
+        return float(sol.x[0] * 1e-6)
+
+    x = boxes["horizontal"]["x_m"]
+    for rise in (-4e-5, 4e-5):
+        shift = minimum(0.5e-3 - rise) - minimum(0.5e-3)
+        assert abs(shift) > 5e-6  # the effect is there: about 11 um
+        assert x[0] <= shift <= x[1] and x[0] <= -shift <= x[1]  # both minima, mirrored
+    assert boxes["horizontal"]["y_m"][1] < 1e-12
