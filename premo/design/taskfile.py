@@ -174,6 +174,8 @@ def _step(reader: TaskReader, chain: AnalysedChain, obj: Any, path: str, parts: 
                 f"a part of the task ({', '.join(parts)}; got {describe(spec[key])})",
             )
     into = spec.get("into")
+    if into is not None and into == spec["part"]:
+        raise reader.fail(f"{path}.into", f"a part other than the one placed (got {into!r})")
     if op in ("place", "insert") and into is None:
         raise reader.fail(f"{path}.into", f"the part that a {op} goes into (missing)")
     if op in ("move", "pick") and into is not None:

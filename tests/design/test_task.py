@@ -14,9 +14,18 @@ from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
+import premo
 from premo.design.taskcheck import REL_TOL, check_task
 from premo.design.taskfile import load_task
-from premo.design.taskpose import corners, draw, error_bound, pair, sampled_errors, world
+from premo.design.taskpose import (
+    corners,
+    draw,
+    error_bound,
+    nominal_pose,
+    pair,
+    sampled_errors,
+    world,
+)
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -211,3 +220,44 @@ def test_shared_joints_tighter_than_the_naive_sum(
     moved = Rotation.from_rotvec(turn).apply(p) - X[:, [col[f"tool.position.{c}"] for c in "xyz"]]
     nominal = Rotation.from_rotvec([0, 0, angle]).apply([2.0, 0, 0]) - [0, 3, 1]
     np.testing.assert_allclose(e[:, :3], moved - nominal, atol=1e-12)
+
+
+def test_tool_frame_and_euler_angles_against_the_forward_kinematics(tmp_path: Path) -> None:
+    # a part on the table exactly where the Puma's tool frame is at a configuration (its
+    # rotation as Rz Ry Rx angles from scipy): the nominal relative pose is the identity,
+    # and every sample of the wrist joints' errors lies in the guaranteed box
+    chain_path = EXAMPLES / "puma560.yaml"
+    q = [0.3, -0.5, 2.0, 0.4, 0.7, -0.2]
+    g = premo.load_model(chain_path).forward(q)[0]
+    rz, ry, rx = Rotation.from_matrix(g[:3, :3]).as_euler("ZYX")
+    task = {
+        "name": "tool frame",
+        "model": str(chain_path),
+        "units": {"length": "mm", "angle": "rad"},
+        "tool": {"link": "tool", "position": [0, 0, 0], "rotation_tol": 1e-4},
+        "parts": {
+            "widget": {"position": [0, 0, 0]},
+            "fixture": {
+                "position": [float(v) for v in g[:3, 3]],
+                "rotation": [float(rx), float(ry), float(rz)],
+                "capture": {"type": "seat", "lateral": 0.5, "angular": "1 mrad"},
+            },
+        },
+        "steps": [
+            {"name": "p", "operation": "place", "config": q, "part": "widget", "into": "fixture"}
+        ],
+    }
+    t = load_task(_write(tmp_path, "t.yaml", task))
+    step = t.steps[0]
+    paths = pair(t, step)
+    rot, pos = nominal_pose(t, step.config, paths)
+    np.testing.assert_allclose(rot, np.eye(3), atol=1e-12)
+    np.testing.assert_allclose(pos, 0.0, atol=1e-9)
+    lo, hi = t.box()
+    bound = error_bound(t, step.config, paths, lo, hi).errors
+    X = draw(t, lo, hi, 2000, np.random.default_rng(5), "uniform")
+    e = sampled_errors(t, step.config, paths, X)
+    assert np.all(e >= bound.lo) and np.all(e <= bound.hi)
+    (check,) = check_task(t, samples=200).steps
+    assert check.capture is not None and check.capture.kind == "seat"
+    assert check.mode is not None and check.mode.mode == "open-loop"
