@@ -4,15 +4,15 @@ The driver magnet rides on the tool of an xy-theta stage model: the tool frame i
 driver's, its origin the centre of the driver's top face and its z axis the driver's axis.
 premo's interval analysis bounds that tool's pose over the stage's tolerances. At a given
 gap the field moves rigidly with the driver, so the agent's centre keeps its place
-``q = (r, h)`` in the driver's frame: ``r`` the equilibrium's offset from the axis,
-enclosed from magpylib's force (:func:`premo.microagent.magnetic.equilibrium_box`), ``h``
-the centre's height above the top face. The agent's position error in the stage plane is then the x, y part of
-``(p - p0) + (R - R0) q + R0 (q - q0)`` for the tool's position ``p`` and rotation ``R``
-(nominal ``p0``, ``R0``) and the centre's place ``q0`` at the nominal gap. Two enclosures
-of it are computed in interval arithmetic and intersected: one with the transform box's
-rotation entries, one with ``|(R - R0) q| <= |delta| |q|`` for the rotation-error vector
-``delta`` of ``R R0^T``. Lengths go into the model's unit and back by the unit's exact
-factor. The box holds every error the stage's tolerances allow, for every
+``q = (r, h)`` in the driver's frame: ``r`` the equilibrium's offset from the axis, enclosed from
+magpylib's force (:func:`premo.microagent.magnetic.equilibrium_box`), ``h`` the centre's
+height above the top face. The agent's position error in the stage plane is then the x, y
+part of ``(p - p0) + (R - R0) q + R0 (q - q0)`` for the tool's position ``p`` and rotation
+``R`` (nominal ``p0``, ``R0``) and the centre's place ``q0`` at the nominal gap. Two
+enclosures of it are computed in interval arithmetic and intersected: one with the transform
+box's rotation entries, one with ``|(R - R0) q| <= |delta| |q|`` for the rotation-error
+vector ``delta`` of ``R R0^T``. Lengths go into the model's unit and back by the unit's
+exact factor. The box holds every error the stage's tolerances allow, for every
 configuration of the model and every offset in the equilibrium boxes.
 
 A tilt of the driver moves the agent through the lever ``h``, which overstates what a tilted
