@@ -192,5 +192,6 @@ def run_magnetic(args: argparse.Namespace) -> int:
         ),
     }
     emit(args, result, _report(result))
-    figure(args, "magnetic", "plot_drive", drive, title=f"{setup.arrangement} poles")
+    title = f"{setup.arrangement} poles, driver at {speed * 1e3:g} mm/s"
+    figure(args, "magnetic", "plot_drive", drive, title=title)
     return 0

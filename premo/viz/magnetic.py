@@ -17,9 +17,11 @@ def plot_drive(drive: MagneticDrive, title: str = "", path: str | None = None) -
     top, bottom = fig.subplots(2, 1, height_ratios=(2, 1))
     top.plot(drive.driver[:, 0] * 1e3, drive.driver[:, 1] * 1e3, "--", label="driver axis")
     top.plot(drive.agent[:, 0] * 1e3, drive.agent[:, 1] * 1e3, label="agent")
-    for jump in drive.jumps:
+    for n, jump in enumerate(drive.jumps):
         k = int(np.searchsorted(drive.times, jump["t_s"]))
-        top.plot(*(drive.agent[k] * 1e3), "rx")
+        top.plot(
+            *(drive.agent[k] * 1e3), "rx", label="snap to the other minimum" if n == 0 else None
+        )
     top.set_xlabel("x (mm)")
     top.set_ylabel("y (mm)")
     top.set_aspect("equal", adjustable="datalim")
