@@ -22,7 +22,14 @@ from premo.viz.figure import new_figure, save
 __all__ = ["animate_course", "plot_address", "plot_course"]
 
 #: frames of an animation
-ANIMATION_FRAMES = 90
+ANIMATION_FRAMES = 60
+#: the most path points drawn (a course has hundreds of thousands of camera frames)
+POINTS = 4000
+
+
+def _thin(n: int) -> np.ndarray[Any, np.dtype[np.int_]]:
+    """Indices of at most :data:`POINTS` of ``n`` samples, first and last included."""
+    return np.unique(np.linspace(0, n - 1, min(n, POINTS)).astype(int))
 
 
 def _draw_course(ax: Any, course: Course) -> None:
@@ -76,9 +83,11 @@ def plot_course(run: CourseRun, path: str | None = None, name: str = "") -> Figu
         axf.set_axis_off()
         axf.text(0.5, 0.5, _status(run), ha="center", va="center", wrap=True, fontsize=9)
         return save(fig, path)
-    ax.plot(run.plan.poses[:, 0] * 1e3, run.plan.poses[:, 1] * 1e3, "k--", lw=0.7, label="plan")
-    xy = run.poses[:, :2] * 1e3
-    freq = run.frequencies
+    plan = run.plan.poses[_thin(run.plan.poses.shape[0])]
+    ax.plot(plan[:, 0] * 1e3, plan[:, 1] * 1e3, "k--", lw=0.7, label="plan")
+    keep = _thin(run.poses.shape[0])
+    xy = run.poses[keep, :2] * 1e3
+    freq = run.frequencies[keep]
     segments = np.stack([xy[:-1], xy[1:]], axis=1)
     lines = LineCollection(list(segments), cmap="viridis", linewidths=1.6)
     lines.set_array(freq[:-1])
@@ -87,10 +96,11 @@ def plot_course(run: CourseRun, path: str | None = None, name: str = "") -> Figu
     ax.legend(loc="lower right", fontsize=8)
     # the command switches between neighbouring drives from frame to frame; the mean over
     # a second of frames is what steers
+    every = run.frequencies
     width = max(1, round(run.camera.fps))
-    mean = np.convolve(freq, np.ones(width) / width, mode="same")
-    axf.plot(run.times, freq, lw=0.3, color="tab:green", alpha=0.25, label="per frame")
-    axf.plot(run.times, mean, lw=1.0, color="tab:green", label="mean over 1 s")
+    mean = np.convolve(every, np.ones(width) / width, mode="same")[keep]
+    axf.plot(run.times[keep], freq, lw=0.3, color="tab:green", alpha=0.25, label="per frame")
+    axf.plot(run.times[keep], mean, lw=1.0, color="tab:green", label="mean over 1 s")
     axf.legend(loc="lower right", fontsize=8)
     for gate, t in run.gates:
         axf.axvline(t, color="tab:blue", lw=0.8, ls=":")
@@ -113,33 +123,60 @@ def plot_course(run: CourseRun, path: str | None = None, name: str = "") -> Figu
 def animate_course(run: CourseRun, path: str, name: str = "") -> None:
     """Write the run as an animation: the agent's path growing over the course.
 
-    ``path`` ends in ``.gif`` (Pillow) or ``.mp4`` (ffmpeg, which the command line checks
-    for beforehand).
+    ``path`` ends in ``.gif`` (written with Pillow) or ``.mp4`` (matplotlib's ffmpeg
+    writer, which the command line checks for beforehand). The course is drawn once; each
+    frame redraws only the path, the agent and the caption on that background.
     """
-    from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
+    from matplotlib.animation import FFMpegWriter
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
 
-    fig = new_figure(6.0, 5.5)
+    # no layout engine: constrained layout would run again for every frame
+    fig = Figure(figsize=(5.0, 4.6), dpi=72)
+    canvas = FigureCanvasAgg(fig)
     ax = fig.subplots()
+    fig.subplots_adjust(left=0.13, right=0.97, bottom=0.11, top=0.92)
     _draw_course(ax, run.course)
     if run.plan is not None:
-        ax.plot(run.plan.poses[:, 0] * 1e3, run.plan.poses[:, 1] * 1e3, "k--", lw=0.6)
-    (trail,) = ax.plot([], [], color="tab:red", lw=1.2)
-    (agent,) = ax.plot([], [], "o", color="tab:red", ms=6)
-    label = ax.set_title("")
-    xy = run.poses[:, :2] * 1e3
+        plan = run.plan.poses[_thin(run.plan.poses.shape[0])]
+        ax.plot(plan[:, 0] * 1e3, plan[:, 1] * 1e3, "k--", lw=0.6)
+    (trail,) = ax.plot([], [], color="tab:red", lw=1.2, animated=True)
+    (agent,) = ax.plot([], [], "o", color="tab:red", ms=6, animated=True)
+    label = fig.text(0.5, 0.96, "", ha="center", va="center", fontsize=9, animated=True)
+    keep = _thin(run.poses.shape[0])
+    xy = run.poses[keep, :2] * 1e3
     marks = np.unique(np.linspace(0, xy.shape[0] - 1, ANIMATION_FRAMES).astype(int))
     prefix = f"{name}: " if name else ""
+    canvas.draw()
+    background = canvas.copy_from_bbox(fig.bbox)
 
-    def draw(i: int) -> tuple[Any, ...]:
-        k = int(marks[i])
+    def frame(k: int) -> None:
+        canvas.restore_region(background)
         trail.set_data(xy[: k + 1, 0], xy[: k + 1, 1])
         agent.set_data([xy[k, 0]], [xy[k, 1]])
-        label.set_text(f"{prefix}t = {run.times[k]:.0f} s, {run.frequencies[k]:.0f} Hz commanded")
-        return trail, agent, label
+        j = int(keep[k])
+        label.set_text(f"{prefix}t = {run.times[j]:.0f} s, {run.frequencies[j]:.0f} Hz commanded")
+        for artist in (trail, agent):
+            ax.draw_artist(artist)
+        fig.draw_artist(label)
 
-    anim = FuncAnimation(fig, draw, frames=len(marks), blit=False)
-    writer = PillowWriter(fps=15) if path.lower().endswith(".gif") else FFMpegWriter(fps=15)
-    anim.save(path, writer=writer, dpi=80)
+    if path.lower().endswith(".gif"):
+        images = []
+        for k in marks:
+            frame(int(k))
+            # the canvas buffer is reused by the next frame: copy it out
+            images.append(Image.fromarray(np.asarray(canvas.buffer_rgba()).copy()))
+        rgb = [im.convert("RGB") for im in images]
+        rgb[0].save(path, save_all=True, append_images=rgb[1:], duration=66, loop=0)
+        return
+    # the ffmpeg writer saves whole figures, which leave animated artists out
+    for artist in (trail, agent, label):
+        artist.set_animated(False)
+    writer = FFMpegWriter(fps=15)
+    with writer.saving(fig, path, dpi=72):
+        for k in marks:
+            frame(int(k))
+            writer.grab_frame()
 
 
 def plot_address(result: Addressing, path: str | None = None) -> Figure:
