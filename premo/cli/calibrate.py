@@ -186,8 +186,7 @@ def _report(result: Any, ls: Any, pavings: list[Any], args: argparse.Namespace) 
             f"{_num(float(ls.estimate[i])):>12} {_num(3 * float(ls.sigma[i])):>11}"
         )
     lines.append(
-        f"least squares: RMS residual {ls.rms:.4g} {args_unit(result)}; its estimate is "
-        f"{ls.verdict} of the guaranteed set"
+        f"least squares: RMS residual {ls.rms:.4g} {args_unit(result)}; its estimate: {ls.verdict}"
     )
     for names, pv in pavings:
         lines.append(

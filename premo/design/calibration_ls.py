@@ -104,10 +104,10 @@ def least_squares_fit(problem: CalibrationProblem, data: Measurements) -> Float:
 def check_estimate(
     problem: CalibrationProblem, data: Measurements, box: Interval, estimate: Float
 ) -> str:
-    """``"outside the box"``, ``"proven inconsistent"`` (with some measurement, for every
-    nuisance and joint value in their boxes) or ``"not excluded"``."""
+    """``"outside the guaranteed box"``, ``"proven inconsistent"`` (with some measurement,
+    for every nuisance and joint value in their boxes) or ``"not excluded"``."""
     if np.isnan(box.lo).any() or not np.all((box.lo <= estimate) & (estimate <= box.hi)):
-        return "outside the box"
+        return "outside the guaranteed box"
     point = Interval(estimate.copy(), estimate.copy())
     rows = problem.contract_rows(problem.rows(point, data), data)
     if np.isnan(rows.lo).any():

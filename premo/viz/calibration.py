@@ -25,7 +25,10 @@ def _ratios(ax: Any, result: Any) -> None:
     y = np.arange(len(result.names))
     ax.barh(y, ratio, color="steelblue")
     ax.set_yticks(y, result.names, fontsize=7)
-    ax.set_xlim(0, 1.05)
+    # ratios span decades (a determined parameter shrinks 100-fold, an unseen one not at all)
+    ax.set_xscale("log")
+    low = float(np.min(ratio[ratio > 0])) if np.any(ratio > 0) else 1e-3
+    ax.set_xlim(min(low, 0.1) / 2, 1.5)
     ax.invert_yaxis()
     ax.set_xlabel("contracted width / prior width [1]")
     state = "consistent" if result.consistent else "inconsistent"
@@ -70,6 +73,8 @@ def _pair(ax: Any, result: Any, paving: Any, names: tuple[str, str], ls: Any) ->
     pad_y = 0.05 * float(box.hi[j] - box.lo[j])
     ax.set_xlim(float(box.lo[i]) - pad_x, float(box.hi[i]) + pad_x)
     ax.set_ylim(float(box.lo[j]) - pad_y, float(box.hi[j]) + pad_y)
+    ax.ticklabel_format(useOffset=False)
+    ax.tick_params(axis="x", labelrotation=30)
     ax.set_xlabel(_label(names[0], result.units[i]))
     ax.set_ylabel(_label(names[1], result.units[j]))
     ax.set_title("not excluded by the measurements (gold)", fontsize=9)

@@ -256,7 +256,7 @@ def test_cli_json_and_calibrated_model(tmp_path: Path, capsys: pytest.CaptureFix
     assert payload["consistent"] and payload["measurements"] == 8
     assert payload["least_squares"]["in_guaranteed_set"] in (
         "not excluded",
-        "outside the box",
+        "outside the guaranteed box",
         "proven inconsistent",
     )
     # analyze and design read the calibrated file; its boxes hold the true vector
