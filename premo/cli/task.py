@@ -106,14 +106,19 @@ def run_tolerances(args: argparse.Namespace) -> int:
 
     length = out["units"]["length"]
     table = Table(title=f"Capture tolerances needed (full widths; {length}, mrad)")
-    for col in ("step", "operation", "x", "y", "z", "about x", "about y", "about z"):
-        table.add_column(col, justify="left" if col in ("step", "operation") else "right")
+    for col in ("step", "bound", "x", "y", "z", "about x", "about y", "about z", "radius"):
+        table.add_column(col, justify="left" if col in ("step", "bound") else "right")
     for r in rows:
-        need, seen = r["needed_tolerance"], r["sampled_tolerance"]
-        cells = [f"{need[c]:.4g} (>= {seen[c]:.4g})" for c in ("x", "y", "z", "rx", "ry", "rz")]
-        table.add_row(r["name"], r["operation"], *cells)
+        for label, key in (("guaranteed", "needed_tolerance"), ("sampled", "sampled_tolerance")):
+            values = r[key]
+            cells = [
+                "-" if values.get(c) is None else f"{values[c]:.4g}"
+                for c in ("x", "y", "z", "rx", "ry", "rz", "radius")
+            ]
+            table.add_row(r["name"] if label == "guaranteed" else "", label, *cells)
     Console().print(table)
-    print("guaranteed sufficient; in brackets the largest error seen on samples (a lower bound)")
+    print("guaranteed: sufficient for every admissible error; sampled: twice the largest error")
+    print("seen on corners and samples (no smaller capture survives them)")
     return 0
 
 

@@ -26,7 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from premo.analysis.sensitivity import source_groups
-from premo.design.taskmodes import Mode, decide, fits, magnitude, margins, radius_bound
+from premo.design.taskmodes import Mode, decide, fits, magnitude, margins
 from premo.design.taskpose import ErrorBound, Path, corners, draw, error_bound, pair
 from premo.design.taskspec import COMPONENTS, Capture, Step, Task
 from premo.design.tolerances import _largest_scale
@@ -54,7 +54,7 @@ class StepCheck:
     unit, angles in rad."""
 
     step: Step
-    errors: Interval
+    bound: ErrorBound
     capture: Capture | None
     mode: Mode | None
     needed: dict[str, float]
@@ -67,7 +67,12 @@ class StepCheck:
     @property
     def guaranteed(self) -> bool:
         """Success guaranteed open loop (a move has nothing to capture)."""
-        return self.capture is None or fits(self.errors, self.capture)
+        return self.capture is None or fits(self.bound, self.capture)
+
+    @property
+    def errors(self) -> Interval:
+        """The guaranteed open-loop error, shape (6,)."""
+        return self.bound.errors
 
     def to_dict(self, units: dict[str, str]) -> dict[str, Any]:
         """The step's JSON form (angles in mrad)."""
@@ -96,7 +101,7 @@ class StepCheck:
             "capture": cap,
             "margin": None
             if self.capture is None
-            else {c: m * scale[c] for c, m in margins(self.errors, self.capture).items()},
+            else {c: m * scale[c] for c, m in margins(self.bound, self.capture).items()},
             "mode": None if self.mode is None else self.mode.mode,
             "reason": "a move has no capture tolerance" if self.mode is None else self.mode.reason,
             "needed_tolerance": {c: _finite(v * scale[c]) for c, v in self.needed.items()},
@@ -130,7 +135,9 @@ class TaskCheck:
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON that ``premo task check --json`` prints."""
-        units = {**self.task.units, "tolerance": "full width of the capture range"}
+        model = self.task.chain.model
+        units: dict[str, Any] = {**self.task.units, "tolerance": "full width of the range"}
+        units["config"] = {"length": model.length_unit, "angle": model.angle_unit}
         return {
             "task": self.task.name,
             "model": self.task.chain.model.name,
@@ -148,10 +155,10 @@ def smallest_capture(ok: Callable[[float], bool], start: float) -> float:
     return start / s if s > 0 else float("inf")
 
 
-def needed_tolerances(errors: Interval, capture: Capture | None) -> dict[str, float]:
+def needed_tolerances(bound: ErrorBound, capture: Capture | None) -> dict[str, float]:
     """The smallest guaranteed capture tolerance (full width) of each component, and the
     radius for a vacuum tip."""
-    mag = magnitude(errors)
+    mag = magnitude(bound.errors)
     out = {}
     for i, c in enumerate(COMPONENTS):
         # verified: the capture is accepted only where the enclosure lies inside it
@@ -160,7 +167,7 @@ def needed_tolerances(errors: Interval, capture: Capture | None) -> dict[str, fl
 
         out[c] = smallest_capture(ok, 2 * float(mag[i]))
     if capture is not None and capture.radius is not None:
-        r = radius_bound(errors)
+        r = bound.radius
         out["radius"] = smallest_capture(lambda w: r <= w, r)
     return out
 
@@ -213,12 +220,12 @@ def _dominant(
     total = sum(share.values())
     comp = "radius" if capture is not None and capture.radius is not None else COMPONENTS[comps[0]]
     frac = share[name] / total if total > 0 else 0.0
-    if capture is None or fits(bound.errors, capture):
+    if capture is None or fits(bound, capture):
         return Dominant(name, comp if capture else "position", frac)
 
     def ok(s: float) -> bool:
         lo, hi = _scaled(task, groups[name], s)
-        return fits(error_bound(task, step.config, paths, lo, hi).errors, capture)
+        return fits(error_bound(task, step.config, paths, lo, hi), capture)
 
     if not ok(0.0):  # even exact, the source leaves too much of the others
         return Dominant(name, comp, frac, float("inf"))
@@ -249,10 +256,10 @@ def check_step(task: Task, step: Step, samples: int, rng: np.random.Generator) -
         ok = _inside(mc, capture).mean()
     return StepCheck(
         step,
-        bound.errors,
+        bound,
         capture,
         mode,
-        needed_tolerances(bound.errors, capture),
+        needed_tolerances(bound, capture),
         _sampled_needed(seen, capture),
         None if ok is None else float(ok),
         float(1.0 - inside_box.mean()),

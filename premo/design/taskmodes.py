@@ -27,7 +27,7 @@ from premo.design.taskspec import COMPONENTS, Capture, Step, Task
 from premo.interval import Interval
 from premo.interval import arithmetic as ar
 
-__all__ = ["Mode", "calibrated_box", "decide", "fits", "margins", "worst"]
+__all__ = ["Mode", "calibrated_box", "decide", "fits", "magnitude", "margins", "worst"]
 
 
 def magnitude(errors: Interval) -> npt.NDArray[np.float64]:
@@ -35,31 +35,25 @@ def magnitude(errors: Interval) -> npt.NDArray[np.float64]:
     return np.asarray(np.maximum(np.abs(errors.lo), np.abs(errors.hi)), dtype=np.float64)
 
 
-def radius_bound(errors: Interval) -> float:
-    """Guaranteed upper bound of ``sqrt(x^2 + y^2)``."""
-    r = ar.sqrt(ar.add(ar.sqr(errors[0]), ar.sqr(errors[1])))
-    return float(r.hi)
-
-
-def margins(errors: Interval, capture: Capture) -> dict[str, float]:
+def margins(bound: ErrorBound, capture: Capture) -> dict[str, float]:
     """Capture half-range minus the largest error, per limited component (``radius`` for a
     vacuum tip); positive where there is room left."""
-    mag = magnitude(errors)
+    mag = magnitude(bound.errors)
     out = {c: float(capture.half[i] - mag[i]) for i, c in enumerate(COMPONENTS)}
     out = {c: m for c, m in out.items() if np.isfinite(m)}
     if capture.radius is not None:
-        out["radius"] = capture.radius - radius_bound(errors)
+        out["radius"] = capture.radius - bound.radius
     return out
 
 
-def fits(errors: Interval, capture: Capture) -> bool:
+def fits(bound: ErrorBound, capture: Capture) -> bool:
     """Whether every error is guaranteed inside the capture region."""
-    return all(m >= 0.0 for m in margins(errors, capture).values())
+    return all(m >= 0.0 for m in margins(bound, capture).values())
 
 
-def worst(errors: Interval, capture: Capture) -> str:
+def worst(bound: ErrorBound, capture: Capture) -> str:
     """The component with the smallest margin relative to its capture."""
-    m = margins(errors, capture)
+    m = margins(bound, capture)
     half = dict(zip(COMPONENTS, capture.half, strict=True))
     if capture.radius is not None:
         half["radius"] = capture.radius
@@ -94,13 +88,11 @@ def calibrated_box(
     return lo2, hi2
 
 
-def _closed_loop(
-    task: Task, step: Step, paths: tuple[Path, Path], best: Interval, lo: npt.NDArray[np.float64]
-) -> Interval:
+def _closed_loop(task: Task, step: Step, paths: tuple[Path, Path], best: ErrorBound) -> ErrorBound:
     """The error left after the camera's correction (module docstring)."""
     cam = task.camera
     assert cam is not None
-    hi = task.box()[1]
+    lo, hi = task.box()
     keep = np.zeros(len(lo), dtype=bool)
     keep[list(cam.correction)] = True
     keep |= ~task.toleranced()  # fixed numbers keep their enclosures
@@ -109,11 +101,14 @@ def _closed_loop(
     seen = [(0, cam.resolution), (1, cam.resolution)]
     if np.isfinite(cam.angular):
         seen.append((5, cam.angular))
-    out_lo, out_hi = best.lo.copy(), best.hi.copy()
+    out_lo, out_hi = best.errors.lo.copy(), best.errors.hi.copy()
     for i, r in seen:
         e = ar.add(move.errors[i], Interval(-r, r))
         out_lo[i], out_hi[i] = e.lo, e.hi
-    return Interval(out_lo, out_hi)
+    # the camera's disc of radius resolution * sqrt(2) around what the joints leave
+    spread = ar.mul(ar.sqrt(Interval(2.0, 2.0)), Interval(cam.resolution, cam.resolution))
+    radius = float(ar.add(Interval(move.radius, move.radius), spread).hi)
+    return ErrorBound(Interval(out_lo, out_hi), np.zeros_like(best.first_order), radius)
 
 
 @dataclass(frozen=True)
@@ -122,22 +117,26 @@ class Mode:
 
     mode: str
     reason: str
-    errors: Interval
+    bound: ErrorBound
+
+    @property
+    def errors(self) -> Interval:
+        """The six error components the mode guarantees, shape (6,)."""
+        return self.bound.errors
 
 
-def _text(errors: Interval, capture: Capture, task: Task) -> str:
-    if not margins(errors, capture):
+def _text(bound: ErrorBound, capture: Capture, task: Task) -> str:
+    if not margins(bound, capture):
         return "the capture limits no component"
-    c = worst(errors, capture)
+    c = worst(bound, capture)
     unit = task.units["length"]
     if c == "radius":
-        r = radius_bound(errors)
         assert capture.radius is not None
-        sign = "<=" if r <= capture.radius else ">"
-        return f"radius up to {r:.4g} {unit} {sign} capture {capture.radius:.4g} {unit}"
+        sign = "<=" if bound.radius <= capture.radius else ">"
+        return f"radius up to {bound.radius:.4g} {unit} {sign} capture {capture.radius:.4g} {unit}"
     i = COMPONENTS.index(c)
     scale, unit = (1.0, unit) if i < 3 else (1e3, "mrad")
-    e, h = magnitude(errors)[i] * scale, capture.half[i] * scale
+    e, h = magnitude(bound.errors)[i] * scale, capture.half[i] * scale
     sign = "<=" if e <= h else ">"
     return f"{c} error up to +/-{e:.4g} {unit} {sign} capture +/-{h:.4g} {unit}"
 
@@ -146,15 +145,13 @@ def decide(
     task: Task, step: Step, paths: tuple[Path, Path], capture: Capture, open_loop: ErrorBound
 ) -> Mode:
     """The least sensing that guarantees the step (see the module docstring)."""
-    errors = open_loop.errors
-    if fits(errors, capture):
-        return Mode("open-loop", f"guaranteed as is: {_text(errors, capture, task)}", errors)
-    reasons = [f"open loop fails: {_text(errors, capture, task)}"]
-    lo, hi = task.box()
-    best = errors
+    if fits(open_loop, capture):
+        return Mode("open-loop", f"guaranteed as is: {_text(open_loop, capture, task)}", open_loop)
+    reasons = [f"open loop fails: {_text(open_loop, capture, task)}"]
+    best = open_loop
     if task.residual is not None:
-        clo, chi = calibrated_box(task, lo, hi)
-        best = error_bound(task, step.config, paths, clo, chi).errors
+        clo, chi = calibrated_box(task, *task.box())
+        best = error_bound(task, step.config, paths, clo, chi)
         if fits(best, capture):
             why = f"guaranteed once calibrated: {_text(best, capture, task)}"
             return Mode("calibrated", why, best)
@@ -164,7 +161,7 @@ def decide(
     if task.camera is None:
         reasons.append("no camera given")
         return Mode("infeasible", "; ".join(reasons), best)
-    view = magnitude(errors)[:2].max()
+    view = magnitude(open_loop.errors)[:2].max()
     if view > task.camera.field_of_view / 2:
         unit = task.units["length"]
         reasons.append(
@@ -172,7 +169,7 @@ def decide(
             f"field of view {task.camera.field_of_view:.4g} {unit}"
         )
         return Mode("infeasible", "; ".join(reasons), best)
-    closed = _closed_loop(task, step, paths, best, lo)
+    closed = _closed_loop(task, step, paths, best)
     if fits(closed, capture):
         why = f"guaranteed with the camera: {_text(closed, capture, task)}"
         return Mode("closed-loop", "; ".join([*reasons, why]), closed)

@@ -28,6 +28,7 @@ from premo.analysis.forms import as_interval
 from premo.design.taskspec import Frame, Step, Task
 from premo.interval import Interval, dual, sets
 from premo.interval import arithmetic as ar
+from premo.interval import elementary as el
 from premo.interval.ctx import Context, fp, iv
 from premo.kinematics import joints as J
 from premo.kinematics.model import Configurations
@@ -124,6 +125,10 @@ def nominal_pose(
     return [[scalar(v) for v in row] for row in rot], [scalar(v) for v in t]
 
 
+#: directions of the support lines that bound the lateral radius
+DIRECTIONS = 64
+
+
 @dataclass(frozen=True)
 class ErrorBound:
     """Guaranteed error of a relative pose over a parameter box.
@@ -134,10 +139,43 @@ class ErrorBound:
         ``x y z`` (model length unit) and the rotation vector ``rx ry rz`` (rad).
     first_order : ndarray, shape (6, n)
         ``|J_ij| w_j``: component ``i``'s share from column ``j`` (0 for exact columns).
+    radius : float
+        Upper bound of ``sqrt(x^2 + y^2)``, at most the corner of the ``x, y`` box.
     """
 
     errors: Interval
     first_order: npt.NDArray[np.float64]
+    radius: float = float("inf")
+
+    def __post_init__(self) -> None:
+        corner = ar.sqrt(ar.add(ar.sqr(self.errors[0]), ar.sqr(self.errors[1])))
+        object.__setattr__(self, "radius", min(self.radius, float(corner.hi)))
+
+
+def _support_radius(
+    jac: list[Any], fc: list[Interval], box: Interval, centre: Interval, free: list[int]
+) -> float:
+    """Upper bound of the lateral radius from support lines ``u_k . (x, y) <= h_k``.
+
+    Each ``h_k`` is the mean-value form of ``u_k . e`` (its Jacobian ``u_x J_x + u_y J_y``
+    keeps what a parameter does to x and to y together), so the polygon they cut is much
+    closer to the reachable set than the ``x, y`` box. A point at radius ``R`` lies within
+    ``pi / K`` of some ``u_k``, so ``R |u_k| cos(pi / K) <= h_k``.
+    """
+    if jac[0] is None and jac[1] is None:
+        return float("inf")
+    theta = 2.0 * np.pi * np.arange(DIRECTIONS) / DIRECTIONS
+    ux, uy = np.cos(theta), np.sin(theta)
+    zero = Interval(np.zeros((len(free), 1)), np.zeros((len(free), 1)))
+    jx, jy = (zero if j is None else j for j in jac[:2])
+    ju = ar.add(ar.mul(jx, ux), ar.mul(jy, uy))  # (m, K)
+    (term,) = dual.linear_terms([ju], box, centre, free)
+    assert term is not None
+    h = ar.add(ar.add(ar.mul(fc[0], ux), ar.mul(fc[1], uy)), term).hi
+    norm = ar.sqrt(ar.add(ar.sqr(Interval(ux, ux)), ar.sqr(Interval(uy, uy)))).lo.min()
+    # the float directions are within a few ulps of the exact ones: a margin of 1e-12 rad
+    gap = el.cos(Interval(np.pi / DIRECTIONS + 1e-12, np.pi / DIRECTIONS + 1e-12)).lo
+    return float(ar.div(Interval(h.max(), h.max()), ar.mul(norm, gap)).hi)
 
 
 def error_bound(
@@ -164,7 +202,8 @@ def error_bound(
     mid = sets.mid(box)
     centre = Interval(np.where(mask, mid, box.lo), np.where(mask, mid, box.hi))
     nat = [as_interval(o, (1,)) for o in f(iv, box)]
-    mv, jac = dual.mean_value(f, box, centre, free, (1,))
+    fc = [as_interval(o, (1,)) for o in f(iv, centre)]
+    mv, jac = dual.mean_value(f, box, centre, free, (1,), fc)
     out = [sets.intersection(a, b) for a, b in zip(nat, mv, strict=True)]
     rv = _rotation_vector(iv.stack(out[3:6], axis=-1), out[6])[0]
     errors = iv.stack([*(o[0] for o in out[:3]), *(rv[i] for i in range(3))], axis=-1)
@@ -173,7 +212,8 @@ def error_bound(
     for i, dx in enumerate(jac[:6]):
         if dx is not None:
             first[i, free] = ar.mag(dx)[:, 0] * widths[free]
-    return ErrorBound(errors, first)
+    radius = _support_radius(jac, fc, box, centre, free) if free else float("inf")
+    return ErrorBound(errors, first, radius)
 
 
 def sampled_errors(

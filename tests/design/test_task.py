@@ -83,6 +83,11 @@ def test_camera_rescues_the_tight_insertion() -> None:
     result = check_task(task, samples=2000)
     pick, insert = result.steps
     assert pick.guaranteed and pick.mode is not None and pick.mode.mode == "open-loop"
+    # the vacuum tip's radius: the support lines of the lateral error (the stage-3 turn moves
+    # x and y together) come within 3 % of the samples, far inside the x, y box's corner
+    r, seen = pick.needed["radius"], pick.sampled_needed["radius"]
+    corner = math.hypot(pick.needed["x"], pick.needed["y"]) / 2
+    assert seen <= r <= 1.03 * seen and r < 0.85 * corner
     assert not insert.guaranteed
     assert insert.mode is not None and insert.mode.mode == "closed-loop"
     assert "open loop fails" in insert.mode.reason and "calibrated fails" in insert.mode.reason
