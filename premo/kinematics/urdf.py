@@ -262,7 +262,7 @@ def _vector(v: Float) -> list[float | int]:
 
 def model_mapping(chain: UrdfChain, tolerances: Any = None) -> dict[str, Any]:
     """The model-file mapping of ``chain`` (units m and rad), with the tolerances of a
-    :class:`premo.kinematics.urdf_tolerances.Tolerances` when given."""
+    :class:`premo.kinematics.urdf_tolerances.UrdfTolerances` when given."""
     joints: list[dict[str, Any]] = []
     for j in chain.joints:
         entry: dict[str, Any] = {"name": j.name, "type": j.type, "axis": _vector(j.axis)}

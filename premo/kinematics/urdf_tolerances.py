@@ -30,7 +30,7 @@ from premo.errors import ModelError
 from premo.units import QuantityError, parse_exact, quantity_kind
 from premo.yamlfile import check_keys, read_yaml
 
-__all__ = ["Tolerances", "read_tolerances"]
+__all__ = ["UrdfTolerances", "read_tolerances"]
 
 _SELECTORS = ("name", "type", "glob")
 _TYPES = ("revolute", "prismatic")
@@ -58,7 +58,7 @@ class _Rule:
 
 
 @dataclass(frozen=True)
-class Tolerances:
+class UrdfTolerances:
     """The rules of a tolerance file; :meth:`for_joint` gives a joint's model-file fields."""
 
     source: str
@@ -154,7 +154,7 @@ def _rule(source: str, path: str, obj: Any) -> _Rule:
     return _Rule(path, selector, pattern, values)
 
 
-def read_tolerances(path: str | os.PathLike[str]) -> Tolerances:
+def read_tolerances(path: str | os.PathLike[str]) -> UrdfTolerances:
     """Read and check a tolerance file (the format: the module docstring).
 
     Raises
@@ -177,4 +177,4 @@ def read_tolerances(path: str | os.PathLike[str]) -> Tolerances:
     check_keys(tool, ("point_tol",), source, "tool")
     if "point_tol" in tool:
         _check_value(source, "tool.point_tol", tool["point_tol"], "length")
-    return Tolerances(source, rules, dict(tool))
+    return UrdfTolerances(source, rules, dict(tool))

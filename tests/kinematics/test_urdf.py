@@ -158,7 +158,7 @@ def test_to_urdf_refuses_helical_joints() -> None:
     with pytest.raises(PremoError, match="joint 's': URDF has no helical joints"):
         urdf_text(premo.load_model(screw))
     with pytest.raises(PremoError, match="URDF is in metres"):
-        urdf_text(premo.load_model("examples/screw_joint.yaml"))
+        urdf_text(premo.load_model(str(Path(EXAMPLE).parents[1] / "screw_joint.yaml")))
 
 
 def test_limits_are_read_exactly_and_listed_in_model_units(
