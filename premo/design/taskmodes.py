@@ -171,7 +171,8 @@ def decide(
         return Mode("infeasible", "; ".join(reasons), best)
     closed = _closed_loop(task, step, paths, best)
     if fits(closed, capture):
-        why = f"guaranteed with the camera: {_text(closed, capture, task)}"
+        after = " after calibration" if task.residual is not None else ""
+        why = f"guaranteed with the camera{after}: {_text(closed, capture, task)}"
         return Mode("closed-loop", "; ".join([*reasons, why]), closed)
     reasons.append(f"closed loop fails: {_text(closed, capture, task)}")
     return Mode("infeasible", "; ".join(reasons), closed)

@@ -22,9 +22,27 @@ def _panel(ax: Axes, check: StepCheck, axes: tuple[int, int], scale: float, unit
     mc = check.samples[:, [i, j]] * scale
     ax.plot(mc[:, 0], mc[:, 1], ".", ms=1.5, color="tab:gray", alpha=0.5, label="Monte Carlo")
     lo, hi = e.lo[[i, j]] * scale, e.hi[[i, j]] * scale
-    box = Rectangle(tuple(lo), *(hi - lo), fill=False, color="tab:blue", lw=1.5, label="guaranteed")
+    box = Rectangle(
+        tuple(lo), *(hi - lo), fill=False, color="tab:blue", lw=1.5, label="guaranteed, open loop"
+    )
     ax.add_patch(box)
     reach = np.abs(np.concatenate([lo, hi, mc.min(0), mc.max(0)])).max()
+    mode = check.mode
+    if mode is not None and mode.mode in ("calibrated", "closed-loop"):
+        m_lo, m_hi = mode.errors.lo[[i, j]] * scale, mode.errors.hi[[i, j]] * scale
+        ax.add_patch(
+            Rectangle(
+                tuple(m_lo),
+                *(m_hi - m_lo),
+                fill=False,
+                color="tab:red",
+                lw=1.5,
+                label=f"guaranteed, {mode.mode}",
+            )
+        )
+    if cap is not None and cap.radius is not None and axes == (0, 1):
+        r = check.bound.radius * scale
+        ax.add_patch(Circle((0, 0), r, fill=False, color="tab:blue", ls=":", label="radius bound"))
     if cap is not None:
         half = cap.half[[i, j]] * scale
         if np.all(np.isfinite(half)):
@@ -54,8 +72,10 @@ def _panel(ax: Axes, check: StepCheck, axes: tuple[int, int], scale: float, unit
 
 
 def plot_task(result: TaskCheck, path: str | None = None) -> Figure:
-    """Per step (columns): lateral error (top) and tilt (bottom), guaranteed box (blue),
-    capture region (green, dashed) and Monte Carlo samples (grey)."""
+    """Per step (columns): lateral error (top) and tilt (bottom); the guaranteed open-loop
+    box (blue; a vacuum tip's radius bound dotted), the box of the mode needed where that
+    is calibrated or closed loop (red), the capture region (green, dashed) and the Monte
+    Carlo samples (grey, open loop)."""
     steps = result.steps
     length = result.task.units["length"]
     # lengths in micrometres when the model is in mm or m: the errors are microns
@@ -67,10 +87,10 @@ def plot_task(result: TaskCheck, path: str | None = None) -> Figure:
         _panel(top, check, (0, 1), factor, PRETTY.get(unit, unit))
         _panel(bottom, check, (3, 4), 1e3, "mrad")
         mode = check.mode.mode if check.mode is not None else "move"
-        yield_ = "" if check.yield_ is None else f", yield {100 * check.yield_:.1f} %"
+        yield_ = "" if check.yield_ is None else f", open-loop yield {100 * check.yield_:.1f} %"
         top.set_title(f"{check.step.name}\n{mode}{yield_}", fontsize=9)
-    # the legend where the capture region is drawn too
-    first = next((k for k, c in enumerate(steps) if c.capture is not None), 0)
-    grid[0][first].legend(loc="upper left", fontsize=7)
+    for k, check in enumerate(steps):
+        if check.capture is not None:  # the legend where the capture region is drawn too
+            grid[0][k].legend(loc="upper left", fontsize=6)
     fig.suptitle(result.task.name, fontsize=10)
     return save(fig, path)
