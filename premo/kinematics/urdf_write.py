@@ -149,19 +149,7 @@ def urdf_text(chain: Chain, parameters: Float | None = None, name: str | None = 
         origin = _homogeneous(np.eye(3), (anchor - previous) / scale) @ _scaled(static, scale)
         child = f"{ename}_link"
         links.append(yourdfpy.Link(name=child))
-        joint = yourdfpy.Joint(name=ename, parent=parent, child=child, origin=origin)
-        if kind == "fixture":
-            joint.type = "fixed"
-        else:
-            j, w = extra
-            joint.axis = w
-            joint.limit = _limit(j, scale)
-            joint.type = (
-                "prismatic"
-                if j.type == "prismatic"
-                else ("continuous" if joint.limit is None else "revolute")
-            )
-        joints.append(joint)
+        joints.append(_joint(kind, ename, origin, extra, parent, scale))
         parent, previous = child, anchor
     tool = _homogeneous(
         np.asarray(model.tool.rotation, dtype=float), f.vector("tool", "point", model.tool.point)
@@ -185,6 +173,25 @@ def urdf_text(chain: Chain, parameters: Float | None = None, name: str | None = 
         urdf.write_xml(), xml_declaration=True, pretty_print=True, encoding="utf-8"
     )
     return bytes(text).decode("utf-8")
+
+
+def _joint(kind: str, name: str, origin: Float, extra: Any, parent: str, scale: float) -> Any:
+    """The yourdfpy joint of one element: fixed for a fixture; for a joint its unit axis,
+    its limits and its URDF type (a revolute joint without limits is continuous)."""
+    import yourdfpy
+
+    joint = yourdfpy.Joint(name=name, parent=parent, child=f"{name}_link", origin=origin)
+    if kind == "fixture":
+        joint.type = "fixed"
+        return joint
+    spec, w = extra
+    joint.axis = w
+    joint.limit = _limit(spec, scale)
+    if spec.type == "prismatic":
+        joint.type = "prismatic"
+    else:
+        joint.type = "continuous" if joint.limit is None else "revolute"
+    return joint
 
 
 def _scaled(g: Float, scale: float) -> Float:

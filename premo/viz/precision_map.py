@@ -4,6 +4,8 @@ required accuracy is guaranteed marked."""
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from matplotlib.figure import Figure
 
@@ -48,20 +50,7 @@ def plot_precision_map(
     grid_ax, work_ax = fig.subplots(1, 2) if two else (None, fig.subplots(1, 1))
     lo, hi = float(value.min()), float(value.max())
     if grid_ax is not None:
-        a, b = pmap.axes
-        image = grid_ax.pcolormesh(
-            a.values(), b.values(), value.reshape(pmap.shape).T, shading="nearest", vmin=lo, vmax=hi
-        )
-        if pmap.accuracy is not None and a.n > 1 and b.n > 1:
-            level = pmap.accuracy * factor
-            if lo < level < hi:
-                grid_ax.contour(
-                    a.values(), b.values(), value.reshape(pmap.shape).T, [level], colors="white"
-                )
-        grid_ax.set_xlabel(f"{a.name} ({_joint_unit(pmap, a.name, units)})")
-        grid_ax.set_ylabel(f"{b.name} ({_joint_unit(pmap, b.name, units)})")
-        grid_ax.set_title("configurations" + _accuracy_note(pmap, factor, unit))
-        fig.colorbar(image, ax=grid_ax, label=label)
+        _grid_panel(fig, grid_ax, pmap, units, value, factor, unit, label)
     i, j = ("xyz".index(axes[0]), "xyz".index(axes[1]))
     dots = work_ax.scatter(
         pmap.nominal[:, i], pmap.nominal[:, j], c=value, s=8, vmin=lo, vmax=hi, cmap="viridis"
@@ -86,6 +75,31 @@ def plot_precision_map(
         fig.colorbar(dots, ax=work_ax, label=label)
     fig.suptitle(title)
     return save(fig, path)
+
+
+def _grid_panel(
+    fig: Figure,
+    ax: Any,
+    pmap: PrecisionMap,
+    units: dict[str, str],
+    value: np.ndarray,
+    factor: float,
+    unit: str,
+    label: str,
+) -> None:
+    """The bound over the grid of the two swept joints, with the accuracy contour."""
+    a, b = pmap.axes
+    lo, hi = float(value.min()), float(value.max())
+    grid = value.reshape(pmap.shape).T
+    image = ax.pcolormesh(a.values(), b.values(), grid, shading="nearest", vmin=lo, vmax=hi)
+    if pmap.accuracy is not None and a.n > 1 and b.n > 1:
+        level = pmap.accuracy * factor
+        if lo < level < hi:
+            ax.contour(a.values(), b.values(), grid, [level], colors="white")
+    ax.set_xlabel(f"{a.name} ({_joint_unit(pmap, a.name, units)})")
+    ax.set_ylabel(f"{b.name} ({_joint_unit(pmap, b.name, units)})")
+    ax.set_title("configurations" + _accuracy_note(pmap, factor, unit))
+    fig.colorbar(image, ax=ax, label=label)
 
 
 def _joint_unit(pmap: PrecisionMap, name: str, units: dict[str, str]) -> str:
