@@ -12,12 +12,16 @@ Prints one table; every row with a baseline times premo and the baseline in the 
   change of force, so the paths do not converge with the map). The map's build is a row
   of its own (what it costs once per set-up), and so is the largest following speed (16
   drives of the whole path, premo only);
-* vibration-driven agent, the default two-legged agent of ``premo agent vibration sweep``
-  at 8 frequencies from 10 to 40 kHz: premo's averaged drift (Newton's method on the
-  period-mean friction power) against a sample-by-sample explicit integration of the body
-  (per unit mass, 256 samples a period, all frequencies at once in numpy) over 600 periods
-  from rest, the mean of the last 200 periods taken as the drift; agreement: the largest
-  difference of the speed relative to the fastest.
+* vibration-driven agent, the default two-legged agent of ``premo agent vibration sweep``,
+  at its speed peaks (the legs' modes, a third of the first) and at 4 frequencies between
+  them: premo's averaged drift (Newton's method on the period-mean friction power) against
+  a sample-by-sample explicit integration of the body in its own frame (per unit mass,
+  inertia ``M r^2``, Coriolis included, 256 samples a period, all frequencies at once in
+  numpy) over 600 periods from rest, the mean of the last 200 periods taken as the drift;
+  agreement: the largest relative difference of the speed. The averaged model takes the
+  body's velocity as constant over a period; its ripple, about ``mu (g + a0) / (2 f)``
+  whatever the mass, is small against the feet's speed at the peaks only, so between them
+  the two part (by up to 10x at the slow frequencies).
 
 Runs with one BLAS thread. Run: ``python benchmarks/agent_drives.py [--quick] [--readme]``
 (about a minute; ``--quick`` halves the baselines; ``--readme`` rewrites the block
@@ -146,7 +150,10 @@ def integrated_speed(agent: VibrationAgent, freqs: np.ndarray, periods: int) -> 
             w = z[:, None, :2] + z[:, None, 2:] * perp + feet[:, :, :, i]
             slip = np.sqrt((w * w).sum(axis=-1) + agent.slip_scale**2)[..., None]
             force = -agent.friction * contact[i] * w / slip
-            z[:, :2] += force.sum(axis=1) * dt[:, None]
+            # the body frame turns at omega: Coriolis, d(v)/dt = F - omega x v
+            omega = z[:, 2] / arm
+            turn = np.column_stack([omega * z[:, 1], -omega * z[:, 0]])
+            z[:, :2] += (force.sum(axis=1) + turn) * dt[:, None]
             z[:, 2] += (force * perp).sum(axis=(1, 2)) * dt
             if period >= periods - keep:
                 total += z
@@ -155,21 +162,28 @@ def integrated_speed(agent: VibrationAgent, freqs: np.ndarray, periods: int) -> 
 
 
 def vibration_rows(periods: int) -> list[Row]:
-    """premo's averaged drift against the time integration at 8 frequencies."""
+    """premo's averaged drift against the time integration, at the speed peaks (the legs'
+    modes and a third of the first) and at 4 frequencies between them."""
     agent = default_vibration_agent()
-    freqs = np.linspace(10e3, 40e3, 8)
-    t_premo, res = timed_call(sweep, agent, freqs)
-    t_base, speed = timed_call(integrated_speed, agent, freqs, periods)
-    apart = float(np.max(np.abs(res.speed - speed)) / np.max(res.speed))
-    return [
-        Row(
-            "vibration: drift at 8 frequencies, 10-40 kHz",
-            t_premo,
-            f"time integration, {periods} periods",
-            t_base,
-            f"{apart:.2%} of the top speed",
+    modes = sorted({m.frequency for leg in agent.legs[:1] for m in leg.modes})
+    peaks = np.array([modes[0] / 3, *modes])
+    between = np.array([10e3, 14e3, 30e3, 40e3])
+    rows = []
+    for name, freqs in (("at the speed peaks", peaks), ("between the peaks", between)):
+        t_premo, res = timed_call(sweep, agent, freqs)
+        t_base, speed = timed_call(integrated_speed, agent, freqs, periods)
+        apart = float(np.max(np.abs(res.speed - speed) / speed))
+        top = float(np.max(speed))
+        rows.append(
+            Row(
+                f"vibration: drift {name}, {len(freqs)} frequencies",
+                t_premo,
+                f"time integration, {periods} periods",
+                t_base,
+                f"within {apart:.2%} (speeds up to {top * 1e6:.4g} um/s)",
+            )
         )
-    ]
+    return rows
 
 
 def lines(rows: list[Row]) -> list[str]:
