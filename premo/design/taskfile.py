@@ -59,10 +59,13 @@ class TaskReader(ModelReader):
             self.scale = parse_exact(f"1 {self.length_unit}", "length", model_unit, "rad")
 
     def half(self, spec: Mapping[str, Any], key: str, path: str, kind: Kind) -> float:
-        """Half of the tolerance ``spec[key]`` (a full width), rounded up; inf if absent."""
+        """Half of the capture tolerance ``spec[key]`` (a full width); inf if absent.
+
+        Rounded down: a capture is what the error must stay within, so the float checked
+        against is never more than what was written."""
         if key not in spec:
             return float("inf")
-        return float((self.tolerance(spec[key], f"{path}.{key}", kind) / Exact.of(2)).enclose()[1])
+        return float((self.tolerance(spec[key], f"{path}.{key}", kind) / Exact.of(2)).enclose()[0])
 
     def capture(self, obj: Any, path: str, kinds: tuple[str, ...]) -> Capture:
         if not isinstance(obj, Mapping) or obj.get("type") not in kinds:
@@ -78,12 +81,14 @@ class TaskReader(ModelReader):
         if kind in ("gripper", "seat", "vacuum"):
             half[3:] = self.half(spec, "angular", path, "angle")
         if kind == "vacuum":
-            radius = 2 * self.half(spec, "radius", path, "length")
+            if "radius" in spec:
+                where = f"{path}.radius"
+                radius = float(self.tolerance(spec["radius"], where, "length").enclose()[0])
         if kind == "hole":
             chamfer = spec.get("chamfer", 0)
             c = self.tolerance(spec.get("clearance", 0), f"{path}.clearance", "length")
             allowance = c / Exact.of(2) + self.tolerance(chamfer, f"{path}.chamfer", "length")
-            half[:2] = allowance.enclose()[1] if "clearance" in spec else np.inf
+            half[:2] = allowance.enclose()[0] if "clearance" in spec else np.inf
             half[3:5] = self.half(spec, "tilt", path, "angle")
             half[5] = self.half(spec, "twist", path, "angle")
         return Capture(kind, half, radius)
@@ -192,7 +197,8 @@ def _camera(reader: TaskReader, chain: AnalysedChain, obj: Any) -> TaskCamera:
         obj, path, ("resolution", "field_of_view"), ("angular_resolution", "correction")
     )
     res = float(reader.tolerance(spec["resolution"], f"{path}.resolution", "length").enclose()[1])
-    fov = reader.half(spec, "field_of_view", path, "length") * 2
+    where = f"{path}.field_of_view"
+    fov = float(reader.tolerance(spec["field_of_view"], where, "length").enclose()[0])
     ang = float("nan")
     if "angular_resolution" in spec:
         where = f"{path}.angular_resolution"

@@ -43,7 +43,8 @@ COMPONENTS = ("x", "y", "z", "rx", "ry", "rz")
 
 @dataclass(frozen=True)
 class Capture:
-    """What an operation tolerates, as half-ranges of the six error components.
+    """What an operation tolerates, as half-ranges of the six error components (the exact
+    values written, rounded down: the error is checked against no more than was allowed).
 
     Attributes
     ----------
