@@ -31,15 +31,16 @@ def _error(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
 
 def test_json_plot_and_animation(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     figure, movie = tmp_path / "course.png", tmp_path / "course.gif"
-    argv = ["agent", "course", "--course", EIGHT, "--time-limit", "150 s", "--seed", "2"]
+    argv = ["agent", "course", "--course", EIGHT, "--time-limit", "5 s", "--seed", "2"]
     assert main([*argv, "--json", "--plot", str(figure), "--animate", str(movie)]) == 0
     out = json.loads(capsys.readouterr().out)
     assert set(out) == {
         *("completed", "reason", "time", "gates", "path_length", "max_cross_track_error"),
         *("drive", "units"),
     }
-    assert out["completed"] is False and "time limit of 150 s" in out["reason"]
-    assert out["time"] == pytest.approx(150.0, abs=0.05) and out["gates"] == []
+    # far too short for any agent of eq. 7.4 to reach the first gate, 1.4 mm away
+    assert out["completed"] is False and "time limit of 5 s" in out["reason"]
+    assert out["time"] == pytest.approx(5.0, abs=0.05) and out["gates"] == []
     assert out["units"] == {"time": "s", "path_length": "m", "max_cross_track_error": "m"}
     low, high = out["drive"]["frequency"]
     assert 0 < low <= high and out["drive"]["units"]["frequency"] == "Hz"
