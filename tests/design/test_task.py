@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 import premo
+from premo.analysis.sensitivity import sensitivity
 from premo.design.taskcheck import REL_TOL, check_task
 from premo.design.taskfile import load_task
 from premo.design.taskpose import (
@@ -76,6 +77,21 @@ def test_thesis_peg_in_hole_reproduces_the_needed_tolerances() -> None:
         assert 0.9 * THESIS_TILT_MRAD < 1e3 * insert.needed[c] <= THESIS_TILT_MRAD
     assert 0.9 * THESIS_TWIST_MRAD < 1e3 * insert.needed["rz"] <= THESIS_TWIST_MRAD
     assert pick.yield_ == 1.0 and insert.yield_ == 1.0
+    # the gripper is fixed at the origin: the pick's error is the peg's absolute error, as
+    # premo analyze bounds it at the pick configuration (the model's tool is the peg)
+    b = premo.load_model(EXAMPLES / "microassembly_5dof.yaml").bounds(method="mean-value")
+    pos = b.position[1]
+    np.testing.assert_allclose(pick.errors.lo[:3], pos.lo - b.nominal[1, :3, 3], atol=2e-6)
+    np.testing.assert_allclose(pick.errors.hi[:3], pos.hi - b.nominal[1, :3, 3], atol=2e-6)
+    np.testing.assert_allclose(pick.errors.hi[3:], b.orientation_error.hi[1], rtol=1e-6)
+    # and its dominant source is the one the sensitivity ranking puts first, with the same
+    # first-order share of the position bound
+    move = steps["move to pick"]
+    ranking = sensitivity(premo.load_model(EXAMPLES / "microassembly_5dof.yaml"), b.configs[1:])
+    shares = {src.name: src.mean_first_order for src in ranking.sources}
+    assert move.dominant is not None and move.dominant.name == ranking.dominant().name
+    total = sum(shares.values())
+    assert move.dominant.share == pytest.approx(shares[move.dominant.name] / total, rel=0.02)
 
 
 def test_camera_rescues_the_tight_insertion() -> None:
