@@ -78,3 +78,19 @@ def test_vertical_theta_does_nothing(maps: dict[str, ForceMap]) -> None:
 def test_bad_speed(speed: float) -> None:
     with pytest.raises(PremoError, match="speed"):
         timed(figure8(), speed)
+
+
+def test_horizontal_theta_turns_the_agent(maps: dict[str, ForceMap]) -> None:
+    """Turning the horizontal driver in place by a full turn carries the agent round with
+    its minimum (lagging within the static-friction dead zone), at the minimum's distance
+    from the axis; the vertical agent does not move (test above)."""
+    fmap = maps["horizontal"]
+    radius = float(np.hypot(*fmap.minima[0]))
+    turn = np.linspace(0.0, 2 * np.pi, 400)
+    drive = simulate(fmap, turn * 10.0, np.zeros((400, 2)), turn)
+    assert drive.followed and not drive.jumps
+    angle = np.unwrap(np.arctan2(drive.agent[:, 1], drive.agent[:, 0]))
+    assert angle[-1] - angle[0] > 1.5 * np.pi
+    # stiction makes it lag the driver, by less than a quarter turn
+    assert (turn - (angle - angle[0])).max() < np.pi / 2
+    assert np.hypot(*drive.agent.T).min() > 0.5 * radius
