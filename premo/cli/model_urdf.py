@@ -53,9 +53,16 @@ def register(sub: Any) -> None:
         "--perturbed",
         metavar="HOW",
         help="sample (uniform in the tolerance box, --seed) or corner (the vertex that moves "
-        "the tool farthest to first order at the model's first configuration)",
+        "the tool farthest to first order, at --config)",
     )
     to.add_argument("--seed", default="0", metavar="N", help="seed of --perturbed sample (0)")
+    to.add_argument(
+        "--config",
+        default=None,
+        metavar="V1,V2,...",
+        help="the configuration --perturbed corner is worst at (model units; default: the "
+        "model's first configuration, or zero)",
+    )
     to.add_argument("--json", action="store_true", help="print one JSON object")
     to.set_defaults(func=run_to_urdf)
 
@@ -139,7 +146,16 @@ def run_to_urdf(args: argparse.Namespace) -> int:
             f"--perturbed: expected one of {', '.join(PERTURBATIONS)}, got {args.perturbed!r}"
         )
     chain = premo.load_model(args.model)
-    P = None if args.perturbed is None else perturbed_parameters(chain, args.perturbed, seed)
+    if args.config is not None and args.perturbed != "corner":
+        raise PremoError("--config: only with --perturbed corner")
+    config = None
+    if args.config is not None:
+        from premo.cli.configs import parse_configs
+
+        config = parse_configs(chain, [args.config]).model[0]
+    P = None
+    if args.perturbed is not None:
+        P = perturbed_parameters(chain, args.perturbed, seed, config)
     text = urdf_text(chain, P)
     values = chain.nominal_parameters if P is None else P
     report = {

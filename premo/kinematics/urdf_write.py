@@ -200,14 +200,18 @@ def _scaled(g: Float, scale: float) -> Float:
     return out
 
 
-def perturbed_parameters(chain: Chain, how: str, seed: int = 0) -> Float:
+def perturbed_parameters(
+    chain: Chain, how: str, seed: int = 0, config: Float | None = None
+) -> Float:
     """One parameter vector of the box, internal units.
 
     ``sample``: every toleranced parameter uniform in its interval (``seed``). ``corner``:
-    the vertex of the box that moves the tool point farthest to first order at the model's
-    first configuration (the zero configuration when it lists none): each toleranced
-    parameter at the end whose displacement points along the leading singular vector of
-    the displacements (the parameters untoleranced stay at their nominal values).
+    the vertex of the box that moves the tool point farthest to first order at ``config``
+    (model units, shape (n_joints,); by default the model's first configuration, or the zero
+    configuration when it lists none): each toleranced
+    parameter at one end, the signs maximising the length of the summed first-order
+    displacements (a local search from several directions, the best vertex taken on the
+    real kinematics; the parameters untoleranced stay at their nominal values).
     """
     if how not in PERTURBATIONS:
         raise PremoError(f"--perturbed: one of {', '.join(PERTURBATIONS)} (got {how!r})")
@@ -217,16 +221,43 @@ def perturbed_parameters(chain: Chain, how: str, seed: int = 0) -> Float:
         rng = np.random.default_rng(seed)
         P[free] = rng.uniform(chain.lo[free], chain.hi[free])
         return P
-    config = chain.model.configs[:1] if len(chain.model.configs) else None
-    steps = []
-    for i in free:
-        hi, lo = P.copy(), P.copy()
-        hi[i], lo[i] = chain.hi[i], chain.lo[i]
-        poses = chain.forward(config, np.stack([hi, lo]))[0]
-        steps.append(poses[0, :3, 3] - poses[1, :3, 3])
-    if not steps:
+    if config is not None:
+        config = np.asarray(config, dtype=float).reshape(1, -1)
+    elif len(chain.model.configs):
+        config = chain.model.configs[:1]
+    if not len(free):
         return P
-    u = np.linalg.svd(np.array(steps).T)[0][:, 0]
-    signs = np.array([np.dot(u, s) >= 0 for s in steps])
-    P[free] = np.where(signs, chain.hi[free], chain.lo[free])
-    return P
+    ends = np.tile(P, (2 * len(free), 1))
+    ends[2 * np.arange(len(free)), free] = chain.hi[free]
+    ends[2 * np.arange(len(free)) + 1, free] = chain.lo[free]
+    tips = chain.forward(config, ends)[0, :, :3, 3]
+    steps = tips[0::2] - tips[1::2]  # (m, 3): each parameter from its low to its high end
+    vertices = np.array([_farthest_signs(steps, u) for u in _starts(steps)])
+    candidates = np.tile(P, (len(vertices), 1))
+    candidates[:, free] = np.where(vertices, chain.hi[free], chain.lo[free])
+    # the linearised optima compared on the real kinematics
+    moved = chain.forward(config, candidates)[0, :, :3, 3] - chain.forward(config)[0, :3, 3]
+    return np.asarray(candidates[int(np.argmax(np.linalg.norm(moved, axis=-1)))])
+
+
+def _starts(steps: Float) -> list[Float]:
+    """Directions to start the sign search from: the singular vectors and the axes, both
+    ways."""
+    u = np.linalg.svd(steps.T)[0]
+    return [d * sign for d in (*u.T, *np.eye(3)) for sign in (1.0, -1.0)]
+
+
+def _farthest_signs(steps: Float, u: Float) -> npt.NDArray[np.bool_]:
+    """A local maximum over the vertices of ``|sum_j s_j steps_j|`` (first order): signs
+    along ``u``, then ``u`` along the sum, until the signs settle (the sum never shrinks)."""
+    signs = steps @ u >= 0
+    for _ in range(50):
+        total = np.where(signs[:, None], steps, -steps).sum(axis=0)
+        norm = np.linalg.norm(total)
+        if norm == 0:
+            break
+        new = steps @ (total / norm) >= 0
+        if np.array_equal(new, signs):
+            break
+        signs = new
+    return np.asarray(signs)

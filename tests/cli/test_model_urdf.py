@@ -148,6 +148,15 @@ def test_bad_files_and_options_are_one_line(
     assert "--seed: expected a whole number" in _error(
         capsys, ["model", "to-urdf", str(model), "--perturbed", "sample", "--seed", "x"]
     )
+    assert "--config: only with --perturbed corner" in _error(
+        capsys, ["model", "to-urdf", str(model), "--config", "0,0"]
+    )
+    assert "joint 'elbow'" in _error(
+        capsys, ["model", "to-urdf", str(model), "--perturbed", "corner", "--config", "0,x"]
+    )
+    corner = ["model", "to-urdf", str(model), "--perturbed", "corner", "--config", "0.1,90 deg"]
+    assert main([*corner, "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["perturbed"] == "corner"
     tol = tmp_path / "tol.yaml"
     tol.write_text("joints:\n  - {type: revolute, value_tol: 0.01}\n")
     line = _error(

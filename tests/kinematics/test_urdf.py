@@ -101,6 +101,21 @@ def test_perturbed_urdf_is_the_chain_at_that_parameter_vector(tmp_path: Path) ->
     corner = perturbed_parameters(chain, "corner")
     free = chain.toleranced
     assert np.all((corner[free] == chain.lo[free]) | (corner[free] == chain.hi[free]))
+    # a first-order search: within 1 % of the farthest of 200 random vertices (the
+    # normalised axes make the real map slightly nonlinear), and far beyond a typical one
+    q0 = np.zeros((1, chain.n_joints))
+    nominal = chain.forward(q0)[0, :3, 3]
+    rng = np.random.default_rng(9)
+    vertices = np.tile(chain.nominal_parameters, (200, 1))
+    pick = rng.random((200, int(free.sum()))) < 0.5
+    vertices[:, free] = np.where(pick, chain.lo[free], chain.hi[free])
+    moved = np.linalg.norm(chain.forward(q0, vertices)[0, :, :3, 3] - nominal, axis=-1)
+    worst = np.linalg.norm(chain.forward(q0, corner)[0, :3, 3] - nominal)
+    assert worst >= 0.99 * moved.max()
+    assert worst >= 1.2 * np.median(moved)
+    q1 = np.array([0.5, -0.3, 0.01, 0.2, 0.4])
+    other = perturbed_parameters(chain, "corner", config=q1)
+    assert not np.array_equal(other, corner)  # worst at another configuration
 
 
 def test_tolerance_rules_by_type_glob_and_name_later_wins(tmp_path: Path) -> None:
