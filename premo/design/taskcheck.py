@@ -149,6 +149,8 @@ class TaskCheck:
 def smallest_capture(ok: Callable[[float], bool], start: float) -> float:
     """The smallest capture ``c`` with ``ok(c)`` (``ok`` grows with ``c``), to
     :data:`REL_TOL`, by the design package's verified bisection on ``s = start / c``."""
+    if not np.isfinite(start):  # an unbounded error (an angle past what is enclosed)
+        return float("inf")
     if not start > 0:
         return 0.0 if ok(0.0) else float("inf")
     s = _largest_scale(lambda x: ok(start / x), REL_TOL)

@@ -154,14 +154,22 @@ def _parts(reader: TaskReader, obj: Any, first: int) -> tuple[dict[str, Frame], 
 def _config(reader: TaskReader, chain: AnalysedChain, obj: Any, path: str) -> Configurations:
     joints = chain.model.joints
     try:
-        model_floats, box = reader.configs([obj], joints, where=path)
+        # the floats it returns are in the task's units; the model's are shown instead
+        _, box = reader.configs([obj], joints, where=path)
     except ModelError as exc:
         raise reader.fail(exc.field.replace(f"{path}[0]", path, 1), exc.expected) from None
+    lo, hi = np.array(box.lo), np.array(box.hi)
     scale = np.array([chain.model.angle_scale() if j.is_angular else 1.0 for j in joints])
-    internal = (box.lo + box.hi) / 2
-    shown = np.where(scale != 1.0, internal / scale, internal)
-    del model_floats  # in the task's units; the model's are shown
-    return Configurations(shown, internal, np.array(box.lo), np.array(box.hi))
+    for k, j in enumerate(joints):
+        if j.limits is not None and (hi[0, k] < j.limits[0] or lo[0, k] > j.limits[1]):
+            a, b = (v / scale[k] for v in j.limits)
+            unit = chain.model.angle_unit if j.is_angular else chain.model.length_unit
+            raise reader.fail(
+                f"{path}[{k}]",
+                f"a value within the limits of joint {j.name!r}, [{a:g}, {b:g}] {unit}",
+            )
+    internal = (lo + hi) / 2
+    return Configurations(internal / scale, internal, lo, hi)
 
 
 def _step(reader: TaskReader, chain: AnalysedChain, obj: Any, path: str, parts: Any) -> Step:

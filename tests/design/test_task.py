@@ -27,6 +27,7 @@ from premo.design.taskpose import (
     sampled_errors,
     world,
 )
+from premo.errors import PremoError
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -282,3 +283,14 @@ def test_tool_frame_and_euler_angles_against_the_forward_kinematics(tmp_path: Pa
     (check,) = check_task(t, samples=200).steps
     assert check.capture is not None and check.capture.kind == "seat"
     assert check.mode is not None and check.mode.mode == "open-loop"
+
+
+def test_a_configuration_beyond_the_joint_limits_is_refused(tmp_path: Path) -> None:
+    joint = {"name": "j", "type": "prismatic", "axis": [1, 0, 0], "limits": [-5, 5]}
+    task = _gripper_task({"lateral": 0.01})
+    task["steps"][0]["config"] = ["7 mm"]
+    limit = r"steps\[0\]\.config\[0\]: .*limits of joint 'j', \[-5, 5\] mm"
+    with pytest.raises(PremoError, match=limit):
+        load_task(_toy(tmp_path, joint, task))
+    task["steps"][0]["config"] = ["5 mm"]
+    assert load_task(_toy(tmp_path, joint, task)).steps[0].config.model[0, 0] == 5.0
