@@ -18,9 +18,9 @@ import pytest
 import premo
 from premo.kinematics.urdf import model_mapping, read_urdf
 
+# the marker keeps the test out of the default run; the import waits for the test itself,
+# since a module-level skip would be reported at collection even when deselected
 pytestmark = pytest.mark.crosscheck
-
-pinocchio = pytest.importorskip("pinocchio", reason="the crosscheck extra is not installed")
 
 
 def _robot_file(tail: str) -> Path:
@@ -39,6 +39,7 @@ def _robot_file(tail: str) -> Path:
     ],
 )
 def test_forward_kinematics_agrees_with_pinocchio(tail: str, base: str, tip: str) -> None:
+    pinocchio = pytest.importorskip("pinocchio", reason="the crosscheck extra is not installed")
     path = _robot_file(tail)
     chain = premo.load_model(model_mapping(read_urdf(str(path), tip, base)))
     model = pinocchio.buildModelFromUrdf(str(path))
