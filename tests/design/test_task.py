@@ -135,8 +135,8 @@ def test_one_prismatic_joint_margins_and_needed_tolerances_are_exact(tmp_path: P
 
 def test_one_revolute_joint_closed_forms(tmp_path: Path) -> None:
     r, d = 5.0, 0.003  # part 5 mm from the axis; joint error +/- 3 mrad
-    joint = {"name": "j", "type": "revolute", "axis": [0, 0, 1], "point": [0, 0, 0]}
-    joint["value_tol"] = d
+    joint: dict[str, Any] = {"name": "j", "type": "revolute", "axis": [0, 0, 1]}
+    joint.update(point=[0, 0, 0], value_tol=d)
     capture = {"lateral": 0.04, "angular": 0.007}
     task = load_task(_toy(tmp_path, joint, _gripper_task(capture, {"position": [r, 0, 0]})))
     (step,) = check_task(task, samples=100).steps
@@ -181,7 +181,7 @@ def test_calibration_removes_the_repeatable_tilt(tmp_path: Path) -> None:
     assert max(-step.mode.errors.lo[3], step.mode.errors.hi[3]) < 1e-4
 
 
-SHARED = {
+SHARED: dict[str, Any] = {
     "name": "shared",
     "units": {"length": "mm", "angle": "rad"},
     "joints": [
@@ -223,13 +223,16 @@ def test_shared_joints_tighter_than_the_naive_sum(
     rel = error_bound(t, step.config, pair(t, step), lo, hi).errors
     a, b = pair(t, step)
     alone = [error_bound(t, step.config, (world(), p), lo, hi).errors for p in (a, b)]
-    naive = sum(np.maximum(-e.lo[:3], e.hi[:3]) for e in alone)
+    naive = np.sum([np.maximum(-e.lo[:3], e.hi[:3]) for e in alone], axis=0)
     half = np.maximum(-rel.lo[:3], rel.hi[:3])
     # the stage's own error (along x) is counted twice by the sum and not at all here
     assert np.all(half <= naive * (1 + 1e-9)) and half[0] < naive[0] - tol
     rng = np.random.default_rng(seed)
     X = np.concatenate(
-        [draw(t, lo, hi, 400, rng, "uniform"), corners(lo, hi, np.flatnonzero(t.toleranced()))]
+        [
+            draw(t, lo, hi, 400, rng, "uniform"),
+            corners(lo, hi, [int(c) for c in np.flatnonzero(t.toleranced())]),
+        ]
     )
     e = sampled_errors(t, step.config, (a, b), X[:4096])
     assert np.all(e >= rel.lo) and np.all(e <= rel.hi)
