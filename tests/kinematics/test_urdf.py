@@ -216,3 +216,26 @@ def test_limits_are_read_exactly_and_listed_in_model_units(
     bad = {**model, "joints": [model["joints"][0], {**model["joints"][1], "limits": 3}]}
     with pytest.raises(ModelError, match=re.escape("joints[1].limits: a [lower, upper] pair")):
         premo.load_model(bad)
+
+
+def test_perturbed_fixture_stack_up_in_millimetres_as_urdf(tmp_path: Path) -> None:
+    import yaml
+
+    source = Path(EXAMPLE).parents[1] / "fixture_stackup.yaml"
+    data = yaml.safe_load(source.read_text())
+    for joint in data["joints"]:
+        if joint["type"] == "prismatic":
+            joint["limits"] = [-10, 10]  # URDF needs them
+    chain = premo.load_model(data)
+    assert chain.model.fixtures and chain.model.length_unit == "mm"
+    P = perturbed_parameters(chain, "sample", 5)
+    out = tmp_path / "stack.urdf"
+    out.write_text(urdf_text(chain, P))
+    back = _chain(str(out), "tool")  # metres and radians
+    q = chain.configs_internal(None)
+    metric = q.copy()
+    prismatic = [j.type == "prismatic" for j in chain.model.joints]
+    metric[:, prismatic] *= 1e-3
+    expected = chain.forward(chain.model.configs, P)
+    expected[..., :3, 3] *= 1e-3
+    np.testing.assert_allclose(back.forward(metric), expected, atol=1e-15)
