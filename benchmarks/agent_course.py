@@ -1,6 +1,7 @@
 """Benchmark of ``premo agent course``: a whole course in closed loop, and the averaged model.
 
-For each bundled course (the NIST figure-8 and the slalom) with the default agent, the
+For each bundled course (the NIST figure-8 and the slalom), with the default agent and the
+thesis-calibrated one (``examples/agents/thesis_calibrated.yaml``), the
 default camera (60 fps, 2 um pose noise, 20 ms latency, 1 ms laser switching delay) and
 seed 0, it times the three steps of the command: the averaged model (quasi-static sweeps
 over frequency, duty and irradiance), the drive table (the chosen drives recomputed in
@@ -10,9 +11,9 @@ drive the controller used most: it is far too slow to run in full, so its time i
 measured cost per simulated second (40 laser periods, in the same process) times the
 course's agent time; "ratio" is that estimate over the closed loop's total.
 
-The second table is the averaged model against the full time series at the four drives the
-figure-8 run used most: relative errors of the mean velocity and heading change over the
-20 periods after a step from rest and over the 20 after those.
+The second table is the averaged model against the full time series at the four drives
+the default agent's figure-8 run used most: relative errors of the mean velocity and
+heading change over the 20 periods after a step from rest and over the 20 after those.
 
 Run: ``python benchmarks/agent_course.py [--readme]`` (about a minute; ``--readme``
 rewrites the block ``agent-course`` of docs/guide-agent-control.md).
@@ -37,6 +38,8 @@ from premo.microagent.course_run import CourseRun, run_course
 
 ROOT = Path(__file__).resolve().parents[1]
 COURSES = ("nist_figure8.yaml", "slalom.yaml")
+#: the bundled default agent (None) and the thesis-calibrated one
+AGENTS = (None, "examples/agents/thesis_calibrated.yaml")
 
 
 def timed(fn: Any) -> tuple[float, Any]:
@@ -61,36 +64,41 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--readme", action="store_true", help="rewrite the docs block")
     args = parser.parse_args()
-    agent = Agent(load_agent())
-    t_model, model = timed(lambda: AveragedModel.build(agent))
-    t_table, table = timed(lambda: DriveTable.build(model, agent))
     rows = []
-    runs = []
-    for name in COURSES:
-        course = load_course(ROOT / "examples" / "courses" / name)
-        t_loop, run = timed(
-            lambda c=course: run_course(model, c, Camera(), agent.model.track, 0, None, table)
+    points: list[tuple[str, str, dict[str, float]]] = []
+    for agent_file in AGENTS:
+        agent = Agent(load_agent(agent_file and ROOT / agent_file))
+        t_model, model = timed(lambda a=agent: AveragedModel.build(a))
+        t_table, table = timed(lambda m=model, a=agent: DriveTable.build(m, a))
+        print(
+            f"{agent.model.name}: averaged model {t_model:.2f} s ({model.frequencies.size} x "
+            f"{model.duties.size} x {model.irradiances.size} drives), drive table "
+            f"{t_table:.2f} s ({table.size} drives)"
         )
-        total = t_model + t_table + t_loop
-        baseline = baseline_rate(agent, run) * run.time
-        rows.append((course.name, run, t_loop, total, baseline))
-        runs.append(run)
-    print(
-        f"averaged model {t_model:.2f} s ({model.frequencies.size} x {model.duties.size} x "
-        f"{model.irradiances.size} drives), drive table {t_table:.2f} s ({table.size} drives)"
-    )
+        for name in COURSES:
+            course = load_course(ROOT / "examples" / "courses" / name)
+            t_loop, run = timed(
+                lambda c=course, a=agent, m=model, t=table: run_course(
+                    m, c, Camera(), a.model.track, 0, None, t
+                )
+            )
+            total = t_model + t_table + t_loop
+            baseline = baseline_rate(agent, run) * run.time
+            rows.append((agent.model.name, course.name, run, t_loop, total, baseline))
+            if not points and name == COURSES[0]:
+                points = accuracy_rows(agent, model, run)
     head = (
-        f"{'course':14} {'done':>5} {'agent time [s]':>15} {'frames':>8} {'loop [s]':>9} "
-        f"{'total [s]':>10} {'full series [s]':>16} {'ratio':>8}"
+        f"{'agent':14} {'course':14} {'done':>5} {'agent time [s]':>15} {'frames':>8} "
+        f"{'loop [s]':>9} {'total [s]':>10} {'full series [s]':>16} {'ratio':>8}"
     )
     print(head)
-    for cname, run, t_loop, total, baseline in rows:
+    for aname, cname, run, t_loop, total, baseline in rows:
         print(
-            f"{cname:14} {run.completed!s:>5} {run.time:15.1f} {run.times.size:8d} "
-            f"{t_loop:9.2f} {total:10.2f} {baseline:16.0f} {baseline / total:7.0f}x"
+            f"{aname:14} {cname:14} {run.completed!s:>5} {run.time:15.1f} "
+            f"{run.times.size:8d} {t_loop:9.2f} {total:10.2f} {baseline:16.0f} "
+            f"{baseline / total:7.0f}x"
         )
-    points = accuracy_rows(agent, model, runs[0])
-    print("\naveraged model vs full quasi-static series, 20 periods (relative errors)")
+    print(f"\naveraged model vs full quasi-static series ({rows[0][0]}, 20 periods)")
     print(f"{'drive':34} {'source':>13} {'step v':>7} {'step psi':>8} {'settled v':>9} {'psi':>7}")
     for label, source, e in points:
         print(
@@ -101,7 +109,7 @@ def main() -> None:
         sys.path.insert(0, str(ROOT / "docs"))
         import readme_blocks
 
-        text = markdown(t_model, t_table, model, table, rows, points)
+        text = markdown(rows, points)
         readme_blocks.write({"agent-course": text}, ROOT / "docs" / "guide-agent-control.md")
 
 
@@ -123,11 +131,7 @@ def accuracy_rows(
 
 
 def markdown(
-    t_model: float,
-    t_table: float,
-    model: AveragedModel,
-    table: DriveTable,
-    rows: list[tuple[str, CourseRun, float, float, float]],
+    rows: list[tuple[str, str, CourseRun, float, float, float]],
     points: list[tuple[str, str, dict[str, float]]],
 ) -> str:
     """The guide's tables."""
@@ -135,19 +139,14 @@ def markdown(
 
     lines = rb.table(
         [
-            "course",
-            "completed",
-            "agent time [s]",
-            "camera frames",
-            "loop [s]",
-            "total [s]",
-            "full series, estimated [s]",
-            "ratio",
+            *("agent", "course", "completed", "agent time [s]", "camera frames"),
+            *("loop [s]", "total [s]", "full series, estimated [s]", "ratio"),
         ],
-        ["l", "l", "r", "r", "r", "r", "r", "r"],
+        ["l", "l", "l", "r", "r", "r", "r", "r", "r"],
         [
             [
-                name,
+                aname,
+                cname,
                 "yes" if run.completed else "no",
                 f"{run.time:.0f}",
                 f"{run.times.size}",
@@ -156,35 +155,26 @@ def markdown(
                 rb.timing(f"{baseline:.0f}"),
                 rb.timing(f"{baseline / total:.0f}x"),
             ]
-            for name, run, t_loop, total, baseline in rows
+            for aname, cname, run, t_loop, total, baseline in rows
         ],
     )
     lines += "\n" + rb.wrap(
-        f"Total = averaged model ({rb.timing(f'{t_model:.2f}')} s, "
-        f"{model.frequencies.size} x {model.duties.size} x {model.irradiances.size} drives) "
-        f"+ drive table ({rb.timing(f'{t_table:.2f}')} s, {table.size} drives) + loop; CPU "
-        "seconds of one process. The full series is the quasi-static time series at the "
-        "drive the run used most, its cost per simulated second measured over 40 periods."
+        "Total = averaged model + drive table + loop, CPU seconds of one process. The full "
+        "series is the quasi-static time series at the drive the run used most, its cost per "
+        "simulated second measured over 40 periods."
     )
+    keys = ("step_velocity", "step_heading", "settled_velocity", "settled_heading")
     lines += "\n" + rb.table(
-        ["drive", "velocities from", "step v", "step heading", "settled v", "settled heading"],
-        ["l", "l", "r", "r", "r", "r"],
         [
-            [
-                label,
-                source,
-                *(
-                    f"{e[k]:.3f}"
-                    for k in (
-                        "step_velocity",
-                        "step_heading",
-                        "settled_velocity",
-                        "settled_heading",
-                    )
-                ),
-            ]
-            for label, source, e in points
+            f"drive ({rows[0][0]})",
+            "velocities from",
+            "step v",
+            "step heading",
+            "settled v",
+            "settled heading",
         ],
+        ["l", "l", "r", "r", "r", "r"],
+        [[label, source, *(f"{e[k]:.3f}" for k in keys)] for label, source, e in points],
     )
     return lines
 

@@ -1,4 +1,5 @@
-# premo agent file: the bundled default agent with every air gap 0.4 times as high (faster
+# premo agent file: the thesis-calibrated agent (examples/agents/thesis_calibrated.yaml)
+# with every air gap 0.4 times as high (faster
 # cooling) and 0.3 times the adhesion: it walks fastest near 4.5 kHz and slowly at low
 # frequencies. One of the two agents of `premo agent address` in docs/guide-agent-control.md.
 name: fast-cooling

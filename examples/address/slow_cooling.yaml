@@ -1,4 +1,5 @@
-# premo agent file: the bundled default agent with every air gap three times as high
+# premo agent file: the thesis-calibrated agent (examples/agents/thesis_calibrated.yaml)
+# with every air gap three times as high
 # (slower cooling to the substrate): it walks fastest near 1 kHz and stops above about
 # 3.3 kHz. One of the two agents of `premo agent address` in docs/guide-agent-control.md.
 name: slow-cooling
