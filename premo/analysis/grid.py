@@ -36,6 +36,8 @@ QUANTITIES = ("position", "orientation")
 
 #: configurations per chunk (a chunk is one batch of the bounds)
 CHUNK = 2000
+#: the largest grid (its configurations alone take n_joints * 8 bytes each)
+MAX_CONFIGS = 4_000_000
 
 
 @dataclass(frozen=True)
@@ -135,6 +137,9 @@ def grid_configs(chain: Chain, axes: Sequence[GridAxis], base: Float | None = No
             raise PremoError(f"--grid {a.name}: N must be >= 1, got {a.n}")
     if len({a.name for a in axes}) != len(axes):
         raise PremoError("--grid: each joint at most once")
+    total = int(np.prod([a.n for a in axes], dtype=object))
+    if total > MAX_CONFIGS:
+        raise PremoError(f"--grid: at most {MAX_CONFIGS:,} configurations, got {total:,}")
     row = np.zeros(chain.n_joints) if base is None else np.asarray(base, dtype=float)
     mesh = np.meshgrid(*(a.values() for a in axes), indexing="ij")
     configs = np.tile(row, (mesh[0].size, 1))

@@ -146,6 +146,7 @@ def test_cli_grid_and_gaussian(tmp_path: Path, capsys: pytest.CaptureFixture[str
         (["--grid", "a=0:1"], "--grid: expected NAME=LO:HI:N or NAME=limits:N items, got 'a=0:1'"),
         (["--grid", "a=1:0:3"], "--grid a: LO 1 exceeds HI 0"),
         (["--grid", "a=0:1:x"], "--grid a: N must be a whole number"),
+        (["--grid", "a=0:1:3000,b=0:1:3000"], "--grid: at most 4,000,000 configurations"),
         (["--grid", "a=0:1:3", "--accuracy", "5 deg"], "--accuracy: expected"),
         (["--grid", "a=0 mm:1:3"], "--grid a LO: expected"),
         (["--grid", "a=0:1:3", "--axes", "xw"], "--axes: expected one of xy, xz, yz"),
