@@ -4,6 +4,8 @@
 
     premo analyze [MODEL] [--config V1,V2,...]... [--method METHOD] [--subdivide NAME=K]...
                   [--mc N] [--split K] [--json] [--plot FILE]
+    premo analyze MODEL --grid a=LO:HI:N[,b=LO:HI:N] [--accuracy Q] ...   (precision map)
+    premo analyze MODEL --gaussian [--config ...]... [--mc N]    (Gaussian comparison)
 
 Without MODEL the bundled XY-theta stage with its fixture stack-up (thesis section 5.5) is
 analysed. Configurations are in the model's units (``--config 10,10,90`` or with units,
