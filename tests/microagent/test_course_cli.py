@@ -92,6 +92,19 @@ def test_bad_course_files(
     assert words in line
 
 
+def test_a_gate_no_plan_reaches_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # passed eastwards 0.2 mm before the east wall: every turn after it leaves the field
+    text = (
+        "field: {width: 6 mm, height: 5 mm}\nstart: {x: 3 mm, y: 2.5 mm, heading: 0 deg}\n"
+        "gates:\n  - {name: g, left: [5.8 mm, 3 mm], right: [5.8 mm, 2.4 mm]}\n"
+        "  - {name: h, left: [3 mm, 4 mm], right: [3.6 mm, 4 mm]}\n"
+    )
+    line = _error(capsys, ["agent", "course", "--course", _course(tmp_path, text)])
+    assert "course.yaml: gates[1]: gate 'h' is unreachable" in line and "leaves the field" in line
+
+
 def test_binary_and_missing_course_files(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
