@@ -168,3 +168,18 @@ def test_a_gate_against_the_wall_is_unreachable(table: DriveTable) -> None:
     with pytest.raises(ModelError) as err:
         plan_course(table, course_from_dict(data, "wall.yaml"), 150e-6)
     assert err.value.field == "gates[1]" and "unreachable" in str(err.value)
+
+
+def test_the_course_figure_is_labelled_and_zoomed_to_the_field(figure8: CourseRun) -> None:
+    from premo.viz.course import plot_course
+
+    fig = plot_course(figure8, name="agent")
+    field, timeline = fig.axes[0], fig.axes[1]
+    assert field.get_xlabel() == "x [mm]" and field.get_ylabel() == "y [mm]"
+    width, height = figure8.course.width * 1e3, figure8.course.height * 1e3
+    lo, hi = field.get_xlim()
+    assert lo < 0 < width < hi and hi - lo < 1.1 * width
+    lo, hi = field.get_ylim()
+    assert lo < 0 < height < hi and hi - lo < 1.1 * height
+    assert "[Hz]" in timeline.get_ylabel() and timeline.get_xlabel() == "time [s]"
+    assert any("[Hz]" in ax.get_ylabel() for ax in fig.axes[2:])  # the colour bar
