@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from premo.errors import ModelError
+from premo.errors import ModelError, PremoError
 from premo.microagent.averaged import AveragedModel
 from premo.microagent.closed_loop import Loop
 from premo.microagent.control import Camera, DriveTable
@@ -32,6 +32,8 @@ __all__ = ["CourseRun", "check_gates", "plan_course", "run_course"]
 
 #: the largest planned turning radius, as a share of the field's smaller side
 _RADIUS_SHARE = 0.1
+#: the most camera frames one run simulates (about a minute of computation)
+MAX_FRAMES = 20_000_000
 #: time limit, when the course gives none, as a multiple of the planned time
 _TIME_FACTOR = 3.0
 
@@ -223,6 +225,13 @@ def run_course(
     plan = plan_course(table, course, 0.5 * track)
     planned = sum(p.length / table.speed(p.turn / p.radius) for p in plan.pieces if p.length > 0)
     limit = time_limit or course.time_limit or _TIME_FACTOR * planned + 60.0
+    frames = limit * camera.fps
+    if frames > MAX_FRAMES:
+        raise PremoError(
+            f"the run would take {frames:.3g} camera frames ({limit:.4g} s at "
+            f"{camera.fps:.4g} fps), more than {MAX_FRAMES:,}: lower the frame rate or the "
+            "time limit"
+        )
     tick = None if progress is None else (lambda t: progress(t, limit))
     out = Loop(model, table, plan, course, camera, track, seed).run(limit, tick)
     return CourseRun(course, camera, table, plan, **vars(out))

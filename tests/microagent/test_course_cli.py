@@ -122,6 +122,7 @@ def test_binary_and_missing_course_files(
         ("--latency", "2 kg", "--latency"),
         ("--camera-fps", "0", "--camera-fps: expected a positive frame rate"),
         ("--time-limit", "nan", "--time-limit"),
+        ("--camera-fps", "1 MHz", "camera frames"),
         ("--animate", "movie.avi", "--animate 'movie.avi': expected a file name ending in .gif"),
         ("--plot", "figure.xyz", "--plot 'figure.xyz'"),
     ],
