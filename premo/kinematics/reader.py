@@ -267,7 +267,7 @@ class ModelReader(ValueReader):
             obj,
             "",
             ("name", "units", "joints", "tool"),
-            ("description", "fixtures", "configs", "parameters"),
+            ("description", "fixtures", "configs", "parameters", "thermal"),
         )
         name = self.string(spec["name"], "name")
         description = (
@@ -276,6 +276,12 @@ class ModelReader(ValueReader):
         self.units(spec["units"])
         if "parameters" in spec:
             self.parameters(spec["parameters"])
+        if "thermal" in spec:
+            from premo.kinematics.thermal import expand_thermal
+
+            # temperatures become shared parameters and the points expressions over them
+            spec, temperatures = expand_thermal(self, spec)
+            self.parameters(temperatures)
         # no joints is a valid model: a stack-up of fastened plates (thesis 5.5)
         items = self.sequence(spec["joints"], "joints", "a list of joints (may be empty)")
         joints: list[JointSpec] = []

@@ -90,6 +90,8 @@ MODEL = Schema(
         "joints[*].pitch_tol",
         "joints[*].limits",
         "tool.point_tol",
+        "thermal",
+        "thermal.links.*.temperature",
         "tool.rotation",
         "parameters.*.tol",
     ),

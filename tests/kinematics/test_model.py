@@ -612,11 +612,14 @@ def test_examples_load(case: str) -> None:
 
 # examples of the design cases (thesis chapter 6), pinned by tests/design
 DESIGN_CASES = ("ppr_stage", "two_link_sivia")
+#: thesis models with what the thesis names as its next steps (9.1), pinned elsewhere:
+#: puma560_thermal by tests/kinematics/test_thermal.py
+BEYOND_CASES = ("puma560_thermal",)
 
 
 def test_every_example_is_a_thesis_case() -> None:
     stems = sorted(p.stem for p in EXAMPLES.glob("*.yaml"))
-    assert stems == sorted((*FORWARD_CASES, *DESIGN_CASES))
+    assert stems == sorted((*FORWARD_CASES, *DESIGN_CASES, *BEYOND_CASES))
 
 
 def test_bundled_default_equals_fixture_stackup_example() -> None:
