@@ -183,3 +183,15 @@ def test_the_course_figure_is_labelled_and_zoomed_to_the_field(figure8: CourseRu
     assert lo < 0 < height < hi and hi - lo < 1.1 * height
     assert "[Hz]" in timeline.get_ylabel() and timeline.get_xlabel() == "time [s]"
     assert any("[Hz]" in ax.get_ylabel() for ax in fig.axes[2:])  # the colour bar
+
+
+def test_the_laser_acts_after_latency_and_switching_delay(
+    model: AveragedModel, table: DriveTable, default_agent: Agent
+) -> None:
+    course = load_course(COURSES / "slalom.yaml")
+    camera = Camera(latency=0.5, switching_delay=0.25)
+    run = run_course(model, course, camera, default_agent.model.track, 0, 3.0, table)
+    still = run.times < 0.75 - 1e-9
+    # nothing moves the agent before the first command arrives: then it drives off
+    assert np.all(run.poses[still] == np.array(course.start))
+    assert np.hypot(*(run.poses[-1, :2] - run.poses[0, :2])) > 0
