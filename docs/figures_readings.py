@@ -27,7 +27,7 @@ from premo.microagent.agentfile import load_agent
 from premo.microagent.agentmodel import READINGS, Readings
 
 ROOT = Path(__file__).resolve().parents[1]
-AGENTS = ("thesis_calibrated.yaml", "robust.yaml")
+AGENTS = ("thesis_calibrated.yaml", "default.yaml")
 GUIDE = ROOT / "docs" / "guide-agent-readings.md"
 
 

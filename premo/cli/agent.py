@@ -229,26 +229,19 @@ def run_simulate(args: argparse.Namespace) -> int:
         sim = agent.simulate(duration, model=args.model, start=args.start)
         x, y, psi = sim.pose[-1]
         v_mean, w_mean = sim.mean_forward_velocity, sim.mean_angular_velocity
-        v_ss, w_ss = agent.steady_velocity(model=args.model)
+        v_ss, w_ss = sim.steady_state
         lines = [
             drive_line(agent),
             f"simulated {sim.times[-1] * 1e3:.4g} ms ({args.model}, start {args.start}), "
             f"{len(sim.events)} stick-slip events",
             f"peak temperature      {sim.temperatures.max():10.4f} K",
-            f"time-series average over the run (start-up included): forward "
-            f"{v_mean * 1e6:.4f} um/s, angular {w_mean * 1e3:.4f} mrad/s",
-            f"periodic steady state (whole periods after the transient): forward "
-            f"{v_ss * 1e6:.4f} um/s, angular {w_ss * 1e3:.4f} mrad/s",
+            f"mean forward velocity {v_mean * 1e6:10.4f} um/s, angular {w_mean * 1e3:.4f} "
+            "mrad/s (time-series average, start-up included)",
+            f"periodic steady state {v_ss * 1e6:10.4f} um/s, angular {w_ss * 1e3:.4f} "
+            "mrad/s (a whole period after the transient)",
             f"final pose            x {x * 1e9:.4f} nm, y {y * 1e9:.4f} nm, heading {psi:.4g} rad",
         ]
         report = sim.to_dict()
-        report["periodic_steady_state"] = {
-            "forward_velocity": v_ss,
-            "angular_velocity": w_ss,
-            "velocity_unit": "m/s",
-            "angular_velocity_unit": "rad/s",
-            "over": "one whole period after two, from the exact periodic thermal state",
-        }
         emit(args, report, lines)
         plot(args, "plot_simulation", sim, agent.model)
         return 0
@@ -292,8 +285,7 @@ def run_sweep(args: argparse.Namespace) -> int:
         label = f"{kind} [{unit}]" if unit else kind
         lines = [
             drive_line(agent, swept=kind),
-            "periodic-steady-state velocities (whole periods after the transient)",
-            f"{label:>20} {'forward [um/s]':>15} {'angular [mrad/s]':>17}",
+            f"{label:>20} {'forward [um/s]':>15} {'angular [mrad/s]':>17}  (periodic steady state)",
         ]
         for val, v, w in zip(shown, result.forward_velocity, result.angular_velocity, strict=True):
             lines.append(f"{val:20.6g} {v * 1e6:15.5f} {w * 1e3:17.5f}")

@@ -22,7 +22,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 from scipy.optimize import brentq, minimize_scalar
 
 from premo.errors import PremoError
@@ -30,6 +30,7 @@ from premo.microagent import rotation
 from premo.microagent.agentmodel import AgentModel
 from premo.microagent.assembly import SIDE_NAMES, build_network, build_walkers
 from premo.microagent.results import PARAMS, Simulation, Sweep, Trajectory
+from premo.microagent.rotation import pose_from_tracks
 from premo.microagent.thermal import ThermalNetwork
 from premo.microagent.walker import (
     Walker,
@@ -135,6 +136,7 @@ class Agent:
         model: str = "quasi-static",
         start: str = "ambient",
         samples_per_phase: int = 16,
+        steady: bool = True,
     ) -> Simulation:
         """Simulate the drive of the model file for ``duration`` seconds.
 
@@ -148,6 +150,8 @@ class Agent:
             Start from the substrate temperature, or from the periodic thermal steady state.
         samples_per_phase : int
             Output samples per laser phase (events are located exactly regardless).
+        steady : bool
+            Also compute :meth:`steady_velocity` into :attr:`Simulation.steady_state`.
 
         Warns
         -----
@@ -184,7 +188,10 @@ class Agent:
             phase += 1
         temp_all = self._temperatures(rec)
         _check_temperature(self.model, float(temp_all.max()))
-        return self._simulation(rec, temp_all, model)
+        sim = self._simulation(rec, temp_all, model)
+        if steady:
+            sim.steady_state = self.steady_velocity(model, check_temperature=False)
+        return sim
 
     def _walk_phase(
         self,
@@ -278,7 +285,7 @@ class Agent:
         v, w = differential_drive(sides[0], sides[1], self.model.track)
         if self.model.readings.rotation == "eq7.21":
             # the heading of eq. 7.21 over the last of the periods, from the periodic state
-            sim = self.simulate(cycles * self.model.drive.period, model, "periodic")
+            sim = self.simulate(cycles * self.model.drive.period, model, "periodic", steady=False)
             last = sim.times >= (cycles - 1) * self.model.drive.period * (1 - 1e-12)
             psi = sim.pose[last, 2]
             w = float(psi[-1] - psi[0]) / float(sim.times[last][-1] - sim.times[last][0])
@@ -351,35 +358,6 @@ def _check_temperature(model: AgentModel, peak: float) -> None:
 def differential_drive(v_left: float, v_right: float, track: float) -> tuple[float, float]:
     """Forward (m/s) and angular (rad/s, CCW positive) velocity from the two sides' speeds."""
     return 0.5 * (v_left + v_right), (v_right - v_left) / track
-
-
-def pose_from_tracks(tracks: ArrayLike, track: float) -> FloatArray:
-    """Planar pose from the cumulative advance of the left and right sides.
-
-    Parameters
-    ----------
-    tracks : array_like, shape (m, 2)
-        Advance (m) of the left and right sides, starting at the pose origin.
-    track : float
-        Distance between the sides, m.
-
-    Returns
-    -------
-    ndarray, shape (m, 3)
-        ``x, y`` (m) and heading (rad); each sample-to-sample step is integrated exactly
-        as a circular arc.
-    """
-    c = np.asarray(tracks, dtype=float)
-    c = c - c[0]
-    heading = (c[:, 1] - c[:, 0]) / track
-    advance = 0.5 * (c[:, 0] + c[:, 1])
-    ds = np.diff(advance)
-    dpsi = np.diff(heading)
-    mid = heading[:-1] + 0.5 * dpsi
-    chord = ds * np.sinc(dpsi / (2 * np.pi))  # np.sinc(x) = sin(pi x)/(pi x)
-    x = np.concatenate([[0.0], np.cumsum(chord * np.cos(mid))])
-    y = np.concatenate([[0.0], np.cumsum(chord * np.sin(mid))])
-    return np.stack([x, y, heading], axis=1)
 
 
 # ---------------------------------------------------------------------- sweeps

@@ -339,7 +339,7 @@ def agent_from_dict(data: Any, source: str = "<dict>") -> AgentModel:
     """
     r = _Reader(source)
     top = r.mapping(data, "(top level)", "")
-    name = str(top.get("name", Path(source).stem))
+    name = r.string(top, "name", "") if "name" in top else Path(source).stem
     thickness = r.quantity(top, "thickness", "m", "")
     ambient = r.quantity(top, "ambient", "K", "")
     max_t = r.quantity(top, "max_temperature", "K", "", default=1000.0)

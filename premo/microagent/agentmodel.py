@@ -201,15 +201,19 @@ class AgentModel:
         return pairs
 
     def symmetric(self) -> AgentModel:
-        """The symmetric design: unit ``h_scale``, no gold, right air gaps equal to the left.
+        """The symmetric design: unit ``h_scale``, no gold, the right side the left's mirror.
 
-        Each right-side section takes the air gap of the left-side section of its group.
+        Each right-side section takes the air gap, length, width and count of the left-side
+        section of its group (for an agent whose sides differ only in gaps, ``h_scale`` and
+        gold, as the thesis's, only the gaps change).
         """
         left = {s.group: s for s in self.sections if s.side == "left"}
         out = []
         for s in self.sections:
-            gap = left[s.group].air_gap if s.side == "right" and s.group in left else s.air_gap
-            out.append(replace(s, h_scale=1.0, gold_fraction=0.0, air_gap=gap))
+            if s.side == "right" and s.group in left:
+                t = left[s.group]
+                s = replace(s, air_gap=t.air_gap, length=t.length, width=t.width, count=t.count)
+            out.append(replace(s, h_scale=1.0, gold_fraction=0.0))
         return replace(self, sections=tuple(out), name=f"{self.name} (symmetric)")
 
     def with_drive(

@@ -55,6 +55,8 @@ class Simulation:
         The agent simulated (its name, drive and actuators go into :meth:`to_dict`).
     mechanics : str
         The mechanical model, ``"quasi-static"`` or ``"dynamic"``.
+    steady_state : (float, float)
+        :meth:`premo.microagent.agent.Agent.steady_velocity` of the same drive and model.
     """
 
     times: FloatArray
@@ -71,6 +73,8 @@ class Simulation:
     events: list[tuple[float, str, str]] = field(default_factory=list)
     agent: AgentModel | None = field(default=None, repr=False)
     mechanics: str = "quasi-static"
+    #: periodic-steady-state forward (m/s) and angular (rad/s) velocity of the same drive
+    steady_state: tuple[float, float] = (float("nan"), float("nan"))
 
     @property
     def mean_forward_velocity(self) -> float:
@@ -107,6 +111,13 @@ class Simulation:
                 "velocity_unit": "m/s",
                 "angular_velocity_unit": "rad/s",
                 "over": "the whole run, start-up transient included",
+            },
+            "periodic_steady_state": {
+                "forward_velocity": self.steady_state[0],
+                "angular_velocity": self.steady_state[1],
+                "velocity_unit": "m/s",
+                "angular_velocity_unit": "rad/s",
+                "over": "a whole period after two, from the exact periodic thermal state",
             },
             "velocity_unit": "m/s",
             "final_pose": {

@@ -22,7 +22,7 @@ then does not turn at all (see ``docs/guide-agent-readings.md``).
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from premo.microagent.agentmodel import AgentModel
 from premo.microagent.contact import integrate_stick_slip
@@ -30,7 +30,13 @@ from premo.microagent.walker import Walker
 
 FloatArray = NDArray[np.float64]
 
-__all__ = ["friction_moment", "heading", "moment_of_inertia", "pose_with_heading"]
+__all__ = [
+    "friction_moment",
+    "heading",
+    "moment_of_inertia",
+    "pose_from_tracks",
+    "pose_with_heading",
+]
 
 
 def moment_of_inertia(walkers: tuple[Walker, Walker], track: float) -> float:
@@ -91,3 +97,24 @@ def pose_with_heading(advance: FloatArray, psi: FloatArray) -> FloatArray:
     x = np.concatenate([[0.0], np.cumsum(chord * np.cos(mid))])
     y = np.concatenate([[0.0], np.cumsum(chord * np.sin(mid))])
     return np.stack([x, y, psi - psi[0]], axis=1)
+
+
+def pose_from_tracks(tracks: ArrayLike, track: float) -> FloatArray:
+    """Planar pose from the cumulative advance of the left and right sides (kinematic).
+
+    Parameters
+    ----------
+    tracks : array_like, shape (m, 2)
+        Advance (m) of the left and right sides, starting at the pose origin.
+    track : float
+        Distance between the sides, m.
+
+    Returns
+    -------
+    ndarray, shape (m, 3)
+        ``x, y`` (m) and heading ``(c_R - c_L) / track`` (rad); each sample-to-sample step
+        is integrated exactly as a circular arc.
+    """
+    c = np.asarray(tracks, dtype=float)
+    c = c - c[0]
+    return pose_with_heading(0.5 * (c[:, 0] + c[:, 1]), (c[:, 1] - c[:, 0]) / track)

@@ -50,8 +50,9 @@ def test_default_uses_thesis_constants(thesis_cases: dict) -> None:
     assert m.drive.irradiance == pytest.approx(float(drive["irradiance_W_per_mm2"]) * 1e6)
 
 
-def test_default_is_the_thesis_asymmetric_design() -> None:
-    m = load_agent()
+def test_thesis_calibrated_is_the_thesis_asymmetric_design() -> None:
+    # the default before issue 19, kept as examples/agents/thesis_calibrated.yaml
+    m = load_agent(REPO / "examples" / "agents" / "thesis_calibrated.yaml")
     assert m.section("beams_R").h_scale == pytest.approx(0.9)
     assert m.section("frame_R").gold_fraction > 0
     sym = m.symmetric()
@@ -59,6 +60,14 @@ def test_default_is_the_thesis_asymmetric_design() -> None:
     for group in ("body", "beams", "foot"):
         gaps = {s.air_gap for s in sym.sections if s.group == group and s.side != "center"}
         assert len(gaps) == 1
+
+
+def test_symmetric_default_mirrors_the_left_side() -> None:
+    # the default's actuators differ in beams: --symmetric gives the right side the left's
+    sym = load_agent().symmetric()
+    left, right = sym.section("beams_L"), sym.section("beams_R")
+    assert (left.count, left.width, left.air_gap) == (right.count, right.width, right.air_gap)
+    assert sym.mirror_pairs() is not None
 
 
 def _mutated(path: tuple[Any, ...], value: Any, delete: bool = False) -> dict[str, Any]:
@@ -159,7 +168,7 @@ def test_unreadable_and_malformed_files(tmp_path: Path) -> None:
     with pytest.raises(ModelError, match=r"binary\.yaml: \(file\): .*UTF-8 text, not binary"):
         load_agent(binary)
     latin = tmp_path / "latin.yaml"
-    latin.write_bytes(BUNDLED.read_text().replace("thesis-3dof", "th\u00e8se").encode("latin-1"))
+    latin.write_bytes(BUNDLED.read_text().replace("robust-3dof", "th\u00e8se").encode("latin-1"))
     with pytest.raises(ModelError, match=r"latin\.yaml: \(file\): .*is not UTF-8"):
         load_agent(latin)
     top = tmp_path / "list.yaml"

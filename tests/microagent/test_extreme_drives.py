@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -36,6 +37,7 @@ def test_a_wide_crossover_range_still_finds_the_crossover(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     # 6.7 decades: the grid keeps 25 points per decade, so the sign change is not stepped over
-    assert main(["agent", "crossover", "--from", "1e-3", "--json"]) == 0
+    calibrated = str(Path(__file__).resolve().parents[2] / "examples/agents/thesis_calibrated.yaml")
+    assert main(["agent", "crossover", calibrated, "--from", "1e-3", "--json"]) == 0
     found = json.loads(capsys.readouterr().out)["crossover_frequency"]
     assert found == pytest.approx(1199.15, abs=0.01)  # the default range's crossover

@@ -92,7 +92,7 @@ def test_model_section_is_checked() -> None:
 
 @pytest.mark.parametrize("conduction", ["half-sections", "eq7.8"])
 def test_closed_form_steady_state_is_the_walkers(conduction: str) -> None:
-    for path in ("thesis_calibrated.yaml", "robust.yaml"):
+    for path in ("thesis_calibrated.yaml", "default.yaml"):
         model = replace(load_agent(EXAMPLES / path), readings=Readings(conduction=conduction))
         agent = Agent(model)
         f = np.geomspace(200.0, 4000.0, 7)

@@ -88,7 +88,7 @@ def _cli(*args: str) -> subprocess.CompletedProcess[str]:
     [
         ("parameters:\n  - {parameter: air_gapp, tolerance: 1 um}\n",
          r"parameters\[0\]\.parameter: expected one of air_gap"),
-        ("parameters:\n  - {parameter: width, sections: [beams_L], tolerance: 3 um}\n",
+        ("parameters:\n  - {parameter: width, sections: [beams_L], tolerance: 7 um}\n",
          r"parameters\[0\]\.tolerance: width of beams_L would reach"),
         ("parameters:\n  - {parameter: width, tolerance: -1 um}\n",
          r"parameters\[0\]\.tolerance: expected a non-negative tolerance"),

@@ -1,19 +1,26 @@
-# premo agent file: the bundled default 3-DOF laser-driven micro-agent (thesis section 7.5).
+# premo agent file: the bundled default 3-DOF laser-driven micro-agent (thesis section 7.5),
+# a steering design that keeps its crossover under the readings of the thesis model and under
+# MEMS tolerances (issue 19; docs/guide-agent-readings.md).
 #
 # Every dimensional value states its unit (pint syntax). Materials: thesis table 7.5.
-# Geometry: chosen for premo (the thesis gives no drawing with dimensions) so that, at the
-# thesis drive (2 ms period, 50 % duty, 0.4 W/mm^2), the forward velocity peaks near 1.1 kHz
-# and the angular velocity of this asymmetric design changes sign near 1.2 kHz (thesis
-# section 7.5.5). `premo agent ... --symmetric` uses the same agent with equal air gaps,
-# unit heat-transfer scales and no gold.
+# Geometry: chosen for premo (the thesis gives no drawing with dimensions). At the thesis drive
+# (2 ms period, 50 % duty, 0.4 W/mm^2) the forward velocity peaks at 1124 Hz and the angular
+# velocity changes sign at 1249 Hz (1202 Hz with the eq. 7.8 conduction reading).
 #
-# The asymmetry follows thesis 7.5.5: the right beams have their heat-transfer coefficient
-# reduced by 10 % (h_scale 0.9), and the frame section that feeds those slower beams is partly
-# gold-coated so that the two sides' temperature swings balance ("the side with smaller h").
-# The thesis names that frame section Frame-L; here it is frame_R, the frame on the side of
-# the reduced-h beams (coating the opposite side gives no crossover in this network).
-# gold_fraction sets the crossover frequency, the adhesion forces the velocity peak.
-name: thesis-3dof
+# How it steers. The two actuators differ in stiffness, not only in time constant: the left
+# one has 4 wide beams (6 um), the right one 16 narrow beams (3 um) on the lower, 2 um air
+# gap (Poly-1 in PolyMUMPs; the left beams sit on 2.75 um, Poly-2). The stiffer right actuator
+# loses less of its deflection to friction (F/k), so it keeps walking at higher frequencies;
+# the lower gap and the gold on the frame that feeds it lower its swing at low frequencies.
+# The two sides' velocity curves cross at a clear angle, so the crossover survives the
+# tolerances of examples/agents/tolerances/mems.yaml (air gaps +-0.25 um, widths +-0.2 um,
+# friction +-10 %): it exists in 100 % of 1000 samples (99.3 % with the eq. 7.8 reading). No
+# h_scale is used, so the two heat-transfer readings give the same agent. The adhesion
+# (2.7 uN at the dimple, 1.35 uN per foot) keeps the dimple and foot loads balanced (thesis
+# eq. 7.16) and sets the peak. The thesis-calibrated agent that was the default before is
+# examples/agents/thesis_calibrated.yaml. `premo agent ... --symmetric` mirrors the left side
+# (equal beams and gaps, no gold, unit h_scale).
+name: robust-3dof
 thickness: 1.5 um            # polysilicon structural layer H (table 7.5)
 ambient: 300 K               # substrate temperature T_inf
 max_temperature: 900 K       # warn above this (material limit of section 7.5.5)
@@ -34,11 +41,11 @@ material:                    # table 7.5
 sections:
   - {name: frame_L, group: body, side: left, length: 300 um, width: 80 um, air_gap: 4 um}
   - {name: frame_R, group: body, side: right, length: 300 um, width: 80 um, air_gap: 4 um,
-     gold_fraction: 0.312}      # Au-Cr on this share of the frame feeding the slower beams
-  - {name: beams_L, group: beams, side: left, length: 200 um, width: 3 um, count: 8,
-     air_gap: 2.75 um}
-  - {name: beams_R, group: beams, side: right, length: 200 um, width: 3 um, count: 8,
-     air_gap: 2.75 um, h_scale: 0.9}   # heat-transfer coefficient reduced by 10 %
+     gold_fraction: 0.27}       # Au-Cr on this share of the frame feeding the stiff beams
+  - {name: beams_L, group: beams, side: left, length: 200 um, width: 6 um, count: 4,
+     air_gap: 2.75 um}          # 4 wide beams: the compliant actuator
+  - {name: beams_R, group: beams, side: right, length: 200 um, width: 3 um, count: 16,
+     air_gap: 2 um}             # 16 narrow beams on the lower gap: the stiff actuator
   - {name: shuttle, group: foot, side: center, length: 200 um, width: 20 um, air_gap: 2 um}
   - {name: legs_L, group: foot, side: left, length: 200 um, width: 10 um, air_gap: 2 um}
   - {name: legs_R, group: foot, side: right, length: 200 um, width: 10 um, air_gap: 2 um}
@@ -61,8 +68,8 @@ actuators:                   # chevron beam sets driving the left and right legs
   initial_angle: 0.0175 rad  # theta0 (table 7.5)
 
 contacts:
-  dimple: {static_friction: 0.31, dynamic_friction: 0.3, adhesion: 2.0 uN}
-  foot: {static_friction: 0.31, dynamic_friction: 0.3, adhesion: 1.0 uN}   # each foot
+  dimple: {static_friction: 0.31, dynamic_friction: 0.3, adhesion: 2.7 uN}
+  foot: {static_friction: 0.31, dynamic_friction: 0.3, adhesion: 1.35 uN}  # each foot
   tilt_rest: 0.0375 rad      # surface inclination (table 7.5)
   tilt_contracted: 0.0375 rad
 
