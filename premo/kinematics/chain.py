@@ -178,7 +178,10 @@ class Chain:
             w = ctx.normalize(ctx.stack(comps, axis=-1))
             wv = [w[..., 0], w[..., 1], w[..., 2]]
         # parameter first: a Dual parameter must drive the sum when Q is an Interval
-        theta = P[..., entry["value"]] + Q[..., k]
+        value = P[..., entry["value"]]
+        if "backlash" in entry:
+            value = value + P[..., entry["backlash"]]
+        theta = value + Q[..., k]
         q = self._vec(ctx, P, entry["point"]) if "point" in entry else None
         pitch = self._vec(ctx, P, entry["pitch"])[0] if "pitch" in entry else None
         return spec.type, wv, q, theta, pitch

@@ -143,6 +143,8 @@ class ParameterLayout:
         assert j.value is not None
         kind = "angle" if j.type != "prismatic" else "length"
         entry["value"] = self._boxed(j.name, "value", kind, j.value)
+        if j.backlash is not None:
+            entry["backlash"] = self._boxed(j.name, "backlash", kind, j.backlash)
         return entry
 
 

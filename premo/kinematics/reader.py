@@ -11,6 +11,7 @@ from typing import Any, cast
 import numpy as np
 
 from premo.interval.exact import Exact
+from premo.kinematics.backlash import read_backlash
 from premo.kinematics.manipulator import Model
 from premo.kinematics.specs import (
     JOINT_TYPES,
@@ -90,7 +91,10 @@ class ModelReader(ValueReader):
         )
         value_tol, offset, value = self._joint_value(spec, path, jtype)
         limits = self._limits(spec, path, jtype) if "limits" in spec else None
-        return JointSpec(name, jtype, axis, point, pitch, value_tol, offset, value, limits)
+        backlash = read_backlash(self, spec, path, jtype != "prismatic")
+        return JointSpec(
+            name, jtype, axis, point, pitch, value_tol, offset, value, limits, backlash
+        )
 
     def _limits(self, spec: Mapping[str, Any], path: str, jtype: JointType) -> tuple[float, float]:
         """``limits: [lower, upper]`` of the commanded value, enclosed outward, internal
@@ -112,7 +116,7 @@ class ModelReader(ValueReader):
         """The required and optional keys of a joint of type `jtype`; a key that only
         other types have is refused as such."""
         common = ("name", "type", "axis")
-        optional = ["axis_tol", "value_tol", "value_offset", "limits"]
+        optional = ["axis_tol", "value_tol", "value_offset", "limits", "backlash", "approach"]
         required: tuple[str, ...] = common
         if jtype in ("revolute", "helical"):
             required = (*required, "point")

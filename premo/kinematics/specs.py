@@ -168,6 +168,10 @@ class JointSpec(ArrayFields):
     limits : tuple of float or None
         ``(lower, upper)`` range of the commanded joint value, internal units (rad or
         model length unit; the outward enclosure of what is written), or None.
+    backlash : Box or None
+        ``()`` the backlash added to the joint value, internal units: ``+- band/2`` when the
+        direction of approach is unknown, the signed shift when it is given
+        (:mod:`premo.kinematics.backlash`); None without backlash.
     """
 
     name: str
@@ -179,6 +183,7 @@ class JointSpec(ArrayFields):
     value_offset: float = 0.0
     value: Box | None = None
     limits: tuple[float, float] | None = None
+    backlash: Box | None = None
 
     def __post_init__(self) -> None:
         if self.value is None:
