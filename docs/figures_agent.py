@@ -1,21 +1,25 @@
-"""README figures of the micro-agents: the default agent's behaviour, the thin-film speed
-bound and the walker reduction."""
+"""README figures of the micro-agents: the thesis-calibrated agent's behaviour, the thin-film
+speed bound and the walker reduction."""
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from figures_common import _quiet, rb
 
+#: the thesis-calibrated agent (the bundled default until issue 19): these blocks describe it
+CALIBRATED = Path(__file__).resolve().parents[1] / "examples" / "agents" / "thesis_calibrated.yaml"
+
 
 def agent_behaviour(full: bool = False) -> str:
-    """Thesis section 7.5.5: what the default agent does at the thesis drive."""
+    """Thesis section 7.5.5: what the thesis-calibrated agent does at the thesis drive."""
     from premo.microagent.agent import Agent, crossover_frequency, peak_frequency, sweep
     from premo.microagent.agentfile import load_agent
 
-    agent = Agent(load_agent())
+    agent = Agent(load_agent(CALIBRATED))
     peak = _quiet(lambda: peak_frequency(agent))
     cross = _quiet(lambda: crossover_frequency(agent))
     v_peak, _ = _quiet(lambda: agent.with_drive(frequency=peak).steady_velocity())
@@ -46,16 +50,16 @@ def agent_behaviour(full: bool = False) -> str:
         "all ≥ 0",
         "5-50 µm/s",
     ]
-    head = ["behaviour", "premo (default agent)", "thesis", "test tolerance"]
+    head = ["behaviour", "premo (thesis-calibrated agent)", "thesis", "test tolerance"]
     body = [[*r, t] for r, t in zip(rows, tolerance, strict=True)]
     return rb.table(head, "llll", body)
 
 
 def _agent_film() -> dict[str, float]:
-    """The thin-film figures of eq. 7.4 with the table 7.5 constants of the default agent."""
+    """The thin-film figures of eq. 7.4, table 7.5 constants of the thesis-calibrated agent."""
     from premo.microagent.agentfile import load_agent
 
-    model = load_agent()
+    model = load_agent(CALIBRATED)
     mat, h = model.material, model.thickness
     kept = (1.0 - mat.reflectivity) * -math.expm1(-mat.absorption * h)
     rate = model.drive.irradiance * kept / (h * mat.density * mat.specific_heat)
@@ -72,11 +76,11 @@ def _agent_film() -> dict[str, float]:
 
 
 def _agent_state() -> dict[str, float]:
-    """The default agent at its peak: speed, time constants, beam swing, lost share."""
+    """The thesis-calibrated agent at its peak: speed, time constants, beam swing, lost share."""
     from premo.microagent.agent import Agent, peak_frequency
     from premo.microagent.agentfile import load_agent
 
-    agent = Agent(load_agent())
+    agent = Agent(load_agent(CALIBRATED))
     peak = _quiet(lambda: peak_frequency(agent))
     at = agent.with_drive(frequency=peak)
     v, _ = _quiet(at.steady_velocity)
@@ -107,13 +111,13 @@ def _agent_state() -> dict[str, float]:
 
 
 def agent_reduction(full: bool = False) -> str:
-    """When the quasi-static walker agrees with the dynamic one (default agent, 1 kHz)."""
+    """When the quasi-static walker agrees with the dynamic one (thesis-calibrated agent, 1 kHz)."""
     from dataclasses import replace
 
     from premo.microagent.agent import Agent
     from premo.microagent.agentfile import load_agent
 
-    model = load_agent()
+    model = load_agent(CALIBRATED)
     agent = Agent(model).with_drive(frequency=1000.0)
     period = agent.walkers[0].mechanical_period()
 
@@ -141,7 +145,7 @@ def agent_reduction(full: bool = False) -> str:
     )
 
 
-#: random geometries of the search (gold-free variants of the default agent)
+#: random geometries of the search (gold-free variants of the thesis-calibrated agent)
 SEARCH_SIZE = 150
 
 
@@ -154,7 +158,7 @@ def _agent_search() -> dict[str, float]:
     from premo.microagent.agentfile import load_agent
 
     rng = np.random.default_rng(0)
-    base = load_agent().symmetric()
+    base = load_agent(CALIBRATED).symmetric()
     freqs = np.geomspace(200.0, 5000.0, 25)
     best, best_f, held = 0.0, 0.0, 0.0
     for _ in range(SEARCH_SIZE):
@@ -207,7 +211,7 @@ _FACTS = (
 
 
 def agent_speed(full: bool = False) -> str:
-    """The thin-film speed bound and where the default agent stands (thesis 7.5.3)."""
+    """The thin-film speed bound and where the thesis-calibrated agent stands (thesis 7.5.3)."""
     film, state = _agent_film(), _agent_state()
     g = film["irradiance"] * 1e-6
     first = (
@@ -243,7 +247,7 @@ def agent_speed(full: bool = False) -> str:
         f"A random search over {SEARCH_SIZE} gold-free geometries (seeded, over the ranges of "
         f"the property test) reached {best} mm/s at best, at {best_f} Hz. With the peak held "
         f"near 1.1-1.2 kHz, the best was {held} mm/s. "
-        f"The default agent walks at {state['v'] * 1e6:.1f} µm/s. Its short thermal time "
+        f"The thesis-calibrated agent walks at {state['v'] * 1e6:.1f} µm/s. Its short thermal time "
         f"constants ({state['tau_lo'] * 1e3:.2f}-{state['tau_hi'] * 1e3:.2f} ms, from the "
         f"{state['gap_lo'] * 1e6:.3g}-{state['gap_hi'] * 1e6:.3g} µm air gaps) set the "
         f"{state['peak'] * 1e-3:.1f} kHz peak. They also keep the beam swing near "
@@ -253,8 +257,8 @@ def agent_speed(full: bool = False) -> str:
     close = (
         'So with eq. 7.4 and table 7.5, no geometry reaches the thesis\'s "mm/s" near 1 kHz. '
         f"The velocity rises with irradiance ({state['v_high'] * 1e3:.2f} mm/s at {10 * g:g} "
-        f"W/mm² and {state['base']:.0f} Hz for the default agent), so mm/s would need more "
-        "than 10× the thesis irradiance, or constants other than those of table 7.5. An "
+        f"W/mm² and {state['base']:.0f} Hz for the thesis-calibrated agent), so mm/s would "
+        "need more than 10× the thesis irradiance, or constants other than those of table 7.5. An "
         "absorption model that took all "
         f"non-reflected light as heat would raise `r` by {film['opaque']:.1f}×: that is "
         "`material.absorptance: 0.7`, a departure from eq. 7.4, whose own bound is "
