@@ -80,8 +80,11 @@ def calibrated_model(problem: CalibrationProblem, box: Interval) -> dict[str, An
         par = chain.parameters[problem.layout.free[i]]
         exprs = _has_expression(chain, problem.layout.free[i])
         if exprs:
-            raise PremoError(f"-o: {name} is written as an expression; edit the model by hand")
-        if par.element == "parameters":
+            why = "scaled by the thermal section" if "thermal" in spec else "an expression"
+            raise PremoError(f"-o: {name} is {why}; its calibrated box cannot be written back")
+        if par.element == "parameters" and "thermal" in spec and element.startswith("dT"):
+            _temperature(spec, element, lo, hi)
+        elif par.element == "parameters":
             unit = {"length": chain.model.length_unit, "angle": "rad"}.get(par.kind, "")
             spec["parameters"][element] = _pair(lo, hi, unit) if unit else _pair(lo, hi)
         elif element == "tool":
@@ -98,6 +101,28 @@ def calibrated_model(problem: CalibrationProblem, box: Interval) -> dict[str, An
         else:
             raise PremoError(f"-o: {name} (a fixture play) cannot be written as a tolerance")
     return spec
+
+
+def _temperature(spec: dict[str, Any], name: str, lo: float, hi: float) -> None:
+    """The machine's temperature interval of the thermal section from the calibrated
+    deviation ``dT`` in ``[lo, hi]`` K (a link's own temperature is not written back)."""
+    from premo.kinematics.thermal import reference_kelvin
+
+    if name != "dT":
+        raise PremoError(f"-o: {name} (a link's own temperature) cannot be written back")
+    ref = reference_kelvin(spec["thermal"]["reference"])
+    low = ref + Fraction(_down(lo))
+    high = ref + Fraction(_up(hi))
+    spec["thermal"]["temperature"] = [f"{_exact_text(low)} K", f"{_exact_text(high)} K"]
+
+
+def _exact_text(q: Fraction) -> str:
+    """A rational with a finite decimal expansion (sums of decimals) as that decimal."""
+    from decimal import Decimal, localcontext
+
+    with localcontext() as ctx:
+        ctx.prec = 100
+        return format(Decimal(q.numerator) / Decimal(q.denominator), "f")
 
 
 def _has_expression(chain: Any, column: int) -> bool:

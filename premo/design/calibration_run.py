@@ -98,11 +98,17 @@ class Calibration:
 
 def _units(problem: CalibrationProblem) -> tuple[str, ...]:
     model = problem.chain.model
-    kinds = {"length": model.length_unit, "angle": "rad", "direction": "1", "pitch": "/rad"}
+    kinds = {"length": model.length_unit, "angle": "rad", "direction": "1", "number": "1"}
     out = []
     for c in problem.layout.free:
         kind = problem.chain.parameters[c].kind
-        out.append(f"{model.length_unit}/rad" if kind == "pitch" else kinds[kind])
+        name = problem.chain.names[c]
+        if kind == "pitch":
+            out.append(f"{model.length_unit}/rad")
+        elif kind == "number" and (name == "dT" or name.startswith("dT_")):
+            out.append("K")  # a temperature of the thermal section: a deviation in K
+        else:
+            out.append(kinds.get(kind, "1"))
     return tuple(out)
 
 

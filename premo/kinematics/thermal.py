@@ -27,7 +27,7 @@ from typing import Any
 
 from premo.errors import ModelError
 
-__all__ = ["expand_thermal"]
+__all__ = ["expand_thermal", "reference_kelvin"]
 
 _TEMP = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(degC|°C|K)\s*$")
 _COEF = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(/K|1/K|ppm/K)\s*$")
@@ -94,6 +94,11 @@ class _Thermal:
             raise self.fail(path, f"an expansion coefficient such as '11.5e-6 /K' (got {obj!r})")
         value = Fraction(m.group(1))
         return value / 10**6 if m.group(2) == "ppm/K" else value
+
+
+def reference_kelvin(text: Any) -> Fraction:
+    """A temperature of the thermal section (``"20 degC"``) in K, exactly."""
+    return _Thermal("").temperature(text, "thermal.reference")
 
 
 def _parameter_name(link: str, taken: set[str]) -> str:

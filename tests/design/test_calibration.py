@@ -321,3 +321,28 @@ def test_binary_file_and_bad_options(tmp_path: Path, capsys: pytest.CaptureFixtu
         assert msg in err and len(err.strip().splitlines()) == 1, (opts, err)
     with pytest.raises(ModelError):
         read_measurements(tmp_path / "missing.csv", load_model(model).model)
+
+
+def test_temperature_is_calibrated_and_written_back(tmp_path: Path) -> None:
+    """examples/puma560_thermal.yaml: the shared temperature is the one free parameter;
+    the true deviation lies in its contracted interval, which -o writes back as the
+    thermal section's temperature range."""
+    root = Path(__file__).resolve().parents[2]
+    chain = load_model(root / "examples" / "puma560_thermal.yaml")
+    problem = CalibrationProblem(chain)
+    assert problem.names == ("dT",)
+    rng = np.random.default_rng(1)
+    true = chain.nominal_parameters
+    true[chain.names.index("dT")] = 3.2
+    data = simulate(chain, true, rng.uniform(-np.pi, np.pi, (6, 6)), 1e-7, 0.001, rng)
+    res = calibrate(problem, data, polish=1)
+    assert res.box.lo[0] <= 3.2 <= res.box.hi[0] and res.box.hi[0] - res.box.lo[0] < 0.5
+    assert res.units == ("K",)
+    from premo.design.calibration_model import write_calibrated_model
+
+    out = tmp_path / "t.yaml"
+    write_calibrated_model(problem, res.box, str(out), "sim")
+    back = load_model(out)
+    i = back.names.index("dT")
+    assert back.lo[i] <= res.box.lo[0] and res.box.hi[0] <= back.hi[i]
+    assert back.hi[i] - back.lo[i] < (res.box.hi[0] - res.box.lo[0]) + 1e-9
