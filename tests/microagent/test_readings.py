@@ -4,8 +4,6 @@ forms on small networks; the periodic steady state in closed form against the wa
 from __future__ import annotations
 
 import math
-import subprocess
-import sys
 from dataclasses import replace
 from pathlib import Path
 
@@ -132,23 +130,23 @@ def test_eq_7_21_default_agent_does_not_turn() -> None:
     assert agent.steady_velocity()[1] == 0.0
 
 
-def _cli(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "premo", *args], capture_output=True, text=True, check=False
-    )
-
-
-def test_simulate_reports_periodic_and_time_series_velocities() -> None:
+def test_simulate_reports_periodic_and_time_series_velocities(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
     import json
 
+    from premo.cli.main import main
+
     path = str(EXAMPLES / "thesis_calibrated.yaml")
-    res = _cli("agent", "simulate", path, "--frequency", "1 kHz", "--json")
-    out = json.loads(res.stdout)
+    assert main(["agent", "simulate", path, "--frequency", "1 kHz", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
     ts, ss = out["time_series_average"], out["periodic_steady_state"]
     # issue 19: 15.7 um/s over 10 ms including the start-up, 14.73 um/s in steady state
     assert ts["forward_velocity"] == pytest.approx(15.7e-6, rel=0.01)
     assert ss["forward_velocity"] == pytest.approx(14.73e-6, rel=0.002)
-    text = _cli("agent", "simulate", path, "--frequency", "1 kHz").stdout
+    assert main(["agent", "simulate", path, "--frequency", "1 kHz", "--duration", "2 ms"]) == 0
+    text = capsys.readouterr().out
     assert "time-series average" in text and "periodic steady state" in text
-    header = _cli("agent", "sweep", path, "--num", "2").stdout.splitlines()[0]
+    assert main(["agent", "sweep", path, "--num", "2"]) == 0
+    header = capsys.readouterr().out.splitlines()[0]
     assert "frequency swept" in header and "500 Hz" not in header

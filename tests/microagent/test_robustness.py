@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from dataclasses import replace
 from pathlib import Path
 
@@ -76,11 +74,13 @@ def test_robustness_of_the_thesis_calibrated_agent() -> None:
     assert finite[0].factor in ("gold_fraction[frame_R]", "air_gap[frame_R]")
 
 
-def _cli(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "premo", "agent", "robustness", *args],
-        capture_output=True, text=True, check=False,
-    )  # fmt: skip
+def _cli(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
+    """``premo agent robustness ARGS`` in this process: status, stdout, stderr."""
+    from premo.cli.main import main
+
+    rc = main(["agent", "robustness", *args])
+    out = capsys.readouterr()
+    return rc, out.out, out.err
 
 
 @pytest.mark.parametrize(
@@ -102,13 +102,15 @@ def _cli(*args: str) -> subprocess.CompletedProcess[str]:
          r"parameters: expected a non-empty list"),
     ],
 )  # fmt: skip
-def test_bad_tolerance_files_get_one_line(tmp_path: Path, text: str, message: str) -> None:
+def test_bad_tolerance_files_get_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], text: str, message: str
+) -> None:
     path = tmp_path / "tol.yaml"
     path.write_text(text)
-    res = _cli("--tolerances", str(path), "--samples", "2")
-    assert res.returncode == 2
-    lines = res.stderr.strip().splitlines()
-    assert len(lines) == 1 and "Traceback" not in res.stderr
+    rc, _, err = _cli(capsys, "--tolerances", str(path), "--samples", "2")
+    assert rc == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in err
     assert str(path) in lines[0]
     import re
 
@@ -117,19 +119,43 @@ def test_bad_tolerance_files_get_one_line(tmp_path: Path, text: str, message: st
         tolerances_from_dict(__import__("yaml").safe_load(text), load_agent())
 
 
-def test_cli_json(tmp_path: Path) -> None:
+def test_cli_json(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     path = tmp_path / "tol.yaml"
     path.write_text(
         "parameters:\n  - {parameter: air_gap, sections: [beams_R], tolerance: 0.05 um}\n"
         "operating_frequencies: [900 Hz, 1500 Hz]\n"
     )
-    res = _cli(str(EXAMPLES / "thesis_calibrated.yaml"), "--tolerances", str(path),
-               "--samples", "8", "--json")  # fmt: skip
-    assert res.returncode == 0, res.stderr
-    out = json.loads(res.stdout)
+    rc, stdout, err = _cli(capsys, str(EXAMPLES / "thesis_calibrated.yaml"), "--tolerances",
+                           str(path), "--samples", "8", "--json")  # fmt: skip
+    assert rc == 0, err
+    out = json.loads(stdout)
     (r,) = out["readings"]
     assert out["operating_frequencies"] == [900.0, 1500.0] and out["frequency_unit"] == "Hz"
     low, high = np.array(r["swing_guaranteed"]["low"]), np.array(r["swing_guaranteed"]["high"])
     assert np.all(low <= np.array(r["swing_sampled"]["low"]))
     assert np.all(np.array(r["swing_sampled"]["high"]) <= high)
     assert out["sensitivity"][0]["factor"] == "air_gap[beams_R]"
+
+
+def test_the_default_keeps_its_crossover_under_mems_tolerances() -> None:
+    # issue 19 item 4: >= 99 % of samples under the stated tolerances and every reading
+    # (the docs' table: 100 % and 99.3 % of 1000 samples; here the first 300 of them)
+    from premo.microagent.assembly import build_network
+    from premo.microagent.robustness_file import load_tolerances
+
+    model = load_agent()
+    tol = load_tolerances(EXAMPLES / "tolerances" / "mems.yaml", model)
+    values = tol.draw(300, seed=0)
+    for readings in tol.readings:
+        if readings.heat_transfer == "gap":
+            # no h_scale in the default: the heat-transfer readings give the same network
+            a = build_network(replace(model, readings=readings)).conductances
+            b = build_network(
+                replace(model, readings=replace(readings, heat_transfer="multiplier"))
+            )
+            np.testing.assert_array_equal(a, b.conductances)
+            continue
+        ev = evaluate(model, tol.factors, values, readings, (1000.0,))
+        assert np.mean(np.isfinite(ev.crossover)) >= 0.99, readings
+        assert 1100.0 < np.nanmedian(ev.crossover) < 1300.0
+        assert 1000.0 < np.nanmedian(ev.peak) < 1250.0
