@@ -41,11 +41,19 @@ def register_robustness(sub: Any) -> None:
 
 
 def _dask_runner(workers: int) -> Callable[[Callable[[Any], Any], Sequence[Any]], list[Any]]:
+    """Chunks on Dask's process scheduler, over one pool of ``workers`` processes for every
+    call of the run (the readings and the sensitivity ranking)."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    pool: list[ProcessPoolExecutor] = []
+
     def run(func: Callable[[Any], Any], chunks: Sequence[Any]) -> list[Any]:
         import dask
 
+        if not pool:
+            pool.append(ProcessPoolExecutor(workers))
         tasks = [dask.delayed(func)(c) for c in chunks]
-        return list(dask.compute(*tasks, scheduler="processes", num_workers=workers))
+        return list(dask.compute(*tasks, scheduler="processes", pool=pool[0]))
 
     return run
 

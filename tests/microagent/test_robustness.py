@@ -159,3 +159,18 @@ def test_the_default_keeps_its_crossover_under_mems_tolerances() -> None:
         assert np.mean(np.isfinite(ev.crossover)) >= 0.99, readings
         assert 1100.0 < np.nanmedian(ev.crossover) < 1300.0
         assert 1000.0 < np.nanmedian(ev.peak) < 1250.0
+
+
+def test_dask_workers_give_the_in_process_result() -> None:
+    from premo.cli.agent_robustness import _dask_runner
+
+    agent = Agent(load_agent(EXAMPLES / "thesis_calibrated.yaml"))
+    tol = tolerances_from_dict(NETWORK_BOX, agent.model)
+    tol = replace(tol, readings=tol.readings[:1])
+    here = robustness(agent, tol, samples=4, seed=2, chunk=2)
+    there = robustness(agent, tol, samples=4, seed=2, chunk=2, runner=_dask_runner(2))
+    for name in ("crossover", "peak", "omega", "swings"):
+        np.testing.assert_array_equal(
+            getattr(here.summaries[0].evaluation, name),
+            getattr(there.summaries[0].evaluation, name),
+        )
