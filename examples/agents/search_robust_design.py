@@ -18,6 +18,7 @@ import math
 import warnings
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -35,7 +36,7 @@ EQ78 = Readings(conduction="eq7.8")
 
 def design(n_left: int, w_left: float, n_right: int, adhesion: float, gold: float) -> AgentModel:
     """The thesis-calibrated agent with the steering design's beams, gold and adhesion."""
-    changed = {
+    changed: dict[str, dict[str, Any]] = {
         "beams_L": {"count": n_left, "width": w_left, "air_gap": 2.75e-6, "h_scale": 1.0},
         "beams_R": {"count": n_right, "width": 3e-6, "air_gap": 2e-6, "h_scale": 1.0},
         "frame_R": {"gold_fraction": gold},

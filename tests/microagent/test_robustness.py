@@ -68,6 +68,7 @@ def test_robustness_of_the_thesis_calibrated_agent() -> None:
     assert 0.0 <= s.crossover_probability <= 1.0
     found = s.evaluation.crossover[np.isfinite(s.evaluation.crossover)]
     if found.size:
+        assert s.crossover is not None
         assert s.crossover["p05"] <= s.crossover["median"] <= s.crossover["p95"]
     # the gold fraction moves the thesis-calibrated crossover most among finite effects
     finite = [x for x in res.sensitivity if np.isfinite(x.effect)]
