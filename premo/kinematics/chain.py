@@ -179,8 +179,8 @@ class Chain:
             wv = [w[..., 0], w[..., 1], w[..., 2]]
         # parameter first: a Dual parameter must drive the sum when Q is an Interval
         value = P[..., entry["value"]]
-        if "backlash" in entry:
-            value = value + P[..., entry["backlash"]]
+        for extra in entry.get("extras", ()):
+            value = value + P[..., extra]  # backlash, tracking band
         theta = value + Q[..., k]
         q = self._vec(ctx, P, entry["point"]) if "point" in entry else None
         pitch = self._vec(ctx, P, entry["pitch"])[0] if "pitch" in entry else None

@@ -143,8 +143,15 @@ class ParameterLayout:
         assert j.value is not None
         kind = "angle" if j.type != "prismatic" else "length"
         entry["value"] = self._boxed(j.name, "value", kind, j.value)
-        if j.backlash is not None:
-            entry["backlash"] = self._boxed(j.name, "backlash", kind, j.backlash)
+        # further terms of the joint value, each a parameter of its own (so that encoder
+        # synthesis, which replaces ``value``, keeps them)
+        extras = [
+            self._boxed(j.name, field, kind, box)
+            for field, box in (("backlash", j.backlash), ("tracking", j.tracking))
+            if box is not None
+        ]
+        if extras:
+            entry["extras"] = tuple(extras)
         return entry
 
 

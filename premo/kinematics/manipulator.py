@@ -275,12 +275,12 @@ class Model(ArrayFields):
         rows.append(
             ParameterRow(j.name, j.type, "value", offset, offset - tol, offset + tol, tol, unit)
         )
-        if j.backlash is not None:
-            b_lo, b_hi = float(j.backlash.lo) / div, float(j.backlash.hi) / div
-            mid = float(j.backlash.nominal) / div
-            rows.append(
-                ParameterRow(j.name, j.type, "backlash", mid, b_lo, b_hi, 0.5 * (b_hi - b_lo), unit)
-            )
+        for field, box in (("backlash", j.backlash), ("tracking", j.tracking)):
+            if box is not None:
+                b_lo, b_hi, mid = float(box.lo) / div, float(box.hi) / div, float(box.nominal) / div
+                rows.append(
+                    ParameterRow(j.name, j.type, field, mid, b_lo, b_hi, 0.5 * (b_hi - b_lo), unit)
+                )
         return rows
 
     def _fixture_rows(self, f: FixtureSpec) -> list[ParameterRow]:

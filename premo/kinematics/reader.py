@@ -13,6 +13,7 @@ import numpy as np
 from premo.interval.exact import Exact
 from premo.kinematics.backlash import read_backlash
 from premo.kinematics.manipulator import Model
+from premo.kinematics.sensors import camera_widened, quantisation, read_tracking
 from premo.kinematics.specs import (
     JOINT_TYPES,
     Box,
@@ -92,8 +93,9 @@ class ModelReader(ValueReader):
         value_tol, offset, value = self._joint_value(spec, path, jtype)
         limits = self._limits(spec, path, jtype) if "limits" in spec else None
         backlash = read_backlash(self, spec, path, jtype != "prismatic")
+        tracking = read_tracking(self, spec, path, jtype != "prismatic")
         return JointSpec(
-            name, jtype, axis, point, pitch, value_tol, offset, value, limits, backlash
+            name, jtype, axis, point, pitch, value_tol, offset, value, limits, backlash, tracking
         )
 
     def _limits(self, spec: Mapping[str, Any], path: str, jtype: JointType) -> tuple[float, float]:
@@ -117,6 +119,7 @@ class ModelReader(ValueReader):
         other types have is refused as such."""
         common = ("name", "type", "axis")
         optional = ["axis_tol", "value_tol", "value_offset", "limits", "backlash", "approach"]
+        optional += ["tracking_tol", "encoder_step" if jtype == "prismatic" else "encoder_counts"]
         required: tuple[str, ...] = common
         if jtype in ("revolute", "helical"):
             required = (*required, "point")
@@ -142,6 +145,8 @@ class ModelReader(ValueReader):
             if "value_tol" in spec
             else ZERO
         )
+        # the encoder's quantisation: half a count (or step) more error on the value
+        tol = tol + quantisation(self, spec, path, jtype != "prismatic")
         offset = (
             self.exact(spec["value_offset"], f"{path}.value_offset", value_kind)
             if "value_offset" in spec
@@ -155,8 +160,10 @@ class ModelReader(ValueReader):
         return value_tol, float(mid[0]), value
 
     def tool(self, obj: Any) -> ToolSpec:
-        spec = self.mapping(obj, "tool", ("point",), ("point_tol", "rotation"))
+        spec = self.mapping(obj, "tool", ("point",), ("point_tol", "rotation", "camera_resolution"))
         point = self.box(spec, "point", "tool", "length", vector=True)
+        if "camera_resolution" in spec:
+            point = camera_widened(self, spec["camera_resolution"], point)
         if "rotation" not in spec:
             return ToolSpec(point, readonly(np.eye(3)))
         nominal, box = self.rotation(spec["rotation"])

@@ -172,6 +172,9 @@ class JointSpec(ArrayFields):
         ``()`` the backlash added to the joint value, internal units: ``+- band/2`` when the
         direction of approach is unknown, the signed shift when it is given
         (:mod:`premo.kinematics.backlash`); None without backlash.
+    tracking : Box or None
+        ``()`` the controller's tracking error band ``+- tracking_tol`` on the joint value,
+        internal units; None without one.
     """
 
     name: str
@@ -184,6 +187,7 @@ class JointSpec(ArrayFields):
     value: Box | None = None
     limits: tuple[float, float] | None = None
     backlash: Box | None = None
+    tracking: Box | None = None
 
     def __post_init__(self) -> None:
         if self.value is None:

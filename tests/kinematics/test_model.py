@@ -301,7 +301,8 @@ ERRORS: list[tuple[str, Callable[[dict[str, Any]], object], str]] = [
     (
         "unknown key without a close one",
         lambda s: s["tool"].update(colour="red"),
-        r"tool\.colour: unknown key 'colour' \(known keys: point, point_tol, rotation\)$",
+        r"tool\.colour: unknown key 'colour' \(known keys: point, point_tol, rotation, "
+        r"camera_resolution\)$",
     ),
     (
         "misspelled optional key",
