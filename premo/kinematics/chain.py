@@ -183,6 +183,12 @@ class Chain:
             value = value + P[..., extra]  # backlash, tracking band
         theta = value + Q[..., k]
         q = self._vec(ctx, P, entry["point"]) if "point" in entry else None
+        if q is not None and "eccentricity" in entry:
+            from premo.kinematics.eccentricity import offset
+
+            r, a, u, v = entry["eccentricity"]
+            shift = offset(ctx, P[..., r], P[..., a], theta, u, v)
+            q = [q[i] + shift[i] for i in range(3)]  # the axis point turns with the joint
         pitch = self._vec(ctx, P, entry["pitch"])[0] if "pitch" in entry else None
         return spec.type, wv, q, theta, pitch
 

@@ -152,6 +152,13 @@ class ParameterLayout:
         ]
         if extras:
             entry["extras"] = tuple(extras)
+        if j.eccentricity is not None:
+            from premo.kinematics.eccentricity import basis
+
+            radius, phase = j.eccentricity
+            r = self._boxed(j.name, "eccentricity", "length", radius)
+            a = self._boxed(j.name, "eccentricity_phase", "angle", phase)
+            entry["eccentricity"] = (r, a, *basis(j.axis.nominal))
         return entry
 
 

@@ -275,6 +275,34 @@ class Model(ArrayFields):
         rows.append(
             ParameterRow(j.name, j.type, "value", offset, offset - tol, offset + tol, tol, unit)
         )
+        if j.eccentricity is not None:
+            radius, phase = j.eccentricity
+            r_lo, r_hi = float(radius.lo), float(radius.hi)
+            rows.append(
+                ParameterRow(
+                    j.name,
+                    j.type,
+                    "eccentricity",
+                    0.5 * (r_lo + r_hi),
+                    r_lo,
+                    r_hi,
+                    0.5 * (r_hi - r_lo),
+                    length,
+                )
+            )
+            p_lo, p_hi = float(phase.lo) / div, float(phase.hi) / div
+            rows.append(
+                ParameterRow(
+                    j.name,
+                    j.type,
+                    "eccentricity_phase",
+                    0.5 * (p_lo + p_hi),
+                    p_lo,
+                    p_hi,
+                    0.5 * (p_hi - p_lo),
+                    angle,
+                )
+            )
         for field, box in (("backlash", j.backlash), ("tracking", j.tracking)):
             if box is not None:
                 b_lo, b_hi, mid = float(box.lo) / div, float(box.hi) / div, float(box.nominal) / div

@@ -12,6 +12,7 @@ import numpy as np
 
 from premo.interval.exact import Exact
 from premo.kinematics.backlash import read_backlash
+from premo.kinematics.eccentricity import read_eccentricity
 from premo.kinematics.manipulator import Model
 from premo.kinematics.sensors import camera_widened, quantisation, read_tracking
 from premo.kinematics.specs import (
@@ -94,8 +95,20 @@ class ModelReader(ValueReader):
         limits = self._limits(spec, path, jtype) if "limits" in spec else None
         backlash = read_backlash(self, spec, path, jtype != "prismatic")
         tracking = read_tracking(self, spec, path, jtype != "prismatic")
+        runout = read_eccentricity(self, spec, path)
         return JointSpec(
-            name, jtype, axis, point, pitch, value_tol, offset, value, limits, backlash, tracking
+            name,
+            jtype,
+            axis,
+            point,
+            pitch,
+            value_tol,
+            offset,
+            value,
+            limits,
+            backlash,
+            tracking,
+            runout,
         )
 
     def _limits(self, spec: Mapping[str, Any], path: str, jtype: JointType) -> tuple[float, float]:
@@ -120,6 +133,8 @@ class ModelReader(ValueReader):
         common = ("name", "type", "axis")
         optional = ["axis_tol", "value_tol", "value_offset", "limits", "backlash", "approach"]
         optional += ["tracking_tol", "encoder_step" if jtype == "prismatic" else "encoder_counts"]
+        if jtype != "prismatic":
+            optional += ["eccentricity", "eccentricity_phase"]
         required: tuple[str, ...] = common
         if jtype in ("revolute", "helical"):
             required = (*required, "point")

@@ -175,6 +175,9 @@ class JointSpec(ArrayFields):
     tracking : Box or None
         ``()`` the controller's tracking error band ``+- tracking_tol`` on the joint value,
         internal units; None without one.
+    eccentricity : tuple of Box or None
+        ``(radius, phase)`` of a revolute joint's runout (:mod:`premo.kinematics.eccentricity`),
+        model length unit and rad; None without one.
     """
 
     name: str
@@ -188,6 +191,7 @@ class JointSpec(ArrayFields):
     limits: tuple[float, float] | None = None
     backlash: Box | None = None
     tracking: Box | None = None
+    eccentricity: tuple[Box, Box] | None = None
 
     def __post_init__(self) -> None:
         if self.value is None:
