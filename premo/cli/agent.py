@@ -52,7 +52,8 @@ def _add_common(p: argparse.ArgumentParser, agent: bool = True, drive: bool = Tr
         p.add_argument(
             "--symmetric",
             action="store_true",
-            help="use the symmetric design: equal air gaps, no gold, h_scale 1",
+            help="use the symmetric design: the left side mirrored (beams, air gaps), no gold, "
+            "h_scale 1",
         )
     if drive:
         p.add_argument("--frequency", metavar="F", help="pulse frequency (Hz if bare)")

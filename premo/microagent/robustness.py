@@ -295,6 +295,11 @@ def robustness(
     if samples < 1:
         raise PremoError(f"samples: expected at least 1, got {samples}")
     model = agent.model
+    if any(r.rotation != "kinematic" for r in tolerances.readings):
+        raise PremoError(
+            f"{model.source}: model.rotation: robustness samples the kinematic rotation only "
+            "(under eq7.21 no agent turns: the drive torque stays below the friction moment)"
+        )
     operating = tolerances.operating_frequencies
     try:
         fc = crossover_frequency(agent, *SEARCH)

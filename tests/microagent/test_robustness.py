@@ -175,3 +175,16 @@ def test_dask_workers_give_the_in_process_result() -> None:
             getattr(here.summaries[0].evaluation, name),
             getattr(there.summaries[0].evaluation, name),
         )
+
+
+def test_eq_7_21_agents_are_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import yaml
+
+    data = yaml.safe_load((EXAMPLES / "default.yaml").read_text())
+    data["model"] = {"rotation": "eq7.21"}
+    agent = tmp_path / "a.yaml"
+    agent.write_text(yaml.safe_dump(data))
+    tol = str(EXAMPLES / "tolerances" / "mems.yaml")
+    rc, _, err = _cli(capsys, str(agent), "--tolerances", tol, "--samples", "2")
+    assert rc == 2 and err.count("\n") == 1
+    assert "a.yaml: model.rotation: robustness samples the kinematic rotation only" in err
