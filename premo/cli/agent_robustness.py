@@ -5,7 +5,8 @@ combination of the readings the file lists, and prints per combination: the prob
 crossover exists, the crossover and peak frequencies (median, 5-95 %), the turn-rate sign
 margin at the operating frequencies, the sampled range of the beam temperature swings next to
 their guaranteed interval bounds over the box, and the one-at-a-time sensitivity ranking of
-the crossover. ``--workers N`` evaluates the chunks of samples on N Dask worker processes.
+the crossover. ``--workers N`` evaluates the chunks of samples on N Dask worker processes;
+``--plot FILE`` draws the crossover distributions and the swing ranges against their bounds.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from premo.cli.agent_options import agent_of, emit, run_with_warnings
+from premo.cli.options import figure
 from premo.errors import PremoError
 
 #: samples from which --workers pays for starting processes
@@ -37,6 +39,7 @@ def register_robustness(sub: Any) -> None:
     p.add_argument("--seed", type=int, default=0, metavar="N", help="random seed (default 0)")
     p.add_argument("--workers", type=int, metavar="N", help="evaluate on N Dask worker processes")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--plot", metavar="FILE", help="write a figure (PNG, PDF, SVG)")
     p.set_defaults(func=run_robustness, symmetric=False)
 
 
@@ -176,6 +179,7 @@ def run_robustness(args: argparse.Namespace) -> int:
             for s in res.summaries
         ]
         emit(args, payload(res), _lines(res))
+        figure(args, "agent_robustness", "plot_robustness", res)
         return 0
 
     return run_with_warnings(work)

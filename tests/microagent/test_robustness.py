@@ -126,9 +126,11 @@ def test_cli_json(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
         "parameters:\n  - {parameter: air_gap, sections: [beams_R], tolerance: 0.05 um}\n"
         "operating_frequencies: [900 Hz, 1500 Hz]\n"
     )
+    plot = tmp_path / "robustness.png"
     rc, stdout, err = _cli(capsys, str(EXAMPLES / "thesis_calibrated.yaml"), "--tolerances",
-                           str(path), "--samples", "8", "--json")  # fmt: skip
+                           str(path), "--samples", "8", "--json", "--plot", str(plot))  # fmt: skip
     assert rc == 0, err
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     out = json.loads(stdout)
     (r,) = out["readings"]
     assert out["operating_frequencies"] == [900.0, 1500.0] and out["frequency_unit"] == "Hz"
