@@ -44,7 +44,7 @@ def _phase_node(
     """Per phase (on, off): base (F,), amplitudes (F, n), duration (F,) of the node's rise
     ``base + sum_k a_k exp(-lam_k t)``."""
     lam = net.rates
-    row = net._modes[node] / np.sqrt(net.capacities[node])
+    row = net.modes[node] / np.sqrt(net.capacities[node])
     z0 = net.modal_from_rise(net.periodic_starts(periods, duty))
     zeq = net.modal_equilibrium(1.0)
     t_on, t_off = periods * duty, periods * (1.0 - duty)

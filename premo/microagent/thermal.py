@@ -92,6 +92,11 @@ class ThermalNetwork:
         return self._lam.copy()
 
     @property
+    def modes(self) -> FloatArray:
+        """Eigenvectors ``Q`` of ``C^-1/2 G C^-1/2``, shape (n, n), columns by :attr:`rates`."""
+        return self._modes.copy()
+
+    @property
     def time_constants(self) -> FloatArray:
         """Modal time constants, shape (n,), s, descending."""
         return 1.0 / self._lam
