@@ -146,6 +146,7 @@ def pave_pair(
             mode="contract",
             contractor=sep,
             max_boxes=max_boxes,
+            chunk=128,
             **options,
         )
     # every box is contracted once per measurement: small chunks bound the memory
