@@ -142,6 +142,18 @@ def _best(forward: FloatArray, fraction: float) -> tuple[NDArray[np.int_], NDArr
     return best, selective
 
 
+def _unique(names: list[str]) -> tuple[str, ...]:
+    """The agents' names, a repeated one numbered (``name (2)``) so the report's keys differ."""
+    out: list[str] = []
+    for name in names:
+        label, n = name, 1
+        while label in out:
+            n += 1
+            label = f"{name} ({n})"
+        out.append(label)
+    return tuple(out)
+
+
 def _pose(steps: list[tuple[int, float]], forward: FloatArray, angular: FloatArray) -> FloatArray:
     """Pose after dwelling ``t`` at each column: a circular arc per step."""
     x = y = psi = 0.0
@@ -189,7 +201,7 @@ def address(
     columns = sorted({*best.tolist(), common})
     dwell, _ = nnls(forward[:, columns], goal)
     steps = [(j, float(t)) for j, t in zip(columns, dwell, strict=True) if t > 0]
-    names = tuple(a.model.name for a in agents)
+    names = _unique([a.model.name for a in agents])
     return Addressing(
         names=names,
         frequencies=np.asarray(frequencies, dtype=float),

@@ -155,6 +155,14 @@ def test_address_report(capsys: pytest.CaptureFixture[str]) -> None:
     assert "plan (" in capsys.readouterr().out
 
 
+def test_the_same_agent_twice_is_numbered(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["agent", "address", FAST, FAST, "--num", "20", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["agents"] == ["fast-cooling", "fast-cooling (2)"]
+    # two identical agents: neither can be singled out
+    assert not any(row["selective"] for row in out["selectivity"])
+
+
 def test_address_refusals(capsys: pytest.CaptureFixture[str]) -> None:
     assert "at least two agent files" in _error(capsys, ["agent", "address", SLOW])
     assert "--fraction" in _error(capsys, ["agent", "address", SLOW, FAST, "--fraction", "1.5"])
