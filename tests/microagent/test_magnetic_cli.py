@@ -171,11 +171,12 @@ def test_an_agent_nothing_holds_is_an_answer(
     agent = tmp_path / "agent.yaml"
     agent.write_text("driver:\n  height: 1e-30 m\n")
     path = _csv(tmp_path, "x [mm],y [mm]\n0,0\n4,0\n")
-    assert main(["agent", "magnetic", str(agent), "--path", path, "--json"]) == 0
+    argv = ["agent", "magnetic", str(agent), "--path", path, "--grid", "11"]
+    assert main([*argv, "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["equilibria"] == [] and out["stage_error"] is None
     assert out["drive"]["lost_at_s"] is not None and out["largest_speed_m_s"] is None
-    assert main(["agent", "magnetic", str(agent), "--path", path]) == 0
+    assert main(argv) == 0
     assert "holds the agent nowhere" in capsys.readouterr().out
 
 
