@@ -262,12 +262,13 @@ def equilibrium_box(
     um); ``None`` where no equilibrium could be proven there.
 
     The box rests on the set-up's symmetry and on the intermediate value theorem. Vertical
-    poles are axisymmetric: the lateral force vanishes on the axis, which is the box; a
-    minimum off the axis is a ring, and the box is the square around the ring, its radius
-    bracketed along the ray. Horizontal poles are symmetric under ``y -> -y``, so the force
-    along y vanishes on the x axis and a minimum near it lies on it (one off the axis gets
-    ``None``); along the axis the force's x component is evaluated at both ends of the box
-    and has opposite signs there, so a zero lies inside.
+    poles are axisymmetric but for the cube's own shape: the lateral force vanishes on the
+    axis, which is the box; off the axis the minima lie on a ring, whose radius is bracketed
+    along the ray through ``approx``, and the box is the square around that circle.
+    Horizontal poles are symmetric under ``y -> -y``, so the force along y vanishes on the x
+    axis and a minimum near it lies on it (one off the axis gets ``None``); along the axis
+    the force's x component is evaluated at both ends of the box and has opposite signs
+    there, so a zero lies inside.
     """
     q = np.asarray(approx, dtype=float)
     if setup.arrangement == "vertical" and math.hypot(*q) < reach:

@@ -140,21 +140,33 @@ def test_the_free_agent_feels_no_turning_torque(x: float, y: float, theta: float
         assert abs(torque[0, 2]) <= 1e-2 * _moments(s)[1] * field
 
 
+#: a wide thin driver close under the arena: its minima lie on a ring 4.9 mm out
+RING = {"driver_diameter": 10e-3, "driver_height": 0.5e-3, "arena_thickness": 0.1e-3}
+
+
 @pytest.mark.parametrize(
-    ("arrangement", "approx"), [("vertical", (2e-6, -1e-6)), ("horizontal", (-0.46e-3, 3e-6))]
+    ("arrangement", "approx", "extra"),
+    [
+        ("vertical", (2e-6, -1e-6), {}),
+        ("horizontal", (-0.46e-3, 3e-6), {}),
+        ("vertical", (3.3e-3, 3.3e-3), RING),
+    ],
 )
-def test_equilibrium_box_holds_the_force_zero(arrangement: str, approx: tuple[float, ...]) -> None:
+def test_equilibrium_box_holds_the_force_zero(
+    arrangement: str, approx: tuple[float, ...], extra: dict[str, float]
+) -> None:
     """An independent 2-D root search of magpylib's lateral force (in um, from 20 um away)
-    lands inside the equilibrium box, which is at most 2 nm wide."""
+    lands inside the equilibrium box, which is at most 2 nm wide (on the axis or the x
+    axis) or the square around a ring of minima whose radius it brackets within 2 nm."""
     from scipy.optimize import root
 
     from premo.microagent.magnetic import equilibrium_box
 
-    s = MagneticSetup(arrangement=arrangement)
-    box = equilibrium_box(s, np.array(approx), 50e-6)
+    s = MagneticSetup(arrangement=arrangement, **extra)
+    box = equilibrium_box(s, np.array(approx), 1e-3 if extra else 50e-6)
     assert box is not None
     lo, hi = box
-    assert (hi - lo).max() <= 2.000001e-9
+    assert (hi - lo).max() <= 2.000001e-9 or np.array_equal(lo, -hi)
 
     def lateral(u: np.ndarray) -> np.ndarray:
         return force_torque(s, (u * 1e-6)[None])[0][0, :2] * 1e3
@@ -164,6 +176,8 @@ def test_equilibrium_box_holds_the_force_zero(arrangement: str, approx: tuple[fl
     found = sol.x * 1e-6
     assert np.abs(lateral(sol.x)).max() < 1e-6  # below 1 nN: a zero of the force
     assert (found >= lo - 1e-12).all() and (found <= hi + 1e-12).all()
+    if extra:  # the ring: its radius is the box's half side, within the 2 nm bracket
+        assert np.hypot(*found) == pytest.approx(hi[0], abs=3e-9)
 
 
 def test_no_equilibrium_without_a_field() -> None:
