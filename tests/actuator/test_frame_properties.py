@@ -47,7 +47,9 @@ def test_thermal_and_applied_loads_superpose(
     )
     both = model.static(extra=load).u
     apart = model.static().u + model.static(extra=load, thermal=False).u
-    np.testing.assert_allclose(both, apart, rtol=1e-9, atol=1e-9 * np.max(np.abs(both)))
+    # the floor (1e-30 m) only matters for loads near the subnormal range, whose results
+    # carry fewer than 53 significant bits; it is far below any physical displacement
+    np.testing.assert_allclose(both, apart, rtol=1e-9, atol=1e-9 * np.max(np.abs(both)) + 1e-30)
 
 
 @settings(max_examples=25, deadline=None)
