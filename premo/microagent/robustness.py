@@ -42,9 +42,9 @@ Runner = Callable[[Callable[[Any], Any], Sequence[Any]], list[Any]]
 
 __all__ = [
     "SEARCH",
+    "CrossoverSensitivity",
     "Evaluation",
     "Robustness",
-    "Sensitivity",
     "Summary",
     "evaluate",
     "robustness",
@@ -205,7 +205,7 @@ class Summary:
 
 
 @dataclass
-class Sensitivity:
+class CrossoverSensitivity:
     """The crossover with one factor at each end of its range, the others nominal."""
 
     factor: str
@@ -233,7 +233,7 @@ class Robustness:
     nominal_crossover: float
     nominal_omega: FloatArray  # (K,)
     summaries: list[Summary]
-    sensitivity: list[Sensitivity]
+    sensitivity: list[CrossoverSensitivity]
     swing_bounds: list[Any] = field(default_factory=list)  # per combination, see robustness_swing
 
 
@@ -340,7 +340,7 @@ def robustness(
 
 def sensitivity(
     model: AgentModel, tolerances: Tolerances, readings: Readings, runner: Runner | None = None
-) -> list[Sensitivity]:
+) -> list[CrossoverSensitivity]:
     """One-at-a-time crossover at each end of every draw's range (factors drawn together move
     together), largest effect first."""
     factors = tolerances.factors
@@ -357,7 +357,7 @@ def sensitivity(
     job = (model, factors, np.array(rows), readings, (SEARCH[0],))
     ev = (runner or _in_process)(_evaluate_chunk, [job])[0]
     out = [
-        Sensitivity(
+        CrossoverSensitivity(
             "+".join(factors[k].name for k in members),
             float(ev.crossover[2 * i]),
             float(ev.crossover[2 * i + 1]),

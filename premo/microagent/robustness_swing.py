@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-import premo.interval as iv
+import premo.interval as interval
 from premo.interval.linalg import matmul
 from premo.microagent.agentmodel import AgentModel
 from premo.microagent.assembly import NetworkInputs, network_parts
@@ -83,27 +83,28 @@ def _inputs(model: AgentModel, factors: list[Factor], lo: FloatArray, hi: FloatA
         else:
             j = model.index(f.target)
             los[f.parameter][j], his[f.parameter][j] = a, b
-    ivs = {k: iv.interval(los[k], his[k]) for k in arrays}
+    ivs = {k: interval.interval(los[k], his[k]) for k in arrays}
     return replace(
         base,
         **ivs,
-        absorptance=iv.interval(*scal["absorptance"]),
-        irradiance=iv.interval(*scal["irradiance"]),
+        absorptance=interval.interval(*scal["absorptance"]),
+        irradiance=interval.interval(*scal["irradiance"]),
     )
 
 
 def _periodic_swing(model: AgentModel, x: Any, frequency: float, beams: list[int]) -> Any:
     """Interval enclosure of the two beams' swings (2,) for one sub-box."""
-    a, b = network_parts(model, x, minimum=iv.min).rates()
+    a, b = network_parts(model, x, minimum=interval.min).rates()
     n = len(model.sections)
     duty = model.drive.duty
     t_on, t_off = duty / frequency, (1.0 - duty) / frequency
-    aug = iv.concatenate(
-        [iv.concatenate([a, b[:, None]], axis=1), iv.as_interval(np.zeros((1, n + 1)))], axis=0
+    aug = interval.concatenate(
+        [interval.concatenate([a, b[:, None]], axis=1), interval.as_interval(np.zeros((1, n + 1)))],
+        axis=0,
     )
-    e_on = iv.expm(aug * t_on)
+    e_on = interval.expm(aug * t_on)
     phi_on, d_on = e_on[:n, :n], e_on[:n, n]
-    phi_off = iv.expm(a * t_off)
+    phi_off = interval.expm(a * t_off)
     step = matmul(phi_on, phi_off)
     y = _fixed_point(step, d_on, model, frequency)
     swing = y - matmul(phi_off, y[:, None])[:, 0]
@@ -116,12 +117,12 @@ def _fixed_point(step: Any, d: Any, model: AgentModel, frequency: float) -> Any:
     guess = np.linalg.solve(np.eye(mid.shape[0]) - mid, (d.lo + d.hi) / 2.0)
     spread = np.abs(guess) * 0.05 + 1e-12
     for _ in range(40):
-        box = iv.interval(guess - spread, guess + spread)
+        box = interval.interval(guess - spread, guess + spread)
         image = matmul(step, box[:, None])[:, 0] + d
         if np.all(image.lo >= box.lo) and np.all(image.hi <= box.hi):
             # tighten: each image of a box that holds the fixed point holds it too
             for _ in range(20):
-                image = iv.intersection(matmul(step, image[:, None])[:, 0] + d, image)
+                image = interval.intersection(matmul(step, image[:, None])[:, 0] + d, image)
             return image
         spread = np.maximum(spread * 2.0, np.maximum(guess - image.lo, image.hi - guess) * 1.5)
     raise ArithmeticError(
