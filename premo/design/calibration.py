@@ -126,6 +126,7 @@ class CalibrationProblem:
         self.k = self.nf + self.nn + self.nj
         self.prior = self._prior()
         self.function = self._trace()
+        self._with_rotation: graph.Function | None = None
         self.n_units = len(lay.axes)
 
     def _column(self, c: int) -> int:
@@ -145,7 +146,9 @@ class CalibrationProblem:
                 lo[v], hi[v] = w.lo[i], w.hi[i]
         return Interval(lo, hi)
 
-    def _trace(self) -> graph.Function:
+    def _trace(self, orientation: bool = False) -> graph.Function:
+        """The graph: tool point (3), with ``orientation`` the tool rotation's entries (9,
+        row-major), then ``|w|^2`` of each varying axis."""
         chain = self.chain
         var = graph.variables(self.k)
         items: list[Any] = []
@@ -159,13 +162,23 @@ class CalibrationProblem:
         q = NodeVector(var[self.nf + self.nn :])
         try:
             p = chain.position(UnitAxisContext(), NodeVector(items), q)
+            rot = chain.pose(UnitAxisContext(), NodeVector(items), q)[0] if orientation else []
         except NotTraceable as exc:
             raise PremoError(f"calibrate: the model cannot be traced ({exc})") from None
         outs = [graph.as_node(c) for c in p]
+        outs += [graph.as_node(c) for row in rot for c in row]
         for axis in self.layout.axes:
             w = [var[self._column(c)] for c in axis]
             outs.append(graph.sqr(w[0]) + graph.sqr(w[1]) + graph.sqr(w[2]))
         return graph.Function(outs, self.k)
+
+    def fn(self, data: Measurements) -> graph.Function:
+        """The graph for ``data``: with the rotation's entries when it has orientations."""
+        if data.r_lo is None:
+            return self.function
+        if self._with_rotation is None:
+            self._with_rotation = self._trace(orientation=True)
+        return self._with_rotation
 
     # ------------------------------------------------------------------ batches
     def rows(self, box: Interval, data: Measurements) -> Interval:
@@ -191,16 +204,17 @@ class CalibrationProblem:
         return Interval(lo, hi)
 
     def constraints(self, data: Measurements) -> Interval:
-        """Output constraints (M, 3 + axes): the measured point boxes, unit axes."""
+        """Output constraints (M, 3 [+ 9] + axes): the measured point boxes, the rotation's
+        entry boxes (with orientations), unit axes."""
         ones = np.ones((len(data), self.n_units))
-        return Interval(
-            np.concatenate([data.y_lo, ones], axis=1), np.concatenate([data.y_hi, ones], axis=1)
-        )
+        lo = [data.y_lo] + ([] if data.r_lo is None else [data.r_lo]) + [ones]
+        hi = [data.y_hi] + ([] if data.r_hi is None else [data.r_hi]) + [ones]
+        return Interval(np.concatenate(lo, axis=1), np.concatenate(hi, axis=1))
 
     def contract_rows(self, rows: Interval, data: Measurements) -> Interval:
         """Forward-backward contraction of each measurement's row (M, k); empty rows are
         measurements inconsistent with the box on their own."""
-        return contract(self.function, rows, self.constraints(data), passes=2, centered=False)
+        return contract(self.fn(data), rows, self.constraints(data), passes=2, centered=False)
 
     def linear_system(self, rows: Interval, data: Measurements) -> LinearSystem:
         """The mean-value linearisation of all the measurements over the free box of
@@ -211,8 +225,9 @@ class CalibrationProblem:
         centre_rows = Interval(rows.lo.copy(), rows.hi.copy())
         centre_rows.lo[:, :nf] = c
         centre_rows.hi[:, :nf] = c
-        _, jac = self.function.jacobian(rows)
-        fc = self.function.evaluate(centre_rows)
+        fn = self.fn(data)
+        _, jac = fn.jacobian(rows)
+        fc = fn.evaluate(centre_rows)
         jp = Interval(jac.lo[..., :nf], jac.hi[..., :nf])  # (M, m, nf)
         a = interval.mid(jp)
         d = box - Interval(c, c.copy())  # x - c, (nf,)

@@ -38,6 +38,8 @@ from premo.units import QuantityError, parse_exact
 Float = NDArray[np.float64]
 _HEADER = re.compile(r"^\s*([A-Za-z_][\w.]*)\s*\[(.+)\]\s*$")
 AXES = ("x", "y", "z")
+#: the optional orientation columns: R = Rz(yaw) Ry(pitch) Rx(roll), within angle_tol
+ORIENTATION = ("roll", "pitch", "yaw", "angle_tol")
 
 __all__ = ["Measurements", "read_measurements", "simulate", "write_measurements"]
 
@@ -69,6 +71,11 @@ class Measurements:
     y: Float
     rows: tuple[int, ...]
     source: str = "<arrays>"
+    #: (M, 9) enclosure of the true tool rotation's entries, row-major, when the file
+    #: gives orientations; and the measured roll, pitch, yaw (M, 3), rad
+    r_lo: Float | None = None
+    r_hi: Float | None = None
+    rpy: Float | None = None
 
     def __len__(self) -> int:
         return int(self.q.shape[0])
@@ -77,6 +84,7 @@ class Measurements:
         """The measurements ``keep`` (indices), in that order."""
         k = np.asarray(keep, dtype=np.intp)
         rows = tuple(self.rows[i] for i in k)
+        pick = (None if a is None else a[k] for a in (self.r_lo, self.r_hi, self.rpy))
         return Measurements(
             self.q_lo[k],
             self.q_hi[k],
@@ -86,6 +94,7 @@ class Measurements:
             self.y[k],
             rows,
             self.source,
+            *pick,
         )
 
 
@@ -124,6 +133,8 @@ def _columns(model: Model) -> dict[str, str]:
         kinds[j.name] = kinds[f"{j.name}_tol"] = kind
     for a in AXES:
         kinds[a] = kinds[f"{a}_tol"] = "length"
+    for a in ORIENTATION:
+        kinds[a] = "angle"
     return kinds
 
 
@@ -151,7 +162,8 @@ def _header(source: str, header: list[str], model: Model) -> dict[str, tuple[int
                 source, f"header.{name}", f"expected a unit of {kind}, got {m.group(2)!r}"
             ) from None
         found[name] = (i, factor)
-    missing = [n for n in wanted if n not in found]
+    optional = ORIENTATION if not any(n in found for n in ORIENTATION) else ()
+    missing = [n for n in wanted if n not in found and n not in optional]
     if missing:
         raise ModelError(
             source,
@@ -206,6 +218,7 @@ def read_measurements(path: str | Path, model: Model) -> Measurements:
     m = len(rows) - 1
     q_lo, q_hi, q = np.empty((m, nj)), np.empty((m, nj)), np.empty((m, nj))
     y_lo, y_hi, y = np.empty((m, 3)), np.empty((m, 3)), np.empty((m, 3))
+    a_lo, a_hi = np.empty((m, 4)), np.empty((m, 4))
     for r, (line, cells) in enumerate(rows[1:]):
         if len(cells) != len(rows[0][1]):
             raise ModelError(
@@ -216,10 +229,43 @@ def read_measurements(path: str | Path, model: Model) -> Measurements:
             q_lo[r, k], q_hi[r, k], q[r, k] = _box(source, line, cells, cols, name)
         for k, name in enumerate(AXES):
             y_lo[r, k], y_hi[r, k], y[r, k] = _box(source, line, cells, cols, name)
+        if "roll" in cols:
+            for k, name in enumerate(ORIENTATION):
+                i, factor = cols[name]
+                value = _cell(source, line, name, cells[i], name == "angle_tol") * factor
+                a_lo[r, k], a_hi[r, k] = value.enclose()
     if m == 0:
         raise ModelError(source, "rows", "expected at least one measurement row")
     lines = tuple(line for line, _ in rows[1:])
-    return Measurements(q_lo, q_hi, q, y_lo, y_hi, y, lines, source)
+    if "roll" not in cols:
+        return Measurements(q_lo, q_hi, q, y_lo, y_hi, y, lines, source)
+    r_lo, r_hi = rotation_box(a_lo[:, :3], a_hi[:, :3], a_hi[:, 3])
+    rpy = 0.5 * a_lo[:, :3] + 0.5 * a_hi[:, :3]
+    return Measurements(q_lo, q_hi, q, y_lo, y_hi, y, lines, source, r_lo, r_hi, rpy)
+
+
+def rotation_box(ang_lo: Float, ang_hi: Float, delta: Float) -> tuple[Float, Float]:
+    """Entries (M, 9) that hold every rotation within angle ``delta`` (M,) of
+    ``Rz(yaw) Ry(pitch) Rx(roll)`` for roll, pitch, yaw (M, 3) in their boxes: each entry
+    of ``R_meas E`` differs from ``R_meas``'s by at most ``|E - I| = 2 sin(delta / 2)``."""
+    from premo import interval
+    from premo.interval import Interval
+
+    a = Interval(ang_lo, ang_hi)
+    c, s = interval.cos(a), interval.sin(a)
+    cr, cp, cy = c[:, 0], c[:, 1], c[:, 2]
+    sr, sp, sy = s[:, 0], s[:, 1], s[:, 2]
+    entries = [
+        cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
+        sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
+        -sp, cp * sr, cp * cr,
+    ]  # fmt: skip
+    half = interval.mul(Interval(delta, delta.copy()), 0.5)
+    e = interval.mul(interval.sin(half), 2.0)
+    widen = Interval(-e.hi, e.hi)
+    lo = np.stack([(x + widen).lo for x in entries], axis=-1)
+    hi = np.stack([(x + widen).hi for x in entries], axis=-1)
+    return lo, hi
 
 
 def simulate(
@@ -229,12 +275,14 @@ def simulate(
     encoder_tol: float,
     sensor_tol: float,
     rng: np.random.Generator,
+    angle_tol: float | None = None,
 ) -> Measurements:
     """Measurements of a machine whose true parameter vector is ``parameters`` (internal
     units): each joint stands within ``encoder_tol`` (internal units) of its commanded
     value ``configs`` (M, n_joints, internal units) and each measured coordinate is within
-    ``sensor_tol`` (model length unit) of the true point, both drawn uniformly. For
-    planning experiments and for tests."""
+    ``sensor_tol`` (model length unit) of the true point, both drawn uniformly; with
+    ``angle_tol`` (rad) also the tool's orientation, within that angle. For planning
+    experiments and for tests."""
     from premo.interval.ctx import fp
 
     q = np.asarray(configs, dtype=np.float64)
@@ -250,12 +298,26 @@ def simulate(
     # the boxes of the decimals a file would hold are a few ulps wider: widen likewise
     ql, qh = np.nextafter(q - encoder_tol, -np.inf), np.nextafter(q + encoder_tol, np.inf)
     yl, yh = np.nextafter(y - sensor_tol, -np.inf), np.nextafter(y + sensor_tol, np.inf)
-    return Measurements(ql, qh, q, yl, yh, y, tuple(range(2, m + 2)))
+    rows = tuple(range(2, m + 2))
+    if angle_tol is None:
+        return Measurements(ql, qh, q, yl, yh, y, rows)
+    from scipy.spatial.transform import Rotation
+
+    rot, _ = chain.pose(fp, np.asarray(parameters)[None, :], actual)
+    r = np.stack([np.stack([np.broadcast_to(x, (m,)) for x in row], -1) for row in rot], -2)
+    axis = rng.normal(size=(m, 3))
+    axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+    # a sensor error within the angle (a margin for the decimals a file holds)
+    err = Rotation.from_rotvec(axis * rng.uniform(0, angle_tol * (1 - 1e-9) - 1e-12, (m, 1)))
+    rpy = (Rotation.from_matrix(r) * err).as_euler("xyz")
+    r_lo, r_hi = rotation_box(rpy, rpy.copy(), np.full(m, angle_tol))
+    return Measurements(ql, qh, q, yl, yh, y, rows, "<arrays>", r_lo, r_hi, rpy)
 
 
 def write_measurements(path: str | Path, model: Model, data: Measurements, tol: Float) -> None:
     """Write ``data`` as a measurement CSV file (joint values in rad or the model length
-    unit, points in the model length unit); ``tol`` = (encoder, sensor) half-widths. The
+    unit, points in the model length unit); ``tol`` = (encoder, sensor[, angle])
+    half-widths (the angle in rad, with orientations). The
     decimals are the floats' shortest forms, the tolerances rounded up."""
     lu = model.length_unit
     head: list[str] = []
@@ -263,6 +325,8 @@ def write_measurements(path: str | Path, model: Model, data: Measurements, tol: 
         u = "rad" if j.is_angular else lu
         head += [f"{j.name} [{u}]", f"{j.name}_tol [{u}]"]
     head += [f"{a} [{lu}]" for a in AXES] + [f"{a}_tol [{lu}]" for a in AXES]
+    if data.rpy is not None:
+        head += [f"{a} [rad]" for a in ORIENTATION]
     up = [repr(math.nextafter(float(t), math.inf)) for t in tol]
     lines = [",".join(head)]
     for r in range(len(data)):
@@ -270,5 +334,7 @@ def write_measurements(path: str | Path, model: Model, data: Measurements, tol: 
         for k in range(data.q.shape[1]):
             cells += [repr(float(data.q[r, k])), up[0]]
         cells += [repr(float(v)) for v in data.y[r]] + [up[1]] * 3
+        if data.rpy is not None:
+            cells += [repr(float(v)) for v in data.rpy[r]] + [up[2]]
         lines.append(",".join(cells))
     Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")

@@ -67,6 +67,19 @@ def _normalise_axes(problem: CalibrationProblem, x: Float) -> Float:
     return out
 
 
+def _orientations(data: Measurements) -> tuple[Float | None, float]:
+    """The measured rotations (M, 9) and the weight that makes an entry's error bound
+    count as much as a coordinate's (None without orientations)."""
+    if data.rpy is None or data.r_lo is None or data.r_hi is None:
+        return None, 1.0
+    from scipy.spatial.transform import Rotation
+
+    measured = Rotation.from_euler("xyz", data.rpy).as_matrix().reshape(-1, 9)
+    e = float(np.mean(data.r_hi - data.r_lo)) / 2
+    pos = float(np.mean(data.y_hi - data.y_lo)) / 2
+    return measured, pos / e if e > 0 else 1.0
+
+
 def least_squares_fit(problem: CalibrationProblem, data: Measurements) -> Float:
     """The least-squares estimate of the free parameters and its sigmas, as one array
     ``(2, nf)`` (estimate, sigma)."""
@@ -76,14 +89,20 @@ def least_squares_fit(problem: CalibrationProblem, data: Measurements) -> Float:
 
     x0 = base[free]
     scale = np.maximum(0.5 * (chain.hi[free] - chain.lo[free]), 1e-12)
+    measured, weight = _orientations(data)
 
     def residuals(x: Float) -> Float:
         p = base.copy()
         p[free] = x
         pos = chain.position(fp, p[None, :], data.q)
         res = np.stack([np.broadcast_to(c, (len(data),)) for c in pos], -1) - data.y
+        parts = [res.ravel()]
+        if measured is not None:
+            rot, _ = chain.pose(fp, p[None, :], data.q)
+            r = np.stack([np.broadcast_to(c, (len(data),)) for row in rot for c in row], -1)
+            parts.append(weight * (r - measured).ravel())
         # a faint pull to the nominal holds the directions the data do not see there
-        return np.concatenate([res.ravel(), 1e-4 * (x - x0) / scale])
+        return np.concatenate([*parts, 1e-4 * (x - x0) / scale])
 
     fit = optimize.least_squares(residuals, x0, x_scale=scale, method="trf", xtol=1e-14)
     n = len(free)

@@ -346,3 +346,42 @@ def test_temperature_is_calibrated_and_written_back(tmp_path: Path) -> None:
     i = back.names.index("dT")
     assert back.lo[i] <= res.box.lo[0] and res.box.hi[0] <= back.hi[i]
     assert back.hi[i] - back.lo[i] < (res.box.hi[0] - res.box.lo[0]) + 1e-9
+
+
+def test_orientations_are_sound_and_narrow_the_joint_offset(tmp_path: Path) -> None:
+    """A joint offset seen only through the tool's orientation (the tool on the axis): the
+    point says nothing, the measured yaw within 1 mrad pins the offset; the true offset is
+    inside, and the file round trip keeps it."""
+    spec = {
+        "name": "offset",
+        "units": {"length": "mm", "angle": "rad"},
+        "joints": [
+            {"name": "t", "type": "revolute", "axis": [0, 0, 1], "point": [0, 0, 0],
+             "value_tol": "20 mrad"}
+        ],
+        "tool": {"point": [0, 0, 50]},
+    }  # fmt: skip
+    chain = Chain(load_model_spec(spec))
+    problem = CalibrationProblem(chain)
+    assert problem.names == ("t.value",)
+    rng = np.random.default_rng(4)
+    true = chain.nominal_parameters
+    true[chain.names.index("t.value")] = 0.0123
+    data = simulate(chain, true, rng.uniform(-3, 3, (5, 1)), 1e-6, 0.001, rng, angle_tol=1e-3)
+    res = calibrate(problem, data)
+    assert res.box.lo[0] <= 0.0123 <= res.box.hi[0]
+    # 2 sin(0.5 mrad) per entry: the offset to within about +- 1.4 mrad
+    assert res.box.hi[0] - res.box.lo[0] < 3e-3
+    blind = calibrate(problem, Measurements(*[getattr(data, f) for f in ("q_lo", "q_hi", "q",
+                      "y_lo", "y_hi", "y", "rows")]))  # fmt: skip
+    assert blind.box.hi[0] - blind.box.lo[0] > 0.039
+    model = tmp_path / "m.yaml"
+    import yaml
+
+    model.write_text(yaml.safe_dump(spec), encoding="utf-8")
+    csv = tmp_path / "m.csv"
+    write_measurements(csv, chain.model, data, np.array([1e-6, 0.001, 1e-3]))
+    back = read_measurements(csv, load_model(model).model)
+    assert back.r_lo is not None
+    again = calibrate(CalibrationProblem(load_model(model)), back)
+    assert again.box.lo[0] <= 0.0123 <= again.box.hi[0]
