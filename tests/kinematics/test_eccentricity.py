@@ -35,7 +35,9 @@ def test_position_against_a_hand_computation() -> None:
             np.cos(theta + 0.3) * np.array(u) + np.sin(theta + 0.3) * np.array(v)
         )
         expected = Rotation.from_rotvec([0, 0, theta]).apply(np.array([100.0, 0, 0]) - q) + q
-        got = np.array([float(c) for c in chain.position(fp, chain.nominal_parameters, np.array([theta]))])
+        got = np.array(
+            [float(c) for c in chain.position(fp, chain.nominal_parameters, np.array([theta]))]
+        )
         assert np.allclose(got, expected, atol=1e-12)
 
 
