@@ -116,10 +116,16 @@ def run_tolerances(args: argparse.Namespace) -> int:
                 for c in ("x", "y", "z", "rx", "ry", "rz", "radius")
             ]
             table.add_row(r["name"] if label == "guaranteed" else "", label, *cells)
-    Console().print(table)
+    _console(Console).print(table)
     print("guaranteed: sufficient for every admissible error; sampled: twice the largest error")
     print("seen on corners and samples (no smaller capture survives them)")
     return 0
+
+
+def _console(console_type: Any) -> Any:
+    # rich falls back to 80 columns when stdout is not a terminal, which truncates the
+    # step and source names of a pipe or a log file
+    return console_type(width=max(130, console_type().width))
 
 
 def _none(x: Any) -> Any:
@@ -145,7 +151,7 @@ def _print_check(out: dict[str, Any]) -> None:
             dom += f", {d['tighter_by']:.3g}x tighter to pass open loop"
         ok = "yes" if s["guaranteed"] else "no"
         table.add_row(s["name"], s["operation"], ok, s["mode"] or "-", m, y, dom)
-    console = Console()
+    console = _console(Console)
     console.print(table)
     for s in out["steps"]:
         console.print(f"{s['name']}: {s['reason']}", highlight=False)
