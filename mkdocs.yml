@@ -45,10 +45,16 @@ nav:
   - Home: index.md
   - User guide:
       - Model files: guide-models.md
+      - URDF and precision maps: guide-urdf-and-maps.md
       - Precision analysis: guide-analysis.md
       - Reports and notebooks: guide-reports.md
       - Precision design: guide-design.md
+      - Tasks: task-format.md
+      - Calibration: guide-calibration.md
       - Laser-driven micro-agents: guide-agents.md
+      - "Micro-agents: readings and robustness": guide-agent-readings.md
+      - "Micro-agents: control and courses": guide-agent-control.md
+      - "Micro-agents: magnetic and vibration drives": guide-drives.md
       - Thermal micro-actuators: guide-actuators.md
       - The interval core: guide-interval.md
   - Reference:
