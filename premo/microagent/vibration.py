@@ -12,16 +12,23 @@ each mode through its receptance, so the foot velocity resonates at ``f_j`` and,
 Contact: a leg presses on the floor with ``N_i(t) = (M g / n) max(0, 1 + a_b(t) / g)``: while
 the base pulls away faster than gravity the agent is airborne. The foot slides with Coulomb
 friction ``mu N_i``, regularised as ``-mu N w / sqrt(|w|^2 + eps^2)`` for the foot's velocity
-``w`` over the floor. The body is heavy against the legs' modal masses and its velocity
-changes little within a period, so its steady drift ``(vx, vy, omega)`` (body frame) is
-where the friction force and torque averaged over one period vanish (stick-slip averaging).
-That force is minus the gradient of the mean friction power, a convex function of the body
-velocity, so the drift is its unique minimum, found by a trust-region Newton iteration with
-the exact Hessian.
+``w`` over the floor. The body's velocity ``(vx, vy, omega)`` (body frame; moment of inertia
+``M rho^2``, ``rho`` the radius of gyration) obeys ``dv/dt = F / M - omega x v`` and
+``d omega / dt = T / (M rho^2)`` with the feet's friction force ``F`` and torque ``T``; the
+mass cancels. The drift is the mean velocity over one period of the periodic steady state,
+found by shooting: Newton's method on ``z -> Phi(z) - z`` for the period map ``Phi``
+(``samples`` steps a period, each implicit in the feet's slip, so stable while a foot
+sticks), with a finite-difference Jacobian and plain periods as the fall-back step. At the
+default 256 samples the drift is within 4 % of its limit over many more samples wherever
+the speed exceeds 2 % of the peak's. The body's velocity
+ripple within a period, about ``mu (g + a0) / (2 f)`` whatever the mass, is as large as the
+feet's speed between the legs' resonances, so the friction force averaged at a constant
+velocity (:func:`averaged_drift`, the first guess) is right only at the peaks.
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -34,6 +41,11 @@ from premo.errors import PremoError
 from premo.microagent.vibration_log import TrackingLog
 
 FloatArray = NDArray[np.float64]
+#: solves per step: the second takes each foot's friction coefficient ``mu N / |w|`` at the
+#: slip the first one ends with (near backward Euler), a tenth of the first's error
+PASSES = 2
+#: plain periods taken where Newton's method stalls
+SETTLE = 8
 GRAVITY = 9.80665
 
 
@@ -59,7 +71,8 @@ class Leg:
 @dataclass(frozen=True)
 class VibrationAgent:
     """The lumped agent: legs, mass (kg), friction coefficient, base acceleration (m/s^2),
-    harmonics kept of the square wave, samples per period, friction regularisation (m/s)."""
+    harmonics kept of the square wave, samples per period, friction regularisation (m/s),
+    the body's radius of gyration (m; ``None``: the farthest foot's distance)."""
 
     legs: tuple[Leg, ...]
     mass: float = 1e-9
@@ -68,10 +81,15 @@ class VibrationAgent:
     harmonics: int = 15
     samples: int = 256
     slip_scale: float = 1e-6
+    gyration: float | None = None
 
     def __post_init__(self) -> None:
         if not self.legs:
             raise PremoError("a vibration agent needs at least one leg")
+        if self.gyration is not None and not self.gyration > 0:
+            raise PremoError(f"gyration: expected a positive length, got {self.gyration}")
+        if self.samples < 16:
+            raise PremoError(f"samples: expected at least 16 a period, got {self.samples}")
         for name in ("mass", "friction", "acceleration", "slip_scale"):
             if not getattr(self, name) > 0:
                 raise PremoError(f"{name}: expected a positive value, got {getattr(self, name)}")
@@ -141,7 +159,8 @@ def _dissipation(
     z: FloatArray, jac: FloatArray, feet: FloatArray, weight: FloatArray, eps: float
 ) -> tuple[float, FloatArray, FloatArray]:
     """Mean friction power (up to ``mu``) at body velocity ``z`` with its gradient (minus the
-    mean friction force and torque) and Hessian; convex in ``z``, so its minimum is the drift.
+    mean friction force and torque) and Hessian; convex in ``z``, so its minimum is the
+    averaged drift.
 
     ``jac`` (legs, 2, 3) maps ``z`` to each foot's velocity, ``feet`` (legs, 2, samples) adds
     the legs' own motion, ``weight`` (legs, samples) is the normal force per sample.
@@ -158,8 +177,147 @@ def _dissipation(
     return value, grad, hess
 
 
-def drift(agent: VibrationAgent, frequency: float) -> tuple[float, float, float, float]:
-    """Steady body-frame ``(vx, vy, omega)`` at ``frequency`` and the largest foot speed."""
+@dataclass(frozen=True)
+class _Cycle:
+    """One period of the agent at each of several frequencies, sampled.
+
+    ``contact`` (samples,): normal force per leg and unit mass (m/s^2); ``feet`` (frequencies,
+    legs, 2, samples): the feet's velocity relative to the body (m/s); ``jac`` (legs, 2, dof):
+    foot velocity per body velocity ``(vx, vy, rho omega)`` (``dof`` = 2 when every foot is
+    under the centre, so nothing turns the body); ``dt`` (frequencies,): the step (s).
+    """
+
+    contact: FloatArray
+    feet: FloatArray
+    jac: FloatArray
+    rho: float
+    dt: FloatArray
+
+    @staticmethod
+    def build(agent: VibrationAgent, frequencies: FloatArray) -> _Cycle:
+        s = agent.samples
+        phase = 2 * math.pi * (np.arange(s) + 0.5) / s
+        n = len(agent.legs)
+        contact = np.maximum(0.0, GRAVITY + base_acceleration(agent, phase)) / n
+        feet = np.array(
+            [
+                [foot_velocity(agent, leg, float(f), phase) for leg in agent.legs]
+                for f in frequencies
+            ]
+        ).reshape(len(frequencies), n, 2, s)
+        pos = np.array([leg.position for leg in agent.legs], dtype=float)
+        arm = float(np.max(np.hypot(pos[:, 0], pos[:, 1])))
+        rho = (agent.gyration or arm) if arm > 0 else 0.0
+        jac = np.zeros((n, 2, 3 if arm > 0 else 2))
+        jac[:, 0, 0] = jac[:, 1, 1] = 1.0
+        if arm > 0:
+            # the third unknown is rho * omega, a velocity, so that all three share one scale
+            jac[:, 0, 2], jac[:, 1, 2] = -pos[:, 1] / rho, pos[:, 0] / rho
+        return _Cycle(contact, feet, jac, rho, 1.0 / (frequencies * s))
+
+    def period(
+        self, z: FloatArray, rows: NDArray[np.intp], mu: float, eps: float
+    ) -> tuple[FloatArray, FloatArray]:
+        """The body's velocity ``z`` (batch, dof) after one period from ``z``, and its mean
+        over the period, for the frequencies ``rows`` (batch,) of this cycle.
+
+        A sticking foot's friction is stiff (``mu N / eps`` per second), which an explicit
+        step follows only by chattering, and a Newton-linearised one by chaos (the period
+        map then jumps by 1e-5 m/s for a 1e-15 m/s change). So each foot's friction is
+        ``-c w`` with its coefficient ``c = mu N / sqrt(|w|^2 + eps^2)`` held over the step,
+        and the step ``(I + dt sum J^T c J) z' = z - dt sum J^T c u`` is implicit in ``w``:
+        a foot's slip shrinks towards 0 and never overshoots it, smoothly in ``z``. The
+        turning frame's ``-omega x v`` is linearised.
+        """
+        dof = z.shape[1]
+        eye = np.eye(dof)
+        feet, dt, jac = self.feet[rows], self.dt[rows], self.jac
+        total = np.zeros_like(z)
+        for i in range(self.contact.size):
+            w = np.einsum("lij,bj->bli", jac, z) + feet[..., i]
+            slip = w
+            for _ in range(PASSES):
+                c = mu * self.contact[i] / np.sqrt(np.sum(slip * slip, axis=2) + eps**2)
+                g = -np.einsum("lij,bli->bj", jac, c[..., None] * w)
+                a = -np.einsum("lki,bl,lkj->bij", jac, c, jac)
+                if dof == 3:
+                    # the body frame turns at omega: dv/dt = F - omega x v
+                    om = z[:, 2] / self.rho
+                    g[:, 0] += om * z[:, 1]
+                    g[:, 1] -= om * z[:, 0]
+                    a[:, 0, 1] += om
+                    a[:, 1, 0] -= om
+                    a[:, 0, 2] += z[:, 1] / self.rho
+                    a[:, 1, 2] -= z[:, 0] / self.rho
+                k = eye - dt[:, None, None] * a
+                new = z + np.linalg.solve(k, (dt[:, None] * g)[..., None])[..., 0]
+                slip = np.einsum("lij,bj->bli", jac, new) + feet[..., i]
+            z = new
+            total += z
+        return z, total / self.contact.size
+
+
+def _shoot(agent: VibrationAgent, cycle: _Cycle, z: FloatArray, scale: FloatArray) -> FloatArray:
+    """The mean velocity (frequencies, dof) over the periodic steady state, from the first
+    guess ``z``: damped Newton's method on ``Phi(z) - z``.
+
+    The period map is smooth but bends sharply (its Jacobian changes by a percent over a
+    thousandth of the velocity), so a full step may overshoot. A step of length ``lam`` is
+    kept when the Newton step from where it lands is shorter (the natural monotonicity test),
+    and else cut to a quarter; where that fails too, the period's own image ``Phi(z)`` (the
+    body settles towards the cycle) is taken instead. ``scale`` (frequencies,) sets the
+    tolerances.
+    """
+    nf, dof = z.shape
+    mean = np.zeros_like(z)
+    todo = np.arange(nf)
+    base = z.copy()  # the last accepted point
+    image = z.copy()  # Phi of it
+    step = np.zeros_like(z)  # the Newton step from it
+    length = np.full(nf, np.inf)
+    lam = np.ones(nf)
+    old = np.tile(-np.eye(dof), (nf, 1, 1))  # Phi' - I at the last accepted point
+    h = 1e-7 * scale
+    for _ in range(200):
+        if todo.size == 0:
+            return mean
+        probe = np.concatenate([z[todo]] + [z[todo] + h[todo, None] * e for e in np.eye(dof)])
+        end, avg = cycle.period(probe, np.tile(todo, dof + 1), agent.friction, agent.slip_scale)
+        end = end.reshape(dof + 1, todo.size, dof)
+        slope = (end[1:] - end[:1]).transpose(1, 2, 0) / h[todo, None, None] - np.eye(dof)
+        resid = (end[0] - z[todo])[..., None]
+        new = -np.linalg.solve(slope, resid)[..., 0]
+        size = np.max(np.abs(new), axis=1)
+        # the monotonicity test takes the accepted point's Jacobian (Deuflhard's simplified
+        # Newton correction): the new one may differ much where a foot's sticking changes
+        test = np.max(np.abs(np.linalg.solve(old[todo], resid)[..., 0]), axis=1)
+        take = test <= (1 - lam[todo] / 4) * length[todo]
+        done = take & (size <= 1e-9 * scale[todo])
+        mean[todo[done]] = avg[: todo.size][done]
+        ok, no = todo[take], todo[~take]
+        base[ok], image[ok], step[ok], length[ok] = z[ok], end[0][take], new[take], size[take]
+        old[ok] = slope[take]
+        lam[ok] = np.minimum(1.0, 2 * lam[ok])
+        lam[no] /= 4
+        lost = no[lam[no] < 0.2]
+        if lost.size:
+            # plain periods from the last accepted point, taken whatever they give: the body
+            # settles towards the cycle, the more so the more of them
+            settle = image[lost]
+            for _ in range(SETTLE - 1):
+                settle = cycle.period(settle, lost, agent.friction, agent.slip_scale)[0]
+            base[lost], step[lost], length[lost], lam[lost] = settle, 0.0, np.inf, 1.0
+        z[todo] = base[todo] + lam[todo, None] * step[todo]
+        todo = todo[~done]
+    raise PremoError(
+        f"the periodic drift at {1 / (cycle.dt[todo[0]] * agent.samples):g} Hz was not found"
+    )
+
+
+def averaged_drift(agent: VibrationAgent, frequency: float) -> tuple[float, float, float]:
+    """Body-frame ``(vx, vy, omega)`` where the friction force and torque averaged over a
+    period at a constant body velocity vanish: the drift without the body's ripple, close
+    to :func:`drift` only where the feet are much faster than the ripple (the peaks)."""
     phase = 2 * math.pi * (np.arange(agent.samples) + 0.5) / agent.samples
     # normal force per unit of M g: the drift does not depend on the mass
     contact = np.maximum(0.0, 1 + base_acceleration(agent, phase) / GRAVITY)
@@ -168,13 +326,11 @@ def drift(agent: VibrationAgent, frequency: float) -> tuple[float, float, float,
     feet = np.array([foot_velocity(agent, leg, frequency, phase) for leg in agent.legs])
     pos = np.array([leg.position for leg in agent.legs], dtype=float)
     arm = float(np.max(np.hypot(pos[:, 0], pos[:, 1])))
-    # omega enters as arm * omega, a velocity, so that the three unknowns share one scale
     rot = pos / arm if arm > 0 else np.zeros_like(pos)
     jac = np.zeros((n, 2, 3))
     jac[:, 0, 0] = jac[:, 1, 1] = 1.0
     jac[:, 0, 2], jac[:, 1, 2] = -rot[:, 1], rot[:, 0]
-    top = float(np.max(np.hypot(feet[:, 0], feet[:, 1])))
-    scale = max(top, agent.slip_scale)
+    scale = max(float(np.max(np.hypot(feet[:, 0], feet[:, 1]))), agent.slip_scale)
     fixed = 0.0 if arm > 0 else 1.0  # with every foot under the centre, omega is pinned to 0
 
     def fun(z: FloatArray) -> tuple[float, FloatArray]:
@@ -192,16 +348,32 @@ def drift(agent: VibrationAgent, frequency: float) -> tuple[float, float, float,
     if not sol.success and float(np.max(np.abs(sol.jac))) > 1e-6:
         raise PremoError(f"the drift at {frequency:g} Hz was not found ({sol.message})")
     vx, vy, va = (float(v) * scale for v in sol.x)
-    return vx, vy, (va / arm if arm > 0 else 0.0), top
+    return vx, vy, (va / arm if arm > 0 else 0.0)
+
+
+def drift(agent: VibrationAgent, frequency: float) -> tuple[float, float, float, float]:
+    """Steady body-frame ``(vx, vy, omega)`` at ``frequency`` and the largest foot speed."""
+    res = sweep(agent, np.array([frequency]))
+    return float(res.vx[0]), float(res.vy[0]), float(res.omega[0]), float(res.foot_speed[0])
 
 
 def sweep(agent: VibrationAgent, frequencies: FloatArray) -> VibrationSweep:
-    """:func:`drift` at each of ``frequencies`` (Hz)."""
+    """The periodic steady state's mean body-frame velocity at each of ``frequencies`` (Hz),
+    all frequencies shot at once."""
     f = np.asarray(frequencies, dtype=float)
     if f.ndim != 1 or not np.all(f > 0):
         raise PremoError("frequencies: expected a 1-D array of positive values")
-    rows = np.array([drift(agent, float(x)) for x in f]).reshape(-1, 4)
-    return VibrationSweep(f, rows[:, 0], rows[:, 1], rows[:, 2], rows[:, 3])
+    cycle = _Cycle.build(agent, f)
+    top = np.max(np.hypot(cycle.feet[:, :, 0], cycle.feet[:, :, 1]), axis=(1, 2))
+    dof = cycle.jac.shape[2]
+    guess = np.zeros((f.size, 3))
+    for i, x in enumerate(f):
+        with contextlib.suppress(PremoError):  # a guess only: rest will do where it fails
+            guess[i] = averaged_drift(agent, float(x))
+    guess[:, 2] *= cycle.rho
+    mean = _shoot(agent, cycle, guess[:, :dof].copy(), np.maximum(top, agent.slip_scale))
+    omega = mean[:, 2] / cycle.rho if dof == 3 else np.zeros(f.size)
+    return VibrationSweep(f, mean[:, 0], mean[:, 1], omega, top)
 
 
 def pose_log(result: VibrationSweep, dwell: float = 1.0, fps: float = 60.0) -> TrackingLog:
