@@ -14,6 +14,7 @@ an enclosure of every pose reachable for ``P`` in its box.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from typing import Any
 
@@ -48,7 +49,11 @@ class Chain:
         self._joint_index = layout.joints
         self._tool = layout.tool
         self._fixtures = layout.fixtures
-        params = layout.parameters
+        self._set_parameters(layout.parameters)
+        if layout.compliance:
+            self._set_parameters(self._loaded(layout.compliance))
+
+    def _set_parameters(self, params: Sequence[Parameter]) -> None:
         self.parameters: tuple[Parameter, ...] = tuple(params)
         self.lo = np.array([p.lo for p in params])
         self.hi = np.array([p.hi for p in params])
@@ -57,6 +62,18 @@ class Chain:
         #: enclosed to an ulp or two)
         self.toleranced = np.array([not p.fixed and p.hi > p.lo for p in params], dtype=bool)
         self.names: tuple[str, ...] = tuple(p.name for p in params)
+
+    def _loaded(self, compliance: Sequence[tuple[int, int]]) -> list[Parameter]:
+        """The parameters with the joint deflections under the payload enclosed (their
+        placeholders are [0, 0]: the Jacobian is the undeflected one); nominal: the middle."""
+        from premo.kinematics.compliance import deflection_bounds
+
+        box = deflection_bounds(self, [k for _, k in compliance])
+        params = list(self.parameters)
+        for (i, _), lo, hi in zip(compliance, box.lo, box.hi, strict=True):
+            mid = min(max(0.5 * lo + 0.5 * hi, lo), hi)
+            params[i] = dataclasses.replace(params[i], lo=float(lo), hi=float(hi), nominal=mid)
+        return params
 
     # ------------------------------------------------------------------ basics
     @property
@@ -191,6 +208,18 @@ class Chain:
             q = [q[i] + shift[i] for i in range(3)]  # the axis point turns with the joint
         pitch = self._vec(ctx, P, entry["pitch"])[0] if "pitch" in entry else None
         return spec.type, wv, q, theta, pitch
+
+    def spatial_axis(
+        self, ctx: Context, P: Any, Q: Any, k: int
+    ) -> tuple[str, Vec, Vec | None, Any]:
+        """Joint ``k`` at configurations ``Q``, in the base frame: its type, unit axis, axis
+        point (None for a prismatic joint) and pitch (None unless helical). The elements
+        before it move the axis it has at the zero configuration; these are the columns of
+        the spatial Jacobian."""
+        pre = self.link_transform(ctx, P, Q, None, k - 1)
+        jtype, w, q, _, pitch = self._joint_parts(ctx, P, Q, k, self._joint_index[k])
+        axis = J.matvec(pre[0], w)
+        return jtype, axis, None if q is None else J.apply(pre, q), pitch
 
     def _element_transform(
         self, ctx: Context, P: Any, Q: Any, kind: str, item: Any, method: str = "rodrigues"

@@ -82,7 +82,11 @@ class ParameterLayout:
             self.parameters.append(
                 Parameter(npar.name, "parameters", npar.kind, npar.lo, npar.hi, nominal, npar.fixed)
             )
-        self.joints: list[dict[str, Any]] = [self._joint(j) for j in model.joints]
+        #: (parameter index, joint index) of every joint deflection under the payload; their
+        #: boxes are [0, 0] here, the chain encloses them (:mod:`premo.kinematics.compliance`)
+        self.compliance: list[tuple[int, int]] = []
+        self._loaded = model.payload is not None
+        self.joints: list[dict[str, Any]] = [self._joint(j, k) for k, j in enumerate(model.joints)]
         self.tool = self._vector("tool", "point", "length", model.tool.point)
         self.fixtures: list[dict[str, Any]] = [
             {
@@ -132,7 +136,7 @@ class ParameterLayout:
         lo, hi, nominal = float(box.lo), float(box.hi), float(box.nominal)
         return self._scalar(element, field, kind, lo, hi, nominal, bool(box.fixed))
 
-    def _joint(self, j: Any) -> dict[str, Any]:
+    def _joint(self, j: Any, k: int) -> dict[str, Any]:
         entry: dict[str, Any] = {"spec": j}
         entry["axis"] = self._vector(j.name, "axis", "direction", j.axis)
         if j.type != "prismatic":
@@ -150,6 +154,9 @@ class ParameterLayout:
             for field, box in (("backlash", j.backlash), ("tracking", j.tracking))
             if box is not None
         ]
+        if self._loaded and j.stiffness is not None:
+            self.compliance.append((len(self.parameters), k))
+            extras.append(self._scalar(j.name, "compliance", kind, 0.0, 0.0))
         if extras:
             entry["extras"] = tuple(extras)
         if j.eccentricity is not None:

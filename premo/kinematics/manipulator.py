@@ -15,6 +15,7 @@ import numpy as np
 import numpy.typing as npt
 
 from premo.errors import PremoError
+from premo.kinematics.compliance import Payload
 from premo.kinematics.expr import Expr
 from premo.kinematics.specs import (
     ArrayFields,
@@ -58,6 +59,9 @@ class Model(ArrayFields):
     config_box : Box
         ``(M, n_joints)`` enclosures of the exact configurations written, internal units
         (rad for angular joints); by default the enclosure of the floats `configs`.
+    payload : Payload or None
+        The wrench at the tool point that deflects joints with a stiffness
+        (:mod:`premo.kinematics.compliance`); None without one.
     """
 
     name: str
@@ -71,6 +75,7 @@ class Model(ArrayFields):
     description: str = ""
     parameters: tuple[NamedParameter, ...] = ()
     config_box: Box | None = None
+    payload: Payload | None = None
 
     def __post_init__(self) -> None:
         if self.config_box is None:
@@ -126,6 +131,31 @@ class Model(ArrayFields):
         return array
 
     def configurations(self, configs: Any = None, option: str = "configs") -> Configurations:
+        """Configurations with the enclosures of their exact values (see
+        :meth:`_configurations`); under a payload, within the joints' limits, over which the
+        deflections are enclosed (:mod:`premo.kinematics.compliance`).
+
+        Raises
+        ------
+        PremoError
+            A configuration outside a joint's limits of a model with a payload.
+        """
+        out = self._configurations(configs, option)
+        if self.payload is None or not len(out):
+            return out
+        for k, j in enumerate(self.joints):
+            if j.limits is not None and (
+                np.any(out.lo[:, k] < j.limits[0]) or np.any(out.hi[:, k] > j.limits[1])
+            ):
+                div = self.angle_scale() if j.is_angular else 1.0
+                lo, hi = (v / div for v in j.limits)
+                raise PremoError(
+                    f"{option}: joint {j.name!r} within its limits [{lo:g}, {hi:g}] (the "
+                    "payload's deflection is enclosed over the limits)"
+                )
+        return out
+
+    def _configurations(self, configs: Any = None, option: str = "configs") -> Configurations:
         """Configurations with the enclosures of their exact values.
 
         Parameters

@@ -12,6 +12,7 @@ import numpy as np
 
 from premo.interval.exact import Exact
 from premo.kinematics.backlash import read_backlash
+from premo.kinematics.compliance import Payload, read_payload, read_stiffness
 from premo.kinematics.eccentricity import read_eccentricity
 from premo.kinematics.manipulator import Model
 from premo.kinematics.sensors import camera_widened, quantisation, read_tracking
@@ -96,6 +97,7 @@ class ModelReader(ValueReader):
         backlash = read_backlash(self, spec, path, jtype != "prismatic")
         tracking = read_tracking(self, spec, path, jtype != "prismatic")
         runout = read_eccentricity(self, spec, path)
+        stiffness = read_stiffness(self, spec, path, jtype != "prismatic")
         return JointSpec(
             name,
             jtype,
@@ -109,6 +111,7 @@ class ModelReader(ValueReader):
             backlash,
             tracking,
             runout,
+            stiffness,
         )
 
     def _limits(self, spec: Mapping[str, Any], path: str, jtype: JointType) -> tuple[float, float]:
@@ -133,6 +136,7 @@ class ModelReader(ValueReader):
         common = ("name", "type", "axis")
         optional = ["axis_tol", "value_tol", "value_offset", "limits", "backlash", "approach"]
         optional += ["tracking_tol", "encoder_step" if jtype == "prismatic" else "encoder_counts"]
+        optional.append("stiffness")
         if jtype != "prismatic":
             optional += ["eccentricity", "eccentricity_phase"]
         required: tuple[str, ...] = common
@@ -293,7 +297,7 @@ class ModelReader(ValueReader):
             obj,
             "",
             ("name", "units", "joints", "tool"),
-            ("description", "fixtures", "configs", "parameters", "thermal"),
+            ("description", "fixtures", "configs", "parameters", "thermal", "payload"),
         )
         name = self.string(spec["name"], "name")
         description = (
@@ -317,6 +321,7 @@ class ModelReader(ValueReader):
             self.unique(joint.name, f"joints[{i}]", names)
             joints.append(joint)
         tool = self.tool(spec["tool"])
+        payload = self._payload(spec, joints)
         fixtures: list[FixtureSpec] = []
         if "fixtures" in spec:
             entries = self.sequence(spec["fixtures"], "fixtures", "a list of fixtures")
@@ -342,7 +347,29 @@ class ModelReader(ValueReader):
             description=description,
             parameters=tuple(self.params.values()),
             config_box=config_box,
+            payload=payload,
         )
+
+    def _payload(self, spec: Mapping[str, Any], joints: Sequence[JointSpec]) -> Payload | None:
+        """The payload section, checked against the joints: each needs the other, and the
+        deflection is enclosed over every joint's range (a prismatic or helical one has no
+        natural range, so it states its limits)."""
+        stiff = [i for i, j in enumerate(joints) if j.stiffness is not None]
+        if "payload" not in spec:
+            if stiff:
+                raise self.fail(f"joints[{stiff[0]}].stiffness", "a payload section to load it")
+            return None
+        payload = read_payload(self, spec["payload"])
+        if not stiff:
+            raise self.fail("payload", "a joint with a stiffness to deflect (none has one)")
+        for i, j in enumerate(joints):
+            if j.type != "revolute" and j.limits is None:
+                raise self.fail(
+                    f"joints[{i}].limits",
+                    f"limits on the {j.type} joint (a payload's deflection is enclosed over "
+                    "every joint's range)",
+                )
+        return payload
 
     def unique(self, name: str, path: str, names: dict[str, str]) -> None:
         if name == "tool":

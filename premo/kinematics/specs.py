@@ -178,6 +178,9 @@ class JointSpec(ArrayFields):
     eccentricity : tuple of Box or None
         ``(radius, phase)`` of a revolute joint's runout (:mod:`premo.kinematics.eccentricity`),
         model length unit and rad; None without one.
+    stiffness : Box or None
+        ``()`` the joint's compliance ``1/k`` under a payload, rad/(N m) (m/N for prismatic
+        joints; :mod:`premo.kinematics.compliance`); None without a stiffness.
     """
 
     name: str
@@ -192,6 +195,7 @@ class JointSpec(ArrayFields):
     backlash: Box | None = None
     tracking: Box | None = None
     eccentricity: tuple[Box, Box] | None = None
+    stiffness: Box | None = None
 
     def __post_init__(self) -> None:
         if self.value is None:

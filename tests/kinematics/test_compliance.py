@@ -1,0 +1,266 @@
+"""Compliance under load in model files: joint stiffnesses and a payload give joint
+deflections ``tau / k`` with ``tau = J^T W``. Pinned against the closed forms of a one-joint
+arm and a planar two-link arm, and by a Monte Carlo of the deflected pose computed with an
+independent numpy forward kinematics."""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+import numpy as np
+import pytest
+
+import premo
+from premo.errors import ModelError, PremoError
+from premo.interval import Interval
+from premo.kinematics.compliance import deflection_bounds
+from premo.kinematics.model import load_model_spec
+
+G = 9.80665  # m/s^2, standard gravity (exact by definition)
+L1, L2 = 0.3, 0.25  # m, the two-link arm's links
+
+
+def _one_joint(**payload: Any) -> dict[str, Any]:
+    """A 500 mm arm about z, gravity along -y (in the plane of motion)."""
+    return {
+        "name": "one",
+        "units": {"length": "mm", "angle": "rad"},
+        "joints": [
+            {"name": "a", "type": "revolute", "axis": [0, 0, 1], "point": [0, 0, 0],
+             "stiffness": ["90 N*m/rad", "110 N*m/rad"], "limits": [0, 1]}
+        ],
+        "tool": {"point": [500, 0, 0]},
+        "payload": payload or {
+            "mass": ["1.9 kg", "2.1 kg"],
+            "gravity": ["0 m/s^2", "-9.80665 m/s^2", "0 m/s^2"],
+        },
+    }  # fmt: skip
+
+
+def test_one_joint_closed_form() -> None:
+    """tau = -m g L cos(theta), monotone on [0, 1]: the deflection's hull has its ends at
+    (m, k, theta) = (2.1, 90, 0) and (1.9, 110, 1)."""
+    chain = premo.load_model(_one_joint())
+    i = chain.names.index("a.compliance")
+    lo, hi = -2.1 * G * 0.5 / 90, -1.9 * G * 0.5 * np.cos(1.0) / 110
+    assert chain.lo[i] <= lo and chain.hi[i] >= hi
+    assert chain.lo[i] == pytest.approx(lo, rel=1e-9)
+    assert chain.hi[i] == pytest.approx(hi, rel=2e-3)  # the grid of 4096 angle pieces
+
+
+def test_moment_and_unit_conversion() -> None:
+    """A pure moment about the axis, stated in N mm: tau = M_z, whatever the angle."""
+    chain = premo.load_model(_one_joint(moment=["0 N*m", "0 N*m", "2000 N*mm"]))
+    i = chain.names.index("a.compliance")
+    assert chain.lo[i] == pytest.approx(2 / 110, rel=1e-12)
+    assert chain.hi[i] == pytest.approx(2 / 90, rel=1e-12)
+
+
+def _two_link(force: list[Any], **extra: Any) -> dict[str, Any]:
+    model: dict[str, Any] = {
+        "name": "planar",
+        "units": {"length": "mm", "angle": "rad"},
+        "joints": [
+            {"name": "q1", "type": "revolute", "axis": [0, 0, 1], "point": [0, 0, 0],
+             "stiffness": "800 N*m/rad", "limits": [0, 1.2]},
+            {"name": "q2", "type": "revolute", "axis": [0, 0, 1], "point": [300, 0, 0],
+             "stiffness": "400 N*m/rad", "limits": [-0.5, 1.0]},
+        ],
+        "tool": {"point": [550, 0, 0]},
+        "payload": {"force": force},
+    }  # fmt: skip
+    for key, value in extra.items():
+        target = model["joints"][int(key[-1])] if key.startswith("j") else model["tool"]
+        target.update(value)
+    return model
+
+
+def _jt_f(
+    th: np.ndarray, f: np.ndarray, q2: np.ndarray, tool: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Planar arm, independent of premo: J^T F for joint angles th (..., 2), a force f
+    (..., 2) (N), joint 2's point q2 and the tool point (..., 2) at zero (m)."""
+
+    def rot(a: np.ndarray, v: np.ndarray) -> np.ndarray:
+        c, s = np.cos(a), np.sin(a)
+        return np.stack([c * v[..., 0] - s * v[..., 1], s * v[..., 0] + c * v[..., 1]], -1)
+
+    elbow = rot(th[..., 0], q2)
+    p = rot(th[..., 0], q2 + rot(th[..., 1], tool - q2))
+
+    def cross(r: np.ndarray) -> np.ndarray:
+        return r[..., 0] * f[..., 1] - r[..., 1] * f[..., 0]
+
+    return cross(p), cross(p - elbow)
+
+
+def test_two_link_jacobian_transpose_at_points() -> None:
+    """On thin configuration boxes the enclosure is the closed form J^T F / k."""
+    chain = premo.load_model(_two_link(["3 N", "-20 N", "0 N"]))
+    th = np.array([[0.0, 0.0], [0.4, 0.9], [1.2, -0.5], [0.7, 0.2]])
+    box = deflection_bounds(chain, [0, 1], Interval(th, th.copy()))
+    t1, t2 = _jt_f(th, np.array([3.0, -20.0]), np.array([L1, 0]), np.array([L1 + L2, 0]))
+    # the box is over all four configurations: compare with the closed forms' hull
+    for (lo, hi), exact in zip(zip(box.lo, box.hi, strict=True), (t1 / 800, t2 / 400), strict=True):
+        assert lo <= exact.min() and hi >= exact.max()
+        assert lo == pytest.approx(exact.min(), rel=1e-9)
+        assert hi == pytest.approx(exact.max(), rel=1e-9)
+
+
+def test_two_link_hull_over_the_limits() -> None:
+    """The parameter encloses the deflections over the whole joint ranges and the force box,
+    not much wider than a dense sample of them (J^T F is linear in F: its corners suffice)."""
+    chain = premo.load_model(_two_link([["-2 N", "2 N"], ["-21 N", "-19 N"], "0 N"]))
+    a, b = np.meshgrid(np.linspace(0, 1.2, 121), np.linspace(-0.5, 1.0, 151), indexing="ij")
+    th = np.stack([a.ravel(), b.ravel()], -1)[:, None, :]
+    corners = np.array([[fx, fy] for fx in (-2, 2) for fy in (-21, -19)], float)
+    t1, t2 = _jt_f(th, corners, np.array([L1, 0]), np.array([L1 + L2, 0]))
+    for name, exact in (("q1.compliance", t1 / 800), ("q2.compliance", t2 / 400)):
+        i = chain.names.index(name)
+        lo, hi = chain.lo[i], chain.hi[i]
+        assert lo <= exact.min() and hi >= exact.max()
+        assert hi - lo <= 1.15 * (exact.max() - exact.min())
+
+
+def test_monte_carlo_deflected_pose_inside_the_bounds() -> None:
+    """Sample the geometry, the joint errors, the stiffnesses and the payload; deflect the
+    joints by the sampled J^T F / k and place the tool with a numpy forward kinematics of
+    its own: every pose lies inside premo's bound."""
+    model = _two_link(
+        [["-2 N", "2 N"], ["-21 N", "-19 N"], "0 N"],
+        j0={"value_tol": "0.5 mrad", "stiffness": ["700 N*m/rad", "900 N*m/rad"]},
+        j1={"point_tol": "0.05", "value_tol": "1 mrad"},
+        tool={"point_tol": "0.1"},
+    )
+    chain = premo.load_model(model)
+    configs = np.array([[0.1, 0.8], [1.0, -0.4], [0.6, 0.3]])
+    bounds = chain.bounds(configs=configs, method="auto").position
+    rng = np.random.default_rng(7)
+    n = 4000
+    q2 = np.stack([L1 + rng.uniform(-5e-5, 5e-5, n), rng.uniform(-5e-5, 5e-5, n)], -1)
+    tool = np.stack([L1 + L2 + rng.uniform(-1e-4, 1e-4, n), rng.uniform(-1e-4, 1e-4, n)], -1)
+    f = np.stack([rng.uniform(-2, 2, n), rng.uniform(-21, -19, n)], -1)
+    k = np.stack([rng.uniform(700, 900, n), np.full(n, 400.0)], -1)
+    err = np.stack([rng.uniform(-5e-4, 5e-4, n), rng.uniform(-1e-3, 1e-3, n)], -1)
+    for c, config in enumerate(configs):
+        th = config + err
+        t1, t2 = _jt_f(th, f, q2, tool)
+        th = th + np.stack([t1, t2], -1) / k
+        c1, s1 = np.cos(th[:, 0]), np.sin(th[:, 0])
+        c12, s12 = np.cos(th[:, 0] + th[:, 1]), np.sin(th[:, 0] + th[:, 1])
+        # p = R(th1) q2 + R(th1 + th2) (tool - q2), in mm
+        d = tool - q2
+        x = 1e3 * (c1 * q2[:, 0] - s1 * q2[:, 1] + c12 * d[:, 0] - s12 * d[:, 1])
+        y = 1e3 * (s1 * q2[:, 0] + c1 * q2[:, 1] + s12 * d[:, 0] + c12 * d[:, 1])
+        assert np.all((bounds.lo[c, 0] <= x) & (x <= bounds.hi[c, 0]))
+        assert np.all((bounds.lo[c, 1] <= y) & (y <= bounds.hi[c, 1]))
+    # the load matters: without it the bound misses the deflected poses
+    quiet = copy.deepcopy(model)
+    del quiet["payload"]
+    for j in quiet["joints"]:
+        del j["stiffness"]
+    plain = premo.load_model(quiet).bounds(configs=configs, method="auto").position
+    assert np.all(plain.hi[:, 1] - plain.lo[:, 1] < bounds.hi[:, 1] - bounds.lo[:, 1])
+
+
+def test_analysis_and_design_use_it() -> None:
+    """Monte Carlo of the chain's own box stays inside; encoder synthesis keeps the
+    deflection (the budget left for the encoder shrinks by it)."""
+    from premo.design.resolution import synthesize_resolution
+
+    chain = premo.load_model(_one_joint())
+    configs = [[0.2], [0.9]]
+    b = chain.bounds(configs=configs)
+    mc = chain.monte_carlo(samples=1000, configs=configs)
+    assert (mc.outside(b.position, b.orientation_error, b.transform) == 0).all()
+    loaded = synthesize_resolution(chain, 60.0, [[0.5]]).tolerance()[0, 0]
+    quiet = _one_joint()
+    del quiet["payload"], quiet["joints"][0]["stiffness"]
+    free = synthesize_resolution(premo.load_model(quiet), 60.0, [[0.5]]).tolerance()[0, 0]
+    assert 0 < loaded < free
+
+
+def _bad(model: dict[str, Any], field: str, expected: str) -> None:
+    with pytest.raises(ModelError) as info:
+        load_model_spec(model)
+    assert info.value.field == field, str(info.value)
+    assert expected in info.value.expected, str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("stiffness", "field", "expected"),
+    [
+        ("-5 N*m/rad", "joints[0].stiffness", "> 0"),
+        ("0 N*m/rad", "joints[0].stiffness", "> 0"),
+        (100, "joints[0].stiffness", "unit"),
+        ("100 N", "joints[0].stiffness", "N*m/rad"),
+        ("nan N*m/rad", "joints[0].stiffness", "N*m/rad"),
+        (["110 N*m/rad", "90 N*m/rad"], "joints[0].stiffness", "lo <= hi"),
+    ],
+)
+def test_bad_stiffness(stiffness: Any, field: str, expected: str) -> None:
+    model = _one_joint()
+    model["joints"][0]["stiffness"] = stiffness
+    _bad(model, field, expected)
+
+
+@pytest.mark.parametrize(
+    ("payload", "field", "expected"),
+    [
+        ({"force": [0, 0, -10]}, "payload.force[0]", "unit"),
+        ({"force": ["0 N", "0 N"]}, "payload.force", "3 components"),
+        ({"force": ["0 N", "0 N", "-10 m"]}, "payload.force[2]", "N"),
+        ({"force": ["0 N", "0 N", ["-9 N", "-11 N"]]}, "payload.force[2]", "lo <= hi"),
+        ({"mass": "-1 kg"}, "payload.mass", ">= 0"),
+        ({"mass": "nan kg"}, "payload.mass", "kg"),
+        ({"gravity": ["0 m/s^2", "0 m/s^2", "-9.8 m/s^2"]}, "payload.gravity", "a mass"),
+        ({"mass": "1 kg", "torque": "1 N*m"}, "payload.torque", "mass"),
+    ],
+)
+def test_bad_payload(payload: dict[str, Any], field: str, expected: str) -> None:
+    _bad(_one_joint(**payload), field, expected)
+
+
+def test_each_needs_the_other_and_stiffness_only_on_joints() -> None:
+    model = _one_joint()
+    del model["payload"]
+    _bad(model, "joints[0].stiffness", "a payload section")
+    model = _one_joint()
+    del model["joints"][0]["stiffness"]
+    _bad(model, "payload", "a joint with a stiffness")
+    model = _one_joint()
+    model["payload"] = {}
+    _bad(model, "payload", "a force, a mass or a moment")
+    model = _one_joint()
+    model["tool"]["stiffness"] = "1 N*m/rad"
+    with pytest.raises(ModelError, match="stiffness"):
+        load_model_spec(model)
+    model = _one_joint()
+    model["units"]["length"] = "unit"
+    _bad(model, "units.length", "a physical length unit")
+    slide = {"name": "s", "type": "prismatic", "axis": [1, 0, 0], "stiffness": "1e5 N/m"}
+    model = _one_joint()
+    model["joints"].append(slide)
+    _bad(model, "joints[1].limits", "limits on the prismatic joint")
+
+
+def test_prismatic_deflection_and_configurations_within_limits() -> None:
+    """A slide along x pushed by 50 N at 1e5 N/m gives way 0.5 mm; a configuration outside
+    the limits (beyond the range the deflection was enclosed over) is refused."""
+    model = {
+        "name": "slide",
+        "units": {"length": "mm", "angle": "rad"},
+        "joints": [{"name": "s", "type": "prismatic", "axis": [1, 0, 0],
+                    "stiffness": "1e5 N/m", "limits": [0, 100]}],
+        "tool": {"point": [0, 0, 0]},
+        "payload": {"force": ["50 N", "0 N", "0 N"]},
+    }  # fmt: skip
+    chain = premo.load_model(model)
+    i = chain.names.index("s.compliance")
+    assert chain.lo[i] == pytest.approx(0.5, rel=1e-12)
+    assert chain.hi[i] == pytest.approx(0.5, rel=1e-12)
+    b = chain.bounds(configs=[[10.0]]).position
+    assert b.lo[0, 0] <= 10.5 <= b.hi[0, 0]
+    with pytest.raises(PremoError, match="limits"):
+        chain.bounds(configs=[[120.0]])
