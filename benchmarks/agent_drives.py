@@ -14,14 +14,12 @@ Prints one table; every row with a baseline times premo and the baseline in the 
   drives of the whole path, premo only);
 * vibration-driven agent, the default two-legged agent of ``premo agent vibration sweep``,
   at its speed peaks (the legs' modes, a third of the first) and at 4 frequencies between
-  them: premo's averaged drift (Newton's method on the period-mean friction power) against
-  a sample-by-sample explicit integration of the body in its own frame (per unit mass,
-  inertia ``M r^2``, Coriolis included, 256 samples a period, all frequencies at once in
-  numpy) over 600 periods from rest, the mean of the last 200 periods taken as the drift;
-  agreement: the largest relative difference of the speed. The averaged model takes the
-  body's velocity as constant over a period; its ripple, about ``mu (g + a0) / (2 f)``
-  whatever the mass, is small against the feet's speed at the peaks only, so between them
-  the two part (by up to 10x at the slow frequencies).
+  them: premo's drift (the mean of the periodic steady state, shot by Newton's method on
+  the period map) against a sample-by-sample explicit integration of the body in its own
+  frame (per unit mass, inertia ``M r^2``, Coriolis included, 256 samples a period, all
+  frequencies at once in numpy) over 600 periods from rest, the mean of the last 200
+  periods taken as the drift; agreement: the largest relative difference of the speed and
+  of ``omega``. The whole default sweep (157 frequencies) is a row of its own (premo only).
 
 Runs with one BLAS thread. Run: ``python benchmarks/agent_drives.py [--quick] [--readme]``
 (about a minute; ``--quick`` halves the baselines; ``--readme`` rewrites the block
@@ -126,8 +124,11 @@ def default_vibration_agent() -> VibrationAgent:
     return agent
 
 
-def integrated_speed(agent: VibrationAgent, freqs: np.ndarray, periods: int) -> np.ndarray:
-    """Drift speed (m/s) at ``freqs`` from an explicit time integration of the body.
+def integrated_speed(
+    agent: VibrationAgent, freqs: np.ndarray, periods: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Drift speed (m/s) and ``omega`` (rad/s) at ``freqs`` from an explicit time
+    integration of the body.
 
     Per unit mass, inertia ``M arm^2``, in the body frame: each sample the friction of every
     foot, ``-mu N w / sqrt(|w|^2 + eps^2)``, changes the body velocity; the mean over the
@@ -158,7 +159,7 @@ def integrated_speed(agent: VibrationAgent, freqs: np.ndarray, periods: int) -> 
             if period >= periods - keep:
                 total += z
     mean = total / (keep * s)
-    return np.asarray(np.hypot(mean[:, 0], mean[:, 1]))
+    return np.asarray(np.hypot(mean[:, 0], mean[:, 1])), mean[:, 2] / arm
 
 
 def vibration_rows(periods: int) -> list[Row]:
@@ -171,8 +172,9 @@ def vibration_rows(periods: int) -> list[Row]:
     rows = []
     for name, freqs in (("at the speed peaks", peaks), ("between the peaks", between)):
         t_premo, res = timed_call(sweep, agent, freqs)
-        t_base, speed = timed_call(integrated_speed, agent, freqs, periods)
+        t_base, (speed, omega) = timed_call(integrated_speed, agent, freqs, periods)
         apart = float(np.max(np.abs(res.speed - speed) / speed))
+        turn = float(np.max(np.abs(res.omega - omega) / np.abs(omega)))
         top = float(np.max(speed))
         rows.append(
             Row(
@@ -180,9 +182,11 @@ def vibration_rows(periods: int) -> list[Row]:
                 t_premo,
                 f"time integration, {periods} periods",
                 t_base,
-                f"within {apart:.2%} (speeds up to {top * 1e6:.4g} um/s)",
+                f"speed within {apart:.2%}, omega {turn:.2%} (up to {top * 1e6:.4g} um/s)",
             )
         )
+    t_sweep, _ = timed_call(sweep, agent, np.linspace(1e3, 40e3, 157))
+    rows.append(Row("vibration: the default sweep, 157 frequencies, 1-40 kHz", t_sweep))
     return rows
 
 

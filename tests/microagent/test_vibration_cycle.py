@@ -78,7 +78,7 @@ def test_drift_matches_a_time_integration_at_and_between_the_peaks() -> None:
     agent = two_legs()
     # the speed peaks (the first mode and a third of it) and four frequencies between them,
     # where the body's ripple within a period, mu (g + a0) / (2 f), is as large as the feet:
-    # there the constant-velocity average was 3x to 8x too slow (66.6 um/s at 11 kHz)
+    # there the constant-velocity average was 1.5x to 8x too slow (66.6 um/s at 11 kHz)
     freqs = np.array([F1, F1 / 3, 11000.0, 14000.0, 30000.0, 35000.0])
     res = sweep(agent, freqs)
     ref = integrate(agent, freqs, periods=200, keep=50)
