@@ -1,4 +1,4 @@
-"""Every code block of the documentation (``docs/*.md``) runs.
+"""Every code block of the documentation (``docs/*.md`` and ``README.md``) runs.
 
 A fenced block says what it is, and that says how it is checked:
 
@@ -41,6 +41,8 @@ from premo.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[1]
 PAGES = sorted((ROOT / "docs").glob("*.md"))
+#: the pages whose code blocks run: the site and the README
+RUN = [*PAGES, ROOT / "README.md"]
 FENCE = re.compile(
     r"^(?P<indent> *)```(?P<lang>[^\n`]*)\n(?P<body>.*?)^(?P=indent)```[ \t]*$", re.S | re.M
 )
@@ -178,16 +180,16 @@ def test_the_site_reaches_every_page() -> None:
     assert {p.name for p in PAGES} <= _listed(config["nav"])
 
 
-@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
+@pytest.mark.parametrize("page", RUN, ids=lambda p: p.name)
 def test_every_code_block_runs(page: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     (tmp_path / "examples").symlink_to(ROOT / "examples")
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv("MPLBACKEND", "Agg")
     namespace: dict[str, Any] = {"__name__": "__docs__"}
     text = page.read_text(encoding="utf-8")
-    assert indented_blocks(text) == [], f"docs/{page.name}: fence these code blocks (lines)"
+    assert indented_blocks(text) == [], f"{page.relative_to(ROOT)}: fence these code blocks"
     for lang, body, line in blocks(text):
-        where = f"docs/{page.name}:{line}"
+        where = f"{page.relative_to(ROOT)}:{line}"
         assert lang in KINDS, f"{where}: a code block must say one of {', '.join(KINDS)}"
         if lang == "python":
             run_python(body, namespace, where)
