@@ -58,8 +58,9 @@ def _register_vibration(sub: Any) -> None:
         description="Simulate the lumped vibration-driven agent over a frequency range: two "
         "legs (at y = +-radius, the second mirrored in x and its modes detuned by --mismatch) "
         "whose first modes come from the modal analysis of a leg netlist, under a square-wave "
-        "base acceleration, with averaged stick-slip friction. With --data, analyse a camera "
-        "log instead (as 'premo agent tracking').",
+        "base acceleration, with stick-slip friction; the drift is the mean of the body's "
+        "periodic steady state. With --data, analyse a camera log instead (as 'premo agent "
+        "tracking').",
     )
     add = sw.add_argument
     add("--data", metavar="LOG.csv", help="a camera log to analyse instead of simulating")

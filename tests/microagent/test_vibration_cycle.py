@@ -37,19 +37,21 @@ def two_legs(radius: float = 100e-6, mismatch: float = 0.02) -> VibrationAgent:
     return VibrationAgent(legs=(leg(radius, 1.0, 1.0), leg(-radius, -1.0, 1.0 + mismatch)))
 
 
-def integrate(agent: VibrationAgent, freqs: np.ndarray, periods: int, keep: int) -> np.ndarray:
+def integrate(
+    agent: VibrationAgent, freqs: np.ndarray, periods: int, keep: int, rho: float = 0.0
+) -> np.ndarray:
     """Mean body-frame (vx, vy, omega) over the last ``keep`` of ``periods`` periods from rest.
 
     Forward Euler on an offset grid (samples at ``2 pi i / s``): per unit mass, each foot's
-    friction ``-mu N w / sqrt(|w|^2 + eps^2)``, the torque over the inertia ``M rho^2`` (rho the
-    farthest foot's distance), the turning frame's ``-omega x v``.
+    friction ``-mu N w / sqrt(|w|^2 + eps^2)``, the torque over the inertia ``M rho^2`` (rho,
+    or if 0 the farthest foot's distance), the turning frame's ``-omega x v``.
     """
     s = agent.samples
     phase = 2 * math.pi * np.arange(s) / s
     contact = np.maximum(0.0, GRAVITY + base_acceleration(agent, phase)) / len(agent.legs)
     feet = np.array([[foot_velocity(agent, leg, f, phase) for leg in agent.legs] for f in freqs])
     pos = np.array([leg.position for leg in agent.legs])
-    rho = float(np.max(np.hypot(pos[:, 0], pos[:, 1])))
+    rho = rho or float(np.max(np.hypot(pos[:, 0], pos[:, 1])))
     v = np.zeros((len(freqs), 2))
     omega = np.zeros(len(freqs))
     total = np.zeros((len(freqs), 3))
@@ -98,3 +100,15 @@ def test_drift_does_not_depend_on_the_mass() -> None:
     heavy = sweep(VibrationAgent(legs=agent.legs, mass=1e-6), f)
     assert heavy.vx[0] == pytest.approx(base.vx[0], rel=1e-9)
     assert heavy.omega[0] == pytest.approx(base.omega[0], rel=1e-9)
+
+
+def test_a_larger_radius_of_gyration_turns_the_body_as_the_integration_does() -> None:
+    # three times the feet's distance: nine times the inertia, so omega ripples less
+    agent = VibrationAgent(legs=two_legs().legs, gyration=300e-6)
+    f = np.array([11000.0])
+    ref = integrate(agent, f, periods=200, keep=50, rho=300e-6)
+    res = sweep(agent, f)
+    assert res.omega[0] == pytest.approx(ref[0, 2], rel=0.05)
+    assert res.speed[0] == pytest.approx(float(np.hypot(ref[0, 0], ref[0, 1])), rel=0.05)
+    # and it is another answer than the default inertia's
+    assert abs(sweep(two_legs(), f).omega[0] - res.omega[0]) > 0.1 * abs(res.omega[0])

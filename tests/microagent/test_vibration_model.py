@@ -32,8 +32,8 @@ def one_leg(*modes: LegMode, acceleration: float = 200.0) -> VibrationAgent:
 
 
 def test_drift_matches_a_time_integration_of_the_body() -> None:
-    # independent: integrate dv/dt = friction / M sample by sample over 1500 periods from rest;
-    # the mean velocity of the last 500 is the drift that the averaged model solves for
+    # independent: integrate dv/dt = friction / M sample by sample over 1500 periods from rest
+    # (explicit Euler); the mean velocity of the last 500 is the drift
     agent = one_leg(mode(F1, (1.0, 0.0)), acceleration=50.0)
     s = agent.samples
     phase = 2 * math.pi * (np.arange(s) + 0.5) / s
@@ -101,6 +101,8 @@ def test_velocity_peaks_at_the_modes_and_their_odd_subharmonics() -> None:
         ({"legs": ()}, "at least one leg"),
         ({"legs": (Leg((0, 0), (LegMode(F1, 0.0, (1, 0), 1e-10),)),)}, "damping in (0, 1)"),
         ({"legs": (Leg((0, 0), (mode(F1, (1, 0)),)),), "friction": 0.0}, "friction"),
+        ({"legs": (Leg((0, 0), (mode(F1, (1, 0)),)),), "gyration": 0.0}, "gyration"),
+        ({"legs": (Leg((0, 0), (mode(F1, (1, 0)),)),), "samples": 8}, "at least 16"),
     ],
 )
 def test_bad_agents_are_refused(kwargs: dict, words: str) -> None:
