@@ -263,10 +263,10 @@ def _shoot(agent: VibrationAgent, cycle: _Cycle, z: FloatArray, scale: FloatArra
 
     The period map is smooth but bends sharply (its Jacobian changes by a percent over a
     thousandth of the velocity), so a full step may overshoot. A step of length ``lam`` is
-    kept when the Newton step from where it lands is shorter (the natural monotonicity test),
-    and else cut to a quarter; where that fails too, the period's own image ``Phi(z)`` (the
-    body settles towards the cycle) is taken instead. ``scale`` (frequencies,) sets the
-    tolerances.
+    kept when the correction from where it lands, with the Jacobian of where it started, is
+    shorter (the natural monotonicity test), and else cut to a quarter; where that fails
+    too, ``SETTLE`` plain periods from the last kept point (the body settles towards the
+    cycle) are taken instead. ``scale`` (frequencies,) sets the tolerances.
     """
     nf, dof = z.shape
     mean = np.zeros_like(z)
