@@ -333,6 +333,13 @@ class Model(ArrayFields):
                     angle,
                 )
             )
+        if j.stiffness is not None:
+            # shown as the stiffness written (the box holds its inverse, the compliance)
+            k_lo, k_hi = 1.0 / float(j.stiffness.hi), 1.0 / float(j.stiffness.lo)
+            k_unit = "N*m/rad" if j.is_angular else "N/m"
+            mid, half = 0.5 * (k_lo + k_hi), 0.5 * (k_hi - k_lo)
+            half = half if half > 1e-9 * mid else 0.0  # one value: its inverse's rounding
+            rows.append(ParameterRow(j.name, j.type, "stiffness", mid, k_lo, k_hi, half, k_unit))
         for field, box in (("backlash", j.backlash), ("tracking", j.tracking)):
             if box is not None:
                 b_lo, b_hi, mid = float(box.lo) / div, float(box.hi) / div, float(box.nominal) / div

@@ -264,3 +264,34 @@ def test_prismatic_deflection_and_configurations_within_limits() -> None:
     assert b.lo[0, 0] <= 10.5 <= b.hi[0, 0]
     with pytest.raises(PremoError, match="limits"):
         chain.bounds(configs=[[120.0]])
+
+
+def test_command_line(tmp_path: Any, capsys: pytest.CaptureFixture[str]) -> None:
+    """analyze runs on a loaded model; bad input is one line naming the file and the field,
+    exit status 2."""
+    import json
+
+    import yaml
+
+    from premo.cli.main import main
+
+    path = tmp_path / "arm.yaml"
+    path.write_text(yaml.safe_dump(_two_link(["0 N", "-20 N", "0 N"])), encoding="utf-8")
+    assert main(["analyze", str(path), "--config", "0.5,0.2", "--json"]) == 0
+    box = json.loads(capsys.readouterr().out)["results"][0]["bounds"]["position"]
+    # the deflected tool (an independent computation) is inside, 7 mm below the unloaded one
+    th = np.array([0.5, 0.2])
+    t1, t2 = _jt_f(th, np.array([0.0, -20.0]), np.array([L1, 0]), np.array([L1 + L2, 0]))
+    bent = th + np.array([t1 / 800, t2 / 400])
+    y = 1e3 * (L1 * np.sin(bent[0]) + L2 * np.sin(bent.sum()))
+    assert box["lo"][1] <= y <= box["hi"][1]
+    assert 1e3 * (L1 * np.sin(0.5) + L2 * np.sin(0.7)) - y > 7.0
+    assert main(["analyze", str(path), "--config", "1.5,0.2"]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and "--config" in err[0] and "limits" in err[0]
+    bad = _two_link(["0 N", "-20 N", "0 N"])
+    bad["joints"][1]["stiffness"] = "-400 N*m/rad"
+    path.write_text(yaml.safe_dump(bad), encoding="utf-8")
+    assert main(["model", "check", str(path)]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and str(path) in err[0] and "joints[1].stiffness" in err[0]
