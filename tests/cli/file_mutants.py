@@ -97,8 +97,8 @@ MODEL = Schema(
     ),
     frozen=("parameters", "joints[*].name", "fixtures[*].name"),
     # tolerances are half-widths >= 0: only a negative one is wrong, and every length of
-    # a fixture is a positive size
-    positive=lambda p: False,
+    # a fixture is a positive size; a joint stiffness is > 0
+    positive=lambda p: matches(p, ("joints[*].stiffness", "joints[*].stiffness[*]")),
     nonzero=lambda p: matches(p, ("joints[*].axis",)),
 )
 

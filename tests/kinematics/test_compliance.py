@@ -295,3 +295,21 @@ def test_command_line(tmp_path: Any, capsys: pytest.CaptureFixture[str]) -> None
     assert main(["model", "check", str(path)]) == 2
     err = capsys.readouterr().err.splitlines()
     assert len(err) == 1 and str(path) in err[0] and "joints[1].stiffness" in err[0]
+
+
+def test_example_loaded_arm() -> None:
+    """examples/loaded_arm.yaml: the shoulder's deflection box holds the closed-form J^T F / k
+    over its limits (0 to 60 deg, the elbow's -30 to 60 deg) and the force box."""
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "examples" / "loaded_arm.yaml"
+    chain = premo.load_model(path)
+    a, b = np.meshgrid(*(np.radians(np.linspace(*r, 61)) for r in ((0, 60), (-30, 60))))
+    th = np.stack([a.ravel(), b.ravel()], -1)[:, None, :]
+    corners = np.array([[fx, fy] for fx in (-2, 2) for fy in (-21, -19)], float)
+    t1, _ = _jt_f(th, corners, np.array([L1, 0]), np.array([L1 + L2, 0]))
+    i = chain.names.index("shoulder.compliance")
+    defl = np.stack([t1 / 700, t1 / 900])
+    assert chain.lo[i] <= defl.min() and defl.max() <= chain.hi[i]
+    assert chain.hi[i] - chain.lo[i] <= 1.15 * (defl.max() - defl.min())
+    assert "elbow.compliance" not in chain.names

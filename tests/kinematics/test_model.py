@@ -614,8 +614,9 @@ def test_examples_load(case: str) -> None:
 # examples of the design cases (thesis chapter 6), pinned by tests/design
 DESIGN_CASES = ("ppr_stage", "two_link_sivia")
 #: thesis models with what the thesis names as its next steps (9.1), pinned elsewhere:
-#: puma560_thermal by tests/kinematics/test_thermal_expansion.py
-BEYOND_CASES = ("puma560_thermal",)
+#: puma560_thermal by tests/kinematics/test_thermal_expansion.py, loaded_arm (compliance under
+#: load) by tests/kinematics/test_compliance.py
+BEYOND_CASES = ("puma560_thermal", "loaded_arm")
 
 
 def test_every_example_is_a_thesis_case() -> None:
