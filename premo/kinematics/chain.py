@@ -209,17 +209,12 @@ class Chain:
         pitch = self._vec(ctx, P, entry["pitch"])[0] if "pitch" in entry else None
         return spec.type, wv, q, theta, pitch
 
-    def spatial_axis(
-        self, ctx: Context, P: Any, Q: Any, k: int
-    ) -> tuple[str, Vec, Vec | None, Any]:
-        """Joint ``k`` at configurations ``Q``, in the base frame: its type, unit axis, axis
-        point (None for a prismatic joint) and pitch (None unless helical). The elements
-        before it move the axis it has at the zero configuration; these are the columns of
-        the spatial Jacobian."""
-        pre = self.link_transform(ctx, P, Q, None, k - 1)
+    def joint_axis(self, ctx: Context, P: Any, Q: Any, k: int) -> tuple[str, Vec, Vec | None, Any]:
+        """Joint ``k`` in the frame of the link before it (where the model writes it): its
+        type, unit axis, axis point (None for a prismatic joint) and pitch (None unless
+        helical). ``link_transform(ctx, P, Q, None, k - 1)`` takes it to the base frame."""
         jtype, w, q, _, pitch = self._joint_parts(ctx, P, Q, k, self._joint_index[k])
-        axis = J.matvec(pre[0], w)
-        return jtype, axis, None if q is None else J.apply(pre, q), pitch
+        return jtype, w, q, pitch
 
     def _element_transform(
         self, ctx: Context, P: Any, Q: Any, kind: str, item: Any, method: str = "rodrigues"
@@ -305,11 +300,14 @@ class Chain:
                 return i
         return len(seq)
 
-    def position(self, ctx: Context, P: Any, Q: Any) -> Vec:
+    def position(self, ctx: Context, P: Any, Q: Any, start: int | None = None) -> Vec:
         """End-effector point, propagated tool to base (tighter on intervals than
-        ``pose``'s translation; the same map)."""
+        ``pose``'s translation; the same map). With ``start`` (a joint index, -1 for the
+        base fixtures' end), in the frame of link ``start``: moved by the elements after it
+        only."""
         p = self._vec(ctx, P, self._tool)
-        for kind, item in reversed(self._elements()):
+        seq = self._elements()
+        for kind, item in reversed(seq[self._link_end(seq, start) :]):
             if kind == "fixture":
                 p = J.apply(self._element_transform(ctx, P, Q, kind, item), p)
                 continue

@@ -17,8 +17,10 @@ The deflection becomes a chain parameter ``<joint>.compliance`` of its own, adde
 value like backlash, so that analysis, design and calibration use it unchanged. Its box is the
 hull of ``tau / k`` over the model's parameter box and over every joint's whole range (its
 ``limits``, or a full turn for a revolute joint without them), evaluated in interval
-arithmetic on sub-boxes of that range: sound for any configuration a command analyses, and
-wider than the deflection at one configuration. The Jacobian is the undeflected one (linear
+arithmetic on sub-boxes of that range (in the frame of the link before each joint, with the
+payload rotated back into it, so that the rotations the lever arm and the axis share do not
+widen it): sound for any configuration within the limits (the model refuses others under a
+payload), and wider than the deflection at one configuration. The Jacobian is the undeflected one (linear
 compliance: the deflection's own effect on the lever arms is second order and left out).
 
 Forces and stiffnesses are physics values read by pint (:mod:`premo.units.physics`); each
@@ -39,6 +41,7 @@ from premo.interval import arithmetic as ar
 from premo.interval import rounding as rnd
 from premo.interval.ctx import iv
 from premo.interval.exact import PI
+from premo.kinematics import joints as J
 from premo.kinematics.specs import ArrayFields, Box
 from premo.units.fields import parse_exact
 from premo.units.physics import parse_quantity
@@ -189,16 +192,20 @@ def deflection_bounds(chain: Any, joints: Sequence[int], Q: Interval | None = No
             P.lo[i] = P.hi[i] = 0.0
     metre = parse_exact("1 m", "length", model.length_unit, "rad").enclose()
     to_m = ar.div(1.0, Interval(*metre))  # metres per model length unit
-    tool = _stack(chain.position(iv, P, Q)) * to_m
     out = []
     for k in joints:
-        jtype, w, q, pitch = chain.spatial_axis(iv, P, Q, k)
+        # in the frame of the link before the joint: the joint as written and the payload
+        # rotated back, so that the rotations shared by lever arm and axis do not enter
+        rot = chain.link_transform(iv, P, Q, None, k - 1)[0]
+        back = [[rot[j][i] for j in range(3)] for i in range(3)]
+        f = _stack(J.matvec(back, [force[i] for i in range(3)]))
+        m = _stack(J.matvec(back, [moment[i] for i in range(3)]))
+        jtype, w, q, pitch = chain.joint_axis(iv, P, Q, k)
         axis = _stack(w)
-        tau = linalg.dot(axis, force)
+        tau = linalg.dot(axis, f)
         if jtype != "prismatic":
-            arm = tool - _stack(q) * to_m
-            torque = linalg.cross(arm, force) + moment
-            pushed = linalg.dot(axis, torque)
+            arm = (_stack(chain.position(iv, P, Q, start=k - 1)) - _stack(q)) * to_m
+            pushed = linalg.dot(axis, linalg.cross(arm, f) + m)
             tau = pushed if pitch is None else pushed + tau * (pitch * to_m)
         defl = tau * Interval(model.joints[k].stiffness.lo, model.joints[k].stiffness.hi)
         if jtype == "prismatic":

@@ -313,3 +313,68 @@ def test_example_loaded_arm() -> None:
     assert chain.lo[i] <= defl.min() and defl.max() <= chain.hi[i]
     assert chain.hi[i] - chain.lo[i] <= 1.15 * (defl.max() - defl.min())
     assert "elbow.compliance" not in chain.names
+
+
+def _spatial_arm() -> dict[str, Any]:
+    """The Puma's first three joints (thesis table 6.2 geometry, mm) with the tool 100 mm out
+    along y of the forearm, toleranced, stiff drives, a 4-6 kg part and a side force."""
+    return {
+        "name": "spatial",
+        "units": {"length": "mm", "angle": "rad"},
+        "joints": [
+            {"name": "t1", "type": "revolute", "axis": [0, 0, 1], "point": [0, 0, 0],
+             "value_tol": "0.1 mrad", "stiffness": "2e4 N*m/rad", "limits": ["-pi/2", 0]},
+            {"name": "t2", "type": "revolute", "axis": [-1, 0, 0], "point": [-149.09, 0, 0],
+             "value_tol": "0.1 mrad", "stiffness": ["1e4 N*m/rad", "1.2e4 N*m/rad"],
+             "limits": ["-pi/4", "pi/4"]},
+            {"name": "t3", "type": "revolute", "axis": [-1, 0, 0],
+             "point": [-149.09, 431.85, 0], "point_tol": 0.1, "value_tol": "0.1 mrad",
+             "stiffness": "5e3 N*m/rad", "limits": ["pi/2", "pi"]},
+        ],
+        "tool": {"point": [-149.09, 511.52, 433], "point_tol": 0.1},
+        "payload": {"mass": ["4 kg", "6 kg"], "force": [["-5 N", "5 N"], "0 N", "0 N"]},
+    }  # fmt: skip
+
+
+def _poe(th: np.ndarray, axes: np.ndarray, points: np.ndarray, tool: np.ndarray) -> np.ndarray:
+    """Tool point (m) of a revolute chain by the product of exponentials, with scipy's
+    rotations: th (n, k), axes and points (k, 3) (points (n, k, 3) too), tool (n, 3)."""
+    from scipy.spatial.transform import Rotation
+
+    n, k = th.shape
+    points = np.broadcast_to(points, (n, k, 3))
+    p = tool.copy()
+    for j in reversed(range(k)):  # p -> R (p - q) + q, last joint first
+        rot = Rotation.from_rotvec(axes[j] * th[:, j : j + 1])
+        p = rot.apply(p - points[:, j]) + points[:, j]
+    return p
+
+
+def test_monte_carlo_spatial_arm() -> None:
+    """Sample geometry, joint errors, stiffnesses and payload; J^T F by central differences
+    of an independent POE forward kinematics; every deflected tool point is inside."""
+    chain = premo.load_model(_spatial_arm())
+    configs = np.array([[-0.3, -0.5, 2.0], [-1.2, 0.6, 2.9], [0.0, 0.0, 1.6]])
+    bounds = chain.bounds(configs=configs, method="auto").position
+    rng = np.random.default_rng(3)
+    n, h = 2000, 1e-6
+    axes = np.array([[0, 0, 1], [-1, 0, 0], [-1, 0, 0]], float)
+    points = np.zeros((n, 3, 3))
+    points[:, 1] = [-0.14909, 0, 0]
+    points[:, 2] = np.array([-0.14909, 0.43185, 0]) + rng.uniform(-1e-4, 1e-4, (n, 3))
+    tool = np.array([-0.14909, 0.51152, 0.433]) + rng.uniform(-1e-4, 1e-4, (n, 3))
+    f = np.stack([rng.uniform(-5, 5, n), np.zeros(n), -G * rng.uniform(4, 6, n)], -1)
+    k = np.stack([np.full(n, 2e4), rng.uniform(1e4, 1.2e4, n), np.full(n, 5e3)], -1)
+    for c, config in enumerate(configs):
+        th = config + rng.uniform(-1e-4, 1e-4, (n, 3))
+        tau = np.empty((n, 3))
+        for j in range(3):
+            step = np.zeros(3)
+            step[j] = h
+            dp = _poe(th + step, axes, points, tool) - _poe(th - step, axes, points, tool)
+            tau[:, j] = np.sum(f * dp, axis=-1) / (2 * h)
+        p = 1e3 * _poe(th + tau / k, axes, points, tool)  # mm
+        assert np.all((bounds.lo[c] <= p) & (p <= bounds.hi[c]))
+        # the load's share of the bound is real: the unloaded points fill less of it
+        p0 = 1e3 * _poe(th, axes, points, tool)
+        assert np.abs(p - p0).max() > 0.05
