@@ -10,6 +10,8 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import premo
 from premo.errors import ModelError, PremoError
@@ -378,3 +380,34 @@ def test_monte_carlo_spatial_arm() -> None:
         # the load's share of the bound is real: the unloaded points fill less of it
         p0 = 1e3 * _poe(th, axes, points, tool)
         assert np.abs(p - p0).max() > 0.05
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    l1=st.floats(50, 500),
+    l2=st.floats(50, 500),
+    k1=st.floats(10, 1e4),
+    k2=st.floats(10, 1e4),
+    fx=st.floats(-50, 50),
+    fy=st.floats(-50, 50),
+    lim=st.lists(st.floats(-3, 3), min_size=4, max_size=4),
+)
+def test_property_planar_deflections_enclosed(
+    l1: float, l2: float, k1: float, k2: float, fx: float, fy: float, lim: list[float]
+) -> None:
+    """For random planar arms, stiffnesses, forces and limits, the closed-form J^T F / k at
+    sampled configurations within the limits lies in the deflection boxes."""
+    a1, b1, a2, b2 = sorted(lim[:2]) + sorted(lim[2:])
+    model = _two_link([f"{fx!r} N", f"{fy!r} N", "0 N"])
+    j1, j2 = model["joints"]
+    j1.update(stiffness=f"{k1!r} N*m/rad", limits=[a1, b1])
+    j2.update(stiffness=f"{k2!r} N*m/rad", limits=[a2, b2], point=[l1, 0, 0])
+    model["tool"]["point"] = [l1 + l2, 0, 0]
+    chain = premo.load_model(model)
+    rng = np.random.default_rng(0)
+    th = np.stack([rng.uniform(a1, b1, 200), rng.uniform(a2, b2, 200)], -1)
+    th = np.concatenate([th, [[a1, a2], [a1, b2], [b1, a2], [b1, b2]]])
+    t1, t2 = _jt_f(th, np.array([fx, fy]), np.array([l1, 0]) / 1e3, np.array([l1 + l2, 0]) / 1e3)
+    for name, exact in (("q1.compliance", t1 / k1), ("q2.compliance", t2 / k2)):
+        i = chain.names.index(name)
+        assert chain.lo[i] <= exact.min() and exact.max() <= chain.hi[i]
