@@ -173,3 +173,6 @@ __all__ += [
     "norm2",
     "vee",
 ]
+
+# the notebook form of Interval (installed by the module, like the operators)
+from premo.interval import html as _html  # noqa: E402, F401

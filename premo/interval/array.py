@@ -136,10 +136,9 @@ class Interval:
         return f"Interval(lo={np.array2string(self.lo)}, hi={np.array2string(self.hi)})"
 
     def _repr_html_(self) -> str:
-        """Notebook form: ``[lo, hi]`` with the width, a table for arrays."""
-        from premo.interval.html import interval_html
-
-        return interval_html(self.lo, self.hi)
+        """Notebook form: ``[lo, hi]`` with the width, a table for arrays
+        (:mod:`premo.interval.html`)."""
+        return OPERATORS.html(self)
 
     # equality of intervals as sets is premo.interval.equal; == would be ambiguous
     __hash__ = None  # type: ignore[assignment]
@@ -259,6 +258,7 @@ class Operators:
     mid: Callable[[IntervalLike], Float]
     rad: Callable[[IntervalLike], Float]
     wid: Callable[[IntervalLike], Float]
+    html: Callable[[Interval], str]
 
 
 #: the installed operations (one instance: a plain attribute read per operator call)

@@ -3,7 +3,9 @@
 Jupyter shows an object by its ``_repr_html_`` where it has one. The pieces here (escaped
 tables, a bar chart of intervals drawn as plain SVG) are what the interval, chain, bounds
 and paving forms are made of; they need no plotting library, so that every layer can use
-them (an inline SVG is text, like the table). Nothing here imports the types it draws.
+them (an inline SVG is text, like the table). ``Interval._repr_html_`` is installed from
+here (:func:`premo.interval.array.install_operators`); the other forms take their objects
+as they come, without importing their types.
 """
 
 from __future__ import annotations
@@ -14,6 +16,8 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
+
+from premo.interval.array import install_operators
 
 #: an interval array larger than this shows its first entries and a note
 MAX_CELLS = 60
@@ -157,3 +161,6 @@ def boxes_svg(
         f'{pad + size / 2})">{html.escape(labels[1])}: {fmt(a[1])} to {fmt(b[1])}</text></svg>'
     )
     return "".join(parts)
+
+
+install_operators(html=lambda x: interval_html(x.lo, x.hi))
