@@ -20,8 +20,9 @@ hull of ``tau / k`` over the model's parameter box and over every joint's whole 
 arithmetic on sub-boxes of that range (in the frame of the link before each joint, with the
 payload rotated back into it, so that the rotations the lever arm and the axis share do not
 widen it): sound for any configuration within the limits (the model refuses others under a
-payload), and wider than the deflection at one configuration. The Jacobian is the undeflected one (linear
-compliance: the deflection's own effect on the lever arms is second order and left out).
+payload), and wider than the deflection at one configuration. The Jacobian is the undeflected
+one (linear compliance: the deflection's own effect on the lever arms is second order and left
+out).
 
 Forces and stiffnesses are physics values read by pint (:mod:`premo.units.physics`); each
 float is widened outward by a few ulps to cover pint's unit conversion.
@@ -38,7 +39,7 @@ import numpy as np
 from premo.errors import ModelError
 from premo.interval import Interval, linalg, sets
 from premo.interval import arithmetic as ar
-from premo.interval import rounding as rnd
+from premo.interval import rounding as r
 from premo.interval.ctx import iv
 from premo.interval.exact import PI
 from premo.kinematics import joints as J
@@ -77,7 +78,7 @@ class Payload(ArrayFields):
 def _widened(lo: float, hi: float) -> tuple[float, float]:
     """``[lo, hi]`` widened by four steps each way (pint's conversion is a few roundings)."""
     for _ in range(4):
-        lo, hi = rnd.step_down_scalar(lo), rnd.step_up_scalar(hi)
+        lo, hi = r.step_down_scalar(lo), r.step_up_scalar(hi)
     return lo, hi
 
 
