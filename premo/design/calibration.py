@@ -64,6 +64,12 @@ class UnitAxisContext(GraphContext):
         return NodeVector(nodes)
 
 
+# parameters that differ from one measured pose to the next (the payload's deflection with
+# the configuration, the controller's tracking error and an unknown backlash with each move):
+# a shared value would exclude true parameter vectors, so they are nuisance per measurement
+PER_POSE = (".compliance", ".tracking", ".backlash")
+
+
 @dataclass(frozen=True)
 class _Layout:
     free: tuple[int, ...]
@@ -104,7 +110,11 @@ class CalibrationProblem:
     def __init__(self, chain: Chain, free: Sequence[str] | None = None) -> None:
         self.chain = chain
         if free is None:
-            cols = [int(i) for i in np.flatnonzero(chain.toleranced)]
+            cols = [
+                int(i)
+                for i in np.flatnonzero(chain.toleranced)
+                if not chain.names[i].endswith(PER_POSE)
+            ]
         else:
             cols = []
             for pattern in free:
@@ -116,6 +126,14 @@ class CalibrationProblem:
                         f"--free: {pattern} has no tolerance in the model, so no prior range; "
                         "give it one (a *_tol or a [lo, hi] pair) in the model file"
                     )
+                if pattern.endswith(PER_POSE):
+                    raise PremoError(
+                        f"--free: {pattern} takes another value at every pose, so no single "
+                        "value is consistent with all measurements; it stays a per-measurement "
+                        "nuisance"
+                    )
+                # a prefix (a joint's name) frees its fixed parameters only
+                keep = [c for c in keep if not chain.names[c].endswith(PER_POSE)]
                 cols += [c for c in keep if c not in cols]
         if not cols:
             raise PremoError("--free: no free parameter (the model has no tolerance)")

@@ -29,6 +29,7 @@ from premo.interval import Interval, dual, sets
 from premo.interval import arithmetic as ar
 from premo.interval.ctx import Context, fp, iv
 from premo.kinematics.chain import Chain
+from premo.kinematics.compliance import joint_ranges
 from premo.units import angle_factor
 
 AXES = ("x", "y", "z")
@@ -73,6 +74,32 @@ def _unknown_columns(chain: Chain, names: Sequence[str]) -> list[tuple[str, int,
     return out
 
 
+def _within_limits(
+    chain: Chain,
+    names: Sequence[str],
+    cols: Sequence[tuple[str, int, float, str]],
+    lo: npt.NDArray[np.float64],
+    hi: npt.NDArray[np.float64],
+) -> None:
+    """Under a payload an unknown joint must stay within its limits: the deflections are
+    enclosed over them only (:func:`premo.kinematics.compliance.joint_ranges`)."""
+    lower, upper = joint_ranges(chain.model)
+    values = [f"{n}.value" for n in chain.model.joint_names]
+    for i, (kind, col, scale, unit) in enumerate(cols):
+        if kind != "joint":
+            continue
+        k = values.index(chain.names[col])
+        if lo[i] * scale < lower[k] or hi[i] * scale > upper[k]:
+            limits = chain.model.joints[k].limits
+            where = ""
+            if limits is not None:
+                where = f" [{limits[0] / scale:g}, {limits[1] / scale:g}] {unit}"
+            raise PremoError(
+                f"unknown {names[i]!r}: under the model's payload its range must lie within "
+                f"the joint's limits{where} (the deflection is enclosed over them)"
+            )
+
+
 def setup_inverse(
     chain: Chain,
     unknowns: Mapping[str, tuple[float, float]],
@@ -105,6 +132,8 @@ def setup_inverse(
     if np.any(lo > hi):
         bad = names[int(np.argmax(lo > hi))]
         raise PremoError(f"unknown {bad!r}: LO exceeds HI")
+    if chain.model.payload is not None:
+        _within_limits(chain, names, cols, lo, hi)
     t_lo = np.array([target[AXES[a]][0] for a in axes], dtype=float)
     t_hi = np.array([target[AXES[a]][1] for a in axes], dtype=float)
     if np.any(t_lo > t_hi):

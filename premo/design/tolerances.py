@@ -231,6 +231,14 @@ def allocate_tolerances(
     """
     if not target > 0:
         raise PremoError(f"target deviation must be positive, got {target}")
+    if chain.model.payload is not None:
+        # the deflection boxes were enclosed over the file's tolerance boxes, which an
+        # allocation replaces: they would no longer enclose the deflection
+        raise PremoError(
+            f"model {chain.model.name!r} has a payload, whose deflections are enclosed over "
+            "the file's tolerance boxes; allocate tolerances on the model without its payload "
+            "section, then check the loaded model with premo analyze"
+        )
     if not parameters:
         raise PremoError("name at least one parameter to allocate")
     idx = chain.select(parameters)

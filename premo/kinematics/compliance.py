@@ -141,17 +141,29 @@ def read_payload(reader: Any, obj: Any) -> Payload:
     return Payload(*(Box(v.lo, v.hi, mid=0.5 * v.lo + 0.5 * v.hi) for v in (force, moment)))
 
 
-def _ranges(model: Any) -> tuple[np.ndarray, np.ndarray]:
-    """Per joint the commanded range, internal units: limits, or a full turn."""
+_SLACK_ULPS = 8
+
+
+def joint_ranges(model: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Per joint the commanded range over which deflections are enclosed, internal units:
+    the limits, or a full turn, widened by a few ulps.
+
+    The slack lets a configuration written as a limit pass the model's check although its
+    enclosure and the limits' enclosure of the same number come from different exact
+    computations and may differ in the last bits; the deflection is enclosed over the widened
+    range, so whatever passes the check is covered.
+    """
     turn = PI.enclose()
-    lo = np.array([j.limits[0] if j.limits else -turn[1] for j in model.joints])
-    hi = np.array([j.limits[1] if j.limits else turn[1] for j in model.joints])
+    lo = np.array([j.limits[0] if j.limits else -turn[1] for j in model.joints], dtype=float)
+    hi = np.array([j.limits[1] if j.limits else turn[1] for j in model.joints], dtype=float)
+    for _ in range(_SLACK_ULPS):
+        lo, hi = r.next_down(lo), r.next_up(hi)
     return lo, hi
 
 
 def configuration_boxes(model: Any, pieces: int = _PIECES) -> Interval:
     """The joint ranges cut into a grid of sub-boxes, ``(N, n_joints)``, N <= ``pieces``."""
-    lo, hi = _ranges(model)
+    lo, hi = joint_ranges(model)
     n = len(lo)
     per = max(1, int(np.floor(pieces ** (1.0 / max(n, 1)) + 1e-9)))
     cuts = [

@@ -15,7 +15,7 @@ import numpy as np
 import numpy.typing as npt
 
 from premo.errors import PremoError
-from premo.kinematics.compliance import Payload
+from premo.kinematics.compliance import Payload, joint_ranges
 from premo.kinematics.expr import Expr
 from premo.kinematics.specs import (
     ArrayFields,
@@ -143,14 +143,15 @@ class Model(ArrayFields):
         out = self._configurations(configs, option)
         if self.payload is None or not len(out):
             return out
+        lower, upper = joint_ranges(self)
         for k, j in enumerate(self.joints):
             if j.limits is not None and (
-                np.any(out.lo[:, k] < j.limits[0]) or np.any(out.hi[:, k] > j.limits[1])
+                np.any(out.lo[:, k] < lower[k]) or np.any(out.hi[:, k] > upper[k])
             ):
                 div = self.angle_scale() if j.is_angular else 1.0
                 lo, hi = (v / div for v in j.limits)
                 raise PremoError(
-                    f"{option}: joint {j.name!r} within its limits [{lo:g}, {hi:g}] (the "
+                    f"{option}: joint {j.name!r} must be within its limits [{lo:g}, {hi:g}] (the "
                     "payload's deflection is enclosed over the limits)"
                 )
         return out

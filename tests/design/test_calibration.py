@@ -24,7 +24,7 @@ from premo.design.calibration_ls import least_squares_fit
 from premo.design.calibration_model import calibrated_model
 from premo.design.calibration_pave import pave_pair
 from premo.design.calibration_run import calibrate
-from premo.errors import ModelError
+from premo.errors import ModelError, PremoError
 from premo.kinematics.chain import Chain, load_model
 from premo.kinematics.model import load_model_spec
 
@@ -385,3 +385,24 @@ def test_orientations_are_sound_and_narrow_the_joint_offset(tmp_path: Path) -> N
     assert back.r_lo is not None
     again = calibrate(CalibrationProblem(load_model(model)), back)
     assert again.box.lo[0] <= 0.0123 <= again.box.hi[0]
+
+
+def test_per_pose_errors_stay_nuisance() -> None:
+    """A controller's tracking error differs from pose to pose: two measurements at the same
+    command, the joint off by +t and by -t, are consistent only when that error is a nuisance
+    per measurement (a shared value explains one of them, not both); the true length stays
+    inside, and freeing the tracking error by name is refused."""
+    spec = {**TOY, "joints": [{**TOY["joints"][0], "tracking_tol": 0.05}]}
+    chain = Chain(load_model_spec(spec))
+    problem = CalibrationProblem(chain)
+    assert problem.names == ("tool.point.x",)
+    length, command = 1.05, np.pi / 4
+    true = np.array([command + 0.05, command - 0.05])
+    y = length * np.stack([np.cos(true), np.sin(true), 0 * true], -1)
+    q = np.full((2, 1), command)
+    data = Measurements(q, q.copy(), q.copy(), y - 1e-6, y + 1e-6, y, (2, 3))
+    res = calibrate(problem, data)
+    assert res.consistent
+    assert res.box.lo[0] <= length <= res.box.hi[0]
+    with pytest.raises(PremoError, match="another value at every pose"):
+        CalibrationProblem(chain, ["t.tracking"])

@@ -299,6 +299,44 @@ def test_command_line(tmp_path: Any, capsys: pytest.CaptureFixture[str]) -> None
     assert len(err) == 1 and str(path) in err[0] and "joints[1].stiffness" in err[0]
 
 
+def test_configurations_on_the_limits_pass() -> None:
+    """A configuration written as a limit (60 deg, -30 deg: not binary numbers in rad) is
+    within the limits although its enclosure comes from another exact computation than the
+    limits'; one a thousandth of a degree beyond is refused."""
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "examples" / "loaded_arm.yaml"
+    chain = premo.load_model(path)
+    for config in ([60, 0], [0, -30], [0, 60], [60, 60]):
+        b = chain.bounds(configs=[[str(v) for v in config]]).position
+        assert np.all(b.lo <= b.hi)
+    with pytest.raises(PremoError, match="must be within its limits"):
+        chain.bounds(configs=[["60.001", "0"]])
+
+
+def test_design_stays_where_the_deflection_is_enclosed(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """The deflection box holds over the joints' limits and the file's tolerance boxes only:
+    an inverse search beyond the limits and a tolerance allocation (which replaces those
+    boxes) are refused in one line, exit 2; within the limits the paving runs."""
+    from pathlib import Path
+
+    from premo.cli.main import main
+
+    path = str(Path(__file__).resolve().parents[2] / "examples" / "loaded_arm.yaml")
+    inverse = ["design", "inverse", path, "--target", "x=400:500,y=0:300", "--eps", "5"]
+    assert main([*inverse, "--unknowns", "shoulder=0:90,elbow=limits"]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and "'shoulder'" in err[0] and "limits [0, 60] deg" in err[0]
+    assert main([*inverse, "--unknowns", "shoulder=limits,elbow=limits", "--max-boxes", "50"]) == 0
+    capsys.readouterr()
+    tolerances = ["design", "tolerances", path, "--target", "1 mm", "--parameters", "shoulder"]
+    assert main(tolerances) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and "payload" in err[0]
+
+
 def test_example_loaded_arm() -> None:
     """examples/loaded_arm.yaml: the shoulder's deflection box holds the closed-form J^T F / k
     over its limits (0 to 60 deg, the elbow's -30 to 60 deg) and the force box."""
