@@ -85,8 +85,9 @@ def register(subparsers: Any) -> None:
     """Add the ``agent`` command and its sub-commands."""
     parser = subparsers.add_parser(
         "agent",
-        help=f"laser-driven micro-agents: {', '.join(SUBCOMMANDS)}",
-        description="Mobility analysis of laser-driven thermal micro-agents (thesis 7.4-7.5): "
+        help=f"micro-agents (laser, magnetic, vibration): {', '.join(SUBCOMMANDS)}",
+        description="Mobility analysis and control of micro-agents: laser-driven thermal "
+        "agents (thesis 7.4-7.5), magnet- and vibration-driven agents (7.7): "
         f"{', '.join(SUBCOMMANDS)}.",
     )
     sub = parser.add_subparsers(dest="agent_command", metavar="SUBCOMMAND", required=True)

@@ -42,7 +42,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="premo",
         description="PREcision and MObility: guaranteed precision analysis and design of "
-        "microrobots, and mobility analysis of laser-driven micro-agents.",
+        "microrobots, and mobility analysis and control of micro-agents.",
     )
     parser.add_argument("--version", action="version", version=f"premo {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
