@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 import pytest
+from cli_errors import one_line_error as _error
 
 from premo.cli import agent as agent_cli
 from premo.cli.main import build_parser, main
@@ -14,15 +15,6 @@ REPO = Path(__file__).resolve().parents[1]
 CSV = str(REPO / "examples" / "agents" / "tip_deflection.csv")
 PUMA = str(REPO / "examples" / "puma560.yaml")
 PPR = str(REPO / "examples" / "ppr_stage.yaml")
-
-
-def _error(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
-    assert main(argv) == 2
-    err = capsys.readouterr().err
-    assert "Traceback" not in err
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, lines
-    return lines[0]
 
 
 def _subcommands(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_errors import one_line_error as _error
 from file_mutants import Schema, mutants
 
 import premo
@@ -17,15 +18,6 @@ REPO = Path(__file__).resolve().parents[2]
 PLANAR = REPO / "tests" / "data" / "urdf" / "planar_arm.urdf"
 SCARA = REPO / "examples" / "urdf" / "micro_scara.urdf"
 SCARA_TOL = REPO / "examples" / "urdf" / "micro_scara_tolerances.yaml"
-
-
-def _error(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
-    assert main(argv) == 2
-    err = capsys.readouterr().err
-    assert "Traceback" not in err
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, lines
-    return lines[0]
 
 
 def test_from_urdf_writes_the_example_model(

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_errors import one_line_error as _error
 from matplotlib import animation
 
 from premo.cli.main import main
@@ -18,15 +19,6 @@ EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 EIGHT = str(EXAMPLES / "courses" / "nist_figure8.yaml")
 SLOW = str(EXAMPLES / "address" / "slow_cooling.yaml")
 FAST = str(EXAMPLES / "address" / "fast_cooling.yaml")
-
-
-def _error(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
-    assert main(argv) == 2
-    err = capsys.readouterr().err
-    assert "Traceback" not in err
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, lines
-    return lines[0]
 
 
 def test_json_plot_and_animation(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
