@@ -182,7 +182,7 @@ def test_calibration_removes_the_repeatable_tilt(tmp_path: Path) -> None:
 
 
 SHARED: dict[str, Any] = {
-    "name": "shared",
+    "name": "common stage",
     "units": {"length": "mm", "angle": "rad"},
     "joints": [
         {"name": "x", "type": "prismatic", "axis": [[0.999, 1], [-0.01, 0.01], 0]},
@@ -204,13 +204,13 @@ def test_shared_joints_tighter_than_the_naive_sum(
 ) -> None:
     # the tool rides on the prismatic stage x, the part on the rotary stage t above it: the
     # stage's error moves both, and cancels in their relative pose
-    tmp = tmp_path_factory.mktemp("shared")
+    tmp = tmp_path_factory.mktemp("common_stage")
     model = {**SHARED, "joints": [dict(j) for j in SHARED["joints"]]}
     model["joints"][0]["value_tol"] = tol
     model["joints"][1]["value_tol"] = tol / 10
     _write(tmp, "m.yaml", model)
     task = {
-        "name": "shared",
+        "name": "common-stage task",
         "model": "m.yaml",
         "units": {"length": "mm", "angle": "rad"},
         "tool": {"link": "x", "position": [0, 3, 1], "capture": {"type": "gripper"}},
