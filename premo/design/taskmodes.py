@@ -26,6 +26,7 @@ from premo.design.taskpose import ErrorBound, Path, error_bound
 from premo.design.taskspec import COMPONENTS, Capture, Step, Task
 from premo.interval import Interval
 from premo.interval import arithmetic as ar
+from premo.interval import rounding as r
 
 __all__ = ["Mode", "calibrated_box", "decide", "fits", "magnitude", "margins", "worst"]
 
@@ -60,13 +61,19 @@ def worst(bound: ErrorBound, capture: Capture) -> str:
     return min(m, key=lambda c: m[c] / half[c] if half[c] > 0 else -np.inf)
 
 
+PER_MOVE = (".value", ".backlash", ".tracking", ".compliance")
+
+
 def random_columns(task: Task) -> npt.NDArray[np.bool_]:
     """Columns whose errors change from cycle to cycle (see the module docstring)."""
     n = task.chain.n_parameters
     out = np.zeros(n + 6 * len(task.frames), dtype=bool)
     out[n + 6 :] = True  # parts and grasps; the tool's mounting is repeatable
+    joints = task.chain.model.joint_names
     for i, p in enumerate(task.chain.parameters):
-        out[i] = p.name.endswith(".value") and p.element in task.chain.model.joint_names
+        # a joint's value, backlash, tracking and load deflection change with every move, and
+        # the shared parameters (a temperature) drift: calibration removes none of them
+        out[i] = p.element == "parameters" or (p.element in joints and p.name.endswith(PER_MOVE))
     return out
 
 
@@ -83,8 +90,8 @@ def calibrated_box(
     nom = task.nominal()
     cols = np.flatnonzero(~random_columns(task)[: n + 6] & task.toleranced()[: n + 6])
     lo2, hi2 = lo.copy(), hi.copy()
-    lo2[cols] = np.maximum(lo[cols], nom[cols] - residual[cols])
-    hi2[cols] = np.minimum(hi[cols], nom[cols] + residual[cols])
+    lo2[cols] = np.maximum(lo[cols], r.sub_down(nom[cols], residual[cols]))
+    hi2[cols] = np.minimum(hi[cols], r.add_up(nom[cols], residual[cols]))
     return lo2, hi2
 
 
@@ -94,7 +101,12 @@ def _closed_loop(task: Task, step: Step, paths: tuple[Path, Path], best: ErrorBo
     assert cam is not None
     lo, hi = task.box()
     keep = np.zeros(len(lo), dtype=bool)
-    keep[list(cam.correction)] = True
+    # the correcting joints keep every error of their own that a move brings (value,
+    # backlash, tracking, deflection), not only the encoder's
+    names = task.chain.names
+    for c in cam.correction:
+        joint = names[c].rsplit(".", 1)[0]
+        keep[[i for i, n in enumerate(names) if n in {joint + e for e in PER_MOVE}]] = True
     keep |= ~task.toleranced()  # fixed numbers keep their enclosures
     nom = task.nominal()
     move = error_bound(task, step.config, paths, np.where(keep, lo, nom), np.where(keep, hi, nom))
@@ -102,8 +114,8 @@ def _closed_loop(task: Task, step: Step, paths: tuple[Path, Path], best: ErrorBo
     if np.isfinite(cam.angular):
         seen.append((5, cam.angular))
     out_lo, out_hi = best.errors.lo.copy(), best.errors.hi.copy()
-    for i, r in seen:
-        e = ar.add(move.errors[i], Interval(-r, r))
+    for i, res in seen:
+        e = ar.add(move.errors[i], Interval(-res, res))
         out_lo[i], out_hi[i] = e.lo, e.hi
     # the camera's disc of radius resolution * sqrt(2) around what the joints leave
     spread = ar.mul(ar.sqrt(Interval(2.0, 2.0)), Interval(cam.resolution, cam.resolution))

@@ -116,6 +116,19 @@ def test_camera_rescues_the_tight_insertion() -> None:
     assert insert.yield_ is not None and 0.3 < insert.yield_ < 0.95
 
 
+def test_errors_of_every_move_survive_calibration_and_correction(tmp_path: Path) -> None:
+    """A 30 um backlash on a correcting stage changes with every move: neither calibration
+    nor the camera's correction removes it, so the insertion's closed-loop error grows by
+    its half band (15 um, to 20 um in y) and the +/- 10 um hole is no longer guaranteed."""
+    model = yaml.safe_load((EXAMPLES / "microassembly_5dof.yaml").read_text(encoding="utf-8"))
+    model["joints"][0]["backlash"] = "30 um"
+    task = yaml.safe_load((EXAMPLES / "tasks" / "camera_insertion.yaml").read_text("utf-8"))
+    task["model"] = str(_write(tmp_path, "loose.yaml", model))
+    (_, insert) = check_task(load_task(_write(tmp_path, "task.yaml", task)), samples=200).steps
+    assert insert.mode is not None and insert.mode.mode == "infeasible"
+    assert "closed loop fails: y error up to +/-0.02 mm" in insert.mode.reason
+
+
 def test_one_prismatic_joint_margins_and_needed_tolerances_are_exact(tmp_path: Path) -> None:
     t, c = 0.002, 0.01  # joint error +/- t along x; capture 0.01 mm full width
     joint = {"name": "j", "type": "prismatic", "axis": [1, 0, 0], "value_tol": t}
