@@ -30,6 +30,7 @@ float is widened outward by a few ulps to cover pint's unit conversion.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -75,6 +76,18 @@ class Payload(ArrayFields):
         return Interval(self.force.lo, self.force.hi), Interval(self.moment.lo, self.moment.hi)
 
 
+# one decimal, then a unit whose only numbers are exponents ('m/s^2', 'N*m/rad', 'kg*m**-1')
+_PLAIN = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*(?P<unit>[^\s\d+\-.].*?)\s*$")
+_EXPONENT = re.compile(r"(\^|\*\*)\s*-?\d+")
+
+
+def _plain(text: str) -> bool:
+    """One number and a unit: pint would evaluate '1.1 N - 1 N' in floats, and the
+    cancellation escapes any widening."""
+    match = _PLAIN.match(text)
+    return match is not None and not re.search(r"[\d+\-]", _EXPONENT.sub("", match["unit"]))
+
+
 def _widened(lo: float, hi: float) -> tuple[float, float]:
     """``[lo, hi]`` widened by four steps each way (pint's conversion is a few roundings)."""
     for _ in range(4):
@@ -95,6 +108,10 @@ def _quantity(source: str, obj: Any, unit: str, path: str) -> tuple[float, float
     if not isinstance(obj, str):
         # a bare number has no unit, and a zero would hide a missing one as well
         raise ModelError(source, path, f"a quantity with its unit, e.g. '1 {unit}' (got {obj!r})")
+    if not _plain(obj):
+        raise ModelError(
+            source, path, f"one number and its unit, e.g. '1.5 {unit}', no arithmetic (got {obj!r})"
+        )
     value = parse_quantity(obj, unit, source, path)
     return _widened(value, value)
 

@@ -218,6 +218,10 @@ def test_bad_stiffness(stiffness: Any, field: str, expected: str) -> None:
         ({"mass": "nan kg"}, "payload.mass", "kg"),
         ({"gravity": ["0 m/s^2", "0 m/s^2", "-9.8 m/s^2"]}, "payload.gravity", "a mass"),
         ({"mass": "1 kg", "torque": "1 N*m"}, "payload.torque", "mass"),
+        # arithmetic in the text would be evaluated by pint in floats: 1.1 N - 1 N came out
+        # as an interval excluding 0.1 N
+        ({"force": ["0 N", "0 N", "1.1 N - 1 N"]}, "payload.force[2]", "no arithmetic"),
+        ({"mass": "2 kg*2"}, "payload.mass", "no arithmetic"),
     ],
 )
 def test_bad_payload(payload: dict[str, Any], field: str, expected: str) -> None:
