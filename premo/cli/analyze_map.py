@@ -19,7 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -184,15 +184,19 @@ def run_grid(args: argparse.Namespace, chain: Any, method: str, base: Any) -> in
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
     from premo.analysis.grid import precision_map
+    from premo.units import parse_exact
 
     model = chain.model
     axes = _axes(args.grid, chain)
     quantity_name = "orientation" if args.orientation else "position"
     accuracy = None
     if args.accuracy is not None:
-        kind = "angle" if args.orientation else "length"
-        accuracy = quantity(args.accuracy, kind, model, "--accuracy")
-        accuracy *= model.angle_scale() if args.orientation else 1.0
+        kind: Literal["angle", "length"] = "angle" if args.orientation else "length"
+        quantity(args.accuracy, kind, model, "--accuracy")  # the option's one-line errors
+        # exact, in internal units (rad), rounded down: a bound marked guaranteed is then
+        # within what was written
+        exact = parse_exact(args.accuracy.strip(), kind, model.length_unit, model.angle_unit)
+        accuracy = exact.enclose()[0]
         if not accuracy > 0:
             raise PremoError(f"--accuracy: expected a value > 0, got {args.accuracy!r}")
     if args.axes is not None:

@@ -220,3 +220,18 @@ def test_inverse_unknowns_take_the_joint_limits(
         out = json.loads(capsys.readouterr().out)
         runs.append((out["inner_boxes"], out["boundary_boxes"]))
     assert runs[0] == runs[1]  # limits: [-1.5, 1.5] in planar_arm.urdf
+
+
+@pytest.mark.parametrize("text", ["0.01 deg", "0.05 deg", "0.1 deg"])
+def test_accuracy_is_rounded_down(text: str, capsys: pytest.CaptureFixture[str]) -> None:
+    """--accuracy is read exactly and rounded down (0.01 deg in rad rounded to nearest lies
+    above the decimal), so a bound marked guaranteed is within what was written."""
+    import mpmath
+
+    puma = str(Path(__file__).resolve().parents[2] / "examples" / "puma560.yaml")
+    argv = ["analyze", puma, "--grid", "theta2=0:0:1", "--orientation", "--accuracy", text]
+    assert main([*argv, "--json"]) == 0
+    accuracy = json.loads(capsys.readouterr().out)["map"]["accuracy"]
+    with mpmath.workdps(60):
+        exact = mpmath.mpf(text.split()[0]) * mpmath.pi / 180
+        assert mpmath.mpf(accuracy) <= exact < mpmath.mpf(float(np.nextafter(accuracy, 1.0)))
