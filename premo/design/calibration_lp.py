@@ -104,8 +104,9 @@ class LinearSystem:
         n_rows = a.shape[0]
         for k, u in enumerate(directions):
             res = linprog(-u, A_ub=a_ub, b_ub=b_ub, bounds=bounds, method="highs")
-            if res.status == 2:
-                return np.full(directions.shape[0], -np.inf) if self.infeasible(box) else out
+            if res.status == 2 and self.infeasible(box):
+                return np.full(directions.shape[0], -np.inf)
+            # an unproven infeasibility (or any failure) leaves y = 0: the box's own bound
             y = np.zeros(n_rows)
             if res.status == 0:
                 lam = -np.asarray(res.ineqlin.marginals)

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -28,7 +29,7 @@ from premo.errors import ModelError, PremoError
 from premo.kinematics.chain import Chain, load_model
 from premo.kinematics.model import load_model_spec
 
-TOY = {
+TOY: dict[str, Any] = {
     "name": "one joint",
     "units": {"length": "mm", "angle": "rad"},
     "joints": [{"name": "t", "type": "revolute", "axis": [0, 0, 1], "point": [0, 0, 0]}],
@@ -406,3 +407,21 @@ def test_per_pose_errors_stay_nuisance() -> None:
     assert res.box.lo[0] <= length <= res.box.hi[0]
     with pytest.raises(PremoError, match="another value at every pose"):
         CalibrationProblem(chain, ["t.tracking"])
+
+
+def test_support_without_a_proof_keeps_the_box() -> None:
+    """HiGHS calls x in [0.5, 0.6] and x in [0.7, 0.8] infeasible, and the Farkas check
+    proves it; where such a proof failed, the support fell back on leftover memory. Without
+    a proof it is the box's own bound, never narrower."""
+    from premo.design.calibration_lp import LinearSystem
+    from premo.interval import Interval
+
+    class Unproven(LinearSystem):
+        def infeasible(self, d: Interval | None = None) -> bool:
+            return False
+
+    rows = (np.array([[[1.0], [1.0]]]), Interval(np.array([[0.5, 0.7]]), np.array([[0.6, 0.8]])))
+    box = Interval(np.array([-1.0]), np.array([1.0]))
+    assert LinearSystem(*rows, np.zeros(1), box).infeasible()
+    h = Unproven(*rows, np.zeros(1), box).support(np.array([[1.0], [-1.0]]))
+    assert h[0] >= 1.0 and h[1] >= 1.0
