@@ -105,7 +105,7 @@ def run_report(args: argparse.Namespace) -> int:
     chain = premo.load_model(path)
     configs = parse_configs(chain, args.config)
     data, clouds = report_data(chain, configs, args.method, samples, split)
-    data.update(_design(args, chain, data["analysis"]["results"]))
+    data.update(_design(args, chain, configs))
     from premo.viz.report import report_html
 
     page = report_html(data, clouds)
@@ -191,14 +191,13 @@ def _sensitivity(chain: Any, configs: Any, split: int) -> dict[str, Any] | None:
     }
 
 
-def _design(args: argparse.Namespace, chain: Any, results: list[Any]) -> dict[str, Any]:
-    """``resolution`` and ``tolerances`` (``premo design ... --json``) where asked."""
+def _design(args: argparse.Namespace, chain: Any, given: Any) -> dict[str, Any]:
+    """``resolution`` and ``tolerances`` (``premo design ... --json``) where asked, on the
+    analysed configurations with their exact enclosures (not their printed floats)."""
     from premo.cli.design import _length, resolution_report, tolerances_report
 
     model = chain.model
-    configs = np.array([r["config"] for r in results], dtype=float).reshape(
-        len(results), model.n_joints
-    )
+    configs = chain.configurations(given)
     out: dict[str, Any] = {"resolution": None, "tolerances": None}
     if args.resolution is not None:
         from premo.design.resolution import synthesize_resolution
