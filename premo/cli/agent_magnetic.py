@@ -145,7 +145,9 @@ def _over_gap(setup: Any, boxes: list[Any], reach: float) -> Any:
     from premo.microagent.magnetic import gap_box
 
     def offsets(low: float, high: float) -> list[Any]:
-        proven = [b for b in boxes if b is not None]
+        if any(b is None for b in boxes):
+            return []  # an equilibrium the agent may sit in is unproven: nothing is
+        proven = list(boxes)
         if low == high == 0.0:
             return [(b, b) for b in proven]
         moved = [gap_box(setup, (b[0] + b[1]) / 2, reach, (low, high)) for b in proven]

@@ -282,18 +282,19 @@ def equilibrium_box(
     def along(t: float) -> float:
         return float(force_torque(setup, (t * u)[None])[0][0, :2] @ u)
 
-    def sides(a: float, b: float) -> float:
-        # a product of signs, not of forces: tiny forces would underflow to 0
-        return float(np.sign(along(a)) * np.sign(along(b)))
+    def restoring(a: float, b: float) -> bool:
+        # strictly outward below and inward above: a stable zero lies between (signs, not a
+        # product of forces, which would underflow; a force of exactly 0 proves nothing)
+        return along(a) > 0.0 > along(b)
 
     a, b = t0 - reach, t0 + reach
-    if not sides(a, b) < 0.0:
+    if not restoring(a, b):
         return None
     root = float(brentq(along, a, b, xtol=width / 4))
     # checked by evaluation whatever brentq did: a sign change across [lo, hi]
     for w in width * 10.0 ** np.arange(6):
         lo, hi = max(a, root - w), min(b, root + w)
-        if sides(lo, hi) <= 0.0:
+        if restoring(lo, hi):
             break
     else:
         lo, hi = a, b
