@@ -97,7 +97,10 @@ def _periodic_swing(model: AgentModel, x: Any, frequency: float, beams: list[int
     a, b = network_parts(model, x, minimum=interval.min).rates()
     n = len(model.sections)
     duty = model.drive.duty
-    t_on, t_off = duty / frequency, (1.0 - duty) / frequency
+    # the times in interval arithmetic: a rounded quotient is not the period's true share
+    f = interval.as_interval(np.float64(frequency))
+    d = interval.as_interval(np.float64(duty))
+    t_on, t_off = d / f, (interval.as_interval(np.float64(1.0)) - d) / f
     aug = interval.concatenate(
         [interval.concatenate([a, b[:, None]], axis=1), interval.as_interval(np.zeros((1, n + 1)))],
         axis=0,
