@@ -31,6 +31,7 @@ from premo.design.taskpose import ErrorBound, Path, corners, draw, error_bound, 
 from premo.design.taskspec import COMPONENTS, Capture, Step, Task
 from premo.design.tolerances import _largest_scale
 from premo.interval import Interval
+from premo.interval import rounding as r
 
 __all__ = ["StepCheck", "TaskCheck", "check_task", "needed_tolerances", "sources"]
 
@@ -169,8 +170,8 @@ def needed_tolerances(bound: ErrorBound, capture: Capture | None) -> dict[str, f
 
         out[c] = smallest_capture(ok, 2 * float(mag[i]))
     if capture is not None and capture.radius is not None:
-        r = bound.radius
-        out["radius"] = smallest_capture(lambda w: r <= w, r)
+        radius = bound.radius
+        out["radius"] = smallest_capture(lambda w: radius <= w, radius)
     return out
 
 
@@ -199,8 +200,9 @@ def _scaled(task: Task, cols: list[int], s: float) -> tuple[Any, Any]:
     lo, hi = task.box()
     nom = np.clip(task.nominal(), lo, hi)
     lo2, hi2 = lo.copy(), hi.copy()
-    lo2[cols] = nom[cols] - s * (nom[cols] - lo[cols])
-    hi2[cols] = nom[cols] + s * (hi[cols] - nom[cols])
+    # outward, so that the verified box holds the exact s-scaled one
+    lo2[cols] = r.sub_down(nom[cols], r.mul_up(np.float64(s), r.sub_up(nom[cols], lo[cols])))
+    hi2[cols] = r.add_up(nom[cols], r.mul_up(np.float64(s), r.sub_up(hi[cols], nom[cols])))
     return np.minimum(lo2, nom), np.maximum(hi2, nom)
 
 
@@ -232,7 +234,8 @@ def _dominant(
     if not ok(0.0):  # even exact, the source leaves too much of the others
         return Dominant(name, comp, frac, float("inf"))
     s = _largest_scale(ok, 1e-3)
-    return Dominant(name, comp, frac, 1.0 / s if s > 0 else float("inf"))
+    tighter = float(r.div_up(np.float64(1.0), np.float64(s))) if s > 0 else float("inf")
+    return Dominant(name, comp, frac, tighter)
 
 
 def check_step(task: Task, step: Step, samples: int, rng: np.random.Generator) -> StepCheck:
