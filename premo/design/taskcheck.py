@@ -201,8 +201,9 @@ def _scaled(task: Task, cols: list[int], s: float) -> tuple[Any, Any]:
     nom = np.clip(task.nominal(), lo, hi)
     lo2, hi2 = lo.copy(), hi.copy()
     # outward, so that the verified box holds the exact s-scaled one
-    lo2[cols] = r.sub_down(nom[cols], r.mul_up(np.float64(s), r.sub_up(nom[cols], lo[cols])))
-    hi2[cols] = r.add_up(nom[cols], r.mul_up(np.float64(s), r.sub_up(hi[cols], nom[cols])))
+    scale = np.full(len(cols), s)
+    lo2[cols] = r.sub_down(nom[cols], r.mul_up(scale, r.sub_up(nom[cols], lo[cols])))
+    hi2[cols] = r.add_up(nom[cols], r.mul_up(scale, r.sub_up(hi[cols], nom[cols])))
     return np.minimum(lo2, nom), np.maximum(hi2, nom)
 
 
@@ -234,7 +235,7 @@ def _dominant(
     if not ok(0.0):  # even exact, the source leaves too much of the others
         return Dominant(name, comp, frac, float("inf"))
     s = _largest_scale(ok, 1e-3)
-    tighter = float(r.div_up(np.float64(1.0), np.float64(s))) if s > 0 else float("inf")
+    tighter = float(r.div_up(np.ones(1), np.full(1, s))[0]) if s > 0 else float("inf")
     return Dominant(name, comp, frac, tighter)
 
 
