@@ -121,7 +121,8 @@ def _report(result: dict[str, Any]) -> list[str]:
         f"stage precision ({s['stage']}, {s['configurations']} configuration(s)): agent error "
         f"x [{s['x_m'][0] * 1e6:.4g}, {s['x_m'][1] * 1e6:.4g}] um, "
         f"y [{s['y_m'][0] * 1e6:.4g}, {s['y_m'][1] * 1e6:.4g}] um, "
-        f"at most {s['radius_m'] * 1e6:.4g} um (guaranteed; with the gap change of the "
+        f"at most {s['radius_m'] * 1e6:.4g} um (bounded relative to magpylib's meshed force; "
+        "with the gap change of the "
         f"tool's z error [{s['z_m'][0] * 1e6:.4g}, {s['z_m'][1] * 1e6:.4g}] um)"
     )
     return lines
