@@ -15,6 +15,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from premo.interval.jit import kernel
+
 Float = NDArray[np.float64]
 
 __all__ = [
@@ -25,8 +27,11 @@ __all__ = [
     "any_true",
     "blockwise",
     "eft_ok",
+    "eft_ok_s",
     "two_prod_err",
+    "two_prod_err_s",
     "two_sum_err",
+    "two_sum_err_s",
 ]
 
 #: elements per block (measured best: its temporaries stay in L1/L2 and in malloc's heap)
@@ -105,3 +110,32 @@ def eft_ok(p: Float, *ops: Float) -> NDArray[np.bool_]:
         ax = np.abs(x)
         ok &= ax <= EFT_MAX
     return ok
+
+
+# ---------------------------------------------------------------------------------------
+# the same transformations on one float, for the compiled kernels
+# ---------------------------------------------------------------------------------------
+@kernel
+def two_sum_err_s(a: float, b: float, s: float) -> float:
+    """:func:`two_sum_err` of floats, compiled."""
+    z = s - a
+    return (a - (s - z)) + (b - z)
+
+
+@kernel
+def two_prod_err_s(a: float, b: float, p: float) -> float:
+    """:func:`two_prod_err` of floats, compiled (valid where :func:`eft_ok_s` holds)."""
+    c = _SPLIT * a
+    ah = c - (c - a)
+    al = a - ah
+    d = _SPLIT * b
+    bh = d - (d - b)
+    bl = b - bh
+    return ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+@kernel
+def eft_ok_s(p: float, a: float, b: float) -> bool:
+    """:func:`eft_ok` of floats with two factors, compiled."""
+    ap = abs(p)
+    return EFT_MIN <= ap <= EFT_MAX and abs(a) <= EFT_MAX and abs(b) <= EFT_MAX

@@ -58,8 +58,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 # the elementwise machinery the kernels of this package call through this module
+from premo.interval.jit import kernel
 from premo.interval.kernels import BLOCK as BLOCK
-from premo.interval.kernels import EFT_MAX, EFT_MIN, eft_ok, two_prod_err, two_sum_err
+from premo.interval.kernels import (
+    EFT_MAX,
+    EFT_MIN,
+    eft_ok,
+    eft_ok_s,
+    two_prod_err,
+    two_prod_err_s,
+    two_sum_err,
+    two_sum_err_s,
+)
 from premo.interval.kernels import all_true as all_true
 from premo.interval.kernels import any_true as any_true
 from premo.interval.kernels import blockwise as blockwise
@@ -168,38 +178,6 @@ def sum_step_up(s: Float) -> Float:
     if any_true(zero):
         res = np.where(zero, 0.0, res)
     return res
-
-
-def sum_step_down_scalar(s: float) -> float:
-    """:func:`sum_step_down` of one Python float."""
-    return 0.0 if s == 0 else step_down_scalar(s)
-
-
-def sum_step_up_scalar(s: float) -> float:
-    """:func:`sum_step_up` of one Python float."""
-    return 0.0 if s == 0 else step_up_scalar(s)
-
-
-def step_down_scalar(c: float) -> float:
-    """:func:`step_down` of one Python float, bit for bit, without numpy overhead."""
-    t = min(abs(c), MAX) * _PHI + ETA
-    return min(c - t, MAX)  # NaN stays: min returns its first argument when unordered
-
-
-def step_up_scalar(c: float) -> float:
-    """:func:`step_up` of one Python float, bit for bit."""
-    t = min(abs(c), MAX) * _PHI + ETA
-    return max(c + t, -MAX)
-
-
-def step_down_nonneg_scalar(c: float) -> float:
-    """:func:`step_down_nonneg` of one Python float, bit for bit."""
-    return min(max(c * _ONE_DOWN - ETA, 0.0), MAX)
-
-
-def step_up_nonneg_scalar(c: float) -> float:
-    """:func:`step_up_nonneg` of one Python float, bit for bit."""
-    return c * _ONE_UP + ETA
 
 
 _ONE_DOWN = 1.0 - 2.0**-52
@@ -433,12 +411,6 @@ def libm_bounds(y: Float) -> tuple[Float, Float]:
     return np.where(y == INF, MAX, lo), np.where(y == -INF, -MAX, hi)
 
 
-def libm_bounds_scalar(y: float) -> tuple[float, float]:
-    """:func:`libm_bounds` of one finite Python float, bit for bit, without numpy overhead."""
-    w = abs(y) * _LIBM_REL + LIBM_ABS
-    return y - w, y + w
-
-
 def fraction_down(q: Fraction) -> float:
     """The largest float <= the rational ``q`` (``-inf`` below ``-MAX``, ``MAX`` above it)."""
     try:
@@ -474,3 +446,158 @@ PI_LO = 3.141592653589793  # float nearest pi is below pi
 PI_HI = float(np.nextafter(PI_LO, INF))
 HALF_PI_LO = PI_LO / 2
 HALF_PI_HI = PI_HI / 2
+
+
+# ---------------------------------------------------------------------------------------
+# compiled scalar steps: what every numba kernel of premo calls to round an endpoint
+# ---------------------------------------------------------------------------------------
+# Each is the elementwise twin of the array function of the same stem above, bit for bit.
+# The rounding mode is an argument (``tight``), not a global: a compiled kernel freezes the
+# globals it reads at compile time.
+@kernel
+def step_down_scalar(c: float) -> float:
+    """:func:`step_down` of one float: ``c - (phi |c| + eta)``; ``+inf`` -> MAX, NaN stays."""
+    if c != c:
+        return c
+    if c == INF:
+        return MAX
+    return c - (abs(c) * _PHI + ETA)
+
+
+@kernel
+def step_up_scalar(c: float) -> float:
+    """:func:`step_up` of one float; ``-inf`` -> -MAX, NaN stays."""
+    if c != c:
+        return c
+    if c == -INF:
+        return -MAX
+    return c + (abs(c) * _PHI + ETA)
+
+
+@kernel
+def sum_step_down_scalar(s: float) -> float:
+    """:func:`sum_step_down` of one float (an exact zero sum stays 0)."""
+    return 0.0 if s == 0 else step_down_scalar(s)
+
+
+@kernel
+def sum_step_up_scalar(s: float) -> float:
+    """:func:`sum_step_up` of one float."""
+    return 0.0 if s == 0 else step_up_scalar(s)
+
+
+@kernel
+def step_down_nonneg_scalar(c: float) -> float:
+    """:func:`step_down_nonneg` of one float (clipped to [0, MAX]; NaN stays)."""
+    v = c * _ONE_DOWN - ETA
+    if v != v:
+        return v
+    return min(max(v, 0.0), MAX)
+
+
+@kernel
+def step_up_nonneg_scalar(c: float) -> float:
+    """:func:`step_up_nonneg` of one float."""
+    return c * _ONE_UP + ETA
+
+
+@kernel
+def directed_scalar(r: float, err: float, known: bool, up: bool) -> float:
+    """``r`` (exact result ``r + err``) rounded one way; a step where ``known`` is false."""
+    if up:
+        return step_up_scalar(r) if (err > 0 or not known) else r
+    return step_down_scalar(r) if (err < 0 or not known) else r
+
+
+@kernel
+def add_scalar(a: float, b: float, up: bool, tight: bool) -> float:
+    """``a + b`` rounded up (``up``) or down; ``tight``: the correctly rounded result."""
+    s = a + b
+    if not tight:
+        return sum_step_up_scalar(s) if up else sum_step_down_scalar(s)
+    e = two_sum_err_s(a, b, s)
+    return directed_scalar(s, e, math.isfinite(e), up)
+
+
+@kernel
+def _zero_fix(r: float, p: float, zero: bool, neg: bool, up: bool) -> float:
+    # a nonzero exact result that underflowed to 0 is bounded by 0 on the side of its sign
+    if p == 0 and not zero and (neg if up else not neg):
+        return 0.0
+    return r
+
+
+@kernel
+def mul_scalar(a: float, b: float, up: bool, tight: bool) -> float:
+    """``a * b`` rounded one way; ``0 * inf`` is 0 (IEEE 1788 endpoint products)."""
+    zero = a == 0 or b == 0
+    p = 0.0 if zero else a * b
+    if not tight:
+        r = step_up_scalar(p) if up else step_down_scalar(p)
+    else:
+        e = two_prod_err_s(a, b, p)
+        r = directed_scalar(p, e, eft_ok_s(p, a, b) and math.isfinite(e), up)
+    if zero or (math.isinf(p) and (math.isinf(a) or math.isinf(b))):
+        r = p
+    return _zero_fix(r, p, zero, (a < 0) != (b < 0), up)
+
+
+@kernel
+def div_scalar(a: float, b: float, up: bool, tight: bool) -> float:
+    """``a / b`` rounded one way, for ``b != 0`` (callers handle division by zero)."""
+    q = a / b
+    if not tight:
+        r = step_up_scalar(q) if up else step_down_scalar(q)
+    else:
+        ph = q * b
+        rem = (a - ph) - two_prod_err_s(q, b, ph)
+        sign = 1.0 if b > 0 else (-1.0 if b < 0 else (0.0 if b == 0 else b))
+        ok = eft_ok_s(ph, q, b) and math.isfinite(rem) and abs(a) >= EFT_MIN
+        r = directed_scalar(q, rem * sign, ok and abs(q) >= EFT_MIN, up)
+    exact = (
+        (a == 0 and b != 0)
+        or (math.isinf(a) and math.isfinite(b))
+        or (math.isinf(b) and math.isfinite(a))
+    )
+    if exact:
+        r = q
+    return _zero_fix(r, q, exact, (a < 0) != (b < 0), up)
+
+
+@kernel
+def sqrt_scalar(x: float, up: bool, tight: bool) -> float:
+    """``sqrt(x)`` rounded one way, for ``x >= 0``."""
+    s = math.sqrt(x) if x >= 0 else math.nan
+    if not tight:
+        r = step_up_scalar(s) if up else step_down_scalar(s)
+    else:
+        p = s * s
+        rem = (x - p) - two_prod_err_s(s, s, p)
+        ok = EFT_MIN <= x <= EFT_MAX and math.isfinite(rem)
+        r = directed_scalar(s, rem, ok, up)
+    if x == 0 or x == INF:
+        r = s
+    if not up and r < 0:
+        r = 0.0
+    return r
+
+
+@kernel
+def libm_down_scalar(y: float) -> float:
+    """:func:`libm_down` of one float."""
+    if y == INF:
+        return MAX
+    return y - (abs(y) * _LIBM_REL + LIBM_ABS)
+
+
+@kernel
+def libm_up_scalar(y: float) -> float:
+    """:func:`libm_up` of one float."""
+    if y == -INF:
+        return -MAX
+    return y + (abs(y) * _LIBM_REL + LIBM_ABS)
+
+
+def libm_bounds_scalar(y: float) -> tuple[float, float]:
+    """:func:`libm_bounds` of one Python float (the two compiled steps)."""
+    return libm_down_scalar(y), libm_up_scalar(y)

@@ -1,0 +1,98 @@
+"""Compilation of premo's kernels with numba: one decorator, one set of floating-point rules.
+
+Every compiled kernel of premo is declared with :func:`kernel` (or :func:`ufunc`), which
+
+- compiles in ``nopython`` mode, lazily (on the first call with a given argument type, so a
+  run compiles only the kernels it uses), with ``cache=True``;
+- never enables ``fastmath``: reassociation, contraction into fused multiply-add, or
+  flush-to-zero would break the error analysis of :mod:`premo.interval.rounding`. LLVM
+  contracts ``a * b + c`` into an FMA only under the ``contract`` fast-math flag, which is
+  never set; ``tests/interval/test_no_fma.py`` inspects the generated assembly of every
+  registered kernel and fails on any fused multiply-add instruction;
+- uses numpy's error model (division by zero gives ``inf`` or NaN, as in numpy, instead of
+  raising), which the endpoint formulas rely on;
+- is recorded in :data:`KERNELS` so that the assembly test finds it.
+
+Intel's SVML (used by numba for vectorised math when ``icc_rt`` is installed) is disabled:
+its error bounds are not those that ``tests/interval/test_libm_accuracy.py`` measures.
+
+Cache
+-----
+Compiled machine code is cached in :data:`CACHE_DIR`: ``$NUMBA_CACHE_DIR`` when set, else
+``$XDG_CACHE_HOME/premo/numba`` (``~/.cache/premo/numba`` without ``XDG_CACHE_HOME``). The
+first run on a machine compiles what it uses; later runs load it from there. Deleting the
+folder is always safe.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, TypeVar
+
+__all__ = ["CACHE_DIR", "KERNELS", "kernel", "ufunc"]
+
+
+def _cache_dir() -> str:
+    given = os.environ.get("NUMBA_CACHE_DIR")
+    if given:
+        return given
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return str(Path(base) / "premo" / "numba")
+
+
+#: where numba keeps premo's compiled kernels (see the module docstring)
+CACHE_DIR = _cache_dir()
+# numba reads both at import, so they are set before it is first imported
+os.environ.setdefault("NUMBA_CACHE_DIR", CACHE_DIR)
+os.environ.setdefault("NUMBA_DISABLE_INTEL_SVML", "1")
+
+import numba  # noqa: E402  (after its environment)
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+#: every compiled kernel of premo, by ``module.qualname`` (the assembly test walks them)
+KERNELS: dict[str, Any] = {}
+
+_OPTIONS: dict[str, Any] = {
+    "cache": True,
+    "fastmath": False,
+    "error_model": "numpy",
+    "nogil": True,
+}
+
+
+def kernel(fn: F | None = None, *, parallel: bool = False) -> Any:
+    """Compile ``fn`` with premo's numba options (see the module docstring).
+
+    Parameters
+    ----------
+    fn : callable
+        A function numba can compile in nopython mode.
+    parallel : bool
+        Compile ``numba.prange`` loops to run on all cores (for kernels over whole
+        frontiers or batches, not for small elementwise steps).
+
+    Returns
+    -------
+    numba dispatcher
+        Callable from Python and from other kernels.
+    """
+
+    def wrap(f: F) -> Any:
+        dispatcher = numba.njit(parallel=parallel, **_OPTIONS)(f)
+        KERNELS[f"{f.__module__}.{f.__qualname__}"] = dispatcher
+        return dispatcher
+
+    return wrap if fn is None else wrap(fn)
+
+
+def ufunc(fn: F) -> Any:
+    """Compile a scalar ``fn`` into a lazily typed numpy ufunc (``numba.vectorize``).
+
+    The ufunc broadcasts like numpy; each argument type is compiled on first use.
+    """
+    dufunc = numba.vectorize(cache=True, fastmath=False)(fn)
+    KERNELS[f"{fn.__module__}.{fn.__qualname__}"] = dufunc
+    return dufunc
