@@ -21,6 +21,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+# the bounding methods are named apart (premo.analysis.methods) for the command line
+from premo.analysis.methods import DEPRECATED_METHODS, METHODS
 from premo.analysis.pose import Configs, PoseOutputs, config_inputs, pose_outputs
 from premo.errors import PremoError
 from premo.interval import Interval, dual, sets
@@ -29,11 +31,6 @@ from premo.kinematics.chain import Chain
 
 #: the enclosures :func:`evaluate` computes
 FORMS = ("natural", "expm", "mean-value")
-
-#: the bounding methods
-METHODS = ("auto", "natural", "mean-value", "expm")
-#: old names of methods, each the same code path as its new one
-DEPRECATED_METHODS = {"rodrigues": "natural", "adaptive": "auto"}
 
 
 def method_name(method: str) -> str:

@@ -13,7 +13,6 @@ from typing import Any
 
 from premo.cli.options import figure
 from premo.errors import PremoError
-from premo.microagent.results import IRRADIANCE_SCALE
 
 #: the unit of a bare number, per kind of option value
 CLI_UNITS = {"frequency": "Hz", "duty": "", "irradiance": "W/mm^2", "time": "s"}
@@ -80,6 +79,8 @@ def plot(args: argparse.Namespace, figure_name: str, /, *data: Any, **options: A
 
 def drive_line(agent: Any, swept: str | None = None) -> str:
     """The drive and the agent, with ``swept`` (a drive parameter) shown as swept."""
+    from premo.microagent.results import IRRADIANCE_SCALE
+
     d = agent.model.drive
     parts = {
         "frequency": f"{d.frequency:.6g} Hz",

@@ -38,7 +38,7 @@ MC_CHUNK = 20_000
 
 def register(subparsers: Any) -> None:
     """Add the ``analyze`` command."""
-    from premo.analysis.bounds import DEPRECATED_METHODS, METHODS
+    from premo.analysis.methods import DEPRECATED_METHODS, METHODS
 
     parser = subparsers.add_parser(
         "analyze",

@@ -12,9 +12,10 @@ from __future__ import annotations
 
 import signal
 import threading
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from premo.design.paving import PavingProgress
+if TYPE_CHECKING:
+    from premo.design.paving import PavingProgress
 
 __all__ = ["PavingMonitor"]
 

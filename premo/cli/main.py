@@ -4,6 +4,10 @@ Each command lives in its own module of :mod:`premo.cli` exposing
 ``register(subparsers) -> None``; the module adds its parser and sets ``func`` to a
 callable ``(args) -> int``. Bad input raises :class:`premo.errors.PremoError`, which is
 printed on one line to stderr with exit status 2: no traceback reaches the user.
+
+Only the module of the command being run is imported (:func:`command_of`): importing them
+all would load numba, scipy and matplotlib, about a second, before ``premo --help`` could
+answer. The other commands are registered by name and help line (:data:`COMMANDS`) only.
 """
 
 from __future__ import annotations
@@ -17,17 +21,22 @@ from collections.abc import Sequence
 from premo import __version__
 from premo.errors import PremoError
 
+#: the commands (each in the module premo.cli.<name>), in the order ``premo --help`` lists
+#: them, with their help lines: a copy of what each module's ``register`` passes, so that the
+#: listing needs none of them imported (tests/cli/test_startup.py checks that they agree)
+COMMANDS: dict[str, str] = {
+    "model": "model files: validate and list parameters, URDF in and out",
+    "analyze": "guaranteed end-effector pose bounds of a model, with Monte Carlo check",
+    "agent": "micro-agents (laser, magnetic, vibration): simulate, sweep, crossover, peak, "
+    "trajectory, fit-tau, magnetic, robustness, tracking, vibration, course, address",
+    "design": "precision design: encoder resolutions, tolerances, inverse pavings",
+    "actuator": "thermal micro-actuators: beam netlists, deflection, forces, modes, sweeps",
+    "report": "a self-contained HTML report: model, bounds, Monte Carlo, sensitivity, design",
+    "task": "micro-assembly task check: guaranteed success, control mode, tolerances, yield",
+    "calibrate": "guaranteed calibration: parameter intervals consistent with measured poses",
+}
 #: command modules of premo.cli, in the order ``premo --help`` lists them
-COMMAND_MODULES: tuple[str, ...] = (
-    "model",
-    "analyze",
-    "agent",
-    "design",
-    "actuator",
-    "report",
-    "task",
-    "calibrate",
-)
+COMMAND_MODULES: tuple[str, ...] = tuple(COMMANDS)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -37,8 +46,20 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """Return the top-level parser with every command registered."""
+def build_parser(full: Sequence[str] = COMMAND_MODULES) -> argparse.ArgumentParser:
+    """Return the top-level parser with the commands ``full`` registered by their modules
+    (by default every command) and the others by name and help line only.
+
+    Parameters
+    ----------
+    full : sequence of str
+        Names of :data:`COMMANDS` whose modules are imported and register their parsers.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``premo`` parser; parsing a command not in ``full`` gives no ``func``.
+    """
     parser = _Parser(
         prog="premo",
         description="PREcision and MObility: guaranteed precision analysis and design of "
@@ -46,10 +67,21 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"premo {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name in COMMAND_MODULES:
-        module = importlib.import_module(f"premo.cli.{name}")
-        module.register(sub)
+    for name, line in COMMANDS.items():
+        if name in full:
+            importlib.import_module(f"premo.cli.{name}").register(sub)
+        else:
+            sub.add_parser(name, help=line)
     return parser
+
+
+def command_of(argv: Sequence[str]) -> str | None:
+    """The command ``argv`` runs: its first token that names one (``None``: none does).
+
+    The top-level options (``-h``, ``--version``) take no value, so a token before the
+    command is one of them or a mistake that argparse reports the same either way.
+    """
+    return next((token for token in argv if token in COMMANDS), None)
 
 
 def _options(parser: argparse.ArgumentParser) -> tuple[set[str], set[str]]:
@@ -92,17 +124,17 @@ def join_negative_values(parser: argparse.ArgumentParser, argv: Sequence[str]) -
     return out
 
 
-@functools.lru_cache(maxsize=1)
-def _parser() -> argparse.ArgumentParser:
-    # registering every command costs ~20 ms; programs and tests that call main() many
-    # times in one process share one parser (parse_args keeps no state between calls)
-    return build_parser()
+@functools.cache
+def _parser(command: str | None) -> argparse.ArgumentParser:
+    # registering a command costs milliseconds; programs and tests that call main() many
+    # times in one process share one parser per command (parse_args keeps no state)
+    return build_parser(() if command is None else (command,))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the premo command line; return the exit status."""
-    parser = _parser()
     raw = list(sys.argv[1:] if argv is None else argv)
+    parser = _parser(command_of(raw))
     args = parser.parse_args(join_negative_values(parser, raw))
     func = getattr(args, "func", None)
     if func is None:

@@ -11,10 +11,10 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from premo.kinematics.model import Model, bundled_model_path, load_model_spec
-from premo.units import unit_label
+if TYPE_CHECKING:
+    from premo.kinematics.model import Model
 
 
 def register(subparsers: Any) -> None:
@@ -46,6 +46,8 @@ def model_report(model: Model) -> dict[str, Any]:
     :meth:`premo.kinematics.model.Model.parameter_table` (``expression``: the text of a
     field written over the shared parameters, else null).
     """
+    from premo.units import unit_label
+
     scale = model.angle_scale()
     fixtures = [
         {
@@ -102,6 +104,8 @@ def _limits(joint: Any, scale: float) -> list[float] | None:
 
 def run_check(args: argparse.Namespace) -> int:
     """Validate ``args.file`` (or the bundled model) and print its parameter table."""
+    from premo.kinematics.model import bundled_model_path, load_model_spec
+
     path = args.file if args.file is not None else str(bundled_model_path())
     model = load_model_spec(path)
     report = model_report(model)

@@ -30,7 +30,7 @@ CLOUD_POINTS = 600
 
 def register(subparsers: Any) -> None:
     """Add the ``report`` command."""
-    from premo.analysis.bounds import METHODS
+    from premo.analysis.methods import METHODS
 
     parser = subparsers.add_parser(
         "report",
