@@ -20,13 +20,15 @@ Cache
 -----
 Compiled machine code is cached in :data:`CACHE_DIR`: ``$NUMBA_CACHE_DIR`` when set, else
 ``$XDG_CACHE_HOME/premo/numba`` (``~/.cache/premo/numba`` without ``XDG_CACHE_HOME``). The
-first run on a machine compiles what it uses; later runs load it from there. Deleting the
-folder is always safe.
+first run on a machine compiles what it uses; later runs load it from there. Where that
+folder cannot be written (an unwritable home), ``premo-numba-<uid>`` in the temporary
+directory is used. Deleting the folder is always safe.
 """
 
 from __future__ import annotations
 
 import os
+import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
@@ -34,12 +36,40 @@ from typing import Any, TypeVar
 __all__ = ["CACHE_DIR", "KERNELS", "kernel", "ufunc"]
 
 
+def _writable(path: Path) -> bool:
+    """Whether ``path`` is (made) a folder this process can write in (numba's own test)."""
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        tempfile.TemporaryFile(dir=path).close()
+    except OSError:
+        return False
+    return True
+
+
 def _cache_dir() -> str:
     given = os.environ.get("NUMBA_CACHE_DIR")
     if given:
         return given
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return str(Path(base) / "premo" / "numba")
+    try:
+        base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    except RuntimeError:  # no HOME and no password entry
+        base = ""
+    preferred = Path(base) / "premo" / "numba"
+    if base and _writable(preferred):
+        return str(preferred)
+    # an unwritable home (a service account, a read-only container): numba would write
+    # beside the installed package instead, or refuse to cache at all; a folder of this
+    # user's in the temporary directory keeps the cache for the machine's uptime
+    uid = os.getuid() if hasattr(os, "getuid") else 0
+    fallback = Path(tempfile.gettempdir()) / f"premo-numba-{uid}"
+    try:
+        fallback.mkdir(mode=0o700, exist_ok=True)
+        # cached machine code is loaded and run: never from a folder someone else owns
+        if fallback.stat().st_uid == uid and _writable(fallback):
+            return str(fallback)
+    except OSError:
+        pass
+    return tempfile.mkdtemp(prefix="premo-numba-")
 
 
 #: where numba keeps premo's compiled kernels (see the module docstring)
@@ -49,6 +79,10 @@ os.environ.setdefault("NUMBA_CACHE_DIR", CACHE_DIR)
 os.environ.setdefault("NUMBA_DISABLE_INTEL_SVML", "1")
 
 import numba  # noqa: E402  (after its environment)
+
+# numba imported before premo read no NUMBA_CACHE_DIR: it would cache beside the sources
+if not numba.config.CACHE_DIR:
+    numba.config.CACHE_DIR = CACHE_DIR
 
 F = TypeVar("F", bound=Callable[..., Any])
 
