@@ -81,8 +81,8 @@ os.environ.setdefault("NUMBA_DISABLE_INTEL_SVML", "1")
 import numba  # noqa: E402  (after its environment)
 
 # numba imported before premo read no NUMBA_CACHE_DIR: it would cache beside the sources
-if not numba.config.CACHE_DIR:
-    numba.config.CACHE_DIR = CACHE_DIR
+if not numba.config.CACHE_DIR:  # type: ignore[attr-defined]
+    numba.config.CACHE_DIR = CACHE_DIR  # type: ignore[attr-defined]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
