@@ -191,7 +191,8 @@ def sqr(e: Node) -> Node:
     return _unary("sqr", e)
 
 
-def _topological(outputs: Sequence[Node]) -> list[Node]:
+def topological(outputs: Sequence[Node]) -> list[Node]:
+    """The nodes of the graph of ``outputs``, each after its arguments (each once)."""
     order: list[Node] = []
     seen: set[int] = set()
     stack: list[tuple[Node, bool]] = [(o, False) for o in reversed(outputs)]
@@ -229,7 +230,7 @@ class Function:
     def __init__(self, outputs: Sequence[Node], k: int) -> None:
         self.outputs = list(outputs)
         self.k = k
-        self.nodes = _topological(self.outputs)
+        self.nodes = topological(self.outputs)
         where = {id(n): i for i, n in enumerate(self.nodes)}
         for n in self.nodes:
             if n.op == "var" and not (n.index is not None and 0 <= n.index < k):
@@ -350,5 +351,6 @@ __all__ = [
     "point",
     "sin",
     "sqr",
+    "topological",
     "variables",
 ]

@@ -23,7 +23,7 @@ import numpy.typing as npt
 from premo.design import graph
 from premo.design.contractors import InverseProblem
 from premo.design.paving import Paving, ProgressCallback, StopCallback, pave
-from premo.design.trace import NodeVector, NotTraceable, graph_ctx
+from premo.design.trace import NodeVector, NotTraceable, graph_ctx, renumber, simplify
 from premo.errors import PremoError
 from premo.interval import Interval, dual, sets
 from premo.interval import arithmetic as ar
@@ -148,17 +148,21 @@ def setup_inverse(
             Q0[k] = q_lo[k] = q_hi[k] = 0.0
     Q0e = Interval(q_lo, q_hi)
     fns = ChainInverse(chain, tuple(cols), axes, Q0, Q0e, lo, hi, t_lo, t_hi)
-    separate = _traced_separator(chain, cols, axes, Q0e)
+    traced, rewritten = _traced_problem(chain, cols, axes, Q0e)
     units = tuple(c[3] for c in cols)
+    # a rewritten graph is the tighter form of the same map (the planar chain's
+    # l1 cos t1 + l2 cos(t1 + t2)): every mode then paves with it, as written by hand;
+    # otherwise the chain's own evaluations, which also handle uncertain axes
+    graph_forms = traced is not None and rewritten
     return InverseSetup(
         names,
         units,
         Interval(lo, hi),
         Interval(t_lo, t_hi),
         axes,
-        fns.inclusion,
-        fns.centered,
-        separate,
+        traced.inclusion if traced is not None and graph_forms else fns.inclusion,
+        traced.centered if traced is not None and graph_forms else fns.centered,
+        None if traced is None else traced.separate,
         fns.sample,
     )
 
@@ -238,13 +242,19 @@ class ChainInverse:
         return u[ok]
 
 
-def _traced_separator(
+def _traced_problem(
     chain: Chain,
     cols: Sequence[tuple[str, int, float, str]],
     axes: Sequence[int],
     Q0e: Interval,
-) -> Any | None:
-    """The forward-backward separator of the traced chain, or None if not traceable."""
+) -> tuple[InverseProblem | None, bool]:
+    """The traced chain as an inverse problem on its simplified graph (None if not
+    traceable), and whether the simplification rewrote it
+    (:func:`premo.design.trace.simplify`).
+
+    Its variables are the unknowns, then the toleranced parameters the outputs still use
+    (a rewritten chain drops those that cancel, such as ``l1`` in ``(l1 + l2) - l1``).
+    """
     n_u = len(cols)
     var = graph.variables(n_u + chain.n_parameters)
     items: list[Any] = []
@@ -266,13 +276,20 @@ def _traced_separator(
     try:
         p = chain.position(graph_ctx, NodeVector(items), Q0e)
     except NotTraceable:
-        return None
-    outputs = [graph.as_node(p[a]) for a in axes]
-    fn = graph.Function(outputs, n_u + chain.n_parameters)
-    nuisance = chain.parameter_box()
+        return None, False
+    outputs, changed = simplify([graph.as_node(p[a]) for a in axes])
+    used = sorted(
+        {n.index for n in graph.topological(outputs) if n.op == "var" and n.index is not None}
+        - set(range(n_u))
+    )
+    where = {i: n_u + r for r, i in enumerate(used)}
+    outputs = renumber(outputs, lambda i: i if i < n_u else where[i])
+    fn = graph.Function(outputs, n_u + len(used))
     # unknown parameters are replaced by the unknown variables: their nuisance slot is unused
-    problem = InverseProblem(fn, n_u, nuisance)
-    return problem.separate
+    box = chain.parameter_box()
+    rows = [i - n_u for i in used]
+    nuisance = Interval(box.lo[rows], box.hi[rows])
+    return InverseProblem(fn, n_u, nuisance), changed
 
 
 def solve_inverse(

@@ -67,7 +67,10 @@ def test_every_sampled_solution_is_paved(pavings: dict, mode: str) -> None:
 
 def test_better_modes_find_more_inner_volume(pavings: dict) -> None:
     plain, centered, contract = (pavings[m] for m in ("plain", "centered", "contract"))
-    assert centered.inner_volume > plain.inner_volume
+    # the simplified trace (l1 cos t1 + l2 cos(t1 + t2)) makes the natural form as tight as
+    # the mean-value one at this eps, as for the hand-written arm (2009 boxes both)
+    assert centered.inner_volume >= plain.inner_volume
+    assert plain.inner_volume > 5.8e-4  # the unsimplified trace gave 2.52e-4
     assert contract.inner_volume > centered.inner_volume
     # codac's SepInverse reaches 7.751e-4 with 1169 nodes here (issue 5); the traced
     # contractor gets within 2 % of that area
