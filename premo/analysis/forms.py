@@ -30,7 +30,7 @@ from premo.interval.ctx import Context, iv
 from premo.kinematics.chain import Chain
 
 #: the enclosures :func:`evaluate` computes
-FORMS = ("natural", "expm", "mean-value")
+FORMS = ("natural", "expm", "mean-value", "taylor")
 
 
 def method_name(method: str) -> str:
@@ -157,6 +157,13 @@ def evaluate(chain: Chain, boxes: Interval, Q: Configs, method: str) -> Outputs:
         nat, fc = natural_and_centre(chain, boxes, Qb, rnom, shape)
         mv, _ = mean_value(chain, boxes, Qb, rnom, shape, fc)
         return intersect(nat, mv)
+    if method == "taylor":
+        # imported on use: only this method runs the chain on Taylor models
+        from premo.analysis.taylor_form import taylor
+
+        return intersect(
+            natural(chain, boxes, Qb, rnom, shape), taylor(chain, boxes, Qb, rnom, shape)
+        )
     raise PremoError(f"unknown enclosure {method!r}; choose one of {', '.join(FORMS)}")
 
 

@@ -10,6 +10,6 @@ from __future__ import annotations
 __all__ = ["DEPRECATED_METHODS", "METHODS"]
 
 #: the bounding methods
-METHODS = ("auto", "natural", "mean-value", "expm")
+METHODS = ("auto", "natural", "mean-value", "expm", "taylor")
 #: old names of methods, each the same code path as its new one
 DEPRECATED_METHODS = {"rodrigues": "natural", "adaptive": "auto"}
