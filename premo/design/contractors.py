@@ -1,59 +1,127 @@
 """Forward-backward contraction of boxes by an expression graph, and inverse problems on it.
 
 ``contract`` (:func:`contract`)
-    the forward-backward (HC4-revise) contractor: a forward sweep
-    (:meth:`Function.walk <premo.design.graph.Function.walk>` on intervals, each node
-    intersected with what the previous sweeps found), the outputs cut by their
-    constraints, then a backward sweep through the IEEE 1788 reverse operations of
-    :mod:`premo.interval.reverse`; points removed cannot satisfy the constraints; then a
-    Gauss-Seidel step on the mean-value form (:func:`contract_centered`);
+    the forward-backward (HC4-revise) contractor: a forward sweep (the natural extension,
+    each node intersected with what the previous sweeps found), the outputs cut by their
+    constraints, then a backward sweep through the IEEE 1788 reverse operations; points
+    removed cannot satisfy the constraints; then a Gauss-Seidel step on the mean-value
+    form (:func:`contract_centered`);
 ``separate`` (:meth:`InverseProblem.separate`)
     the pair of contractions against the target and against its complement used by the
     paving engine: points removed by the first map outside the target for every nuisance
     value, points removed by the second inside it for every nuisance value.
 
-The graphs themselves, their natural and centered (mean-value) forms, are
-:mod:`premo.design.graph`. Everything is vectorized over the batch axis; all results are
-sound enclosures (outward rounding happens in :mod:`premo.interval` only).
+The graph is compiled once into a flat tape (:mod:`premo.design.tape`) and every batch of
+boxes is contracted by one compiled kernel call, box by box, on all cores for a large
+batch: the sweeps, the centered step and, for :meth:`InverseProblem.separate`, the natural
+test and the up to ``2 m + 1`` contractions of a box, without a pass through Python per
+node or per constraint. All results are sound enclosures; endpoints are rounded in
+:mod:`premo.interval.rounding` only (through :mod:`premo.interval.scalar`).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-from typing import Any
 
+import numba
 import numpy as np
 from numpy.typing import NDArray
 
 from premo import interval
 from premo.design.graph import Function
+from premo.design.tape import Tape, TapeArrays, forward, tape_of
+from premo.design.tape_box import centered_box, contract_box, hull_into, load, scratch, store
 from premo.interval import Interval
-from premo.interval.ctx import iv
-from premo.interval.reverse import cos_rev, mul_rev, sin_rev, sqr_rev
+from premo.interval import rounding as r
+from premo.interval.jit import kernel
 
 Float = NDArray[np.float64]
 Bool = NDArray[np.bool_]
 
+#: batches at least this large are split over the cores (below, a thread pool costs more
+#: than it saves)
+PARALLEL_MIN = 1024
 
-def _constraints(function: Function, boxes: Interval, constraints: Interval) -> Interval:
-    shape = boxes.shape[:-1]
+
+# ---------------------------------------------------------------------- frontier drivers
+@kernel
+def _contract_rows(
+    tp: TapeArrays,
+    cols: NDArray[np.int64],
+    lo: Float,
+    hi: Float,
+    cons: Float,
+    flags: NDArray[np.int64],
+    tight: bool,
+    olo: Float,
+    ohi: Float,
+    start: int,
+    stop: int,
+) -> None:
+    """:func:`contract` on rows ``start:stop`` of boxes ``lo, hi`` (B, k) under
+    constraints ``cons`` (2, B, m); ``flags`` = (passes, centered, unused, mode)."""
+    w = scratch(tp[0].shape[0], cols.shape[0])
+    x = w[3]
+    fixed = np.empty((2, 0))
+    passes, centered, unused, mode = flags[0], flags[1] != 0, flags[2] != 0, flags[3]
+    for b in range(start, stop):
+        alive = load(cols, lo, hi, fixed, b, x)
+        if alive:
+            cl, ch = cons[0, b], cons[1, b]
+            if mode == 0:
+                alive = contract_box(tp, x, cl, ch, w, passes, centered, unused, tight)
+            else:
+                alive = centered_box(tp, x, cl, ch, w, unused, tight)
+        store(cols, lo, hi, b, x, alive, olo, ohi)
+
+
+@kernel(parallel=True)
+def _contract_parallel(
+    tp: TapeArrays,
+    cols: NDArray[np.int64],
+    lo: Float,
+    hi: Float,
+    cons: Float,
+    flags: NDArray[np.int64],
+    tight: bool,
+    olo: Float,
+    ohi: Float,
+    parts: int,
+) -> None:
+    step = (lo.shape[0] + parts - 1) // parts
+    for p in numba.prange(parts):
+        stop = min(lo.shape[0], (p + 1) * step)
+        _contract_rows(tp, cols, lo, hi, cons, flags, tight, olo, ohi, p * step, stop)
+
+
+def _parts(batch: int) -> int:
+    """How many pieces a batch is split into (1: run here, in this thread)."""
+    return 1 if batch < PARALLEL_MIN else numba.get_num_threads()
+
+
+def _run_contract(
+    function: Function, boxes: Interval, constraints: Interval, flags: list[int]
+) -> Interval:
+    tape = tape_of(function)
+    lo = np.ascontiguousarray(boxes.lo, dtype=np.float64)
+    hi = np.ascontiguousarray(boxes.hi, dtype=np.float64)
+    if lo.ndim != 2 or lo.shape[1] != function.k:
+        raise ValueError(f"boxes of shape (B, {function.k}) expected, got {lo.shape}")
+    b, m = lo.shape[0], function.m
     cons = interval.as_interval(constraints)
-    if cons.shape != (*shape, function.m):
-        cons = cons.broadcast_to((*shape, function.m))
-    return cons
-
-
-def _sweep(function: Function, boxes: Interval, known: list[Interval] | None) -> list[Interval]:
-    """Node values for boxes (B, k), each of the batch shape; with ``known``, intersected
-    with the values found before."""
-    shape = boxes.shape[:-1]
-
-    def narrow(i: int, v: Any) -> Interval:
-        w = interval.as_interval(v)
-        w = w if w.shape == shape else w.broadcast_to(shape)
-        return w if known is None else interval.intersection(w, known[i])
-
-    return function.walk(iv, [boxes[..., j] for j in range(function.k)], narrow)
+    c = np.empty((2, b, m))
+    c[0], c[1] = np.broadcast_to(cons.lo, (b, m)), np.broadcast_to(cons.hi, (b, m))
+    flags[2] = int(tape.kv < tape.k)
+    f = np.array(flags, dtype=np.int64)
+    olo, ohi = np.empty_like(lo), np.empty_like(hi)
+    tight = r.get_rounding() == "tight"
+    parts = _parts(b)
+    if parts == 1:
+        _contract_rows(tape.arrays, tape.columns, lo, hi, c, f, tight, olo, ohi, 0, b)
+    else:
+        _contract_parallel(tape.arrays, tape.columns, lo, hi, c, f, tight, olo, ohi, parts)
+    return Interval(olo, ohi)
 
 
 def contract(
@@ -84,105 +152,92 @@ def contract(
         Sub-boxes that keep every point of ``boxes`` satisfying the constraints; rows
         proven infeasible are empty.
     """
-    shape = boxes.shape[:-1]
-    cons = _constraints(function, boxes, constraints)
-    vals: list[Interval] | None = None
-    for _ in range(passes):
-        vals = _sweep(function, boxes, vals)
-        for j, pos in enumerate(function.out):
-            vals[pos] = interval.intersection(vals[pos], cons[..., j])
-        _backward(function, vals)
-        cols = [boxes[..., j] for j in range(function.k)]
-        for pos, n in enumerate(function.nodes):
-            if n.op == "var":
-                assert n.index is not None
-                cols[n.index] = interval.intersection(cols[n.index], vals[pos])
-        dead = np.zeros(shape, dtype=bool)
-        for v in vals:
-            dead |= np.isnan(v.lo)
-        boxes = _kill(interval.stack(cols, axis=-1), dead)
-    if centered:
-        boxes = contract_centered(function, boxes, cons)
-        boxes = contract(function, boxes, cons, passes=1, centered=False)
-    return boxes
+    return _run_contract(function, boxes, constraints, [passes, int(centered), 0, 0])
 
 
 def contract_centered(function: Function, boxes: Interval, constraints: Interval) -> Interval:
     """Contract boxes (B, k) with the mean-value form of ``function(x) in constraints``.
 
     For ``x`` in the box, ``f_i(x) = f_i(c) + sum_j J_ij (x_j - c_j)`` with ``J_ij`` in
-    the interval Jacobian over the box (mean value theorem), so ``x_j - c_j`` lies in
+    the interval Jacobian over the box (mean value theorem, forward-mode derivatives with
+    the sparsity of :mod:`premo.interval.sparse_dual`), so ``x_j - c_j`` lies in
     ``mulRev(J_ij, Y_i - f_i(c) - sum_{l != j} J_il (x_l - c_l))``: an interval
     Gauss-Seidel sweep over outputs and variables (each update used by the next).
     """
-    k, m = function.k, function.m
-    cons = _constraints(function, boxes, constraints)
-    dead = np.asarray(np.isnan(boxes.lo).any(axis=-1), dtype=bool)
-    safe = Interval(
-        np.where(dead[..., None], 0.0, boxes.lo), np.where(dead[..., None], 0.0, boxes.hi)
-    )
-    _, jac = function.jacobian(safe)
-    c = interval.mid(safe)
-    pc = Interval(c, c.copy())
-    fc = function.evaluate(pc)
-    dx = safe - pc
-    d = [dx[..., j] for j in range(k)]
-    for i in range(m):
-        terms = [jac[..., i, j] * d[j] for j in range(k)]
-        for j in range(k):
-            rest = cons[..., i] - fc[..., i]
-            for q in range(k):
-                if q != j:
-                    rest = rest - terms[q]
-            d[j] = mul_rev(jac[..., i, j], rest, d[j])
-            terms[j] = jac[..., i, j] * d[j]
-        total = fc[..., i]
-        for q in range(k):
-            total = total + terms[q]
-        dead |= np.isnan(interval.intersection(total, cons[..., i]).lo)
-    for j in range(k):
-        dead |= np.isnan(d[j].lo)
-    out = interval.intersection(safe, pc + interval.stack(d, axis=-1))
-    return _kill(out, dead | np.isnan(out.lo).any(axis=-1))
+    return _run_contract(function, boxes, constraints, [0, 1, 0, 1])
 
 
-def _backward(function: Function, vals: list[Interval]) -> None:
-    """The backward sweep: every node's arguments narrowed by the reverse operations."""
-    for pos in range(len(function.nodes) - 1, -1, -1):
-        n = function.nodes[pos]
-        if n.op in ("var", "const"):
+# ---------------------------------------------------------------------- separation
+@kernel
+def _separate_rows(
+    tp: TapeArrays,
+    cols: NDArray[np.int64],
+    lo: Float,
+    hi: Float,
+    fixed: Float,
+    tgt: Float,
+    unused: bool,
+    tight: bool,
+    out: Float,
+    start: int,
+    stop: int,
+) -> None:
+    """:meth:`InverseProblem.separate` on rows ``start:stop`` of the unknown boxes ``lo,
+    hi`` (B, n), the nuisance box ``fixed`` (2, p) and the target ``tgt`` (2, m): the outer
+    boxes into ``out[0:2]``, the inner ones into ``out[2:4]`` (each (B, n))."""
+    m = tp[6].shape[0]
+    w = scratch(tp[0].shape[0], cols.shape[0])
+    x, x0, v_ = w[3], np.empty((2, cols.shape[0])), w[0]
+    nat, part = np.empty((2, m)), np.empty((2, lo.shape[1]))
+    cl, ch = np.empty(m), np.empty(m)
+    for b in range(start, stop):
+        store(cols, lo, hi, b, x, False, out[2], out[3])
+        alive = load(cols, lo, hi, fixed, b, x0)
+        alive = alive and forward(tp, x0[0], x0[1], v_[0], v_[1], False, tight)
+        inside, outside = alive, not alive
+        for j in range(m):
+            nat[0, j], nat[1, j] = v_[0, tp[6][j]], v_[1, tp[6][j]]
+            inside = inside and nat[0, j] >= tgt[0, j] and nat[1, j] <= tgt[1, j]
+            outside = outside or nat[1, j] < tgt[0, j] or nat[0, j] > tgt[1, j]
+        if outside or inside:
+            store(cols, lo, hi, b, x0, inside, out[0], out[1])
+            store(cols, lo, hi, b, x0, outside, out[2], out[3])
             continue
-        z = vals[pos]
-        ai = function.args[pos]
-        if n.op == "add":
-            a, b = vals[ai[0]], vals[ai[1]]
-            vals[ai[0]] = interval.intersection(a, z - b)
-            vals[ai[1]] = interval.intersection(b, z - vals[ai[0]])
-        elif n.op == "sub":
-            a, b = vals[ai[0]], vals[ai[1]]
-            vals[ai[0]] = interval.intersection(a, z + b)
-            vals[ai[1]] = interval.intersection(b, vals[ai[0]] - z)
-        elif n.op == "mul":
-            a, b = vals[ai[0]], vals[ai[1]]
-            vals[ai[0]] = mul_rev(b, z, a)
-            vals[ai[1]] = mul_rev(vals[ai[0]], z, b)
-        elif n.op == "neg":
-            vals[ai[0]] = interval.intersection(vals[ai[0]], -z)
-        elif n.op == "sin":
-            vals[ai[0]] = sin_rev(z, vals[ai[0]])
-        elif n.op == "cos":
-            vals[ai[0]] = cos_rev(z, vals[ai[0]])
-        elif n.op == "sqr":
-            vals[ai[0]] = sqr_rev(z, vals[ai[0]])
+        x[:] = x0
+        alive = contract_box(tp, x, tgt[0], tgt[1], w, 3, True, unused, tight)
+        store(cols, lo, hi, b, x, alive, out[0], out[1])
+        for j in range(m):
+            for side in range(2):
+                if (nat[0, j] > tgt[0, j]) if side == 0 else (nat[1, j] < tgt[1, j]):
+                    continue  # the image does not reach this half-space of the complement
+                cl[:] = -math.inf
+                ch[:] = math.inf
+                if side == 0:
+                    ch[j] = tgt[0, j]
+                else:
+                    cl[j] = tgt[1, j]
+                x[:] = x0
+                if contract_box(tp, x, cl, ch, w, 3, True, unused, tight):
+                    hull_into(cols, lo, hi, b, x, part, out[2:4])
 
 
-def _kill(boxes: Interval, dead: Bool) -> Interval:
-    """Rows marked ``dead`` made empty in every column."""
-    if not dead.any():
-        return boxes
-    return Interval(
-        np.where(dead[..., None], np.nan, boxes.lo), np.where(dead[..., None], np.nan, boxes.hi)
-    )
+@kernel(parallel=True)
+def _separate_parallel(
+    tp: TapeArrays,
+    cols: NDArray[np.int64],
+    lo: Float,
+    hi: Float,
+    fixed: Float,
+    tgt: Float,
+    unused: bool,
+    tight: bool,
+    out: Float,
+    parts: int,
+) -> None:
+    step = (lo.shape[0] + parts - 1) // parts
+    for p in numba.prange(parts):
+        stop = min(lo.shape[0], (p + 1) * step)
+        _separate_rows(tp, cols, lo, hi, fixed, tgt, unused, tight, out, p * step, stop)
 
 
 # ---------------------------------------------------------------------- inverse problems
@@ -200,6 +255,8 @@ class InverseProblem:
     function: Function
     n: int
     nuisance: Interval = field(default_factory=lambda: Interval(np.zeros(0), np.zeros(0)))
+    _tape: Tape = field(init=False, repr=False, compare=False)
+    _fixed: Float = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.n + self.nuisance.shape[-1] != self.function.k:
@@ -207,6 +264,9 @@ class InverseProblem:
                 f"the function has {self.function.k} variables, but {self.n} unknowns and "
                 f"{self.nuisance.shape[-1]} nuisance parameters were given"
             )
+        self._tape = tape_of(self.function)
+        self._fixed = np.stack([np.asarray(self.nuisance.lo), np.asarray(self.nuisance.hi)])
+        self._fixed = np.ascontiguousarray(self._fixed.reshape(2, -1), dtype=np.float64)
 
     def _full(self, boxes: Interval) -> Interval:
         b = boxes.shape[0]
@@ -232,6 +292,11 @@ class InverseProblem:
     def separate(self, boxes: Interval, target: Interval) -> tuple[Interval, Interval]:
         """Outer and inner contractions of boxes (B, n) for the target box (m,).
 
+        A box whose natural image lies in the target is inner whole, one whose image misses
+        it outer whole; the others are contracted (:func:`contract`) against the target
+        and against each closed half-space of its complement that their image reaches (the
+        contraction against the others would be empty).
+
         Returns
         -------
         outer : Interval, shape (B, n)
@@ -242,64 +307,22 @@ class InverseProblem:
             ``p`` (hull over the 2 m closed half-spaces of the complement): what it removes
             maps into the target for every nuisance value, so is inside the solution set.
         """
-        m = self.function.m
-        full = self._full(boxes)
-        n = self.n
+        tape = self._tape
+        lo = np.ascontiguousarray(boxes.lo, dtype=np.float64)
+        hi = np.ascontiguousarray(boxes.hi, dtype=np.float64)
         tgt = interval.as_interval(target)
-        nat = self.function.evaluate(full)
-        inside = np.ones(boxes.shape[0], dtype=bool)
-        outside = np.zeros(boxes.shape[0], dtype=bool)
-        for j in range(m):
-            inside &= (nat.lo[:, j] >= tgt.lo[j]) & (nat.hi[:, j] <= tgt.hi[j])
-            outside |= (nat.hi[:, j] < tgt.lo[j]) | (nat.lo[:, j] > tgt.hi[j])
-            outside |= np.isnan(nat.lo[:, j])
-        groups = _constraint_groups(nat, tgt, ~(inside | outside))
-        idx = np.concatenate([g[1] for g in groups])
-        cons = Interval(
-            np.concatenate([np.broadcast_to(g[2], (len(g[1]), m)) for g in groups]),
-            np.concatenate([np.broadcast_to(g[3], (len(g[1]), m)) for g in groups]),
-        )
-        out = contract(self.function, full[idx], cons)[:, :n]
-        # outer: the box where inside, empty where outside, contracted where undecided
-        o_lo = np.where(outside[:, None], np.nan, boxes.lo)
-        o_hi = np.where(outside[:, None], np.nan, boxes.hi)
-        # inner: empty where inside (all proven), the box where outside, else the hull
-        i_lo = np.where(outside[:, None], boxes.lo, np.nan)
-        i_hi = np.where(outside[:, None], boxes.hi, np.nan)
-        start = 0
-        for g in groups:
-            rows = g[1]
-            part = out[start : start + len(rows)]
-            start += len(rows)
-            if g[0] < 0:
-                o_lo[rows], o_hi[rows] = part.lo, part.hi
-            else:
-                i_lo[rows] = np.fmin(i_lo[rows], part.lo)
-                i_hi[rows] = np.fmax(i_hi[rows], part.hi)
-        return Interval(o_lo, o_hi), Interval(i_lo, i_hi)
+        t = np.ascontiguousarray(np.stack([tgt.lo, tgt.hi]).reshape(2, -1), dtype=np.float64)
+        b = lo.shape[0]
+        out = np.empty((4, b, self.n))
+        unused = tape.kv < tape.k
+        tight = r.get_rounding() == "tight"
+        parts = _parts(b)
+        args = (tape.arrays, tape.columns, lo, hi, self._fixed, t, unused, tight, out)
+        if parts == 1:
+            _separate_rows(*args, 0, b)
+        else:
+            _separate_parallel(*args, parts)
+        return Interval(out[0], out[1]), Interval(out[2], out[3])
 
 
-Group = tuple[int, NDArray[np.intp], Float, Float]
-
-
-def _constraint_groups(nat: Interval, tgt: Interval, open_: Bool) -> list[Group]:
-    """The contractions :meth:`InverseProblem.separate` runs, as (output or -1, rows,
-    constraint lo, hi): only the constraints a box's natural image ``nat`` (B, m) can meet,
-    the target for the undecided (``open_``) boxes, and each half-space of its complement
-    for the undecided boxes whose image reaches it (elsewhere that contraction is empty)."""
-    m = nat.shape[-1]
-    groups: list[Group] = [(-1, np.flatnonzero(open_), tgt.lo, tgt.hi)]
-    for j in range(m):
-        for side in (0, 1):
-            reach = nat.lo[:, j] <= tgt.lo[j] if side == 0 else nat.hi[:, j] >= tgt.hi[j]
-            lo_c = np.full(m, -np.inf)
-            hi_c = np.full(m, np.inf)
-            if side == 0:
-                hi_c[j] = tgt.lo[j]
-            else:
-                lo_c[j] = tgt.hi[j]
-            groups.append((j, np.flatnonzero(open_ & reach), lo_c, hi_c))
-    return groups
-
-
-__all__ = ["InverseProblem", "contract", "contract_centered"]
+__all__ = ["PARALLEL_MIN", "InverseProblem", "contract", "contract_centered"]

@@ -1,0 +1,362 @@
+"""Expression graphs compiled to a flat tape, and the kernels that sweep it over a box.
+
+:func:`tape_of` turns a :class:`~premo.design.graph.Function` into a :class:`Tape`: one op
+code per node in topological order, the slots of its arguments, constants as endpoint
+pairs, and, for each node, which variables its gradient depends on and whether that partial
+derivative is structurally 1 (the sparsity pattern of :mod:`premo.interval.sparse_dual`,
+fixed by the graph alone). Variables no node reads are left out of the tape (``columns``
+maps the tape's variables to the function's).
+
+The kernels here handle one box, held as endpoint arrays; the drivers that run them over a
+whole frontier are :mod:`premo.design.contractors`. Every interval operation is a compiled
+one of :mod:`premo.interval.scalar` and :mod:`premo.interval.scalar_elem` (which round in
+:mod:`premo.interval.rounding` only), so the sweeps compute bit for bit what the
+vectorised natural extension and reverse operations compute on the same node values.
+
+:func:`forward`
+    the natural interval extension, each node optionally intersected with its previous
+    value (the forward sweep of a forward-backward contractor);
+:func:`backward`
+    the backward sweep through the reverse operations;
+:func:`hc4`
+    forward-backward (HC4-revise) passes on one box under output constraints;
+:func:`gradients`
+    the interval gradient of every node by forward-mode differentiation.
+"""
+
+from __future__ import annotations
+
+import weakref
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from premo.design.graph import Function
+from premo.interval.jit import kernel
+from premo.interval.scalar import add_ii, intersect_i, mul_ii, neg_i, sqr_i, sub_ii
+from premo.interval.scalar_elem import cos_i, cos_rev_i, mul_rev_i, sin_i, sin_rev_i, sqr_rev_i
+
+Float = NDArray[np.float64]
+Int = NDArray[np.int64]
+
+# op codes (module constants: numba freezes them into the kernels)
+VAR, CONST, ADD, SUB, MUL, NEG, SIN, COS, SQR = range(9)
+OPS = {"var": VAR, "const": CONST, "add": ADD, "sub": SUB, "mul": MUL}
+OPS.update({"neg": NEG, "sin": SIN, "cos": COS, "sqr": SQR})
+# gradient entry kinds: no dependence (exact 0), an exact 1, an interval
+G_ZERO, G_ONE, G_ANY = 0, 1, 2
+
+#: the arrays of a tape as the kernels take them: op, arg0, arg1, var, const lo, const hi,
+#: outputs, gradient kinds (N, kv)
+TapeArrays = tuple[Int, Int, Int, Int, Float, Float, Int, NDArray[np.int8]]
+
+__all__ = ["Tape", "backward", "dense", "forward", "gradients", "hc4", "tape_of"]
+
+
+@dataclass(frozen=True)
+class Tape:
+    """A function's graph as flat arrays (see the module docstring).
+
+    Attributes
+    ----------
+    arrays : tuple of ndarray
+        ``(op, arg0, arg1, var, const_lo, const_hi, out, grad)``: op codes (N,), argument
+        slots (N,) (-1: none), tape variable of each ``var`` node (N,) (-1: none), constant
+        endpoints (N,), output slots (m,), gradient kinds (N, kv).
+    columns : ndarray of int, shape (kv,)
+        The function's variable behind each tape variable, in increasing order.
+    k : int
+        The function's number of variables.
+    """
+
+    arrays: TapeArrays
+    columns: Int
+    k: int
+
+    @property
+    def m(self) -> int:
+        """Number of outputs."""
+        return int(self.arrays[6].shape[0])
+
+    @property
+    def kv(self) -> int:
+        """Number of variables the graph reads."""
+        return int(self.columns.shape[0])
+
+
+_TAPES: weakref.WeakKeyDictionary[Function, Tape] = weakref.WeakKeyDictionary()
+
+
+def tape_of(function: Function) -> Tape:
+    """The tape of ``function`` (built once per function object)."""
+    tape = _TAPES.get(function)
+    if tape is None:
+        tape = _build(function)
+        _TAPES[function] = tape
+    return tape
+
+
+def _build(function: Function) -> Tape:
+    nodes = function.nodes
+    used = sorted({n.index for n in nodes if n.op == "var" and n.index is not None})
+    where = {c: v for v, c in enumerate(used)}
+    size = len(nodes)
+    op = np.array([OPS[n.op] for n in nodes], dtype=np.int64)
+    args = np.full((2, size), -1, dtype=np.int64)
+    var = np.full(size, -1, dtype=np.int64)
+    clo = np.zeros(size)
+    chi = np.zeros(size)
+    for i, n in enumerate(nodes):
+        for j, a in enumerate(function.args[i]):
+            args[j, i] = a
+        if n.op == "var":
+            assert n.index is not None
+            var[i] = where[n.index]
+        elif n.op == "const":
+            assert n.value is not None
+            clo[i], chi[i] = float(n.value.lo), float(n.value.hi)
+    out = np.array(function.out, dtype=np.int64)
+    grad = _gradient_kinds(op, args, var, len(used))
+    arrays = (op, args[0].copy(), args[1].copy(), var, clo, chi, out, grad)
+    return Tape(arrays, np.array(used, dtype=np.int64), function.k)
+
+
+def _gradient_kinds(op: Int, args: Int, var: Int, kv: int) -> NDArray[np.int8]:
+    """Which partial derivatives of each node are 0, exactly 1 or an interval: the keys of
+    the sparse duals' gradients, with their ``None`` (an exact 1), fixed by the graph."""
+    g = np.zeros((op.shape[0], kv), dtype=np.int8)
+    for i in range(op.shape[0]):
+        o, a, b = op[i], args[0, i], args[1, i]
+        if o == VAR:
+            g[i, var[i]] = G_ONE
+        elif o in (ADD, SUB):
+            for v in range(kv):
+                ka, kb = g[a, v], g[b, v]
+                if ka and kb:
+                    g[i, v] = G_ANY
+                elif ka:
+                    g[i, v] = ka
+                elif kb:
+                    # a subtrahend's exact 1 becomes -1, an interval
+                    g[i, v] = kb if o == ADD else G_ANY
+        elif o == MUL:
+            g[i] = np.where((g[a] > 0) | (g[b] > 0), G_ANY, G_ZERO)
+        elif o != CONST:
+            g[i] = np.where(g[a] > 0, G_ANY, G_ZERO)
+    return g
+
+
+# ---------------------------------------------------------------------- sweeps
+@kernel
+def _apply(o: int, al: float, ah: float, bl: float, bh: float, tight: bool) -> tuple[float, float]:
+    """The forward operation ``o`` on argument values ``a`` (and ``b``)."""
+    if o == ADD:
+        return add_ii(al, ah, bl, bh, tight)
+    if o == SUB:
+        return sub_ii(al, ah, bl, bh, tight)
+    if o == MUL:
+        return mul_ii(al, ah, bl, bh, tight)
+    if o == NEG:
+        return neg_i(al, ah)
+    if o == SIN:
+        return sin_i(al, ah)
+    if o == COS:
+        return cos_i(al, ah)
+    return sqr_i(al, ah, tight)
+
+
+@kernel
+def forward(
+    tp: TapeArrays, xl: Float, xh: Float, vl: Float, vh: Float, known: bool, tight: bool
+) -> bool:
+    """Node values (N,) into ``vl, vh`` for the tape variables ``xl, xh`` (kv,).
+
+    With ``known``, each new value is intersected with the one ``vl, vh`` held before (the
+    forward sweep of a contractor). Returns False as soon as a value is empty (the box
+    then holds no solution), leaving the later nodes unset.
+    """
+    op, a0, a1, var, clo, chi = tp[0], tp[1], tp[2], tp[3], tp[4], tp[5]
+    for i in range(op.shape[0]):
+        o = op[i]
+        if o == VAR:
+            lo, hi = xl[var[i]], xh[var[i]]
+        elif o == CONST:
+            lo, hi = clo[i], chi[i]
+        else:
+            p, q = a0[i], a1[i]
+            bl = vl[q] if q >= 0 else 0.0
+            bh = vh[q] if q >= 0 else 0.0
+            lo, hi = _apply(o, vl[p], vh[p], bl, bh, tight)
+        if known:
+            lo, hi = intersect_i(lo, hi, vl[i], vh[i])
+        if lo != lo:
+            return False
+        vl[i] = lo
+        vh[i] = hi
+    return True
+
+
+@kernel
+def _narrow(o: int, p: int, q: int, vl: Float, vh: Float, z: int, tight: bool) -> bool:
+    """Arguments ``p`` (and ``q``) of node ``z`` narrowed by the reverse of ``o``;
+    False if one becomes empty."""
+    zl, zh = vl[z], vh[z]
+    if o == ADD:
+        lo, hi = sub_ii(zl, zh, vl[q], vh[q], tight)
+        vl[p], vh[p] = intersect_i(vl[p], vh[p], lo, hi)
+        lo, hi = sub_ii(zl, zh, vl[p], vh[p], tight)
+        vl[q], vh[q] = intersect_i(vl[q], vh[q], lo, hi)
+    elif o == SUB:
+        lo, hi = add_ii(zl, zh, vl[q], vh[q], tight)
+        vl[p], vh[p] = intersect_i(vl[p], vh[p], lo, hi)
+        lo, hi = sub_ii(vl[p], vh[p], zl, zh, tight)
+        vl[q], vh[q] = intersect_i(vl[q], vh[q], lo, hi)
+    elif o == MUL:
+        vl[p], vh[p] = mul_rev_i(zl, zh, vl[q], vh[q], vl[p], vh[p], tight)
+        vl[q], vh[q] = mul_rev_i(zl, zh, vl[p], vh[p], vl[q], vh[q], tight)
+    elif o == NEG:
+        vl[p], vh[p] = intersect_i(vl[p], vh[p], -zh, -zl)
+    elif o == SIN:
+        vl[p], vh[p] = sin_rev_i(zl, zh, vl[p], vh[p], tight)
+    elif o == COS:
+        vl[p], vh[p] = cos_rev_i(zl, zh, vl[p], vh[p], tight)
+    else:
+        vl[p], vh[p] = sqr_rev_i(zl, zh, vl[p], vh[p], tight)
+    return vl[p] == vl[p] and (q < 0 or vl[q] == vl[q])
+
+
+@kernel
+def backward(tp: TapeArrays, vl: Float, vh: Float, tight: bool) -> bool:
+    """The backward sweep: every node's arguments narrowed by the reverse operations,
+    from the outputs down; False as soon as a value is empty."""
+    op, a0, a1 = tp[0], tp[1], tp[2]
+    for i in range(op.shape[0] - 1, -1, -1):
+        o = op[i]
+        if o == VAR or o == CONST:
+            continue
+        if not _narrow(o, a0[i], a1[i], vl, vh, i, tight):
+            return False
+    return True
+
+
+@kernel
+def hc4(
+    tp: TapeArrays,
+    xl: Float,
+    xh: Float,
+    cl: Float,
+    ch: Float,
+    vl: Float,
+    vh: Float,
+    passes: int,
+    tight: bool,
+) -> bool:
+    """Forward-backward passes on the box ``xl, xh`` (kv,) under ``out in [cl, ch]`` (m,).
+
+    Each pass: the forward sweep (after the first, each node intersected with what the
+    previous pass left), the outputs cut by their constraints, the backward sweep, and the
+    variables intersected with their nodes. The box is narrowed in place; returns False
+    when it is proven to hold no solution (its contents are then meaningless).
+    """
+    op, var, out = tp[0], tp[3], tp[6]
+    for p in range(passes):
+        if not forward(tp, xl, xh, vl, vh, p > 0, tight):
+            return False
+        for j in range(out.shape[0]):
+            s = out[j]
+            vl[s], vh[s] = intersect_i(vl[s], vh[s], cl[j], ch[j])
+            if vl[s] != vl[s]:
+                return False
+        if not backward(tp, vl, vh, tight):
+            return False
+        for i in range(op.shape[0]):
+            if op[i] == VAR:
+                v = var[i]
+                xl[v], xh[v] = intersect_i(xl[v], xh[v], vl[i], vh[i])
+                if xl[v] != xl[v]:
+                    return False
+    return True
+
+
+# ---------------------------------------------------------------------- derivatives
+@kernel
+def _scaled(
+    kind: int, el: float, eh: float, fl: float, fh: float, tight: bool
+) -> tuple[float, float]:
+    """A gradient entry times ``f`` (an exact 1 gives ``f`` itself, as the sparse duals)."""
+    if kind == G_ONE:
+        return fl, fh
+    return mul_ii(el, eh, fl, fh, tight)
+
+
+@kernel
+def dense(kind: int, el: float, eh: float) -> tuple[float, float]:
+    """A gradient entry as an interval (0 and 1 made explicit)."""
+    if kind == G_ZERO:
+        return 0.0, 0.0
+    if kind == G_ONE:
+        return 1.0, 1.0
+    return el, eh
+
+
+@kernel
+def _grad_entry(
+    tp: TapeArrays, i: int, v: int, vl: Float, vh: Float, gl: Float, gh: Float, tight: bool
+) -> tuple[float, float]:
+    """Partial derivative of node ``i`` along tape variable ``v`` (an interval entry)."""
+    op, a0, a1, g = tp[0], tp[1], tp[2], tp[7]
+    o, p, q = op[i], a0[i], a1[i]
+    kp = g[p, v]
+    if o == ADD or o == SUB:
+        kq = g[q, v]
+        if kp and kq:
+            al, ah = dense(kp, gl[p, v], gh[p, v])
+            bl, bh = dense(kq, gl[q, v], gh[q, v])
+            if o == ADD:
+                return add_ii(al, ah, bl, bh, tight)
+            return sub_ii(al, ah, bl, bh, tight)
+        if kp:
+            return gl[p, v], gh[p, v]
+        if o == ADD:
+            return gl[q, v], gh[q, v]
+        bl, bh = dense(kq, gl[q, v], gh[q, v])
+        return -bh, -bl
+    if o == NEG:
+        al, ah = dense(kp, gl[p, v], gh[p, v])
+        return -ah, -al
+    if o == MUL:
+        kq = g[q, v]
+        if kp:
+            al, ah = _scaled(kp, gl[p, v], gh[p, v], vl[q], vh[q], tight)
+            if not kq:
+                return al, ah
+        bl, bh = _scaled(kq, gl[q, v], gh[q, v], vl[p], vh[p], tight)
+        if not kp:
+            return bl, bh
+        return add_ii(al, ah, bl, bh, tight)
+    # sin, cos, sqr: the entry times the derivative at the argument's value
+    xl, xh = vl[p], vh[p]
+    if o == SIN:
+        dl, dh = cos_i(xl, xh)
+    elif o == COS:
+        sl, sh = sin_i(xl, xh)
+        dl, dh = -sh, -sl
+    else:
+        dl, dh = mul_ii(2.0, 2.0, xl, xh, tight)
+    return _scaled(kp, gl[p, v], gh[p, v], dl, dh, tight)
+
+
+@kernel
+def gradients(tp: TapeArrays, vl: Float, vh: Float, gl: Float, gh: Float, tight: bool) -> None:
+    """Interval gradients (N, kv) into ``gl, gh`` for the node values ``vl, vh`` (N,) of a
+    forward sweep; only the entries of kind :data:`G_ANY` are written."""
+    op, g = tp[0], tp[7]
+    kv = g.shape[1]
+    for i in range(op.shape[0]):
+        o = op[i]
+        if o == VAR or o == CONST:
+            continue
+        for v in range(kv):
+            if g[i, v] == G_ANY:
+                gl[i, v], gh[i, v] = _grad_entry(tp, i, v, vl, vh, gl, gh, tight)

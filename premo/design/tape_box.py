@@ -1,0 +1,214 @@
+"""Contraction kernels of one box on a tape: what the frontier drivers run per box.
+
+:func:`contract_box` is the whole forward-backward contractor of
+:func:`premo.design.contractors.contract` on one box: :func:`~premo.design.tape.hc4` passes,
+then the mean-value Gauss-Seidel step (:func:`centered_box`) and one more pass. A box is
+held as an array (2, kv) of its tape variables' endpoints; :func:`load` and :func:`store`
+move rows of the frontier's endpoint arrays (B, n) in and out, and :func:`scratch` makes the
+work arrays a thread reuses for all its boxes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from premo.design.tape import TapeArrays, dense, forward, gradients, hc4
+from premo.interval import rounding as r
+from premo.interval.jit import kernel
+from premo.interval.scalar import add_ii, fmax_s, fmin_s, intersect_i, mul_ii, sub_ii
+from premo.interval.scalar_elem import mul_rev_i
+
+Float = NDArray[np.float64]
+
+__all__ = [
+    "Scratch",
+    "centered_box",
+    "contract_box",
+    "gauss_seidel",
+    "hull_into",
+    "load",
+    "mid",
+    "scratch",
+    "store",
+]
+
+#: per-box work arrays: node values (2, N), values at the centre (2, N), gradients (2, N,
+#: kv), variables (2, kv), a spare box (2, kv), the centre (kv), deltas (2, kv), terms (2, kv)
+Scratch = tuple[Float, Float, Float, Float, Float, Float, Float, Float]
+
+
+@kernel
+def scratch(size: int, kv: int) -> Scratch:
+    return (
+        np.empty((2, size)),
+        np.empty((2, size)),
+        np.empty((2, size, kv)),
+        np.empty((2, kv)),
+        np.empty((2, kv)),
+        np.empty(kv),
+        np.empty((2, kv)),
+        np.empty((2, kv)),
+    )
+
+
+@kernel
+def mid(lo: float, hi: float) -> float:
+    """Midpoint rounded to nearest, as :func:`premo.interval.sets.mid`."""
+    m = 0.5 * (lo + hi)
+    if math.isfinite(m):
+        return m
+    if lo == -math.inf and hi == math.inf:
+        return 0.0
+    if lo == -math.inf:
+        return -r.MAX
+    if hi == math.inf:
+        return r.MAX
+    return 0.5 * lo + 0.5 * hi
+
+
+@kernel
+def gauss_seidel(
+    tp: TapeArrays, s: int, i: int, cl: Float, ch: Float, w: Scratch, unused: bool, tight: bool
+) -> bool:
+    """One output's sweep of :func:`contract_centered` over the deltas ``w[6]``; False
+    where the output is proven to miss its constraint."""
+    g, fc, gr, d, t = tp[7], w[1], w[2], w[6], w[7]
+    kv = d.shape[1]
+    for v in range(kv):
+        jl, jh = dense(g[s, v], gr[0, s, v], gr[1, s, v])
+        t[0, v], t[1, v] = mul_ii(jl, jh, d[0, v], d[1, v], tight)
+    for j in range(kv):
+        rl, rh = sub_ii(cl[i], ch[i], fc[0, s], fc[1, s], tight)
+        for q in range(kv):
+            if q != j:
+                rl, rh = sub_ii(rl, rh, t[0, q], t[1, q], tight)
+        jl, jh = dense(g[s, j], gr[0, s, j], gr[1, s, j])
+        d[0, j], d[1, j] = mul_rev_i(rl, rh, jl, jh, d[0, j], d[1, j], tight)
+        if d[0, j] != d[0, j]:
+            return False
+        t[0, j], t[1, j] = mul_ii(jl, jh, d[0, j], d[1, j], tight)
+    tl, th = fc[0, s], fc[1, s]
+    for q in range(kv):
+        tl, th = add_ii(tl, th, t[0, q], t[1, q], tight)
+    ql, _ = intersect_i(tl, th, cl[i], ch[i])
+    if ql != ql:
+        return False
+    if unused:
+        # a variable the graph does not read has a zero derivative: its Gauss-Seidel update
+        # is empty unless the rest of the mean-value form can meet the constraint
+        rl, rh = sub_ii(cl[i], ch[i], fc[0, s], fc[1, s], tight)
+        for q in range(kv):
+            rl, rh = sub_ii(rl, rh, t[0, q], t[1, q], tight)
+        if not (rl <= 0.0 <= rh):
+            return False
+    return True
+
+
+@kernel
+def centered_box(
+    tp: TapeArrays, x: Float, cl: Float, ch: Float, w: Scratch, unused: bool, tight: bool
+) -> bool:
+    """The mean-value Gauss-Seidel step of :func:`contract_centered` on the box ``x``
+    (2, kv), in place; False where the box is proven to hold no solution."""
+    v_, fc, gr, c, d = w[0], w[1], w[2], w[5], w[6]
+    pt = w[4]
+    kv = x.shape[1]
+    forward(tp, x[0], x[1], v_[0], v_[1], False, tight)
+    gradients(tp, v_[0], v_[1], gr[0], gr[1], tight)
+    for v in range(kv):
+        c[v] = mid(x[0, v], x[1, v])
+        pt[0, v] = c[v]
+        pt[1, v] = c[v]
+        d[0, v], d[1, v] = sub_ii(x[0, v], x[1, v], c[v], c[v], tight)
+    forward(tp, pt[0], pt[1], fc[0], fc[1], False, tight)
+    out = tp[6]
+    for i in range(out.shape[0]):
+        if not gauss_seidel(tp, out[i], i, cl, ch, w, unused, tight):
+            return False
+    for v in range(kv):
+        lo, hi = add_ii(c[v], c[v], d[0, v], d[1, v], tight)
+        x[0, v], x[1, v] = intersect_i(x[0, v], x[1, v], lo, hi)
+        if x[0, v] != x[0, v]:
+            return False
+    return True
+
+
+@kernel
+def contract_box(
+    tp: TapeArrays,
+    x: Float,
+    cl: Float,
+    ch: Float,
+    w: Scratch,
+    passes: int,
+    centered: bool,
+    unused: bool,
+    tight: bool,
+) -> bool:
+    """:func:`contract` on one box ``x`` (2, kv), in place; False: no solution in it."""
+    v_ = w[0]
+    if not hc4(tp, x[0], x[1], cl, ch, v_[0], v_[1], passes, tight):
+        return False
+    if centered:
+        if not centered_box(tp, x, cl, ch, w, unused, tight):
+            return False
+        return hc4(tp, x[0], x[1], cl, ch, v_[0], v_[1], 1, tight)
+    return True
+
+
+@kernel
+def load(cols: NDArray[np.int64], lo: Float, hi: Float, fixed: Float, b: int, x: Float) -> bool:
+    """Tape variables of row ``b`` into ``x`` (2, kv): a box column, or beyond the box's
+    columns a fixed interval ``fixed`` (2, p); False if the row is empty anywhere."""
+    n = lo.shape[1]
+    for j in range(n):
+        if lo[b, j] != lo[b, j]:
+            return False
+    for v in range(cols.shape[0]):
+        c = cols[v]
+        if c < n:
+            x[0, v], x[1, v] = lo[b, c], hi[b, c]
+        else:
+            x[0, v], x[1, v] = fixed[0, c - n], fixed[1, c - n]
+    return True
+
+
+@kernel
+def store(
+    cols: NDArray[np.int64],
+    lo: Float,
+    hi: Float,
+    b: int,
+    x: Float,
+    alive: bool,
+    olo: Float,
+    ohi: Float,
+) -> None:
+    """Row ``b`` of ``olo, ohi``: the box with its tape columns from ``x``, or empty."""
+    n = lo.shape[1]
+    for j in range(n):
+        olo[b, j] = lo[b, j] if alive else math.nan
+        ohi[b, j] = hi[b, j] if alive else math.nan
+    if alive:
+        for v in range(cols.shape[0]):
+            if cols[v] < n:
+                olo[b, cols[v]] = x[0, v]
+                ohi[b, cols[v]] = x[1, v]
+
+
+@kernel
+def hull_into(
+    cols: NDArray[np.int64], lo: Float, hi: Float, b: int, x: Float, part: Float, inner: Float
+) -> None:
+    """Row ``b`` of ``inner`` (2, B, n) widened to hold the box with tape columns ``x``."""
+    n = lo.shape[1]
+    part[0], part[1] = lo[b], hi[b]
+    for v in range(cols.shape[0]):
+        if cols[v] < n:
+            part[0, cols[v]], part[1, cols[v]] = x[0, v], x[1, v]
+    for j in range(n):
+        inner[0, b, j] = fmin_s(inner[0, b, j], part[0, j])
+        inner[1, b, j] = fmax_s(inner[1, b, j], part[1, j])
