@@ -30,6 +30,18 @@ _INF = math.inf
 
 
 @kernel
+def add_ii(al: float, ah: float, bl: float, bh: float, tight: bool) -> tuple[float, float]:
+    """``a + b``, exactly ``a`` (or ``b``) where the other is ``[0, 0]``: most coefficients
+    of a product and most remainders of a sum are exact zeros, which should cost no
+    rounding step."""
+    if bl == 0.0 and bh == 0.0:
+        return al, ah
+    if al == 0.0 and ah == 0.0:
+        return bl, bh
+    return s.add_ii(al, ah, bl, bh, tight)
+
+
+@kernel
 def spread_at(gl: Float, gh: Float, j: int, tight: bool) -> float:
     """``sum_i |g[i, j]|``, rounded up (0 without coefficients)."""
     m = gl.shape[0]
@@ -37,7 +49,9 @@ def spread_at(gl: Float, gh: Float, j: int, tight: bool) -> float:
         return 0.0
     acc = s.mag_i(gl[0, j], gh[0, j])
     for i in range(1, m):
-        acc = r.add_scalar(acc, s.mag_i(gl[i, j], gh[i, j]), True, tight)
+        t = s.mag_i(gl[i, j], gh[i, j])
+        if t != 0.0:  # an exact zero term costs no rounding step
+            acc = t if acc == 0.0 else r.add_scalar(acc, t, True, tight)
     return acc
 
 
@@ -50,8 +64,8 @@ def ranges(
     lo, hi, sp = np.empty(n), np.empty(n), np.empty(n)
     for j in range(n):
         sj = spread_at(gl, gh, j, tight)
-        a, b = s.add_ii(cl[j], ch[j], -sj, sj, tight)
-        lo[j], hi[j] = s.add_ii(a, b, rl[j], rh[j], tight)
+        a, b = add_ii(cl[j], ch[j], -sj, sj, tight)
+        lo[j], hi[j] = add_ii(a, b, rl[j], rh[j], tight)
         sp[j] = sj
     return lo, hi, sp
 
@@ -69,10 +83,10 @@ def add(
     cl, ch, rl, rh = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     gl, gh = np.empty((m, n)), np.empty((m, n))
     for j in range(n):
-        cl[j], ch[j] = s.add_ii(cal[j], cah[j], cbl[j], cbh[j], tight)
-        rl[j], rh[j] = s.add_ii(ral[j], rah[j], rbl[j], rbh[j], tight)
+        cl[j], ch[j] = add_ii(cal[j], cah[j], cbl[j], cbh[j], tight)
+        rl[j], rh[j] = add_ii(ral[j], rah[j], rbl[j], rbh[j], tight)
         for i in range(m):
-            gl[i, j], gh[i, j] = s.add_ii(gal[i, j], gah[i, j], gbl[i, j], gbh[i, j], tight)
+            gl[i, j], gh[i, j] = add_ii(gal[i, j], gah[i, j], gbl[i, j], gbh[i, j], tight)
     return cl, ch, gl, gh, rl, rh
 
 
@@ -82,7 +96,7 @@ def add_constant(cl: Float, ch: Float, kl: Float, kh: Float, tight: bool) -> tup
     n = cl.shape[0]
     lo, hi = np.empty(n), np.empty(n)
     for j in range(n):
-        lo[j], hi[j] = s.add_ii(cl[j], ch[j], kl[j], kh[j], tight)
+        lo[j], hi[j] = add_ii(cl[j], ch[j], kl[j], kh[j], tight)
     return lo, hi
 
 
@@ -117,19 +131,19 @@ def mul(
     for j in range(n):
         sa = spread_at(gal, gah, j, tight)
         sb = spread_at(gbl, gbh, j, tight)
-        lal, lah = s.add_ii(cal[j], cah[j], -sa, sa, tight)
-        bl, bh = s.add_ii(cbl[j], cbh[j], -sb, sb, tight)
-        bl, bh = s.add_ii(bl, bh, rbl[j], rbh[j], tight)
+        lal, lah = add_ii(cal[j], cah[j], -sa, sa, tight)
+        bl, bh = add_ii(cbl[j], cbh[j], -sb, sb, tight)
+        bl, bh = add_ii(bl, bh, rbl[j], rbh[j], tight)
         cl[j], ch[j] = s.mul_ii(cal[j], cah[j], cbl[j], cbh[j], tight)
         for i in range(m):
             xl, xh = s.mul_ii(gal[i, j], gah[i, j], cbl[j], cbh[j], tight)
             yl, yh = s.mul_ii(gbl[i, j], gbh[i, j], cal[j], cah[j], tight)
-            gl[i, j], gh[i, j] = s.add_ii(xl, xh, yl, yh, tight)
+            gl[i, j], gh[i, j] = add_ii(xl, xh, yl, yh, tight)
         q = r.mul_scalar(sa, sb, True, tight)
         t1l, t1h = s.mul_ii(ral[j], rah[j], bl, bh, tight)
         t2l, t2h = s.mul_ii(rbl[j], rbh[j], lal, lah, tight)
-        ul, uh = s.add_ii(-q, q, t1l, t1h, tight)
-        rl[j], rh[j] = s.add_ii(ul, uh, t2l, t2h, tight)
+        ul, uh = add_ii(-q, q, t1l, t1h, tight)
+        rl[j], rh[j] = add_ii(ul, uh, t2l, t2h, tight)
     return cl, ch, gl, gh, rl, rh
 
 
@@ -143,14 +157,14 @@ def sqr(a: Model, tight: bool) -> Model:
     gl, gh = np.empty((m, n)), np.empty((m, n))
     for j in range(n):
         sa = spread_at(gal, gah, j, tight)
-        lal, lah = s.add_ii(cal[j], cah[j], -sa, sa, tight)
+        lal, lah = add_ii(cal[j], cah[j], -sa, sa, tight)
         cl[j], ch[j] = s.sqr_i(cal[j], cah[j], tight)
         twol, twoh = 2.0 * cal[j], 2.0 * cah[j]  # doubling is exact (finite or not)
         for i in range(m):
             gl[i, j], gh[i, j] = s.mul_ii(gal[i, j], gah[i, j], twol, twoh, tight)
-        wl, wh = s.add_ii(2.0 * lal, 2.0 * lah, ral[j], rah[j], tight)
+        wl, wh = add_ii(2.0 * lal, 2.0 * lah, ral[j], rah[j], tight)
         tl, th = s.mul_ii(ral[j], rah[j], wl, wh, tight)
-        rl[j], rh[j] = s.add_ii(0.0, r.mul_scalar(sa, sa, True, tight), tl, th, tight)
+        rl[j], rh[j] = add_ii(0.0, r.mul_scalar(sa, sa, True, tight), tl, th, tight)
     return cl, ch, gl, gh, rl, rh
 
 
@@ -227,8 +241,8 @@ def univariate(a: Model, kind: int, tight: bool) -> Model:
     gl, gh = np.zeros((m, n)), np.zeros((m, n))
     for j in range(n):
         sa = spread_at(gal, gah, j, tight)
-        wl, wh = s.add_ii(cal[j], cah[j], -sa, sa, tight)
-        wl, wh = s.add_ii(wl, wh, ral[j], rah[j], tight)
+        wl, wh = add_ii(cal[j], cah[j], -sa, sa, tight)
+        wl, wh = add_ii(wl, wh, ral[j], rah[j], tight)
         x0 = 0.5 * cal[j] + 0.5 * cah[j]
         if not (cal[j] <= x0 <= cah[j]):
             x0 = cal[j]
@@ -240,10 +254,10 @@ def univariate(a: Model, kind: int, tight: bool) -> Model:
         hl, hh = s.mul_ii(f2l, f2h, 0.5, 0.5, tight)
         ul, uh = s.mul_ii(hl, hh, ql, qh, tight)
         vl, vh = s.mul_ii(ral[j], rah[j], f1l, f1h, tight)
-        rl[j], rh[j] = s.add_ii(ul, uh, vl, vh, tight)
+        rl[j], rh[j] = add_ii(ul, uh, vl, vh, tight)
         xl, xh = s.sub_ii(cal[j], cah[j], x0, x0, tight)
         yl, yh = s.mul_ii(xl, xh, f1l, f1h, tight)
-        cl[j], ch[j] = s.add_ii(f0l, f0h, yl, yh, tight)
+        cl[j], ch[j] = add_ii(f0l, f0h, yl, yh, tight)
         ok = math.isfinite(x0) and math.isfinite(rl[j]) and math.isfinite(rh[j])
         ok = ok and math.isfinite(cl[j]) and math.isfinite(ch[j])
         for i in range(m):
