@@ -33,6 +33,10 @@ def _operand(other: object) -> bool:
     return isinstance(other, Interval | np.ndarray | np.generic | int | float | list | tuple)
 
 
+#: number types kept as floats by a 0-d interval (their float() is numpy's conversion)
+_SCALARS = frozenset({float, int, np.float64})
+
+
 class Interval:
     """An array of closed real intervals (IEEE 1788 bare intervals).
 
@@ -48,37 +52,77 @@ class Interval:
         Lower and upper endpoints (NaN, NaN for an empty entry).
     """
 
-    __slots__ = ("hi", "lo")
+    # A 0-d interval made from two numbers keeps them as Python floats in ``_lo`` and
+    # ``_hi`` and makes its endpoint arrays only when they are read: an operation on two
+    # such intervals then costs one compiled call and no numpy array (see
+    # :mod:`premo.interval.arithmetic`).
+    __slots__ = ("_hi", "_lo")
     # make numpy defer to Interval's reflected operators (ndarray + Interval -> Interval)
     __array_ufunc__ = None
 
-    lo: Float
-    hi: Float
+    _lo: Float | float
+    _hi: Float | float
 
     def __init__(self, lo: ArrayLike, hi: ArrayLike) -> None:
+        if type(lo) in _SCALARS and type(hi) in _SCALARS:
+            self._lo = float(lo)  # type: ignore[arg-type]
+            self._hi = float(hi)  # type: ignore[arg-type]
+            return
         lo_a = np.asarray(lo, dtype=np.float64)
         hi_a = np.asarray(hi, dtype=np.float64)
         if lo_a.shape != hi_a.shape:
             lo_a, hi_a = np.broadcast_arrays(lo_a, hi_a)
             lo_a, hi_a = lo_a.copy(), hi_a.copy()
-        self.lo = lo_a
-        self.hi = hi_a
+        self._lo = lo_a
+        self._hi = hi_a
+
+    def _arrays(self) -> tuple[Float, Float]:
+        lo, hi = self._lo, self._hi
+        if type(lo) is float:
+            lo = self._lo = np.array(lo)
+            hi = self._hi = np.array(hi)
+        return lo, hi  # type: ignore[return-value]
+
+    @property
+    def lo(self) -> Float:
+        """Lower endpoints, float64 array of the interval's shape (NaN where empty)."""
+        lo = self._lo
+        return self._arrays()[0] if type(lo) is float else lo  # type: ignore[return-value]
+
+    @lo.setter
+    def lo(self, value: Float) -> None:
+        self._arrays()
+        self._lo = value
+
+    @property
+    def hi(self) -> Float:
+        """Upper endpoints, float64 array of the interval's shape (NaN where empty)."""
+        hi = self._hi
+        return self._arrays()[1] if type(hi) is float else hi  # type: ignore[return-value]
+
+    @hi.setter
+    def hi(self, value: Float) -> None:
+        self._arrays()
+        self._hi = value
 
     # ---------------------------------------------------------------- array protocol
     @property
     def shape(self) -> tuple[int, ...]:
         """Shape of the array of intervals."""
-        return self.lo.shape
+        lo = self._lo
+        return () if type(lo) is float else lo.shape  # type: ignore[union-attr]
 
     @property
     def ndim(self) -> int:
         """Number of array dimensions."""
-        return self.lo.ndim
+        lo = self._lo
+        return 0 if type(lo) is float else lo.ndim  # type: ignore[union-attr]
 
     @property
     def size(self) -> int:
         """Number of intervals."""
-        return self.lo.size
+        lo = self._lo
+        return 1 if type(lo) is float else lo.size  # type: ignore[union-attr]
 
     @property
     def T(self) -> Interval:
@@ -147,13 +191,16 @@ class Interval:
     # (the functions behind them are installed by the modules that define them: see
     # :class:`Operators`)
     def __neg__(self) -> Interval:
+        lo, hi = self._lo, self._hi
+        if type(lo) is float:
+            return from_floats(-hi, -lo)  # type: ignore[arg-type]
         return Interval(-self.hi, -self.lo)
 
     def __pos__(self) -> Interval:
         return self
 
     def __add__(self, other: IntervalLike) -> Interval:
-        if not _operand(other):
+        if type(other) is not Interval and not _operand(other):
             return NotImplemented
         return OPERATORS.add(self, other)
 
@@ -163,7 +210,7 @@ class Interval:
         return OPERATORS.add(other, self)
 
     def __sub__(self, other: IntervalLike) -> Interval:
-        if not _operand(other):
+        if type(other) is not Interval and not _operand(other):
             return NotImplemented
         return OPERATORS.sub(self, other)
 
@@ -173,7 +220,7 @@ class Interval:
         return OPERATORS.sub(other, self)
 
     def __mul__(self, other: IntervalLike) -> Interval:
-        if not _operand(other):
+        if type(other) is not Interval and not _operand(other):
             return NotImplemented
         return OPERATORS.mul(self, other)
 
@@ -183,7 +230,7 @@ class Interval:
         return OPERATORS.mul(other, self)
 
     def __truediv__(self, other: IntervalLike) -> Interval:
-        if not _operand(other):
+        if type(other) is not Interval and not _operand(other):
             return NotImplemented
         return OPERATORS.div(self, other)
 
@@ -277,6 +324,50 @@ def install_operators(**functions: Callable[..., Any]) -> None:
         if name not in Operators.__annotations__:
             raise ValueError(f"Interval has no operator slot {name!r}")
         setattr(OPERATORS, name, fn)
+
+
+_new = object.__new__
+
+
+def from_floats(lo: float, hi: float) -> Interval:
+    """The 0-d interval ``[lo, hi]`` of two Python floats (no check, no numpy array)."""
+    x: Interval = _new(Interval)
+    x._lo = lo
+    x._hi = hi
+    return x
+
+
+def from_arrays(lo: Float, hi: Float) -> Interval:
+    """The interval of two float64 endpoint arrays of one shape (taken as they are)."""
+    x: Interval = _new(Interval)
+    x._lo = lo
+    x._hi = hi
+    return x
+
+
+def float_pair(x: object) -> tuple[float, float] | None:
+    """The endpoints of a 0-d interval or of a number as floats, else ``None``.
+
+    The lean path of the 0-d operations: no numpy call for an interval made from numbers.
+
+    Raises
+    ------
+    ValueError
+        If ``x`` is a NaN number (as :func:`as_interval`).
+    """
+    if type(x) is Interval:
+        lo, hi = x._lo, x._hi
+        if type(lo) is float:
+            return lo, hi  # type: ignore[return-value]
+        if lo.ndim == 0:  # type: ignore[union-attr]
+            return float(lo), float(hi)
+        return None
+    if type(x) is float or type(x) is int:
+        v = float(x)
+        if v != v:
+            raise ValueError("cannot make a point interval of NaN")
+        return v, v
+    return None
 
 
 def as_interval(x: IntervalLike) -> Interval:

@@ -1,10 +1,11 @@
-"""Elementwise machinery of the interval kernels that rounds nothing itself.
+"""Machinery of the interval kernels that rounds nothing itself.
 
-- :func:`blockwise` runs an elementwise kernel on cache-sized blocks of large arrays;
-- :func:`any_true` / :func:`all_true` test masks without numpy's 0-d overhead;
-- the error-free transformations (TwoSum, Veltkamp's split, Dekker's product) give the exact
-  error of a rounded sum or product; :mod:`premo.interval.rounding` uses its sign to choose
-  the directed result, so the rounding decision stays there.
+- the compiled error-free transformations (TwoSum, Veltkamp's split, Dekker's product) give
+  the exact error of a rounded sum or product; :mod:`premo.interval.rounding` uses its sign
+  to choose the directed result, so the rounding decision stays there;
+- :func:`any_true` / :func:`all_true` test masks without numpy's 0-d overhead, and
+  :func:`blockwise` runs numpy code on cache-sized blocks of large arrays (for the numpy
+  code outside the interval core).
 """
 
 from __future__ import annotations
@@ -26,11 +27,8 @@ __all__ = [
     "all_true",
     "any_true",
     "blockwise",
-    "eft_ok",
     "eft_ok_s",
-    "two_prod_err",
     "two_prod_err_s",
-    "two_sum_err",
     "two_sum_err_s",
 ]
 
@@ -82,49 +80,20 @@ def all_true(m: NDArray[np.bool_] | np.bool_) -> bool:
     return bool(m)
 
 
-def two_sum_err(a: Float, b: Float, s: Float) -> Float:
-    """The exact error ``a + b - s`` of the rounded sum ``s`` (Knuth's TwoSum)."""
-    z = s - a
-    return (a - (s - z)) + (b - z)
-
-
-def _split(a: Float) -> tuple[Float, Float]:
-    c = _SPLIT * a
-    hi = c - (c - a)
-    return hi, a - hi
-
-
-def two_prod_err(a: Float, b: Float, p: Float) -> Float:
-    """The exact error ``a * b - p`` of the rounded product ``p`` (Dekker), valid where
-    :func:`eft_ok` holds."""
-    ah, al = _split(a)
-    bh, bl = _split(b)
-    return ((ah * bh - p) + ah * bl + al * bh) + al * bl
-
-
-def eft_ok(p: Float, *ops: Float) -> NDArray[np.bool_]:
-    """Where the error-free product of ``ops`` with rounded result ``p`` is exact."""
-    ap = np.abs(p)
-    ok = (ap >= EFT_MIN) & (ap <= EFT_MAX)
-    for x in ops:
-        ax = np.abs(x)
-        ok &= ax <= EFT_MAX
-    return ok
-
-
 # ---------------------------------------------------------------------------------------
-# the same transformations on one float, for the compiled kernels
+# error-free transformations of floats, for the compiled kernels
 # ---------------------------------------------------------------------------------------
 @kernel
 def two_sum_err_s(a: float, b: float, s: float) -> float:
-    """:func:`two_sum_err` of floats, compiled."""
+    """The exact error ``a + b - s`` of the rounded sum ``s`` (Knuth's TwoSum)."""
     z = s - a
     return (a - (s - z)) + (b - z)
 
 
 @kernel
 def two_prod_err_s(a: float, b: float, p: float) -> float:
-    """:func:`two_prod_err` of floats, compiled (valid where :func:`eft_ok_s` holds)."""
+    """The exact error ``a * b - p`` of the rounded product ``p`` (Dekker's product with
+    Veltkamp's split), valid where :func:`eft_ok_s` holds."""
     c = _SPLIT * a
     ah = c - (c - a)
     al = a - ah
@@ -136,6 +105,7 @@ def two_prod_err_s(a: float, b: float, p: float) -> float:
 
 @kernel
 def eft_ok_s(p: float, a: float, b: float) -> bool:
-    """:func:`eft_ok` of floats with two factors, compiled."""
+    """Whether the error-free product of ``a`` and ``b`` with rounded result ``p`` is exact
+    (no partial product underflows or overflows)."""
     ap = abs(p)
     return EFT_MIN <= ap <= EFT_MAX and abs(a) <= EFT_MAX and abs(b) <= EFT_MAX

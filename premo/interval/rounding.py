@@ -17,15 +17,14 @@ one. Two modes are offered (:func:`set_rounding`, :func:`rounding_mode`):
     Zimmermann, Boldo and Melquiond (2009), ``succ(c) ~ c + (phi*|c| + eta)`` with
     ``phi = 2**-53 * (1 + 2**-52)`` and ``eta = 2**-1074``, which returns the successor (or,
     near a power of two, the float after it) in four flops (:func:`step_down`,
-    :func:`step_up`); ``np.nextafter`` gives the same bound two to three times slower on
-    large arrays (``benchmarks/interval_ops.py`` measures both). For quantities known to be
-    >= 0 (squares) :func:`step_down_nonneg` / :func:`step_up_nonneg` use the cheaper
+    :func:`step_up`), branch-free. For quantities known
+    to be >= 0 (squares) :func:`step_down_nonneg` / :func:`step_up_nonneg` use the cheaper
     ``c (1 -+ 2**-52) -+ eta``. Because rounding to nearest is monotone, the hull of
     several nearest results is the nearest of the exact hull, so :func:`premo.interval.mul`
     and ``div`` round only the minimum and maximum of their four endpoint products (entries
     with a 0 or NaN bound are redone product by product, so ``0 * inf`` and underflow keep
     their exact treatment). Endpoints are at most two ulps wider than the tightest
-    enclosure. Large arrays are processed in cache-sized blocks (:func:`blockwise`).
+    enclosure.
 ``"tight"``
     Use error-free transformations to decide whether the nearest result was exact and on
     which side the exact result lies: TwoSum (Knuth) for ``+ -``, the Dekker/Veltkamp
@@ -42,7 +41,11 @@ the machine it runs on, including hard argument-reduction cases). Trigonometric 
 of arguments larger than :data:`TRIG_MAX_ARG` in magnitude fall back to the safe enclosure
 ``[-1, 1]`` (or the whole line for ``tan``) in :mod:`premo.interval.elementary`.
 
-Assumptions: binary64 numpy arithmetic in round-to-nearest-even (the IEEE default, which
+*Implementation*. The steps are compiled scalar functions (``*_scalar``) that every
+compiled kernel of premo calls; the array functions (:func:`add_down`, ...) loop them over
+the broadcast operands (so arrays give their entries' bits) and warn of nothing.
+
+Assumptions: binary64 arithmetic in round-to-nearest-even (the IEEE default, which
 premo never changes); no flush-to-zero of subnormals; the libm error bound above.
 """
 
@@ -57,19 +60,10 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-# the elementwise machinery the kernels of this package call through this module
 from premo.interval.jit import kernel
-from premo.interval.kernels import BLOCK as BLOCK
-from premo.interval.kernels import (
-    EFT_MAX,
-    EFT_MIN,
-    eft_ok,
-    eft_ok_s,
-    two_prod_err,
-    two_prod_err_s,
-    two_sum_err,
-    two_sum_err_s,
-)
+from premo.interval.kernels import EFT_MAX, EFT_MIN, eft_ok_s, two_prod_err_s, two_sum_err_s
+
+# re-exported for the modules that test masks and run numpy code on blocks through here
 from premo.interval.kernels import all_true as all_true
 from premo.interval.kernels import any_true as any_true
 from premo.interval.kernels import blockwise as blockwise
@@ -124,60 +118,49 @@ def rounding_mode(mode: Mode) -> Iterator[None]:
 
 
 # ---------------------------------------------------------------------------------------
-# one-ulp steps
+# array functions: the compiled scalar steps below, looped over broadcast operands
 # ---------------------------------------------------------------------------------------
+_STEP, _SUM_STEP, _NONNEG, _SQRT, _LIBM = 0, 1, 2, 3, 4
+_ADD, _SUB, _MUL, _DIV = 0, 1, 2, 3
+
+
+def _apply(loop: object, op: int, arrays: tuple[object, ...], *flags: bool) -> Float:
+    """``loop(op, *flat operands, flat out, *flags)``; a 0-d result as a numpy scalar."""
+    arrs = [np.asarray(a, dtype=np.float64) for a in arrays]
+    shape = arrs[0].shape
+    if any(a.shape != shape for a in arrs[1:]):
+        shape = np.broadcast_shapes(*(a.shape for a in arrs))
+    flat = [np.ravel(a if a.shape == shape else np.broadcast_to(a, shape)) for a in arrs]
+    out = np.empty(shape)
+    loop(op, *flat, out.reshape(-1), *flags)  # type: ignore[operator]
+    return out if out.ndim else out[()]
+
+
 def step_down(c: Float) -> Float:
     """A float <= the predecessor of ``c``, for lower bounds: Rump's ``c - (phi |c| + eta)``.
 
     ``-inf`` stays; ``+inf`` (an overflowed lower bound) becomes MAX; NaN stays.
-    Floating-point warnings are the caller's to silence (this is the inner loop of every
-    operation: it avoids ``np.errstate`` and ``np.where``).
     """
-    t = np.abs(c)
-    t *= _PHI
-    t += ETA
-    res = c - t
-    # c = +inf gave inf - inf = NaN; a byte-wide test is cheaper than clipping c first
-    inf = c == INF
-    if any_true(inf):
-        res = np.where(inf, MAX, res)
-    return res
+    return _apply(_unary_loop, _STEP, (c,), False, False)
 
 
 def step_up(c: Float) -> Float:
     """A float >= the successor of ``c``, for upper bounds (mirror of :func:`step_down`)."""
-    t = np.abs(c)
-    t *= _PHI
-    t += ETA
-    res = c + t
-    inf = c == -INF
-    if any_true(inf):
-        res = np.where(inf, -MAX, res)
-    return res
+    return _apply(_unary_loop, _STEP, (c,), True, False)
 
 
 def sum_step_down(s: Float) -> Float:
     """:func:`step_down` for a computed sum or difference ``s``, keeping exact zeros.
 
-    With gradual underflow the exact sum of two floats is a multiple of the smallest
-    subnormal, so a nonzero exact sum never rounds to 0: ``fl(a + b) == 0`` means
-    ``a + b == 0`` exactly, and that bound needs no step (unlike a product, which can
-    underflow to 0).
+    With gradual underflow a nonzero exact sum of two floats never rounds to 0, so
+    ``fl(a + b) == 0`` is exact and needs no step (a product can underflow to 0).
     """
-    res = step_down(s)
-    zero = s == 0
-    if any_true(zero):
-        res = np.where(zero, 0.0, res)
-    return res
+    return _apply(_unary_loop, _SUM_STEP, (s,), False, False)
 
 
 def sum_step_up(s: Float) -> Float:
     """:func:`step_up` for a computed sum, keeping exact zeros (see :func:`sum_step_down`)."""
-    res = step_up(s)
-    zero = s == 0
-    if any_true(zero):
-        res = np.where(zero, 0.0, res)
-    return res
+    return _apply(_unary_loop, _SUM_STEP, (s,), True, False)
 
 
 _ONE_DOWN = 1.0 - 2.0**-52
@@ -189,82 +172,39 @@ def step_down_nonneg(c: Float) -> Float:
 
     ``c (1 - 2**-52) - eta``: for normal ``c > 0`` the exact product is ``c`` minus at least
     one ulp of ``c``, so its rounding is at most the predecessor of ``c``; for subnormal
-    ``c`` the product rounds to ``c`` and ``- eta`` is the (exact) step. Three passes
-    instead of :func:`step_down`'s five. ``+inf`` becomes MAX; NaN stays.
+    ``c`` the product rounds to ``c`` and ``- eta`` is the (exact) step. ``+inf`` becomes
+    MAX; NaN stays.
     """
-    return np.clip(c * _ONE_DOWN - ETA, 0.0, MAX)
+    return _apply(_unary_loop, _NONNEG, (c,), False, False)
 
 
 def step_up_nonneg(c: Float) -> Float:
     """Upper bound for ``c >= 0``: ``c (1 + 2**-52) + eta`` (see :func:`step_down_nonneg`)."""
-    return c * _ONE_UP + ETA
+    return _apply(_unary_loop, _NONNEG, (c,), True, False)
 
 
-def next_down(c: Float) -> Float:
-    """A float <= the predecessor of ``c`` (``-inf`` stays, ``+inf`` becomes MAX)."""
-    c = np.asarray(c, dtype=np.float64)
-    with np.errstate(invalid="ignore", over="ignore"):
-        r = c - (_PHI * np.abs(c) + ETA)
-        inf = c == INF
-        if any_true(inf):
-            r = np.where(inf, MAX, r)
-    return r
-
-
-def next_up(c: Float) -> Float:
-    """A float >= the successor of ``c`` (``+inf`` stays, ``-inf`` becomes -MAX)."""
-    c = np.asarray(c, dtype=np.float64)
-    with np.errstate(invalid="ignore", over="ignore"):
-        r = c + (_PHI * np.abs(c) + ETA)
-        inf = c == -INF
-        if any_true(inf):
-            r = np.where(inf, -MAX, r)
-    return r
-
-
-def _directed(r: Float, err: Float, exact_known: NDArray[np.bool_], up: bool) -> Float:
-    """Round ``r`` (the nearest result, exact result = r + err) in one direction.
-
-    Where ``exact_known`` is false the sign of ``err`` is not trusted and a step is taken.
-    """
-    if up:
-        step = (err > 0) | ~exact_known
-        return np.where(step, next_up(r), r)
-    step = (err < 0) | ~exact_known
-    return np.where(step, next_down(r), r)
-
-
-# ---------------------------------------------------------------------------------------
-# directed kernels
-# ---------------------------------------------------------------------------------------
-def _add(a: Float, b: Float, up: bool, tight: bool) -> Float:
-    with np.errstate(invalid="ignore", over="ignore"):
-        s = np.add(a, b)
-        if not tight:
-            return sum_step_up(s) if up else sum_step_down(s)
-        e = two_sum_err(a, b, s)
-        # TwoSum is exact whenever s does not overflow; e is NaN or inf otherwise
-        return _directed(s, e, np.isfinite(e), up)
+#: the same steps under the names of ``np.nextafter``'s bound
+next_down, next_up = step_down, step_up
 
 
 def add_down(a: Float, b: Float) -> Float:
     """Lower bound of ``a + b`` (elementwise, broadcasting)."""
-    return _add(a, b, False, _mode == "tight")
+    return _apply(_binary_loop, _ADD, (a, b), False, _mode == "tight")
 
 
 def add_up(a: Float, b: Float) -> Float:
     """Upper bound of ``a + b``."""
-    return _add(a, b, True, _mode == "tight")
+    return _apply(_binary_loop, _ADD, (a, b), True, _mode == "tight")
 
 
 def sub_down(a: Float, b: Float) -> Float:
     """Lower bound of ``a - b``."""
-    return _add(a, np.negative(b), False, _mode == "tight")
+    return _apply(_binary_loop, _SUB, (a, b), False, _mode == "tight")
 
 
 def sub_up(a: Float, b: Float) -> Float:
     """Upper bound of ``a - b``."""
-    return _add(a, np.negative(b), True, _mode == "tight")
+    return _apply(_binary_loop, _SUB, (a, b), True, _mode == "tight")
 
 
 def sub_up_tightest(a: Float, b: Float) -> Float:
@@ -272,111 +212,37 @@ def sub_up_tightest(a: Float, b: Float) -> Float:
 
     For the numeric functions (``wid``, ``rad``) whose value IEEE 1788 fixes exactly.
     """
-    return _add(a, np.negative(b), True, True)
-
-
-def _mul(a: Float, b: Float, up: bool) -> Float:
-    with np.errstate(invalid="ignore", over="ignore", under="ignore"):
-        p = np.multiply(a, b)
-        # the product of a zero with anything finite or infinite is an exact zero in
-        # interval arithmetic (IEEE 1788 takes 0 * inf = 0 for endpoint products)
-        zero = (a == 0) | (b == 0)
-        if any_true(zero):
-            p = np.where(zero, 0.0, p)
-        if _mode == "fast":
-            r = next_up(p) if up else next_down(p)
-        else:
-            e = two_prod_err(a, b, p)
-            ok = eft_ok(p, a, b) & np.isfinite(e)
-            r = _directed(p, e, ok, up)
-        # infinite operands give exact infinities, and zeros are exact
-        exact = zero | np.isinf(p) & (np.isinf(a) | np.isinf(b))
-        if any_true(exact):
-            r = np.where(exact, p, r)
-        return _underflow_to_zero(r, p == 0, zero, (a < 0) != (b < 0), up)
-
-
-def _underflow_to_zero(
-    r: Float, p_zero: NDArray[np.bool_], exact: NDArray[np.bool_], neg: NDArray[np.bool_], up: bool
-) -> Float:
-    """Where a nonzero exact result underflowed to zero, 0 bounds it on one side.
-
-    The sign of the exact result is known (``neg``), so an upper bound of a negative
-    result (or a lower bound of a positive one) is 0, not the smallest subnormal.
-    """
-    if not any_true(p_zero):
-        return r
-    fix = p_zero & ~exact & (neg if up else ~neg)
-    return np.where(fix, 0.0, r)
+    return _apply(_binary_loop, _SUB, (a, b), True, True)
 
 
 def mul_down(a: Float, b: Float) -> Float:
     """Lower bound of ``a * b``; ``0 * inf`` is taken as 0."""
-    return _mul(a, b, up=False)
+    return _apply(_binary_loop, _MUL, (a, b), False, _mode == "tight")
 
 
 def mul_up(a: Float, b: Float) -> Float:
     """Upper bound of ``a * b``; ``0 * inf`` is taken as 0."""
-    return _mul(a, b, up=True)
-
-
-def _div(a: Float, b: Float, up: bool) -> Float:
-    with np.errstate(invalid="ignore", over="ignore", under="ignore", divide="ignore"):
-        q = np.divide(a, b)
-        if _mode == "fast":
-            r = next_up(q) if up else next_down(q)
-        else:
-            ph = np.multiply(q, b)
-            pe = two_prod_err(q, b, ph)
-            # a - q*b is exact (a and q*b are within a factor two of each other)
-            rem = (a - ph) - pe
-            err = rem * np.sign(b)  # sign of the exact quotient minus q
-            ok = eft_ok(ph, q, b) & np.isfinite(rem)
-            ok &= (np.abs(a) >= EFT_MIN) & (np.abs(q) >= EFT_MIN)
-            r = _directed(q, err, ok, up)
-        exact = (a == 0) & (b != 0) | np.isinf(a) & np.isfinite(b) | np.isinf(b) & np.isfinite(a)
-        if any_true(exact):
-            r = np.where(exact, q, r)
-        return _underflow_to_zero(r, q == 0, exact, (a < 0) != (b < 0), up)
+    return _apply(_binary_loop, _MUL, (a, b), True, _mode == "tight")
 
 
 def div_down(a: Float, b: Float) -> Float:
     """Lower bound of ``a / b`` for ``b != 0`` (callers handle division by zero)."""
-    return _div(a, b, up=False)
+    return _apply(_binary_loop, _DIV, (a, b), False, _mode == "tight")
 
 
 def div_up(a: Float, b: Float) -> Float:
     """Upper bound of ``a / b`` for ``b != 0``."""
-    return _div(a, b, up=True)
-
-
-def _sqrt(x: Float, up: bool) -> Float:
-    with np.errstate(invalid="ignore", over="ignore", under="ignore"):
-        s = np.sqrt(x)
-        if _mode == "fast":
-            r = next_up(s) if up else next_down(s)
-        else:
-            p = s * s
-            e = two_prod_err(s, s, p)
-            rem = (x - p) - e
-            ok = (x >= EFT_MIN) & (x <= EFT_MAX) & np.isfinite(rem)
-            r = _directed(s, rem, ok, up)
-        exact = (x == 0) | (x == INF)
-        if any_true(exact):
-            r = np.where(exact, s, r)
-        if not up:
-            r = np.maximum(r, 0.0)
-        return r
+    return _apply(_binary_loop, _DIV, (a, b), True, _mode == "tight")
 
 
 def sqrt_down(x: Float) -> Float:
     """Lower bound of ``sqrt(x)`` for ``x >= 0``."""
-    return _sqrt(x, up=False)
+    return _apply(_unary_loop, _SQRT, (x,), False, _mode == "tight")
 
 
 def sqrt_up(x: Float) -> Float:
     """Upper bound of ``sqrt(x)`` for ``x >= 0``."""
-    return _sqrt(x, up=True)
+    return _apply(_unary_loop, _SQRT, (x,), True, _mode == "tight")
 
 
 _LIBM_REL = LIBM_ULPS * 2.0**-52
@@ -384,31 +250,28 @@ _LIBM_REL = LIBM_ULPS * 2.0**-52
 
 def libm_down(y: Float) -> Float:
     """Lower bound of the exact value of a libm result ``y`` (see module docstring)."""
-    with np.errstate(invalid="ignore", over="ignore"):
-        return libm_bounds(y)[0]
+    return _apply(_unary_loop, _LIBM, (y,), False, False)
 
 
 def libm_up(y: Float) -> Float:
     """Upper bound of the exact value of a libm result ``y``."""
-    with np.errstate(invalid="ignore", over="ignore"):
-        return libm_bounds(y)[1]
+    return _apply(_unary_loop, _LIBM, (y,), True, False)
 
 
 def libm_bounds(y: Float) -> tuple[Float, Float]:
-    """``(libm_down(y), libm_up(y))`` sharing one widening; warnings are the caller's.
+    """``(libm_down(y), libm_up(y))`` in one pass.
 
     ``+inf`` as a lower bound becomes MAX, ``-inf`` as an upper bound ``-MAX`` (an overflowed
     libm value is a huge finite number); NaN stays.
     """
-    w = np.abs(y)
-    w *= _LIBM_REL
-    w += LIBM_ABS
-    lo = y - w
-    hi = y + w
-    # y = +-inf: w is inf and one of the bounds is NaN; put the right one in
-    if not any_true(np.isinf(w)):
-        return lo, hi
-    return np.where(y == INF, MAX, lo), np.where(y == -INF, -MAX, hi)
+    a = np.ravel(np.asarray(y, dtype=np.float64))
+    lo = np.empty(a.shape)
+    hi = np.empty(a.shape)
+    _libm_loop(a, lo, hi)
+    shape = np.shape(y)
+    if not shape:
+        return lo[0], hi[0]
+    return lo.reshape(shape), hi.reshape(shape)
 
 
 def fraction_down(q: Fraction) -> float:
@@ -457,21 +320,15 @@ HALF_PI_HI = PI_HI / 2
 @kernel
 def step_down_scalar(c: float) -> float:
     """:func:`step_down` of one float: ``c - (phi |c| + eta)``; ``+inf`` -> MAX, NaN stays."""
-    if c != c:
-        return c
-    if c == INF:
-        return MAX
-    return c - (abs(c) * _PHI + ETA)
+    res = c - (abs(c) * _PHI + ETA)  # NaN for NaN, and for +inf (then MAX)
+    return MAX if c == INF else res
 
 
 @kernel
 def step_up_scalar(c: float) -> float:
     """:func:`step_up` of one float; ``-inf`` -> -MAX, NaN stays."""
-    if c != c:
-        return c
-    if c == -INF:
-        return -MAX
-    return c + (abs(c) * _PHI + ETA)
+    res = c + (abs(c) * _PHI + ETA)
+    return -MAX if c == -INF else res
 
 
 @kernel
@@ -599,5 +456,43 @@ def libm_up_scalar(y: float) -> float:
 
 
 def libm_bounds_scalar(y: float) -> tuple[float, float]:
-    """:func:`libm_bounds` of one Python float (the two compiled steps)."""
+    """:func:`libm_bounds` of one Python float."""
     return libm_down_scalar(y), libm_up_scalar(y)
+
+
+# the loops of the array functions
+@kernel
+def _unary_loop(op: int, x: Float, out: Float, up: bool, tight: bool) -> None:
+    for i in range(out.size):
+        c = x[i]
+        if op == _STEP:
+            out[i] = step_up_scalar(c) if up else step_down_scalar(c)
+        elif op == _SUM_STEP:
+            out[i] = sum_step_up_scalar(c) if up else sum_step_down_scalar(c)
+        elif op == _NONNEG:
+            out[i] = step_up_nonneg_scalar(c) if up else step_down_nonneg_scalar(c)
+        elif op == _SQRT:
+            out[i] = sqrt_scalar(c, up, tight)
+        else:
+            out[i] = libm_up_scalar(c) if up else libm_down_scalar(c)
+
+
+@kernel
+def _binary_loop(op: int, a: Float, b: Float, out: Float, up: bool, tight: bool) -> None:
+    for i in range(out.size):
+        x, y = a[i], b[i]
+        if op == _ADD:
+            out[i] = add_scalar(x, y, up, tight)
+        elif op == _SUB:
+            out[i] = add_scalar(x, -y, up, tight)
+        elif op == _MUL:
+            out[i] = mul_scalar(x, y, up, tight)
+        else:
+            out[i] = div_scalar(x, y, up, tight)
+
+
+@kernel
+def _libm_loop(y: Float, lo: Float, hi: Float) -> None:
+    for i in range(y.size):
+        lo[i] = libm_down_scalar(y[i])
+        hi[i] = libm_up_scalar(y[i])

@@ -20,6 +20,7 @@ import math
 
 from premo.interval import rounding as r
 from premo.interval.jit import kernel
+from premo.interval.kernels import eft_ok_s, two_prod_err_s
 
 __all__ = [
     "abs_i",
@@ -33,11 +34,14 @@ __all__ = [
     "max_ii",
     "mig_i",
     "min_ii",
+    "mul_fast_main",
     "mul_ii",
+    "mul_tight_main",
     "neg_i",
     "pown_i",
     "recip_i",
     "sqr_i",
+    "sqr_tight_main",
     "sqrt_i",
     "sub_ii",
 ]
@@ -182,24 +186,102 @@ def _mul_each(al: float, ah: float, bl: float, bh: float, tight: bool) -> tuple[
 
 
 @kernel
+def mul_fast_main(al: float, ah: float, bl: float, bh: float) -> tuple[float, float, bool]:
+    """Fast-mode product of the regular entries, branch-free: ``(lo, hi, ok)``.
+
+    The four products are formed in round-to-nearest and only their minimum and maximum
+    are stepped outward (rounding to nearest is monotone, so one step from the computed
+    extreme bounds the exact one). ``ok`` is false where a bound is 0 or NaN or a product
+    is NaN (``0 * inf``): those entries need :func:`mul_ii`'s careful path. Where ``ok``
+    holds, the selects below equal ``np.fmin`` / ``np.fmax``.
+    """
+    p1, p2, p3, p4 = al * bl, al * bh, ah * bl, ah * bh
+    m12 = p1 if p1 < p2 else p2
+    m34 = p3 if p3 < p4 else p4
+    lo = m12 if m12 < m34 else m34
+    x12 = p1 if p1 > p2 else p2
+    x34 = p3 if p3 > p4 else p4
+    hi = x12 if x12 > x34 else x34
+    # p - p is NaN for a NaN or infinite product (an infinite one is a regular bound too,
+    # but then the NaN test only sends a rare entry to the careful path)
+    finite = (p1 - p1) + (p2 - p2) + (p3 - p3) + (p4 - p4) == 0
+    ok = abs(lo * hi) > 0 and finite
+    return r.step_down_scalar(lo), r.step_up_scalar(hi), ok
+
+
+@kernel
+def mul_tight_main(al: float, ah: float, bl: float, bh: float) -> tuple[float, float, bool]:
+    """Tight-mode product of the regular entries, branch-free: ``(lo, hi, ok)``.
+
+    The minimum and maximum of the four nearest products are found with their factors, and
+    only those two products are rounded with their exact (Dekker) errors. Where the
+    extreme is attained by one product only, every other product rounds to a larger float,
+    so its exact value is larger than the extreme's rounding: the result is the correctly
+    rounded hull. ``ok`` is false for ties, zero or NaN bounds, non-finite products and
+    products outside the range where the error-free product is exact.
+    """
+    p1, p2, p3, p4 = al * bl, al * bh, ah * bl, ah * bh
+    c12 = p1 <= p2
+    m12 = p1 if c12 else p2
+    f12 = bl if c12 else bh
+    c34 = p3 <= p4
+    m34 = p3 if c34 else p4
+    f34 = bl if c34 else bh
+    c = m12 <= m34
+    lo = m12 if c else m34
+    la = al if c else ah
+    lb = f12 if c else f34
+    d12 = p1 >= p2
+    x12 = p1 if d12 else p2
+    g12 = bl if d12 else bh
+    d34 = p3 >= p4
+    x34 = p3 if d34 else p4
+    g34 = bl if d34 else bh
+    d = x12 >= x34
+    hi = x12 if d else x34
+    ha = al if d else ah
+    hb = g12 if d else g34
+    e_lo = two_prod_err_s(la, lb, lo)
+    e_hi = two_prod_err_s(ha, hb, hi)
+    n_lo = (p1 == lo) + (p2 == lo) + (p3 == lo) + (p4 == lo)
+    n_hi = (p1 == hi) + (p2 == hi) + (p3 == hi) + (p4 == hi)
+    finite = (p1 - p1) + (p2 - p2) + (p3 - p3) + (p4 - p4) + (e_lo - e_lo) + (e_hi - e_hi) == 0
+    ok = (
+        finite
+        and n_lo == 1
+        and n_hi == 1
+        and eft_ok_s(lo, la, lb)
+        and eft_ok_s(hi, ha, hb)
+        and abs(lo * hi) > 0
+    )
+    return r.directed_scalar(lo, e_lo, True, False), r.directed_scalar(hi, e_hi, True, True), ok
+
+
+@kernel
 def mul_ii(al: float, ah: float, bl: float, bh: float, tight: bool) -> tuple[float, float]:
     """``a * b``: the hull of the endpoint products, rounded outward (``0 * inf = 0``).
 
-    Fast mode rounds only the minimum and maximum of the four nearest products (rounding to
-    nearest is monotone, so one step from the computed extreme bounds the exact one);
-    entries with a bound of 0 or NaN are redone product by product unless no product can
-    underflow, where a 0 bound is the exact zero product.
+    Regular entries take :func:`mul_fast_main` / :func:`mul_tight_main`; the others (zero
+    or infinite bounds, underflow, ties in tight mode, empties) are redone product by
+    product, except in fast mode where no product can underflow: there a 0 bound is the
+    exact zero product.
     """
     if tight:
+        lo, hi, ok = mul_tight_main(al, ah, bl, bh)
+        if ok:
+            return lo, hi
         return _mul_each(al, ah, bl, bh, True)
+    lo, hi, ok = mul_fast_main(al, ah, bl, bh)
+    if ok:
+        return lo, hi
     p1, p2, p3, p4 = al * bl, al * bh, ah * bl, ah * bh
-    lo = fmin_s(fmin_s(p1, p2), fmin_s(p3, p4))  # fmin: 0 * inf = NaN is ignored
-    hi = fmax_s(fmax_s(p1, p2), fmax_s(p3, p4))
-    if abs(lo * hi) > 0:
-        return r.step_down_scalar(lo), r.step_up_scalar(hi)
+    pl = fmin_s(fmin_s(p1, p2), fmin_s(p3, p4))  # fmin: 0 * inf = NaN is ignored
+    ph = fmax_s(fmax_s(p1, p2), fmax_s(p3, p4))
+    if abs(pl * ph) > 0:
+        return r.step_down_scalar(pl), r.step_up_scalar(ph)
     if _zero_or_safe(al) and _zero_or_safe(ah) and _zero_or_safe(bl) and _zero_or_safe(bh):
-        lo_s = 0.0 if lo == 0 else r.step_down_scalar(lo)
-        hi_s = 0.0 if hi == 0 else r.step_up_scalar(hi)
+        lo_s = 0.0 if pl == 0 else r.step_down_scalar(pl)
+        hi_s = 0.0 if ph == 0 else r.step_up_scalar(ph)
         return lo_s, hi_s
     return _mul_each(al, ah, bl, bh, False)
 
@@ -276,15 +358,42 @@ def recip_i(xl: float, xh: float, tight: bool) -> tuple[float, float]:
 
 
 @kernel
-def sqr_i(xl: float, xh: float, tight: bool) -> tuple[float, float]:
-    """``x**2``, tight: ``sqr([-1, 2]) = [0, 4]`` (not the product ``[-2, 4]``)."""
-    if xl != xl:
-        return _NAN, _NAN
+def sqr_tight_main(xl: float, xh: float) -> tuple[float, float, bool]:
+    """Tight-mode square of the regular entries, branch-free: ``(lo, hi, ok)``.
+
+    ``mig**2`` and ``mag**2`` rounded with their exact errors; ``ok`` is false where an
+    error-free square is not exact (a nonzero mignitude or the magnitude out of range).
+    """
     m_lo = mig_i(xl, xh)
     m_hi = mag_i(xl, xh)
+    p_lo = m_lo * m_lo
+    p_hi = m_hi * m_hi
+    e_lo = two_prod_err_s(m_lo, m_lo, p_lo)
+    e_hi = two_prod_err_s(m_hi, m_hi, p_hi)
+    lo = r.directed_scalar(p_lo, e_lo, True, False)
+    ok_lo = m_lo == 0 or (eft_ok_s(p_lo, m_lo, m_lo) and e_lo - e_lo == 0)
+    ok = ok_lo and eft_ok_s(p_hi, m_hi, m_hi) and e_hi - e_hi == 0
+    return (lo if m_lo != 0 else 0.0), r.directed_scalar(p_hi, e_hi, True, True), ok
+
+
+@kernel
+def sqr_i(xl: float, xh: float, tight: bool) -> tuple[float, float]:
+    """``x**2``, tight: ``sqr([-1, 2]) = [0, 4]`` (not the product ``[-2, 4]``).
+
+    Fast mode is branch-free (an empty operand gives NaN through every step).
+    """
     if tight:
+        lo, hi, ok = sqr_tight_main(xl, xh)
+        if ok:
+            return lo, hi
+        if xl != xl:
+            return _NAN, _NAN
+        m_lo = mig_i(xl, xh)
+        m_hi = mag_i(xl, xh)
         lo = r.mul_scalar(m_lo, m_lo, False, True)
         return (lo if lo > 0.0 else 0.0), r.mul_scalar(m_hi, m_hi, True, True)
+    m_lo = mig_i(xl, xh)
+    m_hi = mag_i(xl, xh)
     # a square is >= 0: its bounds step without sign tests; the square of an exact 0 is 0
     hi = 0.0 if m_hi == 0 else r.step_up_nonneg_scalar(m_hi * m_hi)
     return r.step_down_nonneg_scalar(m_lo * m_lo), hi
