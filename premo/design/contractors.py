@@ -70,7 +70,7 @@ def _contract_rows(
         if alive:
             cl, ch = cons[0, b], cons[1, b]
             if mode == 0:
-                alive = contract_box(tp, x, cl, ch, w, passes, centered, unused, tight)
+                alive = contract_box(tp, x, cl, ch, w, passes, False, centered, unused, tight)
             else:
                 alive = centered_box(tp, x, cl, ch, w, unused, tight)
         store(cols, lo, hi, b, x, alive, olo, ohi)
@@ -188,12 +188,12 @@ def _separate_rows(
     m = tp[6].shape[0]
     w = scratch(tp[0].shape[0], cols.shape[0])
     x, x0, v_ = w[3], np.empty((2, cols.shape[0])), w[0]
-    nat, part = np.empty((2, m)), np.empty((2, lo.shape[1]))
+    nat, part, v0 = np.empty((2, m)), np.empty((2, lo.shape[1])), np.empty_like(v_)
     cl, ch = np.empty(m), np.empty(m)
     for b in range(start, stop):
         store(cols, lo, hi, b, x, False, out[2], out[3])
         alive = load(cols, lo, hi, fixed, b, x0)
-        alive = alive and forward(tp, x0[0], x0[1], v_[0], v_[1], False, tight)
+        alive = alive and forward(tp, x0[0], x0[1], v_[0], v_[1], w[8], False, tight)
         inside, outside = alive, not alive
         for j in range(m):
             nat[0, j], nat[1, j] = v_[0, tp[6][j]], v_[1, tp[6][j]]
@@ -203,8 +203,9 @@ def _separate_rows(
             store(cols, lo, hi, b, x0, inside, out[0], out[1])
             store(cols, lo, hi, b, x0, outside, out[2], out[3])
             continue
+        v0[:] = v_
         x[:] = x0
-        alive = contract_box(tp, x, tgt[0], tgt[1], w, 3, True, unused, tight)
+        alive = contract_box(tp, x, tgt[0], tgt[1], w, 3, True, True, unused, tight)
         store(cols, lo, hi, b, x, alive, out[0], out[1])
         for j in range(m):
             for side in range(2):
@@ -217,7 +218,8 @@ def _separate_rows(
                 else:
                     cl[j] = tgt[1, j]
                 x[:] = x0
-                if contract_box(tp, x, cl, ch, w, 3, True, unused, tight):
+                v_[:] = v0
+                if contract_box(tp, x, cl, ch, w, 3, True, True, unused, tight):
                     hull_into(cols, lo, hi, b, x, part, out[2:4])
 
 

@@ -47,9 +47,10 @@ OPS.update({"neg": NEG, "sin": SIN, "cos": COS, "sqr": SQR})
 # gradient entry kinds: no dependence (exact 0), an exact 1, an interval
 G_ZERO, G_ONE, G_ANY = 0, 1, 2
 
+Mark = NDArray[np.uint8]
 #: the arrays of a tape as the kernels take them: op, arg0, arg1, var, const lo, const hi,
-#: outputs, gradient kinds (N, kv)
-TapeArrays = tuple[Int, Int, Int, Int, Float, Float, Int, NDArray[np.int8]]
+#: outputs, gradient kinds (N, kv), twins
+TapeArrays = tuple[Int, Int, Int, Int, Float, Float, Int, NDArray[np.int8], Int]
 
 __all__ = ["Tape", "backward", "dense", "forward", "gradients", "hc4", "tape_of"]
 
@@ -61,9 +62,10 @@ class Tape:
     Attributes
     ----------
     arrays : tuple of ndarray
-        ``(op, arg0, arg1, var, const_lo, const_hi, out, grad)``: op codes (N,), argument
-        slots (N,) (-1: none), tape variable of each ``var`` node (N,) (-1: none), constant
-        endpoints (N,), output slots (m,), gradient kinds (N, kv).
+        ``(op, arg0, arg1, var, const_lo, const_hi, out, grad, twin)``: op codes (N,),
+        argument slots (N,) (-1: none), tape variable of each ``var`` node (N,) (-1:
+        none), constant endpoints (N,), output slots (m,), gradient kinds (N, kv), the
+        cosine of a sine's argument and the sine of a cosine's (N,) (-1: none).
     columns : ndarray of int, shape (kv,)
         The function's variable behind each tape variable, in increasing order.
     k : int
@@ -118,8 +120,23 @@ def _build(function: Function) -> Tape:
             clo[i], chi[i] = float(n.value.lo), float(n.value.hi)
     out = np.array(function.out, dtype=np.int64)
     grad = _gradient_kinds(op, args, var, len(used))
-    arrays = (op, args[0].copy(), args[1].copy(), var, clo, chi, out, grad)
+    twin = _twins(op, args[0])
+    arrays = (op, args[0].copy(), args[1].copy(), var, clo, chi, out, grad, twin)
     return Tape(arrays, np.array(used, dtype=np.int64), function.k)
+
+
+def _twins(op: Int, arg: Int) -> Int:
+    """For a sine the cosine node of the same argument and the other way round (-1: none):
+    the derivative of one is the other's value, computed once."""
+    first: dict[tuple[int, int], int] = {}
+    for i in range(op.shape[0]):
+        if op[i] in (SIN, COS):
+            first.setdefault((int(op[i]), int(arg[i])), i)
+    twin = np.full(op.shape[0], -1, dtype=np.int64)
+    for i in range(op.shape[0]):
+        if op[i] in (SIN, COS):
+            twin[i] = first.get((COS if op[i] == SIN else SIN, int(arg[i])), -1)
+    return twin
 
 
 def _gradient_kinds(op: Int, args: Int, var: Int, kv: int) -> NDArray[np.int8]:
@@ -168,13 +185,22 @@ def _apply(o: int, al: float, ah: float, bl: float, bh: float, tight: bool) -> t
 
 @kernel
 def forward(
-    tp: TapeArrays, xl: Float, xh: Float, vl: Float, vh: Float, known: bool, tight: bool
+    tp: TapeArrays,
+    xl: Float,
+    xh: Float,
+    vl: Float,
+    vh: Float,
+    mk: Mark,
+    known: bool,
+    tight: bool,
 ) -> bool:
     """Node values (N,) into ``vl, vh`` for the tape variables ``xl, xh`` (kv,).
 
     With ``known``, each new value is intersected with the one ``vl, vh`` held before (the
-    forward sweep of a contractor). Returns False as soon as a value is empty (the box
-    then holds no solution), leaving the later nodes unset.
+    forward sweep of a contractor), and ``mk`` (N,) marks the nodes that this narrowed
+    (the others are the image of their arguments; without ``known`` none is marked).
+    Returns False as soon as a value is empty (the box then holds no solution), leaving
+    the later nodes unset.
     """
     op, a0, a1, var, clo, chi = tp[0], tp[1], tp[2], tp[3], tp[4], tp[5]
     for i in range(op.shape[0]):
@@ -188,8 +214,12 @@ def forward(
             bl = vl[q] if q >= 0 else 0.0
             bh = vh[q] if q >= 0 else 0.0
             lo, hi = _apply(o, vl[p], vh[p], bl, bh, tight)
+        mk[i] = 0
         if known:
-            lo, hi = intersect_i(lo, hi, vl[i], vh[i])
+            nl, nh = intersect_i(lo, hi, vl[i], vh[i])
+            if nl != lo or nh != hi:
+                mk[i] = 1
+            lo, hi = nl, nh
         if lo != lo:
             return False
         vl[i] = lo
@@ -198,45 +228,68 @@ def forward(
 
 
 @kernel
-def _narrow(o: int, p: int, q: int, vl: Float, vh: Float, z: int, tight: bool) -> bool:
-    """Arguments ``p`` (and ``q``) of node ``z`` narrowed by the reverse of ``o``;
-    False if one becomes empty."""
-    zl, zh = vl[z], vh[z]
+def _narrow(
+    o: int,
+    zl: float,
+    zh: float,
+    pl: float,
+    ph: float,
+    ql: float,
+    qh: float,
+    tight: bool,
+) -> tuple[float, float, float, float]:
+    """Arguments ``p`` (and ``q``) of a node of value ``z`` narrowed by the reverse of
+    ``o``: the new ``(pl, ph, ql, qh)`` (NaN: empty)."""
     if o == ADD:
-        lo, hi = sub_ii(zl, zh, vl[q], vh[q], tight)
-        vl[p], vh[p] = intersect_i(vl[p], vh[p], lo, hi)
-        lo, hi = sub_ii(zl, zh, vl[p], vh[p], tight)
-        vl[q], vh[q] = intersect_i(vl[q], vh[q], lo, hi)
+        pl, ph = intersect_i(pl, ph, *sub_ii(zl, zh, ql, qh, tight))
+        ql, qh = intersect_i(ql, qh, *sub_ii(zl, zh, pl, ph, tight))
     elif o == SUB:
-        lo, hi = add_ii(zl, zh, vl[q], vh[q], tight)
-        vl[p], vh[p] = intersect_i(vl[p], vh[p], lo, hi)
-        lo, hi = sub_ii(vl[p], vh[p], zl, zh, tight)
-        vl[q], vh[q] = intersect_i(vl[q], vh[q], lo, hi)
+        pl, ph = intersect_i(pl, ph, *add_ii(zl, zh, ql, qh, tight))
+        ql, qh = intersect_i(ql, qh, *sub_ii(pl, ph, zl, zh, tight))
     elif o == MUL:
-        vl[p], vh[p] = mul_rev_i(zl, zh, vl[q], vh[q], vl[p], vh[p], tight)
-        vl[q], vh[q] = mul_rev_i(zl, zh, vl[p], vh[p], vl[q], vh[q], tight)
+        pl, ph = mul_rev_i(zl, zh, ql, qh, pl, ph, tight)
+        ql, qh = mul_rev_i(zl, zh, pl, ph, ql, qh, tight)
     elif o == NEG:
-        vl[p], vh[p] = intersect_i(vl[p], vh[p], -zh, -zl)
+        pl, ph = intersect_i(pl, ph, -zh, -zl)
     elif o == SIN:
-        vl[p], vh[p] = sin_rev_i(zl, zh, vl[p], vh[p], tight)
+        pl, ph = sin_rev_i(zl, zh, pl, ph, tight)
     elif o == COS:
-        vl[p], vh[p] = cos_rev_i(zl, zh, vl[p], vh[p], tight)
+        pl, ph = cos_rev_i(zl, zh, pl, ph, tight)
     else:
-        vl[p], vh[p] = sqr_rev_i(zl, zh, vl[p], vh[p], tight)
-    return vl[p] == vl[p] and (q < 0 or vl[q] == vl[q])
+        pl, ph = sqr_rev_i(zl, zh, pl, ph, tight)
+    return pl, ph, ql, qh
 
 
 @kernel
-def backward(tp: TapeArrays, vl: Float, vh: Float, tight: bool) -> bool:
+def backward(tp: TapeArrays, vl: Float, vh: Float, mk: Mark, tight: bool) -> bool:
     """The backward sweep: every node's arguments narrowed by the reverse operations,
-    from the outputs down; False as soon as a value is empty."""
+    from the outputs down; False as soon as a value is empty.
+
+    Only marked nodes (``mk``: narrowed since they were computed from their arguments)
+    are reversed: the value of an unmarked node contains the image of its arguments, so
+    a sound reverse operation, which returns a subset of the argument containing every
+    consistent point, returns the argument itself, bit for bit. An argument the reverse
+    operation narrows is marked in turn.
+    """
     op, a0, a1 = tp[0], tp[1], tp[2]
     for i in range(op.shape[0] - 1, -1, -1):
         o = op[i]
-        if o == VAR or o == CONST:
+        if o == VAR or o == CONST or not mk[i]:
             continue
-        if not _narrow(o, a0[i], a1[i], vl, vh, i, tight):
+        p, q = a0[i], a1[i]
+        pl, ph = vl[p], vh[p]
+        ql = vl[q] if q >= 0 else 0.0
+        qh = vh[q] if q >= 0 else 0.0
+        nl, nh, ml, mh = _narrow(o, vl[i], vh[i], pl, ph, ql, qh, tight)
+        if p == q:
+            # the same node twice (x * x): both narrowings hold for it
+            nl, nh = intersect_i(nl, nh, ml, mh)
+        if nl != nl or (q >= 0 and ml != ml):
             return False
+        if nl != pl or nh != ph:
+            vl[p], vh[p], mk[p] = nl, nh, 1
+        if q >= 0 and q != p and (ml != ql or mh != qh):
+            vl[q], vh[q], mk[q] = ml, mh, 1
     return True
 
 
@@ -249,26 +302,38 @@ def hc4(
     ch: Float,
     vl: Float,
     vh: Float,
+    mk: Mark,
     passes: int,
+    primed: bool,
     tight: bool,
 ) -> bool:
     """Forward-backward passes on the box ``xl, xh`` (kv,) under ``out in [cl, ch]`` (m,).
 
     Each pass: the forward sweep (after the first, each node intersected with what the
     previous pass left), the outputs cut by their constraints, the backward sweep, and the
-    variables intersected with their nodes. The box is narrowed in place; returns False
-    when it is proven to hold no solution (its contents are then meaningless).
+    variables intersected with their nodes. A pass that narrows nothing ends the passes
+    (every later one would repeat it). ``primed``: ``vl, vh`` already hold the first
+    forward sweep (the natural extension on the box), which is then not redone. The box
+    is narrowed in place; returns False when it is proven to hold no solution (its
+    contents are then meaningless).
     """
     op, var, out = tp[0], tp[3], tp[6]
     for p in range(passes):
-        if not forward(tp, xl, xh, vl, vh, p > 0, tight):
+        if p == 0 and primed:
+            mk[:] = 0
+        elif not forward(tp, xl, xh, vl, vh, mk, p > 0, tight):
             return False
         for j in range(out.shape[0]):
             s = out[j]
-            vl[s], vh[s] = intersect_i(vl[s], vh[s], cl[j], ch[j])
-            if vl[s] != vl[s]:
+            lo, hi = intersect_i(vl[s], vh[s], cl[j], ch[j])
+            if lo != lo:
                 return False
-        if not backward(tp, vl, vh, tight):
+            if lo != vl[s] or hi != vh[s]:
+                mk[s] = 1
+            vl[s], vh[s] = lo, hi
+        if not mk.any():
+            break
+        if not backward(tp, vl, vh, mk, tight):
             return False
         for i in range(op.shape[0]):
             if op[i] == VAR:
@@ -301,62 +366,90 @@ def dense(kind: int, el: float, eh: float) -> tuple[float, float]:
 
 
 @kernel
-def _grad_entry(
-    tp: TapeArrays, i: int, v: int, vl: Float, vh: Float, gl: Float, gh: Float, tight: bool
+def _binary_entry(
+    o: int,
+    kp: int,
+    kq: int,
+    gp: tuple[float, float],
+    gq: tuple[float, float],
+    p: tuple[float, float],
+    q: tuple[float, float],
+    tight: bool,
 ) -> tuple[float, float]:
-    """Partial derivative of node ``i`` along tape variable ``v`` (an interval entry)."""
-    op, a0, a1, g = tp[0], tp[1], tp[2], tp[7]
-    o, p, q = op[i], a0[i], a1[i]
-    kp = g[p, v]
-    if o == ADD or o == SUB:
-        kq = g[q, v]
-        if kp and kq:
-            al, ah = dense(kp, gl[p, v], gh[p, v])
-            bl, bh = dense(kq, gl[q, v], gh[q, v])
-            if o == ADD:
-                return add_ii(al, ah, bl, bh, tight)
-            return sub_ii(al, ah, bl, bh, tight)
-        if kp:
-            return gl[p, v], gh[p, v]
-        if o == ADD:
-            return gl[q, v], gh[q, v]
-        bl, bh = dense(kq, gl[q, v], gh[q, v])
-        return -bh, -bl
-    if o == NEG:
-        al, ah = dense(kp, gl[p, v], gh[p, v])
-        return -ah, -al
+    """Partial derivative of a sum, difference or product with arguments ``p, q`` whose
+    entries ``gp, gq`` are of kinds ``kp, kq`` (not both zero), as the sparse duals form it."""
     if o == MUL:
-        kq = g[q, v]
         if kp:
-            al, ah = _scaled(kp, gl[p, v], gh[p, v], vl[q], vh[q], tight)
+            al, ah = _scaled(kp, gp[0], gp[1], q[0], q[1], tight)
             if not kq:
                 return al, ah
-        bl, bh = _scaled(kq, gl[q, v], gh[q, v], vl[p], vh[p], tight)
+        bl, bh = _scaled(kq, gq[0], gq[1], p[0], p[1], tight)
         if not kp:
             return bl, bh
         return add_ii(al, ah, bl, bh, tight)
-    # sin, cos, sqr: the entry times the derivative at the argument's value
-    xl, xh = vl[p], vh[p]
+    if kp and kq:
+        al, ah = dense(kp, gp[0], gp[1])
+        bl, bh = dense(kq, gq[0], gq[1])
+        if o == ADD:
+            return add_ii(al, ah, bl, bh, tight)
+        return sub_ii(al, ah, bl, bh, tight)
+    if kp:
+        return gp
+    if o == ADD:
+        return gq
+    bl, bh = dense(kq, gq[0], gq[1])
+    return -bh, -bl
+
+
+@kernel
+def _derivative(o: int, xl: float, xh: float, tight: bool) -> tuple[float, float]:
+    """The derivative of the unary ``o`` over the argument value ``x``."""
     if o == SIN:
-        dl, dh = cos_i(xl, xh)
-    elif o == COS:
+        return cos_i(xl, xh)
+    if o == COS:
         sl, sh = sin_i(xl, xh)
-        dl, dh = -sh, -sl
-    else:
-        dl, dh = mul_ii(2.0, 2.0, xl, xh, tight)
-    return _scaled(kp, gl[p, v], gh[p, v], dl, dh, tight)
+        return -sh, -sl
+    if o == NEG:
+        return -1.0, -1.0
+    return mul_ii(2.0, 2.0, xl, xh, tight)
 
 
 @kernel
 def gradients(tp: TapeArrays, vl: Float, vh: Float, gl: Float, gh: Float, tight: bool) -> None:
     """Interval gradients (N, kv) into ``gl, gh`` for the node values ``vl, vh`` (N,) of a
     forward sweep; only the entries of kind :data:`G_ANY` are written."""
-    op, g = tp[0], tp[7]
+    op, a0, a1, g, twin = tp[0], tp[1], tp[2], tp[7], tp[8]
     kv = g.shape[1]
     for i in range(op.shape[0]):
         o = op[i]
         if o == VAR or o == CONST:
             continue
+        p, q = a0[i], a1[i]
+        if o == ADD or o == SUB or o == MUL:
+            for v in range(kv):
+                if g[i, v] == G_ANY:
+                    gl[i, v], gh[i, v] = _binary_entry(
+                        o,
+                        g[p, v],
+                        g[q, v],
+                        (gl[p, v], gh[p, v]),
+                        (gl[q, v], gh[q, v]),
+                        (vl[p], vh[p]),
+                        (vl[q], vh[q]),
+                        tight,
+                    )
+            continue
+        t = twin[i]
+        if t >= 0:
+            # the twin's value: cos(x) for a sine, sin(x) (negated) for a cosine
+            dl, dh = (vl[t], vh[t]) if o == SIN else (-vh[t], -vl[t])
+        else:
+            dl, dh = _derivative(o, vl[p], vh[p], tight)
         for v in range(kv):
             if g[i, v] == G_ANY:
-                gl[i, v], gh[i, v] = _grad_entry(tp, i, v, vl, vh, gl, gh, tight)
+                if o == NEG:
+                    # -dense(entry): exact, as the sparse duals' negation
+                    el, eh = dense(g[p, v], gl[p, v], gh[p, v])
+                    gl[i, v], gh[i, v] = -eh, -el
+                else:
+                    gl[i, v], gh[i, v] = _scaled(g[p, v], gl[p, v], gh[p, v], dl, dh, tight)

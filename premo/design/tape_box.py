@@ -15,7 +15,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from premo.design.tape import TapeArrays, dense, forward, gradients, hc4
+from premo.design.tape import Mark, TapeArrays, dense, forward, gradients, hc4
 from premo.interval import rounding as r
 from premo.interval.jit import kernel
 from premo.interval.scalar import add_ii, fmax_s, fmin_s, intersect_i, mul_ii, sub_ii
@@ -36,8 +36,9 @@ __all__ = [
 ]
 
 #: per-box work arrays: node values (2, N), values at the centre (2, N), gradients (2, N,
-#: kv), variables (2, kv), a spare box (2, kv), the centre (kv), deltas (2, kv), terms (2, kv)
-Scratch = tuple[Float, Float, Float, Float, Float, Float, Float, Float]
+#: kv), variables (2, kv), a spare box (2, kv), the centre (kv), deltas (2, kv), terms (2, kv),
+#: node marks (N,)
+Scratch = tuple[Float, Float, Float, Float, Float, Float, Float, Float, Mark]
 
 
 @kernel
@@ -51,6 +52,7 @@ def scratch(size: int, kv: int) -> Scratch:
         np.empty(kv),
         np.empty((2, kv)),
         np.empty((2, kv)),
+        np.zeros(size, dtype=np.uint8),
     )
 
 
@@ -116,14 +118,14 @@ def centered_box(
     v_, fc, gr, c, d = w[0], w[1], w[2], w[5], w[6]
     pt = w[4]
     kv = x.shape[1]
-    forward(tp, x[0], x[1], v_[0], v_[1], False, tight)
+    forward(tp, x[0], x[1], v_[0], v_[1], w[8], False, tight)
     gradients(tp, v_[0], v_[1], gr[0], gr[1], tight)
     for v in range(kv):
         c[v] = mid(x[0, v], x[1, v])
         pt[0, v] = c[v]
         pt[1, v] = c[v]
         d[0, v], d[1, v] = sub_ii(x[0, v], x[1, v], c[v], c[v], tight)
-    forward(tp, pt[0], pt[1], fc[0], fc[1], False, tight)
+    forward(tp, pt[0], pt[1], fc[0], fc[1], w[8], False, tight)
     out = tp[6]
     for i in range(out.shape[0]):
         if not gauss_seidel(tp, out[i], i, cl, ch, w, unused, tight):
@@ -144,18 +146,22 @@ def contract_box(
     ch: Float,
     w: Scratch,
     passes: int,
+    primed: bool,
     centered: bool,
     unused: bool,
     tight: bool,
 ) -> bool:
-    """:func:`contract` on one box ``x`` (2, kv), in place; False: no solution in it."""
+    """:func:`contract` on one box ``x`` (2, kv), in place; False: no solution in it.
+
+    ``primed``: ``w[0]`` already holds the natural extension on ``x`` (see
+    :func:`~premo.design.tape.hc4`)."""
     v_ = w[0]
-    if not hc4(tp, x[0], x[1], cl, ch, v_[0], v_[1], passes, tight):
+    if not hc4(tp, x[0], x[1], cl, ch, v_[0], v_[1], w[8], passes, primed, tight):
         return False
     if centered:
         if not centered_box(tp, x, cl, ch, w, unused, tight):
             return False
-        return hc4(tp, x[0], x[1], cl, ch, v_[0], v_[1], 1, tight)
+        return hc4(tp, x[0], x[1], cl, ch, v_[0], v_[1], w[8], 1, False, tight)
     return True
 
 
