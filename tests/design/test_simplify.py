@@ -16,7 +16,7 @@ from two_link_arm import planar_two_link
 
 import premo
 from premo.design import Function, Node, cos, pave, sin, sqr, variables
-from premo.design.graph import constant, topological
+from premo.design.graph import constant, point, topological
 from premo.design.inverse import setup_inverse, solve_inverse
 from premo.design.trace import simplify
 from premo.interval import Interval
@@ -28,13 +28,16 @@ mpmath.mp.dps = 60
 
 
 class MpContext:
-    """Real arithmetic at 60 digits: the reference the rewritten graphs must equal."""
+    """Real arithmetic at 60 digits: the reference the rewritten graphs must equal. An
+    uncertain constant takes its lower end, its nominal or its upper end (``pick``)."""
 
     name = "mpmath"
 
-    @staticmethod
-    def constant(nominal: float, lo: float, hi: float) -> Any:
-        return mpmath.mpf(nominal)
+    def __init__(self, pick: int = 1) -> None:
+        self.pick = pick
+
+    def constant(self, nominal: float, lo: float, hi: float) -> Any:
+        return mpmath.mpf((lo, nominal, hi)[self.pick])
 
     @staticmethod
     def sin(x: Any) -> Any:
@@ -49,9 +52,14 @@ class MpContext:
         return x * x
 
 
-def _mp(f: Function, point: np.ndarray) -> list[Any]:
-    vals = f.walk(MpContext(), [mpmath.mpf(float(v)) for v in point])  # type: ignore[arg-type]
+def _mp(f: Function, point: np.ndarray, pick: int = 1) -> list[Any]:
+    ctx = MpContext(pick)
+    vals = f.walk(ctx, [mpmath.mpf(float(v)) for v in point])  # type: ignore[arg-type]
     return [mpmath.mpf(vals[i]) for i in f.out]
+
+
+def _uncertain(f: Function) -> bool:
+    return any(n.op == "const" and point(n) is None for n in f.nodes)
 
 
 X = variables(3)
@@ -88,17 +96,23 @@ def test_the_rewrite_is_the_same_function_and_encloses_it(
     c = np.array(centre)
     box = Interval((c - width)[None], (c + width)[None])
     enclosure = after.evaluate(box)
+    # an uncertain constant is one real number in its interval, which the rewrite may fold
+    # with exact numbers into a new enclosure (whose nominal differs): the identity is
+    # compared where there is none, the enclosure for every choice of that number
+    exact = not (_uncertain(before) or _uncertain(after))
     rng = np.random.default_rng(0)
     for p in [c, *(c + width * rng.uniform(-1, 1, (8, 3)))]:
-        want = _mp(before, p)
-        got = _mp(after, p)
         point_box = after.evaluate(Interval(p[None], p[None].copy()))
-        for j in range(2):
-            tol = mpmath.mpf(10) ** -40 * (1 + abs(want[j]))
-            assert abs(got[j] - want[j]) <= tol  # the same real function
-            # sound: both enclosures contain the real value (to mpmath's accuracy)
-            for enc in (enclosure, point_box):
-                assert enc.lo[0, j] - tol <= want[j] <= enc.hi[0, j] + tol
+        got = _mp(after, p)
+        for pick in (0, 1, 2):
+            want = _mp(before, p, pick)
+            for j in range(2):
+                tol = mpmath.mpf(10) ** -40 * (1 + abs(want[j]))
+                if exact:
+                    assert abs(got[j] - want[j]) <= tol  # the same real function
+                # sound: both enclosures contain the real value (to mpmath's accuracy)
+                for enc in (enclosure, point_box):
+                    assert enc.lo[0, j] - tol <= want[j] <= enc.hi[0, j] + tol
 
 
 def test_identities_fold_away() -> None:
