@@ -4,16 +4,19 @@ Target (1.4 +/- 0.01, 1.2 +/- 0.01), links 1 +/- 0.001 (nuisance intervals), sea
 theta1 in [0, pi/2], theta2 in [-pi/2, pi/2]. For eps = pi/1800, pi/3600, pi/36000 and the
 modes plain | centered | contract, prints evaluated boxes, inner / boundary counts, inner
 area, seconds, microseconds per box and boxes per second, with ratios against premo's plain
-mode (same process) and against codac. codac runs in a subprocess when it is importable
-(importing it switches the whole process to upward rounding), an optional extra that
-premo never depends on; otherwise the codac figures measured for issue 5 on this machine
-are shown, marked as such.
+mode (same process) and against codac's ``sivia`` and ``SepInverse``, run live in a
+subprocess (importing codac switches the whole process to upward rounding; it is the
+optional ``bench`` extra, ``pip install -e ".[bench]"``), their nodes counted by a
+traversal of the returned tree. Without codac, the record of its last live run
+(``codac_design.json``, written by ``--readme``) is shown, else the figures measured for
+issue 5, each marked as such. Also prints the peak memory of the pi/36000 pavings.
 
     .venv/bin/python benchmarks/design.py [--quick] [--markdown FILE] [--json] [--readme]
 
 ``--readme`` rewrites the README's blocks ``paving``, ``paving-notes`` (which quotes the
-table's times) and ``design-models``; the counts and areas of the first two are also
-checked by ``tests/test_readme_figures.py``, their times not.
+table's times) and ``design-models``, and the codac record; the counts and areas of the
+first two are also checked by ``tests/test_readme_figures.py`` (against the record, as
+codac is optional), their times not.
 """
 
 from __future__ import annotations
@@ -41,18 +44,32 @@ X0 = Interval(np.array([0.0, -np.pi / 2]), np.array([np.pi / 2, np.pi / 2]))
 TARGET = Interval(np.array([1.39, 1.19]), np.array([1.41, 1.21]))
 LINK = Interval(0.999, 1.001)
 
-# codac 4 measured for issue 5 (C++ sivia / pave with SepInverse), used when codac is absent
-CODAC_PUBLISHED: dict[tuple[str, str], dict[str, float]] = {
+# codac 4 measured for issue 5 (C++ sivia / pave with SepInverse): the last resort when
+# neither a live run nor its record is at hand
+CODAC_ISSUE5: dict[tuple[str, str], dict[str, float]] = {
     ("pi/1800", "sivia"): {"nodes": 2159, "inner_area": 5.816e-4, "seconds": 0.020},
     ("pi/1800", "SepInverse"): {"nodes": 1169, "inner_area": 7.751e-4, "seconds": 0.056},
     ("pi/36000", "sivia"): {"nodes": 480_000, "inner_area": float("nan"), "seconds": 5.45},
 }
+#: the last live codac run of ``--readme`` (the README's check reads it: codac is optional)
+CODAC_RECORD = Path(__file__).resolve().parent / "codac_design.json"
 
 CODAC_SCRIPT = r"""
 import json, math, sys, time
+import codac
 from codac import *  # noqa: F403  (optional extra, in its own process)
 
-out = {}
+def nodes(paving):
+    # every node of the bisection tree: the root, and both children of each non-leaf
+    count, stack = 0, [paving.tree()]
+    while stack:
+        n = stack.pop()
+        count += 1
+        if not n.is_leaf():
+            stack += [n.left(), n.right()]
+    return count
+
+out = {"version": getattr(codac, "__version__", "?")}
 l = Interval(0.999, 1.001)
 x = VectorVar(2)
 f = AnalyticFunction([x], vec(l * cos(x[0]) + l * cos(x[0] + x[1]),
@@ -62,23 +79,46 @@ Y = IntervalVector([[1.39, 1.41], [1.19, 1.21]])
 for name in sys.argv[1:]:
     eps = math.pi / float(name.split("/")[1])
     for algo in ("sivia", "SepInverse"):
-        try:
-            t = time.perf_counter()
-            p = sivia(X0, f, Y, eps) if algo == "sivia" else pave(X0, SepInverse(f, Y), eps)
-            dt = time.perf_counter() - t
-            rec = {"seconds": dt}
-            try:
-                boxes = p.boxes_inner() if hasattr(p, "boxes_inner") else None
-                if boxes is not None:
-                    rec["inner_area"] = sum(b.volume() for b in boxes)
-                rec["nodes"] = p.tree_size() if hasattr(p, "tree_size") else float("nan")
-            except Exception as exc:  # API differences between codac versions
-                rec["note"] = str(exc)
-            out[name + " " + algo] = rec
-        except Exception as exc:
-            out[name + " " + algo] = {"error": str(exc)}
+        t = time.perf_counter()
+        p = sivia(X0, f, Y, eps) if algo == "sivia" else pave(X0, SepInverse(f, Y), eps)
+        dt = time.perf_counter() - t
+        inner = p.boxes(PavingInOut.inner)
+        out[name + " " + algo] = {
+            "seconds": dt,
+            "nodes": nodes(p),
+            "inner": len(inner),
+            "inner_area": sum(b.volume() for b in inner),
+        }
 print(json.dumps(out))
 """
+
+
+def _recorded() -> dict[str, Any] | None:
+    try:
+        rec = json.loads(CODAC_RECORD.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError):
+        return None
+    return rec if isinstance(rec, dict) else None
+
+
+def codac_figures() -> dict[tuple[str, str], dict[str, float]]:
+    """codac's figures by (eps, algorithm): the recorded live run, else issue 5's."""
+    rec = _recorded()
+    if rec is None:
+        return CODAC_ISSUE5
+    return {(k.split()[0], k.split()[1]): v for k, v in rec.items() if " " in k and "nodes" in v}
+
+
+# the name the README generator (docs/figures_design.py) reads
+CODAC_PUBLISHED = codac_figures()
+
+
+def _record_note(rec: dict[str, Any]) -> str:
+    return (
+        f"codac {rec.get('version', '?')} (`SepInverse`, `sivia`) run live in a subprocess "
+        "by this benchmark (nodes counted by a traversal of the returned tree; the README's "
+        "check reads that run's record, `benchmarks/codac_design.json`)"
+    )
 
 
 def run_premo(eps_name: str, mode: str, repeat: int = 3) -> dict[str, Any]:
@@ -112,23 +152,31 @@ def run_premo(eps_name: str, mode: str, repeat: int = 3) -> dict[str, Any]:
     }
 
 
-def run_codac(eps_names: list[str]) -> tuple[dict[str, Any], str]:
-    """codac in a subprocess if importable, else the published figures."""
-    if importlib.util.find_spec("codac") is None:
-        pub = {f"{e} {a}": v for (e, a), v in CODAC_PUBLISHED.items()}
-        return pub, "codac not installed: figures measured for issue 5 (codac 4, C++)"
-    try:
-        done = subprocess.run(
-            [sys.executable, "-c", CODAC_SCRIPT, *eps_names],
-            capture_output=True,
-            text=True,
-            timeout=600,
-            check=True,
-        )
-        return json.loads(done.stdout.strip().splitlines()[-1]), "codac run in a subprocess"
-    except (subprocess.SubprocessError, json.JSONDecodeError, IndexError) as exc:
-        pub = {f"{e} {a}": v for (e, a), v in CODAC_PUBLISHED.items()}
-        return pub, f"codac failed ({exc}); figures measured for issue 5 shown"
+def run_codac(eps_names: list[str], live: bool = False) -> tuple[dict[str, Any], str]:
+    """codac's figures and where they come from.
+
+    With ``live``, codac runs in a subprocess (importing it switches a process to upward
+    rounding) if it is installed; otherwise, and when that fails, the record of the last
+    live run (``--readme`` writes it), else the figures measured for issue 5.
+    """
+    if live and importlib.util.find_spec("codac") is not None:
+        try:
+            done = subprocess.run(
+                [sys.executable, "-c", CODAC_SCRIPT, *eps_names],
+                capture_output=True,
+                text=True,
+                timeout=1200,
+                check=True,
+            )
+            rec = json.loads(done.stdout.strip().splitlines()[-1])
+            return rec, _record_note(rec)
+        except (subprocess.SubprocessError, json.JSONDecodeError, IndexError) as exc:
+            print(f"codac failed ({exc}); its recorded figures are shown", file=sys.stderr)
+    rec = _recorded()
+    if rec is not None:
+        return rec, _record_note(rec)
+    pub = {f"{e} {a}": v for (e, a), v in CODAC_ISSUE5.items()}
+    return pub, "codac not installed: figures measured for issue 5 (codac 4, C++)"
 
 
 def _fmt(v: float, spec: str) -> str:
@@ -191,13 +239,64 @@ def table(
             nodes, sec = c.get("nodes", float("nan")), c.get("seconds", float("nan"))
             us = 1e6 * sec / nodes if nodes == nodes and nodes else float("nan")
             ratio = nodes / plain["boxes"] if plain and nodes == nodes else float("nan")
+            c_rate = nodes / sec if sec else float("nan")
+            n_inner = c.get("inner")
             lines.append(
-                f"| {eps_name} | codac {algo} | {_fmt(nodes, ',.0f')} | - | - "
-                f"| {_fmt(c.get('inner_area', float('nan')), '.4e')} | {_fmt(sec, '.3f')} "
-                f"| {_fmt(us, '.2f')} | {_fmt(nodes / sec if sec else float('nan'), ',.0f')} "
-                f"| {_fmt(ratio, '.2f')} | 1.0x |"
+                f"| {eps_name} | codac {algo} | {_fmt(nodes, ',.0f')} "
+                f"| {'-' if n_inner is None else f'{n_inner:,}'} | - "
+                f"| {_fmt(c.get('inner_area', float('nan')), '.4e')} "
+                f"| {mark(_fmt(sec, '.3f'))} | {mark(_fmt(us, '.2f'))} "
+                f"| {mark(_fmt(c_rate, ',.0f'))} | {_fmt(ratio, '.2f')} | 1.0x |"
             )
-    return head + "\n".join(lines) + f"\n\n{note}.\n"
+    return head + "\n".join(lines) + f"\n\n{note}.\n" + _verdict(rows, codac, mark)
+
+
+def _verdict(
+    rows: list[dict[str, Any]], codac: dict[str, Any], mark: Callable[[object], str] = _same
+) -> str:
+    """premo's contract mode against codac's SepInverse, per eps: nodes and inner area (a
+    skipped row's figures marked, like its cells in the table)."""
+    parts = []
+    for eps_name in EPS:
+        r = next((r for r in rows if r["eps"] == eps_name and r["mode"] == "contract"), None)
+        c = codac.get(f"{eps_name} SepInverse")
+        if r is None or not c or "nodes" not in c:
+            continue
+        if r.get("skipped"):
+            nodes, area, gain = mark("-"), mark("-"), mark("-")
+        else:
+            nodes, area = f"{r['boxes']:,}", f"{r['inner_area']:.5e}"
+            gain = f"{100 * (r['inner_area'] / c['inner_area'] - 1):+.3f}"
+        parts.append(
+            f"{eps_name}: {nodes} nodes against {c['nodes']:,}, inner area {area} against "
+            f"{c['inner_area']:.5e} ({gain} %)"
+        )
+    if not parts:
+        return ""
+    return "\npremo contract against codac SepInverse: " + "; ".join(parts) + ".\n"
+
+
+def peak_memory(eps_name: str = "pi/36000", mode: str = "contract") -> float:
+    """Peak traced memory (MiB, :mod:`tracemalloc`: numpy's buffers included) of one
+    paving, run apart from the timed ones (tracing slows it)."""
+    import tracemalloc
+
+    prob = planar_two_link(LINK, LINK)
+    tracemalloc.start()
+    try:
+        pave(
+            prob.inclusion,
+            X0,
+            TARGET,
+            EPS[eps_name],
+            mode=mode,  # type: ignore[arg-type]
+            contractor=prob.separate,
+            centered=prob.centered,
+        )
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    return peak / 2**20
 
 
 def four_d_counts() -> tuple[int, int]:
@@ -279,17 +378,24 @@ def main(argv: list[str] | None = None) -> int:
                 f"{rows[-1]['seconds']:8.3f} s",
                 file=sys.stderr,
             )
-    codac, note = run_codac(list(EPS))
+    codac, note = run_codac(list(EPS), live=True)
     paving, models = table(rows, codac, note), run_model_problems()
-    text = paving + "\n" + models
+    memory = {m: peak_memory("pi/36000", m) for m in ("plain", "contract")}
+    mem_line = "peak memory (tracemalloc) of the pi/36000 paving: " + ", ".join(
+        f"{m} {v:.1f} MiB" for m, v in memory.items()
+    )
+    text = paving + "\n" + models + "\n" + mem_line + "\n"
     if args.json:
-        print(json.dumps({"premo": rows, "codac": codac, "codac_note": note}, indent=2))
+        out = {"premo": rows, "codac": codac, "codac_note": note, "peak_mib": memory}
+        print(json.dumps(out, indent=2))
     else:
         print(text)
     if args.markdown:
         with open(args.markdown, "w", encoding="utf-8") as fh:
             fh.write(text)
     if args.readme:
+        if "version" in codac:  # a live run: the record the README's check reads
+            CODAC_RECORD.write_text(json.dumps(codac, indent=1) + "\n", encoding="utf-8")
         sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "docs"))
         import readme_blocks
 
