@@ -131,6 +131,8 @@ class Taylor:
     def _with(self, o: Any) -> tuple[Taylor, Any]:
         """``self`` and ``o`` on one batch shape (``o`` an Interval if not a model)."""
         if isinstance(o, Taylor):
+            if o.shape == self.shape:
+                return self, o
             shape = tuple(np.broadcast_shapes(self.shape, o.shape))
             return self.broadcast_to(shape), o.broadcast_to(shape)
         k = as_interval(o)
@@ -283,26 +285,57 @@ class TaylorContext:
     def stack(xs: Sequence[Any], axis: int = -1) -> Any:
         if axis != -1:
             raise NotImplementedError("Taylor models stack along the last axis only")
-        models = [x for x in xs if isinstance(x, Taylor)]
-        if not models:
+        if not any(isinstance(x, Taylor) for x in xs):
             return iv.stack(xs, axis=-1)
-        shape = tuple(np.broadcast_shapes(*(_shape(x) for x in xs)))
-        ts = [_lift(x, shape, models[0].m) for x in xs]
-        c = iv.stack([t.c for t in ts], axis=-1)
-        g = iv.stack([t.g for t in ts], axis=-1)
-        return Taylor.build(c, g, iv.stack([t.r for t in ts], axis=-1))
+        return Stacked(list(xs))
 
     @staticmethod
     def normalize(v: Any) -> Any:
-        """``w / |w|`` along the last axis: each component times ``(w . w)^(-1/2)``."""
-        if not isinstance(v, Taylor):
+        """``w / |w|`` along the last axis: each component times ``(w . w)^(-1/2)`` (an
+        exact zero component stays one)."""
+        if not isinstance(v, Stacked | Taylor):
             return iv.normalize(v)
-        w = [v[..., i] for i in range(v.shape[-1])]
-        n2 = w[0].sqr()
+        w = v.parts if isinstance(v, Stacked) else [v[..., i] for i in range(v.shape[-1])]
+        n2 = TaylorContext.sqr(w[0])
         for wi in w[1:]:
-            n2 = n2 + wi.sqr()
+            n2 = n2 + TaylorContext.sqr(wi)
         inv = univariate(n2, tk.RSQRT)
-        return TaylorContext.stack([wi * inv for wi in w], axis=-1)
+        return Stacked([wi if _is_zero(wi) else wi * inv for wi in w])
+
+
+def _is_zero(x: Any) -> bool:
+    return type(x) is float and x == 0.0
+
+
+class Stacked:
+    """Values joined along a new last axis, kept apart: ``v[..., i]`` is value ``i`` itself
+    (the chain stacks an axis to normalise it and takes its components again, which on
+    joined arrays would copy every coefficient twice)."""
+
+    __slots__ = ("parts",)
+    __array_ufunc__ = None
+
+    def __init__(self, parts: list[Any]) -> None:
+        self.parts = parts
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return (*np.broadcast_shapes(*(_shape(x) for x in self.parts)), len(self.parts))
+
+    def __getitem__(self, key: Any) -> Any:
+        if isinstance(key, tuple) and len(key) == 2 and key[0] is Ellipsis:
+            if isinstance(key[1], int | np.integer):
+                return self.parts[int(key[1])]
+        return self.model()[key]
+
+    def model(self) -> Taylor:
+        """The values as one model of batch shape ``(..., len(parts))``."""
+        shape = self.shape[:-1]
+        m = next(x.m for x in self.parts if isinstance(x, Taylor))
+        ts = [_lift(x, shape, m) for x in self.parts]
+        c = iv.stack([t.c for t in ts], axis=-1)
+        g = iv.stack([t.g for t in ts], axis=-1)
+        return Taylor.build(c, g, iv.stack([t.r for t in ts], axis=-1))
 
 
 taylor_ctx: Context = TaylorContext()

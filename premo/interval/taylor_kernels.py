@@ -116,13 +116,38 @@ def scale(a: Model, kl: Float, kh: Float, tight: bool) -> Model:
 
 
 @kernel
+def bilinear(
+    gal: Float, gah: Float, gbl: Float, gbh: Float, j: int, sa: float, sb: float, tight: bool
+) -> tuple[float, float]:
+    """Enclosure of ``La Lb = sum_i a_i b_i d_i^2 + sum_{i != k} a_i b_k d_i d_k`` at entry ``j``.
+
+    A square term lies between 0 and ``a_i b_i``; the others sum to at most
+    ``sum_i |a_i| sum_k |b_k| - sum_i |a_i b_i| <= sa sb - sum_i mig(a_i b_i)`` in magnitude.
+    Where the two share parameters (entries of one rotation, a value and its own sine),
+    this is tighter than ``[-sa sb, sa sb]``.
+    """
+    lo, hi, diag = 0.0, 0.0, 0.0
+    for i in range(gal.shape[0]):
+        if (gal[i, j] == 0.0 and gah[i, j] == 0.0) or (gbl[i, j] == 0.0 and gbh[i, j] == 0.0):
+            continue
+        dl, dh = s.mul_ii(gal[i, j], gah[i, j], gbl[i, j], gbh[i, j], tight)
+        if dl < 0.0:
+            lo = r.add_scalar(lo, dl, False, tight)
+        if dh > 0.0:
+            hi = r.add_scalar(hi, dh, True, tight)
+        diag = r.add_scalar(diag, s.mig_i(dl, dh), False, tight)
+    off = max(r.add_scalar(r.mul_scalar(sa, sb, True, tight), -diag, True, tight), 0.0)
+    return r.add_scalar(lo, -off, False, tight), r.add_scalar(hi, off, True, tight)
+
+
+@kernel
 def mul(
     a: Model,
     b: Model,
     tight: bool,
 ) -> Model:
     """``a * b``: ``(ca + La + ra)(cb + Lb + rb) = ca cb + ca Lb + cb La + La Lb + ra B +
-    rb (ca + La)``, with ``La Lb`` in ``[-sa sb, sa sb]`` and ``B`` the range of ``b``."""
+    rb (ca + La)``, with ``La Lb`` by :func:`bilinear` and ``B`` the range of ``b``."""
     cal, cah, gal, gah, ral, rah = a
     cbl, cbh, gbl, gbh, rbl, rbh = b
     m, n = gal.shape
@@ -139,10 +164,10 @@ def mul(
             xl, xh = s.mul_ii(gal[i, j], gah[i, j], cbl[j], cbh[j], tight)
             yl, yh = s.mul_ii(gbl[i, j], gbh[i, j], cal[j], cah[j], tight)
             gl[i, j], gh[i, j] = add_ii(xl, xh, yl, yh, tight)
-        q = r.mul_scalar(sa, sb, True, tight)
+        ql, qh = bilinear(gal, gah, gbl, gbh, j, sa, sb, tight)
         t1l, t1h = s.mul_ii(ral[j], rah[j], bl, bh, tight)
         t2l, t2h = s.mul_ii(rbl[j], rbh[j], lal, lah, tight)
-        ul, uh = add_ii(-q, q, t1l, t1h, tight)
+        ul, uh = add_ii(ql, qh, t1l, t1h, tight)
         rl[j], rh[j] = add_ii(ul, uh, t2l, t2h, tight)
     return cl, ch, gl, gh, rl, rh
 

@@ -147,8 +147,12 @@ def test_fold_meet_and_stack_of_constants() -> None:
         assert float(narrow.hi - narrow.lo) == min(widths)
     v = ctx.stack([x, 1.0, Interval(np.array(2.0), np.array(3.0))], axis=-1)
     assert v.shape == (3,)
-    r1 = v[..., 1].range()
-    r2 = v[..., 2].range()
+    r1, r2 = tm.enclosure(v[..., 1]), tm.enclosure(v[..., 2])
+    joined = v.model()  # one model of shape (3,): the constants exact in it too
+    assert joined.shape == (3,)
+    both = joined.range()
+    assert float(both.lo[1]) == 1.0 and float(both.hi[1]) == 1.0
+    assert float(both.lo[2]) == 2.0 and float(both.hi[2]) == 3.0
     assert float(r1.lo) == 1.0 and float(r1.hi) == 1.0
     assert float(r2.lo) == 2.0 and float(r2.hi) == 3.0
 
