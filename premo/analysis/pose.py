@@ -117,8 +117,8 @@ def pose_outputs(
     method : {"rodrigues", "expm"}
         How revolute and helical joints are evaluated (:meth:`Chain.pose`).
     """
-    rot, t = chain.pose(ctx, P, Q, method=method)
-    p = chain.position(ctx, P, Q)
+    # one pass of the fused kernel on interval boxes (pose, then position, elsewhere)
+    rot, t, p = chain.pose_and_position(ctx, P, Q, method=method)
     d = [
         [
             rot[i][0] * rnom[..., j, 0] + rot[i][1] * rnom[..., j, 1] + rot[i][2] * rnom[..., j, 2]

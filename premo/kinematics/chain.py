@@ -15,6 +15,7 @@ an enclosure of every pose reachable for ``P`` in its box.
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -22,7 +23,7 @@ import numpy as np
 import numpy.typing as npt
 
 from premo.interval import Interval, sets
-from premo.interval.ctx import Context, fp
+from premo.interval.ctx import Context, IntervalContext, fp
 from premo.kinematics import joints as J
 from premo.kinematics.layout import Field, Parameter, ParameterLayout
 from premo.kinematics.model import Configurations, Model
@@ -246,6 +247,10 @@ class Chain:
             Revolute and helical joints by the closed form (thesis eq. 4.23, method 1) or by
             the matrix exponential of the twist (eq. 4.31, method 2).
         """
+        if _fused(ctx, P, Q, method):
+            n = len(self._elements()) + 1
+            out = _run_fused(self, P, Q, (0, n, 0, -1))
+            return [out[0:3], out[3:6], out[6:9]], out[9:12]
         g: tuple[Mat, Vec] | None = None
         for kind, item in self._elements():
             element = self._element_transform(ctx, P, Q, kind, item, method)
@@ -279,6 +284,11 @@ class Chain:
         absolute poses would carry them twice (and, on intervals, not cancel).
         """
         seq = self._elements()
+        if _fused(ctx, P, Q):
+            a, b = self._link_end(seq, start), self._link_end(seq, stop)
+            span = (a, len(seq) + 1) if stop == "tool" and start != "tool" else (a, b)
+            out = _run_fused(self, P, Q, (*span, 0, -1))
+            return [out[0:3], out[3:6], out[6:9]], out[9:12]
         g: tuple[Mat, Vec] = (J.identity(), [0.0, 0.0, 0.0])
         for kind, item in seq[self._link_end(seq, start) : self._link_end(seq, stop)]:
             g = J.compose(g, self._element_transform(ctx, P, Q, kind, item))
@@ -305,8 +315,10 @@ class Chain:
         ``pose``'s translation; the same map). With ``start`` (a joint index, -1 for the
         base fixtures' end), in the frame of link ``start``: moved by the elements after it
         only."""
-        p = self._vec(ctx, P, self._tool)
         seq = self._elements()
+        if _fused(ctx, P, Q):
+            return _run_fused(self, P, Q, (0, 0, self._link_end(seq, start), len(seq)))[12:]
+        p = self._vec(ctx, P, self._tool)
         for kind, item in reversed(seq[self._link_end(seq, start) :]):
             if kind == "fixture":
                 p = J.apply(self._element_transform(ctx, P, Q, kind, item), p)
@@ -321,6 +333,19 @@ class Chain:
         if not self._joint_index:
             p = [_batched(ctx, x, Q) for x in p]
         return p
+
+    def pose_and_position(
+        self, ctx: Context, P: Any, Q: Any, method: str = "rodrigues"
+    ) -> tuple[Mat, Vec, Vec]:
+        """:meth:`pose` and :meth:`position` (from the base) together: ``(R, t, p)``; on
+        interval boxes in one pass of the fused kernel (each joint's rotation computed
+        once for both)."""
+        if _fused(ctx, P, Q, method):
+            n = len(self._elements())
+            out = _run_fused(self, P, Q, (0, n + 1, 0, n))
+            return [out[0:3], out[3:6], out[6:9]], out[9:12], out[12:]
+        rot, t = self.pose(ctx, P, Q, method=method)
+        return rot, t, self.position(ctx, P, Q)
 
     # ------------------------------------------------------------------ float front end
     def forward(
@@ -354,6 +379,27 @@ def _constants(ctx: Context, box: Any) -> list[Any]:
         np.asarray(a, dtype=np.float64).reshape(-1) for a in (box.lo, box.hi, box.nominal)
     )
     return [ctx.constant(float(m), float(a), float(b)) for m, a, b in zip(mid, lo, hi, strict=True)]
+
+
+def _fused(ctx: Context, P: Any, Q: Any, method: str = "rodrigues") -> bool:
+    """Whether the interval path of the fused kernel (:mod:`premo.kinematics.chain_kernel`)
+    evaluates this call: plain interval boxes on the interval context, Rodrigues' formula,
+    a nonempty batch (the other contexts and the matrix exponential run the generic code)."""
+    if type(ctx) is not IntervalContext or type(P) is not Interval or method != "rodrigues":
+        return False
+    if P.ndim == 0 or P.size == 0:
+        return False
+    q_shape = Q.shape if isinstance(Q, Interval) else np.shape(Q)
+    return len(q_shape) > 0 and math.prod(np.broadcast_shapes(P.shape[:-1], q_shape[:-1])) > 0
+
+
+def _run_fused(chain: Chain, P: Interval, Q: Any, span: tuple[int, int, int, int]) -> list[Any]:
+    from premo.kinematics.chain_program import fused
+
+    if not isinstance(Q, Interval):
+        q = np.asarray(Q, dtype=np.float64)
+        Q = Interval(q, q)
+    return fused(chain, P, Q, span)
 
 
 def _batched(ctx: Context, x: Any, Q: Any) -> Any:
