@@ -357,6 +357,44 @@ def run_model_problems() -> str:
     return "| model problem | seconds | result |\n|---|---:|---|\n" + "\n".join(rows) + "\n"
 
 
+RSS_SCRIPT = r"""
+import resource, sys
+import numpy as np
+sys.path.insert(0, sys.argv[3])
+from two_link_arm import planar_two_link
+from premo.design import pave
+from premo.interval import Interval
+
+def run(eps):
+    prob = planar_two_link(Interval(0.999, 1.001), Interval(0.999, 1.001))
+    x0 = Interval(np.array([0.0, -np.pi / 2]), np.array([np.pi / 2, np.pi / 2]))
+    y = Interval(np.array([1.39, 1.19]), np.array([1.41, 1.21]))
+    pave(prob.inclusion, x0, y, eps, mode=sys.argv[1], contractor=prob.separate,
+         centered=prob.centered)
+
+run(np.pi / 90)  # imports and compiled kernels loaded
+before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+run(np.pi / float(sys.argv[2]))
+print(before, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
+def peak_rss(eps_name: str = "pi/36000", mode: str = "contract") -> tuple[float, float]:
+    """Peak resident memory (MiB) of a fresh process after a small warm-up paving and after
+    the paving at ``eps_name`` (``ru_maxrss``: what numba's own allocations use too)."""
+    examples = str(Path(__file__).resolve().parents[1] / "examples")
+    denominator = eps_name.split("/")[1]
+    done = subprocess.run(
+        [sys.executable, "-c", RSS_SCRIPT, mode, denominator, examples],
+        capture_output=True,
+        text=True,
+        timeout=1200,
+        check=True,
+    )
+    before, after = (float(v) / 1024 for v in done.stdout.split()[-2:])  # KiB on Linux
+    return before, after
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="skip the contractor modes at pi/36000")
@@ -381,12 +419,22 @@ def main(argv: list[str] | None = None) -> int:
     codac, note = run_codac(list(EPS), live=True)
     paving, models = table(rows, codac, note), run_model_problems()
     memory = {m: peak_memory("pi/36000", m) for m in ("plain", "contract")}
-    mem_line = "peak memory (tracemalloc) of the pi/36000 paving: " + ", ".join(
-        f"{m} {v:.1f} MiB" for m, v in memory.items()
+    rss = {m: peak_rss("pi/36000", m) for m in ("plain", "contract")}
+    mem_line = (
+        "peak memory of the pi/36000 paving: tracemalloc (Python and numpy buffers) "
+        + ", ".join(f"{m} {v:.1f} MiB" for m, v in memory.items())
+        + "; peak RSS of a fresh process, after a warm-up paving -> after this one "
+        + ", ".join(f"{m} {a:.0f} -> {b:.0f} MiB" for m, (a, b) in rss.items())
     )
     text = paving + "\n" + models + "\n" + mem_line + "\n"
     if args.json:
-        out = {"premo": rows, "codac": codac, "codac_note": note, "peak_mib": memory}
+        out = {
+            "premo": rows,
+            "codac": codac,
+            "codac_note": note,
+            "peak_mib": memory,
+            "peak_rss_mib": rss,
+        }
         print(json.dumps(out, indent=2))
     else:
         print(text)
