@@ -21,7 +21,7 @@ from typing import Any
 from premo.analysis.pose import PoseOutputs, pose_outputs
 from premo.interval import Interval
 from premo.interval import taylor as tm
-from premo.interval.ctx import Context, iv
+from premo.interval.ctx import iv
 from premo.kinematics.chain import Chain
 
 
@@ -54,15 +54,31 @@ def taylor(
     -------
     PoseOutputs of Interval, each of shape ``shape``
     """
+    return models(chain, P, Q, rnom, shape, free).map(lambda o: tm.enclosure(o, shape))
+
+
+def models(
+    chain: Chain,
+    P: Interval,
+    Q: Any,
+    rnom: Any,
+    shape: tuple[int, ...],
+    free: Sequence[int] | None = None,
+) -> PoseOutputs[Any]:
+    """The Taylor models themselves (arguments as for :func:`taylor`): per output a
+    :class:`~premo.interval.taylor.Taylor` of batch ``shape`` (or an interval or exact
+    float where an output depends on no free parameter).
+
+    A refinement reads from them what to split: ``g`` ((m,) + shape, in the order of
+    ``free``) is each parameter's first-order effect over its half-width, and the
+    remainder ``r`` what the form loses to the nonlinear terms and rounding.
+    """
     if free is None:
         free = chain.free_columns(P)
-
-    def f(ctx: Context, X: Any) -> list[Any]:
-        return pose_outputs(chain, ctx, X, Q, rnom).entries()
-
     if not free:
-        return PoseOutputs.from_entries([tm.enclosure(o, shape) for o in f(iv, P)])
-    return PoseOutputs.from_entries(tm.enclose(f, P, free, shape))
+        return pose_outputs(chain, iv, P, Q, rnom)
+    full = P if P.shape[:-1] == shape else P.broadcast_to((*shape, P.shape[-1]))
+    return pose_outputs(chain, tm.taylor_ctx, tm.seed(full, free), Q, rnom)
 
 
-__all__ = ["taylor"]
+__all__ = ["models", "taylor"]

@@ -112,6 +112,11 @@ def test_compositions_hold_sampled_points(
     with piv.rounding_mode(mode):  # type: ignore[arg-type]
         models = f(ctx, *_variables(lo, hi))
         ranges = [tm.enclosure(m) for m in models]
+        again = tm.enclose(
+            lambda c, P: f(c, P[..., 0], P[..., 1], P[..., 2]), _box(lo, hi), [0, 1, 2]
+        )
+    for a, b in zip(ranges, again, strict=True):
+        assert np.array_equal(a.lo, b.lo) and np.array_equal(a.hi, b.hi)
     rng = np.random.default_rng(seed)
     pts = np.array(lo) + (np.array(hi) - np.array(lo)) * rng.random((400, 3))
     corners = np.array([[(hi if (k >> i) & 1 else lo)[i] for i in range(3)] for k in range(8)])
