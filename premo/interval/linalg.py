@@ -65,6 +65,8 @@ from premo.interval import rounding as r
 from premo.interval.arithmetic import add, mul, sqr, sqrt, sub
 from premo.interval.arithmetic import sum as isum
 from premo.interval.array import Interval, IntervalLike, as_interval, install_operators, stack
+from premo.interval.elementary import PARALLEL_MIN
+from premo.interval.scalar_linalg import matmul_parallel, matmul_serial
 from premo.interval.sets import mid
 
 Float = NDArray[np.float64]
@@ -203,68 +205,12 @@ def _float_matmul(x: Float, y: Float) -> Float:
     return out
 
 
-def _matmul_fast(a: Interval, b: Interval) -> Interval:
-    """Endpoint product in round-to-nearest, widened by the a priori bound (module doc)."""
-    k = a.shape[1]
-    shape = _out_shape(a, b)
-    s_lo, s_hi, mag_sum = (np.zeros(shape) for _ in range(3))
-    p1, p2, p3, p4, t1, t2 = (np.empty(shape) for _ in range(6))
-    a_mag = np.maximum(np.abs(a.lo), np.abs(a.hi))
-    b_mag = np.maximum(np.abs(b.lo), np.abs(b.hi))
-    with np.errstate(invalid="ignore", over="ignore", under="ignore"):
-        for j in range(k):
-            xl, xh = a.lo[:, j, None], a.hi[:, j, None]
-            yl, yh = b.lo[None, j], b.hi[None, j]
-            np.multiply(xl, yl, out=p1)
-            np.multiply(xl, yh, out=p2)
-            np.multiply(xh, yl, out=p3)
-            np.multiply(xh, yh, out=p4)
-            # min and max of correctly rounded products are the rounded min and max
-            np.minimum(p1, p2, out=t1)
-            np.minimum(p3, p4, out=t2)
-            np.minimum(t1, t2, out=t1)
-            s_lo += t1
-            np.maximum(p1, p2, out=p1)
-            np.maximum(p3, p4, out=p3)
-            np.maximum(p1, p3, out=p1)
-            s_hi += p1
-            np.multiply(a_mag[:, j, None], b_mag[None, j], out=t1)
-            mag_sum += t1
-        err = _sum_error_bound(mag_sum, k)
-        lo = r.sub_down(s_lo, err)
-        hi = r.add_up(s_hi, err)
-    return _careful_where_needed(a, b, lo, hi, mag_sum)
-
-
-def _careful_where_needed(a: Interval, b: Interval, lo: Float, hi: Float, mag: Float) -> Interval:
-    """Keep the entries of the fast product that are finite, with a finite magnitude sum;
-    redo the others (infinities, ``0 * inf``, empties, overflow) term by term.
-
-    The a priori bound is one entry's own (its terms and their magnitude sum), so entries
-    may mix; deciding entry by entry keeps each matrix of a batch independent of the others.
-    """
-    ok = np.isfinite(lo) & np.isfinite(hi) & np.isfinite(mag)
-    if ok.all():
-        return Interval(lo, hi)
-    careful = _matmul_careful(a, b)
-    return Interval(np.where(ok, lo, careful.lo), np.where(ok, hi, careful.hi))
-
-
-def _sum_error_bound(mag_sum: Float, k: int) -> Float:
-    """Bound of the rounding error of a k-term sum of rounded products (module doc).
-
-    ``gamma_k * (|A||B|)_exact + k eta`` with ``(|A||B|)_exact <= (P + k eta) / (1 - gamma_k)``
-    for the float product ``P``; the constants are combined (rounded up) once.
-    """
-    c, const, _, _ = _bound_constants(k)
-    return r.add_up(r.mul_up(_c(c), mag_sum), _c(const))
-
-
 @functools.lru_cache(maxsize=256)
 def _bound_constants(k: int) -> tuple[float, float, float, float]:
     """Rounded-up constants of the error bounds for inner dimension ``k`` (cached).
 
-    ``(gamma_k / (1 - gamma_k), (c + 1) k eta)`` for :func:`_sum_error_bound` and
+    ``(gamma_k / (1 - gamma_k), (c + 1) k eta)`` for the endpoint product
+    (:mod:`premo.interval.scalar_linalg`) and
     ``(1 / (1 - gamma_k), (2 c' + 1) k eta)`` for the midpoint-radius radius.
     """
     g = _c(gamma(k))
@@ -301,8 +247,45 @@ def matmul(a: IntervalLike, b: IntervalLike) -> Interval:
         If an operand is 0-d, the inner dimensions differ or the batch shapes do not
         broadcast.
     """
-    ai, bi, va, vb = _promote(as_interval(a), as_interval(b))
-    return _demote(_blocked(_matmul_fast, ai, bi), va, vb)
+    ai, bi = as_interval(a), as_interval(b)
+    if ai.ndim == 2 and bi.ndim == 2 and ai.shape[1] == bi.shape[0]:
+        # one matrix product: the lean path (no batch axes to work out)
+        n, k = ai.shape
+        lo, hi = _matmul_run(ai.lo[None], ai.hi[None], bi.lo[None], bi.hi[None], 1, n, k)
+        return Interval(lo[0], hi[0])
+    ai, bi, va, vb = _promote(ai, bi)
+    batch = np.broadcast_shapes(ai.shape[:-2], bi.shape[:-2])
+    n, k = ai.shape[-2:]
+    size = math.prod(batch)
+    a3, b3 = _batch3(ai, batch, size), _batch3(bi, batch, size)
+    lo, hi = _matmul_run(*a3, *b3, size, n, k)
+    m = bi.shape[-1]
+    return _demote(Interval(lo.reshape(*batch, n, m), hi.reshape(*batch, n, m)), va, vb)
+
+
+def _batch3(x: Interval, batch: tuple[int, ...], size: int) -> tuple[Float, Float]:
+    """Endpoints of a batch of matrices as C arrays (1 or ``size``, rows, cols)."""
+    rows, cols = x.shape[-2:]
+    if math.prod(x.shape[:-2]) == 1:
+        size = 1
+    elif x.shape[:-2] != batch:
+        x = x.broadcast_to((*batch, rows, cols))
+    return (
+        np.ascontiguousarray(x.lo).reshape(size, rows, cols),
+        np.ascontiguousarray(x.hi).reshape(size, rows, cols),
+    )
+
+
+def _matmul_run(
+    alo: Float, ahi: Float, blo: Float, bhi: Float, size: int, n: int, k: int
+) -> tuple[Float, Float]:
+    """The compiled product of endpoint arrays (1 or ``size``, n, k) x (1 or ``size``, k, m)."""
+    m = blo.shape[2]
+    c, const, _, _ = _bound_constants(k)
+    out = np.empty((2, size, n, m))
+    kern = matmul_parallel if size * n * m >= PARALLEL_MIN else matmul_serial
+    kern(alo, ahi, blo, bhi, c, const, r.get_rounding() == "tight", out)
+    return out[0], out[1]
 
 
 def _mid_rad(x: Interval) -> tuple[Float, Float]:

@@ -9,11 +9,19 @@ contains the origin; the quadrants met then bound the result.
 
 from __future__ import annotations
 
-import math
-
 from premo.interval import rounding as r
 from premo.interval.jit import kernel
-from premo.interval.scalar_elem import HALF_PI_HI, HALF_PI_LO, NAN, PI_HI, PI_LO, _max, _min
+from premo.interval.scalar_elem import (
+    ATAN2,
+    HALF_PI_HI,
+    HALF_PI_LO,
+    NAN,
+    PI_HI,
+    PI_LO,
+    _max,
+    _min,
+    libm,
+)
 
 __all__ = ["atan2_ii"]
 
@@ -29,7 +37,7 @@ def _corner_angle(yy: float, xx: float) -> tuple[float, float]:
         return (PI_LO, PI_HI) if xx < 0 else (0.0, 0.0)
     if xx == 0:
         return (HALF_PI_LO, HALF_PI_HI) if yy > 0 else (-HALF_PI_HI, -HALF_PI_LO)
-    c = math.atan2(yy, xx)
+    c = libm(ATAN2, yy, xx)
     return r.libm_down_scalar(c), r.libm_up_scalar(c)
 
 

@@ -29,12 +29,22 @@ from premo.interval.jit import kernel
 from premo.interval.scalar import div_ii, fmax_s, fmin_s, intersect_i, sqrt_i, sub_ii
 
 __all__ = [
+    "ACOS",
+    "ASIN",
+    "ATAN",
+    "ATAN2",
+    "COS",
+    "EXP",
+    "LOG",
+    "SIN",
+    "TAN",
     "acos_i",
     "asin_i",
     "atan_i",
     "cos_i",
     "cos_rev_i",
     "exp_i",
+    "libm",
     "log_i",
     "mul_rev_i",
     "mul_rev_to_pair_i",
@@ -60,6 +70,38 @@ _SIN_MIN = -0.5 * math.pi / _TWO_PI
 _COS_MAX = 0.0 / _TWO_PI
 _COS_MIN = math.pi / _TWO_PI
 _TAN_POLE = 0.5 * math.pi / math.pi
+
+
+# ------------------------------------------------------------------ the libm calls
+#: function numbers of :func:`libm` (and of the loops of :mod:`premo.interval.elementary`)
+SIN, COS, TAN, EXP, LOG, ASIN, ACOS, ATAN, ATAN2 = range(9)
+
+
+@kernel
+def libm(op: int, x: float, y: float) -> float:
+    """The libm value every kernel here widens: function ``op`` at ``x`` (``atan2(x, y)``).
+
+    The one place the kernels call libm, so that ``tests/interval/test_libm_accuracy.py``
+    measures exactly these values (numba lowers ``math.sin`` and the others to the C
+    library's functions, glibc's on Linux, not to numpy's SIMD versions).
+    """
+    if op == SIN:
+        return math.sin(x)
+    if op == COS:
+        return math.cos(x)
+    if op == TAN:
+        return math.tan(x)
+    if op == EXP:
+        return math.exp(x)
+    if op == LOG:
+        return math.log(x)
+    if op == ASIN:
+        return math.asin(x)
+    if op == ACOS:
+        return math.acos(x)
+    if op == ATAN:
+        return math.atan(x)
+    return math.atan2(x, y)
 
 
 # ------------------------------------------------------------------ small exact helpers
@@ -105,8 +147,9 @@ def _trig_i(xl: float, xh: float, is_sin: bool) -> tuple[float, float]:
         return NAN, NAN
     if abs(xl) > TRIG_MAX_ARG or abs(xh) > TRIG_MAX_ARG or xh - xl >= _TWO_PI:
         return -1.0, 1.0
-    fa = math.sin(xl) if is_sin else math.cos(xl)
-    fb = math.sin(xh) if is_sin else math.cos(xh)
+    op = SIN if is_sin else COS
+    fa = libm(op, xl, 0.0)
+    fb = libm(op, xh, 0.0)
     ya_lo, ya_hi = r.libm_down_scalar(fa), r.libm_up_scalar(fa)
     yb_lo, yb_hi = r.libm_down_scalar(fb), r.libm_up_scalar(fb)
     # sin(0) = 0 and cos(0) = 1 exactly: an exact endpoint 0 needs no libm margin (a
@@ -166,7 +209,7 @@ def tan_i(xl: float, xh: float) -> tuple[float, float]:
     mv = (abs(v) + 1.0) * _MARGIN
     if _grid_hit(u, v, mu, mv, _TAN_POLE):
         return -INF, INF
-    return r.libm_down_scalar(math.tan(xl)), r.libm_up_scalar(math.tan(xh))
+    return r.libm_down_scalar(libm(TAN, xl, 0.0)), r.libm_up_scalar(libm(TAN, xh, 0.0))
 
 
 # ------------------------------------------------------------------ exp and log
@@ -175,9 +218,9 @@ def exp_i(xl: float, xh: float) -> tuple[float, float]:
     """``exp([xl, xh])`` (increasing; the lower bound is at least 0)."""
     if xl != xl:
         return NAN, NAN
-    lo = _max(r.libm_down_scalar(math.exp(xl)), 0.0)
+    lo = _max(r.libm_down_scalar(libm(EXP, xl, 0.0)), 0.0)
     # exp(+inf) and an overflow to inf are exact as upper bounds
-    hi = INF if xh == INF else r.libm_up_scalar(math.exp(xh))
+    hi = INF if xh == INF else r.libm_up_scalar(libm(EXP, xh, 0.0))
     return lo, hi
 
 
@@ -186,8 +229,8 @@ def log_i(xl: float, xh: float) -> tuple[float, float]:
     """``log`` of ``[xl, xh] ∩ [0, inf]``; ``log(0) = -inf``; empty where ``xh <= 0``."""
     if xl != xl or xh <= 0:
         return NAN, NAN
-    lo = -INF if xl <= 0 else r.libm_down_scalar(math.log(xl))
-    hi = INF if xh == INF else r.libm_up_scalar(math.log(xh))
+    lo = -INF if xl <= 0 else r.libm_down_scalar(libm(LOG, xl, 0.0))
+    hi = INF if xh == INF else r.libm_up_scalar(libm(LOG, xh, 0.0))
     return lo, hi
 
 
@@ -202,8 +245,8 @@ def asin_i(xl: float, xh: float) -> tuple[float, float]:
     """``asin`` of ``[xl, xh] ∩ [-1, 1]`` (increasing)."""
     if xl != xl or xh < -1 or xl > 1:
         return NAN, NAN
-    lo = _max(r.libm_down_scalar(math.asin(_clip_unit(xl))), -HALF_PI_HI)
-    hi = _min(r.libm_up_scalar(math.asin(_clip_unit(xh))), HALF_PI_HI)
+    lo = _max(r.libm_down_scalar(libm(ASIN, _clip_unit(xl), 0.0)), -HALF_PI_HI)
+    hi = _min(r.libm_up_scalar(libm(ASIN, _clip_unit(xh), 0.0)), HALF_PI_HI)
     return lo, hi
 
 
@@ -213,8 +256,8 @@ def acos_i(xl: float, xh: float) -> tuple[float, float]:
     if xl != xl or xh < -1 or xl > 1:
         return NAN, NAN
     hx = _clip_unit(xh)
-    lo = 0.0 if hx == 1.0 else _max(r.libm_down_scalar(math.acos(hx)), 0.0)
-    hi = _min(r.libm_up_scalar(math.acos(_clip_unit(xl))), PI_HI)
+    lo = 0.0 if hx == 1.0 else _max(r.libm_down_scalar(libm(ACOS, hx, 0.0)), 0.0)
+    hi = _min(r.libm_up_scalar(libm(ACOS, _clip_unit(xl), 0.0)), PI_HI)
     return lo, hi
 
 
@@ -223,8 +266,8 @@ def atan_i(xl: float, xh: float) -> tuple[float, float]:
     """``atan([xl, xh])`` (increasing, within ``[-pi/2, pi/2]`` enclosed)."""
     if xl != xl:
         return NAN, NAN
-    lo = _max(r.libm_down_scalar(math.atan(xl)), -HALF_PI_HI)
-    hi = _min(r.libm_up_scalar(math.atan(xh)), HALF_PI_HI)
+    lo = _max(r.libm_down_scalar(libm(ATAN, xl, 0.0)), -HALF_PI_HI)
+    hi = _min(r.libm_up_scalar(libm(ATAN, xh, 0.0)), HALF_PI_HI)
     return lo, hi
 
 

@@ -1,10 +1,13 @@
-"""Re-measure numpy's libm against Arb on this machine: premo's widening must cover it.
+"""Re-measure the libm of premo's compiled kernels against Arb on this machine: premo's
+widening must cover it.
 
 :mod:`premo.interval.rounding` widens every libm result by
 :data:`~premo.interval.rounding.LIBM_ULPS` ulps (plus a tiny absolute term) and trusts
 trigonometric libm values only for arguments up to
-:data:`~premo.interval.rounding.TRIG_MAX_ARG`. These tests measure the error of numpy's
-``sin cos tan exp log arcsin arccos arctan arctan2`` in ulps of the exact result (computed
+:data:`~premo.interval.rounding.TRIG_MAX_ARG`. These tests measure the error of
+``sin cos tan exp log asin acos atan atan2`` as the kernels of
+:mod:`premo.interval.scalar_elem` call them (its compiled :func:`~premo.interval.scalar_elem.libm`,
+glibc's functions through numba, not numpy's SIMD versions) in ulps of the exact result (computed
 with Arb at 200 bits) on random arguments and on the hard argument-reduction cases (the
 floats nearest ``k pi/2`` for ``k`` up to about a million), assert it is below the margin,
 and check directly that every widened value encloses the exact one. The measured maxima
@@ -23,6 +26,7 @@ import pytest
 import premo.interval as iv
 from premo.interval import Interval
 from premo.interval import rounding as rnd
+from premo.interval import scalar_elem as se
 
 flint = pytest.importorskip("flint")
 arb = flint.arb
@@ -80,16 +84,26 @@ def _arguments() -> dict[str, tuple[np.ndarray, ...]]:
     }
 
 
+def _kernel_libm(op: int) -> Callable[..., np.ndarray]:
+    """The values the compiled kernels widen, for function number ``op``."""
+
+    def values(x: np.ndarray, y: np.ndarray | None = None) -> np.ndarray:
+        ys = np.zeros_like(x) if y is None else y
+        return np.array([se.libm(op, float(a), float(b)) for a, b in zip(x, ys, strict=True)])
+
+    return values
+
+
 FUNCS: dict[str, tuple[Callable[..., np.ndarray], Callable[..., Any]]] = {
-    "sin": (np.sin, lambda x: x.sin()),
-    "cos": (np.cos, lambda x: x.cos()),
-    "tan": (np.tan, lambda x: x.tan()),
-    "exp": (np.exp, lambda x: x.exp()),
-    "log": (np.log, lambda x: x.log()),
-    "asin": (np.arcsin, lambda x: x.asin()),
-    "acos": (np.arccos, lambda x: x.acos()),
-    "atan": (np.arctan, lambda x: x.atan()),
-    "atan2": (np.arctan2, lambda y, x: arb.atan2(y, x)),
+    "sin": (_kernel_libm(se.SIN), lambda x: x.sin()),
+    "cos": (_kernel_libm(se.COS), lambda x: x.cos()),
+    "tan": (_kernel_libm(se.TAN), lambda x: x.tan()),
+    "exp": (_kernel_libm(se.EXP), lambda x: x.exp()),
+    "log": (_kernel_libm(se.LOG), lambda x: x.log()),
+    "asin": (_kernel_libm(se.ASIN), lambda x: x.asin()),
+    "acos": (_kernel_libm(se.ACOS), lambda x: x.acos()),
+    "atan": (_kernel_libm(se.ATAN), lambda x: x.atan()),
+    "atan2": (_kernel_libm(se.ATAN2), lambda y, x: arb.atan2(y, x)),
 }
 
 
@@ -126,7 +140,7 @@ def test_libm_error_below_margin(name: str, itf_tally: dict[str, Any]) -> None:
     itf_tally["libm"][name] = f"max {worst:.3f} ulp over {n} args (margin {rnd.LIBM_ULPS:g})"
     print(f"libm {name}: max error {worst:.3f} ulp over {n} arguments")
     assert not bad, "widened libm value misses the exact one:\n" + "\n".join(bad[:10])
-    assert worst < rnd.LIBM_ULPS, f"numpy {name} is {worst:.3f} ulp off (> {rnd.LIBM_ULPS})"
+    assert worst < rnd.LIBM_ULPS, f"the kernels' {name} is {worst:.3f} ulp off (> {rnd.LIBM_ULPS})"
 
 
 def test_worst_reduction_case_goes_to_the_safe_fallback(itf_tally: dict[str, Any]) -> None:
