@@ -158,3 +158,19 @@ def test_planar_arm_within_second_order_of_the_exact_hull(config: tuple[float, f
         assert widths[1] <= min(widths[0], widths[2])
         if widths[2] > float(hi - lo) + second:
             assert widths[1] < widths[2]
+
+
+@pytest.mark.parametrize("name", ["screw_joint", "uncertain_axis_tilt", "fixture_stackup"])
+def test_a_configuration_is_the_same_alone_and_in_a_batch(name: str) -> None:
+    """The method ``taylor`` gives a configuration the same bits alone and among others
+    (its models are entrywise; no choice is made over the batch)."""
+    chain = premo.load_model(EXAMPLES / f"{name}.yaml")
+    listed = np.asarray(chain.model.configs, dtype=float).reshape(-1, chain.n_joints)
+    rng = np.random.default_rng(7)
+    batch = np.concatenate([listed, listed[:1] + rng.normal(size=(3, chain.n_joints))])
+    whole = chain.bounds(batch, method="taylor")
+    for i in (0, len(batch) - 1):
+        alone = chain.bounds(batch[i : i + 1], method="taylor")
+        for field in ("transform", "position", "orientation_error"):
+            a, b = getattr(whole, field)[i], getattr(alone, field)[0]
+            assert np.array_equal(a.lo, b.lo) and np.array_equal(a.hi, b.hi), field
