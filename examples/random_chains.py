@@ -7,9 +7,9 @@ per component, axis point tolerances up to 0.06 mm, joint value tolerances up to
 model on every machine (NumPy's PCG64 with the seed), so a benchmark's table over
 ``chains(200)`` is reproducible.
 
-:func:`issue_chain` is the five-joint chain (revolute, revolute, prismatic, revolute,
-revolute) of issue 14, on which the original ``auto`` returned a y-width about four times
-the true hull, while splitting ``j2.axis`` into 8 parts came close to it.
+:func:`issue_chain` is a five-joint chain (revolute, revolute, prismatic, revolute,
+revolute) like issue 14's: the one of this generator on which the former ``auto`` was
+loosest in y (1.22x the near-true hull; see :data:`ISSUE_SEED`).
 
 Use::
 
@@ -130,9 +130,13 @@ def chains(count: int = 200, seed: int = SEED) -> Iterator[tuple[premo.Chain, np
         yield random_chain(seed + i)
 
 
-#: the seed of :func:`issue_chain` (found by a search over the R-R-P-R-R chains for the
-#: largest ratio of the original auto's y-width to the near-true hull)
-ISSUE_SEED = 0
+#: the seed of :func:`issue_chain`: of the R-R-P-R-R chains of seeds 0-400, the one on
+#: which the former ``auto`` (commit d681b21) was loosest in y against the near-true hull
+#: (1.22x at its first configuration; 1.34x was the worst in any coordinate, seed 243).
+#: This generator's tolerances do not reproduce the issue's 4.2x: no single axis enters
+#: that nonlinearly here, and splitting any one joint's axis 8 ways leaves the mean-value
+#: form at 1.3-1.4x: the looseness is spread over many parameters
+ISSUE_SEED = 102
 
 
 def issue_model() -> dict[str, Any]:
