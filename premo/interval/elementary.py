@@ -15,13 +15,21 @@ result does not depend on it (every entry is computed by the same scalar kernel)
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import math
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from premo.interval.array import Interval, IntervalLike, as_interval
+from premo.interval.arithmetic import _Compiled
+from premo.interval.array import (
+    Interval,
+    IntervalLike,
+    as_interval,
+    float_pair,
+    from_arrays,
+    from_floats,
+)
 from premo.interval.jit import kernel
 
 from numba import prange  # isort: skip  (after jit, which sets numba's environment)
@@ -51,16 +59,10 @@ Float = NDArray[np.float64]
 #: entries from which the loops run in parallel (below it threads cost more than they gain)
 PARALLEL_MIN = 1 << 15
 
-# the kernels by function number, for one interval called from Python
-_SCALAR: tuple[Callable[[float, float], tuple[float, float]], ...] = (
-    sin_i,
-    cos_i,
-    tan_i,
-    exp_i,
-    log_i,
-    asin_i,
-    acos_i,
-    atan_i,
+# the kernels by function number, for one interval called from Python (through their
+# compiled entry points: the dispatcher's type resolution costs more than the function)
+_SCALAR: tuple[_Compiled, ...] = tuple(
+    _Compiled(f) for f in (sin_i, cos_i, tan_i, exp_i, log_i, asin_i, acos_i, atan_i)
 )
 
 
@@ -136,23 +138,19 @@ def run_loop(
 ) -> list[Float]:
     """Call the compiled loop ``serial`` (or ``parallel`` on large inputs) on ``args`` and
     ``n_out`` fresh output arrays of ``prod(shape)`` entries; return them shaped."""
-    size = int(np.prod(shape))
-    outs = [np.empty(size) for _ in range(n_out)]
+    size = math.prod(shape)
+    outs = np.empty((n_out, size))  # one allocation for all the endpoint arrays
     (parallel if size >= PARALLEL_MIN else serial)(*args, *outs)
     return [o.reshape(shape) for o in outs]
 
 
 def _unary(x: IntervalLike, op: int) -> Interval:
-    a = as_interval(x)
-    if a.lo.size == 1:
-        # one interval: the scalar kernel straight from Python (no arrays to allocate)
-        lo, hi = _SCALAR[op](float(a.lo.flat[0]), float(a.hi.flat[0]))
-        if a.shape == ():
-            return Interval(lo, hi)
-        return Interval(np.full(a.shape, lo), np.full(a.shape, hi))
-    shape, (lo_x, hi_x) = flat_endpoints(a)
+    p = float_pair(x)
+    if p is not None:  # one 0-d interval: the scalar kernel straight from Python
+        return from_floats(*_SCALAR[op].call(p[0], p[1]))
+    shape, (lo_x, hi_x) = flat_endpoints(x)
     lo_r, hi_r = run_loop(_unary_serial, _unary_parallel, shape, 2, op, lo_x, hi_x)
-    return Interval(lo_r, hi_r)
+    return from_arrays(lo_r, hi_r)
 
 
 def sin(x: IntervalLike) -> Interval:
@@ -203,4 +201,4 @@ def atan2(y: IntervalLike, x: IntervalLike) -> Interval:
     """
     shape, flat = flat_endpoints(y, x)
     lo, hi = run_loop(_atan2_serial, _atan2_parallel, shape, 2, *flat)
-    return Interval(lo, hi)
+    return from_arrays(lo, hi)

@@ -62,9 +62,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from premo.interval import rounding as r
-from premo.interval.arithmetic import add, mul, sqr, sqrt, sub
+from premo.interval.arithmetic import _Compiled, add, mul, sqr, sqrt, sub
 from premo.interval.arithmetic import sum as isum
-from premo.interval.array import Interval, IntervalLike, as_interval, install_operators, stack
+from premo.interval.array import (
+    Interval,
+    IntervalLike,
+    as_interval,
+    from_arrays,
+    install_operators,
+    stack,
+)
 from premo.interval.elementary import PARALLEL_MIN
 from premo.interval.scalar_linalg import matmul_parallel, matmul_serial
 from premo.interval.sets import mid
@@ -249,10 +256,7 @@ def matmul(a: IntervalLike, b: IntervalLike) -> Interval:
     """
     ai, bi = as_interval(a), as_interval(b)
     if ai.ndim == 2 and bi.ndim == 2 and ai.shape[1] == bi.shape[0]:
-        # one matrix product: the lean path (no batch axes to work out)
-        n, k = ai.shape
-        lo, hi = _matmul_run(ai.lo[None], ai.hi[None], bi.lo[None], bi.hi[None], 1, n, k)
-        return Interval(lo[0], hi[0])
+        return _matmul_one(ai, bi)
     ai, bi, va, vb = _promote(ai, bi)
     batch = np.broadcast_shapes(ai.shape[:-2], bi.shape[:-2])
     n, k = ai.shape[-2:]
@@ -260,7 +264,21 @@ def matmul(a: IntervalLike, b: IntervalLike) -> Interval:
     a3, b3 = _batch3(ai, batch, size), _batch3(bi, batch, size)
     lo, hi = _matmul_run(*a3, *b3, size, n, k)
     m = bi.shape[-1]
-    return _demote(Interval(lo.reshape(*batch, n, m), hi.reshape(*batch, n, m)), va, vb)
+    return _demote(from_arrays(lo.reshape(*batch, n, m), hi.reshape(*batch, n, m)), va, vb)
+
+
+def _matmul_one(a: Interval, b: Interval) -> Interval:
+    """One matrix product: the lean path (no batch axes to work out; the compiled entry
+    point called directly, on C arrays of the one signature it was compiled for)."""
+    (n, k), m = a.shape, b.shape[1]
+    c, const, _, _ = _bound_constants(k)
+    out = np.empty((2, 1, n, m))
+    ends = [np.ascontiguousarray(e)[None] for e in (a.lo, a.hi, b.lo, b.hi)]
+    _MATMUL_ONE.call(*ends, c, const, r.get_rounding() == "tight", out)
+    return from_arrays(out[0, 0], out[1, 0])
+
+
+_MATMUL_ONE = _Compiled(matmul_serial)
 
 
 def _batch3(x: Interval, batch: tuple[int, ...], size: int) -> tuple[Float, Float]:
