@@ -11,11 +11,14 @@ Every method returns enclosures; where two are computed their intersection is re
   quadratically with the tolerances, where the natural extension's shrinks only linearly.
 - subdivision (thesis eqs. 3.13-3.14): chosen parameters split into ``k`` parts each, all
   sub-boxes evaluated in one batch, the hull taken.
-- ``adaptive`` (:mod:`premo.analysis.refine`): mean-value form on sub-boxes, splitting the
-  parameters that contribute most to the bound width, configuration by configuration,
-  until the bound stops shrinking or a deterministic work budget is spent. ``auto`` is
-  this refinement with the default budget (``adaptive`` is its old name, and ``rodrigues``
-  that of ``natural``: both still accepted, with a deprecation warning).
+- ``auto`` (:mod:`premo.analysis.refine`): branch and bound on the bound's own ends. The
+  sub-boxes that attain an end beyond the near-true hull (:mod:`premo.analysis.truehull`)
+  are split along the parameter with the largest second-order share (the spread of the
+  interval Jacobian times the width), each enclosed by the natural extension, the
+  mean-value form and the Taylor model intersected, configuration by configuration, until
+  every coordinate is within a tolerance of the near-true hull or a deterministic work
+  budget is spent (``adaptive`` is its old name, and ``rodrigues`` that of ``natural``:
+  both still accepted, with a deprecation warning).
 
 Every method gives each configuration the same bits alone and in any batch of others (no
 decision is taken over the batch), and the same on any machine load.
@@ -94,16 +97,22 @@ def _rotation_vector(skew: Interval, trace: Interval) -> Interval:
     """Enclosure of the rotation vector from enclosures of ``sin(a) u`` and ``1 + 2 cos a``.
 
     Valid where ``trace > 1`` (angle below pi/2): then ``a = asin(|s|)`` and the rotation
-    vector is ``s * asin(|s|)/|s|``, a factor in ``[1, asin(n)/n]`` for ``|s| <= n``.
+    vector is ``s * asin(|s|)/|s|``; the factor ``asin(n)/n`` increases with ``n``, so it
+    lies in ``[asin(m)/m, asin(n)/n]`` for ``m <= |s| <= n`` (1 at ``m = 0``).
     Elsewhere the safe enclosure ``[-pi, pi]`` is returned.
     """
-    n2 = ar.sum(ar.sqr(skew), axis=-1)
-    n_up = ar.sqrt(n2).hi
+    norm = ar.sqrt(ar.sum(ar.sqr(skew), axis=-1))
+    n_lo, n_up = norm.lo, norm.hi
     ok = (trace.lo > 1.0) & (n_up < 1.0)
-    safe_n = np.where(ok & (n_up > 0), n_up, 0.5)
-    factor = ar.div(el.asin(Interval(safe_n, safe_n)), Interval(safe_n, safe_n)).hi
-    factor = np.where(ok & (n_up > 0), factor, 1.0)
-    rv = ar.mul(skew, Interval(np.ones_like(factor)[..., None], factor[..., None]))
+
+    def factor(n: npt.NDArray[np.float64], up: bool) -> npt.NDArray[np.float64]:
+        use = ok & (n > 0)
+        safe = Interval(np.where(use, n, 0.5), np.where(use, n, 0.5))
+        f = ar.div(el.asin(safe), safe)
+        return np.where(use, f.hi if up else np.maximum(f.lo, 1.0), 1.0)
+
+    f_lo, f_hi = factor(n_lo, False), factor(n_up, True)
+    rv = ar.mul(skew, Interval(f_lo[..., None], f_hi[..., None]))
     lo = np.where(ok[..., None], rv.lo, -np.pi * 1.0000001)
     hi = np.where(ok[..., None], rv.hi, np.pi * 1.0000001)
     return Interval(lo, hi)
@@ -168,6 +177,9 @@ def bounds(
     subdivide: Mapping[str, int] | None = None,
     budget: float | None = None,
     work: int | None = None,
+    *,
+    target: float | None = None,
+    time_budget: float | None = None,
 ) -> Bounds:
     """Guaranteed pose bounds (see the module docstring).
 
@@ -189,7 +201,15 @@ def bounds(
     work : int, optional
         Work budget per configuration of ``auto`` / ``adaptive``
         (:data:`premo.analysis.refine.WORK` by default): a configuration stops refining
-        before a round whose sub-boxes times ``m + 2`` (``m`` uncertain parameters) exceed it.
+        before a round whose box evaluations, each costing ``2 m + 3`` (``m`` uncertain
+        parameters: the mean-value form and the Taylor model), would exceed it.
+    target : float, optional
+        Tolerance of ``auto`` (:data:`premo.analysis.refine.TARGET` by default, > 1): a
+        configuration stops refining once each coordinate's bound is within this factor of
+        the near-true hull's width (:mod:`premo.analysis.truehull`).
+    time_budget : float, optional
+        Seconds per configuration for ``auto``'s refinement, on top of the work budget.
+        The bound then depends on machine load (the work budget alone is deterministic).
     """
     method = method_name(method)
     if budget is not None:
@@ -203,6 +223,10 @@ def bounds(
             work = int(refine.WORK * max(float(budget), 0.0) / 0.01)
     if work is not None and (isinstance(work, bool) or int(work) != work or work < 0):
         raise PremoError(f"work must be an integer >= 0, got {work!r}")
+    if target is not None and not (np.isfinite(target) and target > 1.0):
+        raise PremoError(f"target must be a number > 1, got {target!r}")
+    if time_budget is not None and not (np.isfinite(time_budget) and time_budget > 0):
+        raise PremoError(f"time_budget must be a number of seconds > 0, got {time_budget!r}")
     t0 = time.perf_counter()
     Q = chain.configurations(configs)
     cfg_model = Q.model
@@ -210,7 +234,14 @@ def bounds(
     box = chain.parameter_box()
     boxes = subdivided_box(box, splits) if splits else box.reshape(1, -1)
     if method == "auto" and boxes.shape[0] == 1:
-        outs = refine.adaptive(chain, Q, box, refine.WORK if work is None else int(work))
+        outs = refine.adaptive(
+            chain,
+            Q,
+            box,
+            refine.WORK if work is None else int(work),
+            target=refine.TARGET if target is None else float(target),
+            time_budget=time_budget,
+        )
     elif method == "auto":
         outs = _hull_axis(evaluate(chain, boxes, Q, "mean-value"), axis=1)
     else:

@@ -1,177 +1,367 @@
-"""Adaptive refinement of the mean-value form, decided configuration by configuration.
+"""Adaptive refinement that finds the culprit: branch and bound on the bound's own extremes.
 
-Every round evaluates the current sub-boxes of all configurations still refining as one
-flat batch of (configuration, sub-box) pairs: parameter boxes ``P`` (M, n) and
-configuration enclosures ``Q`` (M, n_joints) share their leading axis, and the hull of each
-configuration's sub-boxes is a segment reduction over that axis. Every decision (which
-parameters to split, whether the bound still shrinks, whether the work budget is spent) is
-taken from one configuration's own numbers. So a configuration's bound is the same bits
-alone and in any batch, and the same on a loaded machine as on an idle one: the stopping
-rule counts sub-boxes, not seconds.
+A configuration's bound is the hull, over its sub-boxes, of each output's enclosure on the
+sub-box (the natural extension, the mean-value form and, after the first round, the
+first-order Taylor model, intersected). Only the sub-boxes that attain the hull's ends
+matter: splitting any other one cannot move the bound. So every round, per configuration:
 
-Per configuration and round (``fan = 3``):
+1. each of the twelve *objectives* (the lower and upper end of the position's x, y, z and of
+   the orientation's skew components) whose gap to the near-true hull (the value a reached
+   point attains, :mod:`premo.analysis.truehull`, improved by every sub-box centre's value)
+   is above its tolerance picks the sub-box attaining its end of the bound;
+2. each picked sub-box ranks its parameters by the second-order information of the
+   mean-value form: ``w_k * wid(J_k)``, the width of parameter ``k`` times the spread of the
+   output's interval derivative along it over the sub-box, summed over the objectives that
+   picked it (by the symmetry of the Hessian this is parameter ``k``'s share of the
+   second-order overestimation; a parameter that enters linearly, however strongly, has no
+   spread and is not split);
+3. the top ``TRIALS`` candidates are trial-split in two and evaluated; the split that lowers
+   the picked objectives' ends most is kept (its halves replace the sub-box: the trial's
+   evaluations are the new sub-boxes', nothing is recomputed), the others are dropped.
 
-1. evaluate the natural extension and the mean-value form on each of its sub-boxes,
-   intersect, hull, and intersect with the previous rounds' bound;
-2. stop after the first round if the bound is within 2 % of the first-order width
-   estimate ``sum_j |mid J_j| w_j`` (refinement cannot gain more than about that);
-3. stop when ``patience`` rounds in a row each shrink the (relative) width by less than
-   1 %, or when the next round would have more than ``max_boxes`` sub-boxes;
-4. otherwise split every sub-box into ``fan`` parts along the parameter whose Jacobian
-   term ``|J_j| w_j`` contributes most to the position and orientation widths, and each
-   part again along the second one, if that one still matters (above 5 % of the first)
-   for some sub-box of the configuration.
+A configuration stops when every objective's gap is within its tolerance (``target``: the
+bound's width over the near-true hull's, per coordinate; coordinates whose hull is below
+1e-3 of the largest of their group, a second-order effect, get that floor as their width),
+when the next round would exceed the deterministic work budget (box evaluations times their
+cost, ``m + 2`` for the mean-value form and ``m + 1`` more for the Taylor model, ``m`` free
+parameters), when ``PATIENCE`` rounds in a row gain less than 0.5 % of the gaps, or (only if
+asked for) when a wall-clock budget is spent. Without a time budget every decision is taken
+from the configuration's own numbers, so its bound is the same bits alone and in any batch,
+on an idle machine or a loaded one; a time budget makes the result depend on machine load.
 """
 
 from __future__ import annotations
 
+import time
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
 from premo.analysis.forms import Jacobian, Outputs, intersect, mean_value, natural_and_centre
-from premo.analysis.forms import widths as output_widths
 from premo.analysis.pose import N_ENTRIES, Configs, PoseOutputs, config_inputs
+from premo.analysis.truehull import extremes
 from premo.interval import Interval, sets
 from premo.interval import arithmetic as ar
 from premo.kinematics.chain import Chain
+from premo.kinematics.model import Configurations
 
 Float = npt.NDArray[np.float64]
 Index = npt.NDArray[np.intp]
 
-#: default work budget per configuration: the sub-boxes of a round times the evaluations
-#: each costs (``m + 2`` for ``m`` free parameters: the box, its centre and the ``m``
-#: derivative components of the mean-value form) stay within it
-WORK = 4096
-#: rounds in a row with less than 1 % gain before a configuration stops
-PATIENCE = 2
-#: parts per split
-FAN = 3
+#: default work budget per configuration (box evaluations times their cost, see the module
+#: docstring)
+WORK = 60_000
+#: default tolerance: a configuration stops once every coordinate's bound is within this
+#: factor of the near-true hull's width
+TARGET = 1.002
+#: rounds in a row with less than 0.5 % gain before a configuration stops
+PATIENCE = 4
+#: candidates trial-split per picked sub-box (1: split the top score's, no trial)
+TRIALS = 1
+#: sub-boxes split per configuration and round, at most
+CAP = 16
+#: parts per split (kept for callers of the former refinement; the trial splits halve)
+FAN = 2
+#: entries of the outputs that the objectives read: position (12-14), skew (15-17)
+_POSITION, _SKEW = slice(12, 15), slice(15, 18)
+#: a coordinate's hull below this fraction of its group's largest counts at that fraction
+FLOOR = 1e-3
 
 
-def _segment_hull(outs: Outputs, starts: Index) -> Interval:
-    """Hull of each configuration's rows (segments of the flat axis): (N_ENTRIES, A)."""
-    lo = np.stack([o.lo for o in outs])
-    hi = np.stack([o.hi for o in outs])
-    # fmin / fmax skip empty (NaN) entries, as sets.hull does
-    return Interval(np.fmin.reduceat(lo, starts, axis=1), np.fmax.reduceat(hi, starts, axis=1))
+@dataclass
+class _Leaves:
+    """The sub-boxes of all configurations, grouped by configuration in a stable order.
+
+    ``lo``/``hi`` (M, n) the boxes, ``own`` (M,) their configurations, ``elo``/``ehi``
+    (N_ENTRIES, M) their output enclosures, ``ends`` (M, 12) the objectives' values
+    (``-lo`` and ``hi`` of each measured coordinate), ``score`` (M, 6, m) the split scores.
+    """
+
+    lo: Float
+    hi: Float
+    own: Index
+    elo: Float
+    ehi: Float
+    ends: Float
+    score: Float
+    smear: Float
+
+    def take(self, rows: Index) -> _Leaves:
+        """The leaves ``rows``, in that order."""
+        return _Leaves(
+            self.lo[rows],
+            self.hi[rows],
+            self.own[rows],
+            self.elo[:, rows],
+            self.ehi[:, rows],
+            self.ends[rows],
+            self.score[rows],
+            self.smear[rows],
+        )
+
+    def join(self, other: _Leaves) -> _Leaves:
+        """These leaves followed by ``other``'s."""
+        cat = np.concatenate
+        return _Leaves(
+            cat([self.lo, other.lo]),
+            cat([self.hi, other.hi]),
+            cat([self.own, other.own]),
+            cat([self.elo, other.elo], axis=1),
+            cat([self.ehi, other.ehi], axis=1),
+            cat([self.ends, other.ends]),
+            cat([self.score, other.score]),
+            cat([self.smear, other.smear]),
+        )
 
 
-def _first_order_tight(
-    jac: Jacobian, widths: Float, w: Float, tol: float = 0.02
-) -> npt.NDArray[np.bool_]:
-    """Per configuration, whether the widths ``w`` (A, 6) of the unsplit box are within
-    ``tol`` of the first-order estimate ``sum_j |mid J_j| w_j`` (parameter widths
-    ``widths`` (m,); Jacobians ``dx`` (m, A))."""
-    est = np.zeros_like(w)
-    for col, dx in enumerate(jac.measured):
+def _measured(elo: Float, ehi: Float) -> tuple[Float, Float]:
+    """The six measured coordinates (M, 6) of entries (N_ENTRIES, M): the position (the
+    point propagation intersected with the translation, as the bounds assemble it) and the
+    skew."""
+    plo = np.fmax(elo[_POSITION], elo[9:12])
+    phi = np.fmin(ehi[_POSITION], ehi[9:12])
+    return np.concatenate([plo, elo[_SKEW]]).T, np.concatenate([phi, ehi[_SKEW]]).T
+
+
+def _ends(lo: Float, hi: Float) -> Float:
+    """Objective values (M, 12) of coordinates (M, 6): ``-lo`` (even), ``hi`` (odd)."""
+    out = np.empty((lo.shape[0], 12))
+    out[:, 0::2], out[:, 1::2] = -lo, hi
+    return np.where(np.isnan(out), np.inf, out)
+
+
+def _scores(jac: Jacobian, lo: Float, hi: Float, free: Sequence[int]) -> tuple[Float, Float]:
+    """``w_k * wid(J_ck)`` and ``w_k * |J_ck|`` (M, 6, m) for the measured coordinates
+    ``c`` of sub-boxes (the position's from the point propagation's Jacobian)."""
+    w = (hi - lo)[:, free]
+    spread = np.zeros((lo.shape[0], 6, len(free)))
+    smear = np.zeros_like(spread)
+    for c, dx in enumerate(jac.measured):
         if dx is not None:
-            est[:, col] = np.sum(np.abs(sets.mid(dx)) * widths[:, None], axis=0)
-    # a width the linearisation misses entirely (est = 0, a second-order effect) counts,
-    # unless it is below 1 % of the largest width of its group (position, orientation):
-    # then splitting cannot change the group's box by more than that
-    pos = np.max(w[:, :3], axis=1, keepdims=True)
-    ori = np.max(w[:, 3:], axis=1, keepdims=True)
-    scale = np.concatenate([np.repeat(pos, 3, axis=1), np.repeat(ori, 3, axis=1)], axis=1)
-    relevant = w > 1e-2 * np.maximum(scale, 1e-300)
-    ok = ~relevant | (w <= (1.0 + tol) * est)
-    return np.asarray(np.all(ok, axis=1))
-
-
-def _scores(jac: Jacobian, widths: Float, scale: Float) -> npt.NDArray[np.float64]:
-    """Split scores (M, m): each sub-box's terms ``|J_j| w_j`` over the position and
-    orientation widths, each output scaled by its configuration's first-round width
-    (``scale`` (M, 6), one row per sub-box)."""
-    score = np.zeros_like(widths)
-    for col, dx in enumerate(jac.measured):
-        if dx is not None:
-            score += (ar.mag(dx) / scale[None, :, col]).T * widths
-    return score
-
-
-def _split(
-    boxes: Interval, pick: Index, split: npt.NDArray[np.bool_], fan: int
-) -> tuple[Interval, Index]:
-    """Rows with ``split`` into ``fan`` parts along ``pick``; the others kept. Returns the
-    new boxes and, per new row, its parent row (children follow their parent, so rows stay
-    grouped by configuration)."""
-    counts = np.where(split, fan, 1)
-    parent = np.repeat(np.arange(boxes.shape[0]), counts)
-    part = np.arange(parent.size) - np.repeat(np.cumsum(counts) - counts, counts)
-    parts = sets.subdivide(boxes, fan, pick)  # (M, fan, n)
-    keep = ~split[parent][:, None]
-    lo = np.where(keep, boxes.lo[parent], parts.lo[parent, part])
-    hi = np.where(keep, boxes.hi[parent], parts.hi[parent, part])
-    return Interval(lo, hi), parent
-
-
-def _refine(
-    boxes: Interval,
-    owner: Index,
-    score: Float,
-    free: Sequence[int],
-    fan: int,
-) -> tuple[Interval, Index]:
-    """One round of splitting: the top contributor of every sub-box, then the second
-    where it still matters for some sub-box of the configuration (5 % of the first)."""
-    order = np.argsort(-score, axis=1, kind="stable")
-    rows = np.arange(score.shape[0])
-    first = np.asarray(free)[order[:, 0]]
-    boxes, parent = _split(boxes, first, np.ones(len(rows), dtype=bool), fan)
-    owner = owner[parent]
-    if len(free) < 2:
-        return boxes, owner
-    second = score[rows, order[:, 1]] > 0.05 * score[rows, order[:, 0]]
-    starts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
-    wants = np.logical_or.reduceat(second[parent], starts)  # per configuration
-    split = np.repeat(wants, np.diff(np.r_[starts, owner.size]))
-    pick = np.asarray(free)[order[parent, 1]]
-    boxes, parent2 = _split(boxes, pick, split, fan)
-    return boxes, owner[parent2]
+            s, m = sets.wid(dx).T, ar.mag(dx).T  # (M, m)
+            spread[:, c] = np.where(np.isfinite(s), s, 0.0) * w
+            smear[:, c] = np.where(np.isfinite(m), m, 0.0) * w
+    return spread, smear
 
 
 def _evaluate(
     chain: Chain,
-    boxes: Interval,
+    lo: Float,
+    hi: Float,
     q: Interval,
     rnom: Float,
-    owner: Index,
     free: Sequence[int],
-) -> tuple[Index, Interval, Jacobian]:
-    """One round's evaluation of the flat batch: the segment starts (one per
-    configuration), each configuration's hull of its sub-boxes' enclosures (the natural
-    extension and the mean-value form intersected), and the Jacobians."""
-    shape = (owner.size,)
+    taylor: bool,
+) -> tuple[Outputs, Outputs, Jacobian]:
+    """The intersected enclosures of sub-boxes (M, n) at their configurations ``q`` (M,
+    n_joints), the enclosures at their centres, and the interval Jacobians."""
+    boxes = Interval(lo, hi)
+    shape = (lo.shape[0],)
     nat, fc = natural_and_centre(chain, boxes, q, rnom, shape, free)
     mv, jac = mean_value(chain, boxes, q, rnom, shape, fc, free)
-    starts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
-    return starts, _segment_hull(intersect(nat, mv), starts), jac
+    outs = intersect(nat, mv)
+    if taylor:
+        # imported on use, as forms.evaluate does: only the refinement runs it here
+        from premo.analysis.taylor_form import taylor as taylor_form
+
+        outs = intersect(outs, taylor_form(chain, boxes, q, rnom, shape, free))
+    return outs, fc, jac
 
 
-class _Best:
-    """Each configuration's bound so far, its size, and the rounds it has stalled."""
+def _entries(outs: Outputs) -> tuple[Float, Float]:
+    """Entries (N_ENTRIES, M) of outputs of batch (M,)."""
+    return np.stack([o.lo for o in outs]), np.stack([o.hi for o in outs])
 
-    def __init__(self, n: int) -> None:
-        self.lo = np.full((N_ENTRIES, n), np.nan)
-        self.hi = np.full((N_ENTRIES, n), np.nan)
-        self.size = np.full(n, np.inf)
+
+def _hull(leaves: _Leaves, n: int) -> tuple[Float, Float]:
+    """Each configuration's hull of its sub-boxes' entries, (N_ENTRIES, n)."""
+    starts = np.flatnonzero(np.r_[True, leaves.own[1:] != leaves.own[:-1]])
+    conf = leaves.own[starts]
+    lo, hi = np.full((N_ENTRIES, n), np.nan), np.full((N_ENTRIES, n), np.nan)
+    # fmin / fmax skip empty (NaN) entries, as sets.hull does
+    lo[:, conf] = np.fmin.reduceat(leaves.elo, starts, axis=1)
+    hi[:, conf] = np.fmax.reduceat(leaves.ehi, starts, axis=1)
+    return lo, hi
+
+
+def _leaves(
+    chain: Chain,
+    lo: Float,
+    hi: Float,
+    own: Index,
+    qb: Interval,
+    rnom: Float,
+    free: Sequence[int],
+    taylor: bool,
+) -> tuple[_Leaves, Float]:
+    """Evaluated sub-boxes, and the objective values (M, 12) their centres reach (a lower
+    bound on each objective's maximum over the box: the centre is in it)."""
+    outs, fc, jac = _evaluate(chain, lo, hi, qb[own], rnom[own], free, taylor)
+    elo, ehi = _entries(outs)
+    mlo, mhi = _measured(elo, ehi)
+    clo, chi = _measured(*_entries(fc))
+    # the centre's exact value lies in [clo, chi]: the objectives reach -chi and clo there
+    reached = np.empty((lo.shape[0], 12))
+    reached[:, 0::2], reached[:, 1::2] = -chi, clo
+    reached = np.where(np.isnan(reached), -np.inf, reached)
+    spread, smear = _scores(jac, lo, hi, free)
+    leaves = _Leaves(lo, hi, own, elo, ehi, _ends(mlo, mhi), spread, smear)
+    return leaves, reached
+
+
+def _segment_max(values: Float, own: Index, n: int) -> tuple[Float, Index]:
+    """Per configuration and column, the largest value over its rows and the first row
+    attaining it: (n, C) each (rows grouped by configuration)."""
+    starts = np.flatnonzero(np.r_[True, own[1:] != own[:-1]])
+    best = np.full((n, values.shape[1]), -np.inf)
+    best[own[starts]] = np.maximum.reduceat(values, starts, axis=0)
+    hit = values == best[own]
+    rows = np.arange(own.size)
+    first = np.where(hit, rows[:, None], own.size)
+    arg = np.full((n, values.shape[1]), -1, dtype=np.intp)
+    arg[own[starts]] = np.minimum.reduceat(first, starts, axis=0)
+    return best, arg
+
+
+def _tolerance(inner: Float, target: float) -> Float:
+    """Allowed gap per objective (n, 12): ``(target - 1) / 2`` of the coordinate's
+    near-true hull width, at least :data:`FLOOR` of its group's largest."""
+    width = np.maximum(inner[:, 0::2] + inner[:, 1::2], 0.0)  # hi - lo, (n, 6)
+    width = np.where(np.isfinite(width), width, 0.0)
+    for g in (slice(0, 3), slice(3, 6)):
+        top = np.max(width[:, g], axis=1, keepdims=True)
+        width[:, g] = np.maximum(width[:, g], FLOOR * top)
+    allow = 0.5 * (target - 1.0) * np.repeat(width, 2, axis=1)
+    # a coordinate that nothing moves (an exact constant) needs no refinement
+    return np.where(allow > 0, allow, np.inf)
+
+
+def _halves(leaves: _Leaves, rows: Index, cand: Index, free: Sequence[int]) -> tuple[Float, Float]:
+    """Boxes (2 R T, n): each picked row's box halved along each of its candidates (R, T),
+    row-major: row, candidate, half."""
+    k = np.asarray(free)[cand].reshape(-1)  # (R T,)
+    lo = np.repeat(leaves.lo[rows], cand.shape[1], axis=0)
+    hi = np.repeat(leaves.hi[rows], cand.shape[1], axis=0)
+    i = np.arange(k.size)
+    cut = 0.5 * lo[i, k] + 0.5 * hi[i, k]  # inside [lo, hi], shared by both halves
+    lo2, hi2 = np.repeat(lo, 2, axis=0), np.repeat(hi, 2, axis=0)
+    hi2[2 * i, k] = cut
+    lo2[2 * i + 1, k] = cut
+    return lo2, hi2
+
+
+class _State:
+    """Per configuration: the best objective values reached (``inner``), the allowed gaps,
+    the work spent, the stalled rounds and whether it still refines."""
+
+    def __init__(self, inner: Float, target: float) -> None:
+        self.inner = inner
+        self.target = target
+        self.allow = _tolerance(inner, target)
+        n = inner.shape[0]
+        self.spent = np.zeros(n)
         self.stalled = np.zeros(n, dtype=np.intp)
-        self.ref = np.ones((n, 6))
+        self.gap = np.full(n, np.inf)
+        self.active = np.ones(n, dtype=bool)
 
-    def record(self, conf: Index, hull: Interval, first: bool) -> tuple[Float, Index]:
-        """Take a round's hulls of the configurations ``conf`` (intersected with their
-        bounds so far); return their widths (A, 6) and stalled-round counts (A,)."""
-        if not first:
-            hull = sets.intersection(hull, Interval(self.lo[:, conf], self.hi[:, conf]))
-        w = output_widths(PoseOutputs.from_entries([hull[i] for i in range(N_ENTRIES)]))
-        if first:
-            self.ref = np.where(w > 0, w, 1.0)  # the first round's widths scale the later ones
-        size = np.sum(w / self.ref[conf], axis=1)
-        self.stalled[conf] = np.where(size < self.size[conf] * 0.99, 0, self.stalled[conf] + 1)
-        self.lo[:, conf], self.hi[:, conf] = hull.lo, hull.hi
-        self.size[conf] = np.minimum(size, self.size[conf])
-        return w, self.stalled[conf]
+    def reach(self, own: Index, reached: Float) -> None:
+        """Take the values ``reached`` (M, 12) at points of configurations ``own``."""
+        np.maximum.at(self.inner, own, reached)
+
+    def open(self, upper: Float) -> npt.NDArray[np.bool_]:
+        """The objectives still above tolerance (n, 12) given the bounds' ends; updates the
+        stalled-round counts."""
+        gap = np.maximum(upper - self.inner, 0.0)
+        is_open = gap > self.allow
+        total = np.sum(
+            np.where(is_open, gap / np.where(np.isfinite(self.allow), self.allow, 1.0), 0.0), axis=1
+        )
+        self.stalled = np.where(total < 0.995 * self.gap, 0, self.stalled + 1)
+        self.gap = np.minimum(total, self.gap)
+        return is_open & self.active[:, None]
+
+
+def _pick(
+    leaves: _Leaves,
+    is_open: npt.NDArray[np.bool_],
+    inner: Float,
+    allow: Float,
+    trials: int,
+    cap: int,
+) -> tuple[Index, npt.NDArray[np.bool_], Index]:
+    """The sub-boxes to split (R,): those whose end of an open objective lies more than
+    its tolerance beyond the near-true hull, at most ``cap`` per configuration (the
+    furthest beyond, in tolerances); which objectives each one violates (R, 12); and its
+    top ``trials`` split candidates (R, T) by its second-order scores."""
+    own = leaves.own
+    over = (leaves.ends - inner[own]) / allow[own]  # (M, 12), in tolerances
+    viol = (over > 1.0) & is_open[own]
+    worst = np.max(np.where(viol, over, 0.0), axis=1)
+    hit = np.flatnonzero(worst > 0)
+    order = hit[np.lexsort((-worst[hit], own[hit]))]  # by configuration, furthest first
+    first = np.flatnonzero(np.r_[True, own[order][1:] != own[order][:-1]])
+    rank = np.arange(order.size) - np.repeat(first, np.diff(np.r_[first, order.size]))
+    rows = np.sort(order[rank < cap])
+    mask = viol[rows]
+    weight = np.where(mask, 1.0 / allow[leaves.own[rows]], 0.0)
+    per_coord = weight[:, 0::2] + weight[:, 1::2]  # (R, 6)
+    score = np.einsum("rc,rcm->rm", per_coord, leaves.score[rows])
+    smear = np.einsum("rc,rcm->rm", per_coord, leaves.smear[rows])
+    top = np.max(score, axis=1, keepdims=True)
+    # the smear only orders what the spread leaves tied (a linear box: split its largest)
+    key = score + 1e-9 * np.maximum(top, 1e-300) * smear / np.maximum(
+        np.max(smear, axis=1, keepdims=True), 1e-300
+    )
+    order = np.argsort(-key, axis=1, kind="stable")
+    return rows, mask, order[:, : min(trials, order.shape[1])]
+
+
+def _choose(
+    leaves: _Leaves,
+    kids: _Leaves,
+    rows: Index,
+    mask: npt.NDArray[np.bool_],
+    state: _State,
+    trials: int,
+) -> Index:
+    """Per picked row, the index into ``kids`` of the first of the two halves of the trial
+    split that lowers its objectives' ends most (the first on ties)."""
+    r = rows.size
+    ends = kids.ends.reshape(r, trials, 2, 12).max(axis=2)  # (R, T, 12)
+    own = leaves.own[rows]
+    over = np.maximum(ends - state.inner[own][:, None], 0.0) / state.allow[own][:, None]
+    cost = np.sum(np.where(mask[:, None], over, 0.0), axis=-1)  # (R, T)
+    best = np.argmin(cost, axis=1)
+    return 2 * (np.arange(r) * trials + best)
+
+
+def _narrow(kids: _Leaves, parent: _Leaves) -> _Leaves:
+    """The halves' enclosures intersected with their parents' (each half's image lies in
+    its parent's), with their objective values recomputed."""
+    elo, ehi = np.maximum(kids.elo, parent.elo), np.minimum(kids.ehi, parent.ehi)
+    ends = _ends(*_measured(elo, ehi))
+    return _Leaves(kids.lo, kids.hi, kids.own, elo, ehi, ends, kids.score, kids.smear)
+
+
+def _replace(leaves: _Leaves, rows: Index, halves: _Leaves) -> _Leaves:
+    """The leaves with each picked row replaced by its two halves (rows ``2j``, ``2j + 1``
+    of ``halves`` for the ``j``-th picked row), in place: the order stays grouped by
+    configuration."""
+    m = leaves.own.size
+    counts = np.ones(m, dtype=np.intp)
+    counts[rows] = 2
+    src = np.repeat(np.arange(m), counts)
+    starts = np.cumsum(counts) - counts
+    src[starts[rows]] = m + 2 * np.arange(rows.size)
+    src[starts[rows] + 1] = m + 2 * np.arange(rows.size) + 1
+    return leaves.join(halves).take(src)
+
+
+def _result(leaves: _Leaves, n: int) -> Outputs:
+    lo, hi = _hull(leaves, n)
+    return PoseOutputs.from_entries([Interval(lo[i], hi[i]) for i in range(N_ENTRIES)])
 
 
 def adaptive(
@@ -180,7 +370,11 @@ def adaptive(
     box: Interval,
     work: int = WORK,
     patience: int = PATIENCE,
-    fan: int = FAN,
+    *,
+    target: float = TARGET,
+    time_budget: float | None = None,
+    trials: int = TRIALS,
+    cap: int = CAP,
 ) -> Outputs:
     """Adaptive refinement for configurations Q (N, nj) (see the module docstring).
 
@@ -193,38 +387,67 @@ def adaptive(
     box : Interval, shape (n_parameters,)
         The parameter box.
     work : int
-        Work budget: a configuration stops before a round whose sub-boxes times ``m + 2``
-        (``m`` free parameters) would exceed it.
+        Work budget per configuration: it stops before a round whose box evaluations
+        would take its spending above this (the first round, the mean-value form on the
+        whole box, is free: ``work=0`` is that form).
     patience : int
-        Rounds in a row with less than 1 % gain before a configuration stops.
-    fan : int
-        Parts per split.
+        Rounds in a row with less than 0.5 % gain before a configuration stops.
+    target : float
+        Stop once every coordinate's bound is within this factor (> 1) of the near-true
+        hull's width.
+    time_budget : float, optional
+        Seconds per configuration (all of the batch's together): refinement stops when
+        they are spent. The result then depends on machine load.
+    trials : int
+        Split candidates evaluated per picked sub-box (1: the top score's, no trial).
+    cap : int
+        Sub-boxes split per configuration and round, at most.
 
     Returns
     -------
     PoseOutputs of Interval, shape (N,)
-        The output enclosures, each configuration's the same bits in any batch.
+        The output enclosures; without ``time_budget`` each configuration's are the same
+        bits in any batch.
     """
     n = len(Q)
+    deadline = None if time_budget is None else time.perf_counter() + time_budget * n
     qb, rnom = config_inputs(chain, Q)
     free = chain.free_columns(box.reshape(1, -1))
-    widths0 = sets.wid(box[free]) if free else np.zeros(0)
-    best = _Best(n)
-    owner = np.arange(n)
-    boxes = Interval(np.repeat(box.lo[None], n, axis=0), np.repeat(box.hi[None], n, axis=0))
-    first = True
-    while owner.size:
-        starts, hull, jac = _evaluate(chain, boxes, qb[owner], rnom[owner], owner, free)
-        conf = owner[starts]  # the configurations of this round, one per segment
-        w, stalled = best.record(conf, hull, first)
-        counts = np.diff(np.r_[starts, owner.size])
-        done = (stalled >= patience) | (fan * fan * counts * (len(free) + 2) > work)
-        if first:
-            done |= _first_order_tight(jac, widths0, w)
-        if not free or done.all():
+    lo, hi = np.repeat(box.lo[None], n, axis=0), np.repeat(box.hi[None], n, axis=0)
+    own = np.arange(n)
+    leaves, reached = _leaves(chain, lo, hi, own, qb, rnom, free, False)
+    unit = 2 * len(free) + 3  # a box's mean-value form and Taylor model
+    if not free or work < unit:
+        return _result(leaves, n)
+    root, reached_t = _leaves(chain, lo, hi, own, qb, rnom, free, True)
+    leaves = _narrow(root, leaves)
+    internal = Q.internal if isinstance(Q, Configurations) else np.asarray(Q, dtype=np.float64)
+    inner, _, _ = extremes(chain, internal, samples=64, starts=2, skew=True)
+    state = _State(inner, target)
+    state.spent[:] = unit
+    state.reach(own, np.maximum(reached, reached_t))
+    while True:
+        upper, _ = _segment_max(leaves.ends, leaves.own, n)
+        is_open = state.open(upper)
+        state.active &= is_open.any(axis=1) & (state.stalled < patience)
+        is_open &= state.active[:, None]
+        if not is_open.any() or (deadline is not None and time.perf_counter() > deadline):
             break
-        rows = np.flatnonzero(np.repeat(~done, counts))
-        score = _scores(jac, sets.wid(boxes[:, free]), best.ref[owner])[rows]
-        boxes, owner = _refine(boxes[rows], owner[rows], score, free, fan)
-        first = False
-    return PoseOutputs.from_entries([Interval(best.lo[i], best.hi[i]) for i in range(N_ENTRIES)])
+        rows, mask, cand = _pick(leaves, is_open, state.inner, state.allow, trials, cap)
+        t = cand.shape[1]
+        cost = np.bincount(leaves.own[rows], minlength=n) * 2 * t * unit
+        afford = state.spent + cost <= work
+        state.active &= afford
+        keep = afford[leaves.own[rows]]
+        if not keep.any():
+            break
+        rows, mask, cand = rows[keep], mask[keep], cand[keep]
+        state.spent += np.where(afford, cost, 0)
+        lo2, hi2 = _halves(leaves, rows, cand, free)
+        own2 = np.repeat(leaves.own[rows], 2 * t)
+        kids, reached = _leaves(chain, lo2, hi2, own2, qb, rnom, free, True)
+        state.reach(own2, reached)
+        kids = _narrow(kids, leaves.take(np.repeat(rows, 2 * t)))
+        first = _choose(leaves, kids, rows, mask, state, t)
+        leaves = _replace(leaves, rows, kids.take(np.stack([first, first + 1], 1).reshape(-1)))
+    return _result(leaves, n)

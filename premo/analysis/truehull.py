@@ -94,14 +94,23 @@ class NearHull:
         return np.concatenate([pos, ori], axis=-1)
 
 
-def outputs(chain: Chain, P: Float, Q: Float, rnom: Float) -> Float:
+def outputs(chain: Chain, P: Float, Q: Float, rnom: Float, skew: bool = False) -> Float:
     """Position and orientation error of parameter vectors P (N, K, n) at configurations
     Q (N, n_joints), internal units, against nominal rotations ``rnom`` (N, 3, 3):
-    shape (N, K, 6)."""
+    shape (N, K, 6). ``skew``: the orientation as the skew part of ``D = R R_nominal^T``
+    (``sin(angle) * axis``, what the bounds enclose before the rotation vector) instead of
+    the rotation vector."""
     shape = P.shape[:2]
     rot, t = chain.pose(fp, P, Q[:, None, :])
     R = np.stack([batched(row, shape) for row in rot], axis=-2)
-    err = rotation_vectors(R @ np.swapaxes(rnom, -1, -2)[:, None])
+    D = R @ np.swapaxes(rnom, -1, -2)[:, None]
+    if skew:
+        err = 0.5 * np.stack(
+            [D[..., 2, 1] - D[..., 1, 2], D[..., 0, 2] - D[..., 2, 0], D[..., 1, 0] - D[..., 0, 1]],
+            axis=-1,
+        )
+    else:
+        err = rotation_vectors(D)
     return np.concatenate([batched(t, shape), err], axis=-1)
 
 
@@ -130,8 +139,8 @@ class _Search:
     ``sign[r] * f[coord[r]]`` at configuration ``Q[r]`` (internal units) over the free
     parameters ``free``, the others at their nominal values."""
 
-    def __init__(self, chain: Chain, free: npt.NDArray[np.intp]) -> None:
-        self.chain, self.free = chain, free
+    def __init__(self, chain: Chain, free: npt.NDArray[np.intp], skew: bool = False) -> None:
+        self.chain, self.free, self.skew = chain, free, skew
         self.lo, self.hi = chain.lo[free], chain.hi[free]
         self.base = chain.nominal_parameters
         self.evaluations = 0
@@ -145,7 +154,7 @@ class _Search:
     def f(self, X: Float, Q: Float, rnom: Float) -> Float:
         """Outputs (R, K, 6) of free-parameter vectors X (R, K, m) at Q (R, n_joints)."""
         self.evaluations += X.shape[0] * X.shape[1]
-        return outputs(self.chain, self.full(X), Q, rnom)
+        return outputs(self.chain, self.full(X), Q, rnom, self.skew)
 
     def secant_corners(self, Q: Float, rnom: Float) -> Float:
         """Per configuration (N) and objective, the corner each parameter's secant sign
@@ -216,6 +225,61 @@ def _objectives(n: int, starts: int) -> tuple[npt.NDArray[np.intp], Float]:
     return obj // 2, np.where(obj % 2 == 1, 1.0, -1.0)
 
 
+def extremes(
+    chain: Chain,
+    Q: Float,
+    *,
+    samples: int = SAMPLES,
+    starts: int = STARTS,
+    seed: int = 0,
+    skew: bool = False,
+) -> tuple[Float, Float, int]:
+    """The search of :func:`near_hull` at configurations Q (N, n_joints), internal units.
+
+    Returns
+    -------
+    values : ndarray, shape (N, 12)
+        Per coordinate ``c`` (position x, y, z, then orientation: the rotation vector, or
+        the skew with ``skew``), ``-lo`` at ``2c`` and ``hi`` at ``2c + 1``.
+    args : ndarray, shape (N, 12, n_parameters)
+        The parameter vectors reaching them.
+    evaluations : int
+        Float pose evaluations spent.
+    """
+    n = len(Q)
+    rnom = nominal_rotations(chain, Q)
+    free = np.flatnonzero(chain.toleranced)
+    search = _Search(chain, free, skew)
+    P = sample_parameters(chain, samples, seed)  # (S, n_parameters)
+    Y = outputs(chain, np.broadcast_to(P, (n, *P.shape)), Q, rnom, skew)  # (N, S, 6)
+    search.evaluations += Y.shape[0] * Y.shape[1]
+    sign = np.where(np.arange(2 * N_OUT) % 2 == 1, 1.0, -1.0)
+    sy = np.repeat(Y, 2, axis=-1) * sign  # (N, S, 12): objective values of the samples
+    s_arg = np.argmax(sy, axis=1)  # (N, 12)
+    best_val = np.take_along_axis(sy, s_arg[:, None], 1)[:, 0]
+    best_arg = P[s_arg]  # (N, 12, n_parameters)
+    if free.size and starts >= 1:
+        k = max(int(starts), 1)
+        x0 = [search.secant_corners(Q, rnom)]
+        if k >= 2:
+            x0.append(best_arg[..., free])
+        if k >= 3:
+            bits = np.random.default_rng(seed).random((n, 2 * N_OUT, k - 2, free.size)) < 0.5
+            x0.append(np.where(bits, search.hi, search.lo))
+        X = np.concatenate([x[:, :, None] if x.ndim == 3 else x for x in x0], axis=2)
+        coord, sgn = _objectives(n, k)
+        rows = np.repeat(np.arange(n), 2 * N_OUT * k)
+        cur, val = search.compass(X.reshape(-1, free.size), Q[rows], rnom[rows], coord, sgn)
+        val = val.reshape(n, 2 * N_OUT, k)
+        pick = np.argmax(val, axis=-1)
+        v = np.take_along_axis(val, pick[..., None], -1)[..., 0]
+        x = np.take_along_axis(cur.reshape(n, 2 * N_OUT, k, -1), pick[..., None, None], 2)[:, :, 0]
+        better = v > best_val
+        best_val = np.where(better, v, best_val)
+        best_arg = np.where(better[..., None], search.full(x), best_arg)
+    return best_val, best_arg, search.evaluations
+
+
 def near_hull(
     chain: Chain,
     configs: npt.ArrayLike | None = None,
@@ -246,37 +310,9 @@ def near_hull(
         Inner estimates: every endpoint is the float pose of a parameter vector in the box.
     """
     Qc = chain.configurations(configs)
-    Q, n = Qc.internal, len(Qc.internal)
-    rnom = nominal_rotations(chain, Q)
-    free = np.flatnonzero(chain.toleranced)
-    search = _Search(chain, free)
-    P = sample_parameters(chain, samples, seed)  # (S, n_parameters)
-    Y = outputs(chain, np.broadcast_to(P, (n, *P.shape)), Q, rnom)  # (N, S, 6)
-    search.evaluations += Y.shape[0] * Y.shape[1]
-    sign = np.where(np.arange(2 * N_OUT) % 2 == 1, 1.0, -1.0)
-    sy = np.repeat(Y, 2, axis=-1) * sign  # (N, S, 12): objective values of the samples
-    s_arg = np.argmax(sy, axis=1)  # (N, 12)
-    best_val = np.take_along_axis(sy, s_arg[:, None], 1)[:, 0]
-    best_arg = P[s_arg]  # (N, 12, n_parameters)
-    if free.size and starts >= 1:
-        k = max(int(starts), 1)
-        x0 = [search.secant_corners(Q, rnom)]
-        if k >= 2:
-            x0.append(best_arg[..., free])
-        if k >= 3:
-            bits = np.random.default_rng(seed).random((n, 2 * N_OUT, k - 2, free.size)) < 0.5
-            x0.append(np.where(bits, search.hi, search.lo))
-        X = np.concatenate([x[:, :, None] if x.ndim == 3 else x for x in x0], axis=2)
-        coord, sgn = _objectives(n, k)
-        rows = np.repeat(np.arange(n), 2 * N_OUT * k)
-        cur, val = search.compass(X.reshape(-1, free.size), Q[rows], rnom[rows], coord, sgn)
-        val = val.reshape(n, 2 * N_OUT, k)
-        pick = np.argmax(val, axis=-1)
-        v = np.take_along_axis(val, pick[..., None], -1)[..., 0]
-        x = np.take_along_axis(cur.reshape(n, 2 * N_OUT, k, -1), pick[..., None, None], 2)[:, :, 0]
-        better = v > best_val
-        best_val = np.where(better, v, best_val)
-        best_arg = np.where(better[..., None], search.full(x), best_arg)
+    best_val, best_arg, evaluations = extremes(
+        chain, Qc.internal, samples=samples, starts=starts, seed=seed
+    )
     lo, hi = -best_val[:, 0::2], best_val[:, 1::2]
     return NearHull(
         configs=Qc.model,
@@ -284,8 +320,8 @@ def near_hull(
         orientation_error=Interval(lo[:, 3:], hi[:, 3:]),
         arg_lo=best_arg[:, 0::2],
         arg_hi=best_arg[:, 1::2],
-        evaluations=search.evaluations,
+        evaluations=evaluations,
     )
 
 
-__all__ = ["N_OUT", "NearHull", "near_hull", "outputs"]
+__all__ = ["N_OUT", "NearHull", "extremes", "near_hull", "outputs"]

@@ -31,6 +31,7 @@ from premo.errors import PremoError
 
 if TYPE_CHECKING:
     from premo.analysis.montecarlo import BoundsCheck
+    from premo.analysis.truehull import NearHull
 
 #: parameter vectors per Monte Carlo batch above which a progress bar is shown
 MC_CHUNK = 20_000
@@ -84,6 +85,21 @@ def register(subparsers: Any) -> None:
         metavar="K",
         help="parts per parameter for the sensitivity ranking (default 3; 0 skips it)",
     )
+    parser.add_argument(
+        "--target-overestimation",
+        default=None,
+        metavar="X",
+        help="with --method auto: refine until each coordinate's bound is within X (> 1) "
+        "times the near-true hull's width (default 1.002)",
+    )
+    parser.add_argument(
+        "--budget",
+        default=None,
+        metavar="TIME",
+        help="with --method auto: also stop refining after TIME per configuration (such as "
+        "'50 ms'; a bare number is seconds); the bound then depends on machine load, while "
+        "the default work budget is deterministic",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--plot", default=None, metavar="FILE", help="write a figure (PNG, ...)")
     from premo.cli.analyze_map import add_options
@@ -124,6 +140,33 @@ def _positive_int(text: str, what: str, allow_zero: bool = False) -> int:
     return value
 
 
+def _refine_options(args: argparse.Namespace, method: str) -> dict[str, tuple[float, str]]:
+    """``--target-overestimation`` and ``--budget`` as keywords of
+    :func:`premo.analysis.bounds.bounds` (``target``, ``time_budget``), each with its
+    option's name; refused with another method than ``auto``."""
+    out: dict[str, tuple[float, str]] = {}
+    if args.target_overestimation is not None:
+        text = args.target_overestimation
+        try:
+            target = float(str(text).strip())
+        except ValueError:
+            target = math.nan
+        if not (math.isfinite(target) and target > 1.0):
+            raise PremoError(f"--target-overestimation: expected a number > 1, got {text!r}")
+        out["target"] = (target, "--target-overestimation")
+    if args.budget is not None:
+        from premo.units.physics import parse_si
+
+        seconds = parse_si(str(args.budget), "s", "--budget")
+        if not seconds > 0:
+            raise PremoError(f"--budget: expected a time > 0, got {args.budget!r}")
+        out["time_budget"] = (seconds, "--budget")
+    for _, option in out.values():
+        if method != "auto":
+            raise PremoError(f"{option}: only with --method auto, not {method}")
+    return out
+
+
 # ----------------------------------------------------------------------------- the command
 def run_analyze(args: argparse.Namespace) -> int:
     """Bound, check and rank; print a report or JSON; optionally plot."""
@@ -138,6 +181,7 @@ def run_analyze(args: argparse.Namespace) -> int:
     elif method not in METHODS:
         raise PremoError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
     mc_samples = _positive_int(args.mc, "--mc N") if args.mc is not None else None
+    refine = _refine_options(args, method)
     split = _positive_int(args.split, "--split K", allow_zero=True)
     path = args.model if args.model is not None else str(bundled_model_path())
     chain = premo.load_model(path)
@@ -148,21 +192,29 @@ def run_analyze(args: argparse.Namespace) -> int:
     from premo.cli import analyze_map
 
     if analyze_map.wants(args):
+        if refine:
+            raise PremoError(f"{next(iter(refine.values()))[1]}: not with --grid or --gaussian")
         return analyze_map.run(args, chain, method, configs, subdivide, mc_samples)
-    b = bounds(chain, configs, method=method, subdivide=subdivide)
-    mc = None
+    target, budget = (refine[k][0] if k in refine else None for k in ("target", "time_budget"))
+    b = bounds(
+        chain, configs, method=method, subdivide=subdivide, target=target, time_budget=budget
+    )
+    mc = near = None
     if mc_samples is not None:
+        from premo.analysis.truehull import near_hull
+
         mc = _run_monte_carlo(chain, b, mc_samples)
+        near = near_hull(chain, b.configs)
     sens = None
     if split > 0 and (not args.json or args.plot):
         from premo.analysis.sensitivity import sensitivity
 
         sens = sensitivity(chain, b.configs, k=split)
     if args.json:
-        json.dump(analysis_report(chain, b, mc), sys.stdout, indent=1)
+        json.dump(analysis_report(chain, b, mc, near), sys.stdout, indent=1)
         sys.stdout.write("\n")
     else:
-        _print_report(chain, path, b, mc, sens)
+        _print_report(chain, path, b, mc, sens, near)
     if args.plot:
         # after the report: a figure that cannot be written must not take the report along
         from premo.cli.plotfile import write_plot
@@ -204,18 +256,40 @@ def _nested(a: npt.NDArray[np.float64]) -> Any:
     return np.asarray(a, dtype=float).tolist()
 
 
-def _overestimation(mc: BoundsCheck, position: Any) -> list[list[float | None]]:
-    """``bound width / hull width`` per configuration and axis; ``None`` where the hull is
-    flat (:func:`premo.analysis.montecarlo.overestimation`)."""
-    ratio = mc.overestimation(position)
+def _ratios(ratio: npt.NDArray[np.float64]) -> list[list[float | None]]:
     return [[None if not math.isfinite(v) else float(v) for v in row] for row in ratio]
 
 
-def analysis_report(chain: Any, b: Any, mc: BoundsCheck | None) -> dict[str, Any]:
+def _overestimation(mc: BoundsCheck, position: Any) -> list[list[float | None]]:
+    """``bound width / hull width`` per configuration and axis; ``None`` where the hull is
+    flat (:func:`premo.analysis.montecarlo.overestimation`)."""
+    return _ratios(mc.overestimation(position))
+
+
+def _near_entry(near: NearHull, b: Any, i: int) -> dict[str, Any]:
+    """The ``near_hull`` object of configuration ``i``: the near-true hull and the bound's
+    overestimation against it (``null`` where the hull is flat)."""
+    over = _ratios(near.overestimation(b)[i : i + 1])[0]
+    return {
+        "position": {"lo": _nested(near.position.lo[i]), "hi": _nested(near.position.hi[i])},
+        "orientation_error": {
+            "lo": _nested(near.orientation_error.lo[i]),
+            "hi": _nested(near.orientation_error.hi[i]),
+        },
+        "overestimation": {"position": over[:3], "orientation_error": over[3:]},
+    }
+
+
+def analysis_report(
+    chain: Any, b: Any, mc: BoundsCheck | None, near: NearHull | None = None
+) -> dict[str, Any]:
     """The ``--json`` object: ``{"model", "units", "results": [...]}`` (see the README).
 
     Lengths in the model's length unit; orientation errors in rad; ``volume`` in length
     unit cubed; ``overestimation`` entries ``null`` where the sample hull is flat.
+    ``near_hull`` (with ``--mc``, else ``null``): the near-true hull
+    (:func:`premo.analysis.truehull.near_hull`) and the bound's overestimation against it,
+    per coordinate of the position and the orientation error.
     """
     over = _overestimation(mc, b.position) if mc is not None else None
     results = []
@@ -246,6 +320,8 @@ def analysis_report(chain: Any, b: Any, mc: BoundsCheck | None) -> dict[str, Any
                 "hull": {"lo": _nested(mc.hull_lo[i]), "hi": _nested(mc.hull_hi[i])},
                 "overestimation": over[i],
             }
+        if near is not None:
+            entry["near_hull"] = _near_entry(near, b, i)
         results.append(entry)
     return {"model": chain.model.name, "units": dict(chain.model.units), "results": results}
 
@@ -259,7 +335,14 @@ def _iv(lo: float, hi: float) -> str:
     return f"[{_g(lo)}, {_g(hi)}]"
 
 
-def _print_report(chain: Any, path: str, b: Any, mc: BoundsCheck | None, sens: Any) -> None:
+def _print_report(
+    chain: Any,
+    path: str,
+    b: Any,
+    mc: BoundsCheck | None,
+    sens: Any,
+    near: NearHull | None = None,
+) -> None:
     from rich.console import Console
 
     model = chain.model
@@ -278,7 +361,7 @@ def _print_report(chain: Any, path: str, b: Any, mc: BoundsCheck | None, sens: A
     for table in _bound_tables(b, head, rows, length):
         console.print(table)
     if mc is not None:
-        console.print(_check_table(mc, b, head, rows))
+        console.print(_check_table(mc, b, head, rows, near))
         if np.any(mc.outside > 0):
             console.print("[bold red]samples outside the bound: please report this[/bold red]")
     if sens is not None and sens.sources:
@@ -306,23 +389,36 @@ def _bound_tables(b: Any, head: str, rows: list[str], length: str) -> list[Any]:
     return [pos, ori]
 
 
-def _check_table(mc: BoundsCheck, b: Any, head: str, rows: list[str]) -> Any:
-    """The Monte Carlo check: samples outside and overestimation per configuration."""
+def _check_table(
+    mc: BoundsCheck, b: Any, head: str, rows: list[str], near: NearHull | None = None
+) -> Any:
+    """The Monte Carlo check: samples outside and overestimation per configuration, against
+    the sample hull and (``near``) against the near-true hull."""
     from rich.table import Table
 
     over = _overestimation(mc, b.position)
+    near_over = _ratios(near.overestimation(b)) if near is not None else None
+    caption = (
+        "overestimation = bound width / sample-hull width (an upper estimate that flatters "
+        "a loose bound: samples miss the extremes); - where the hull is flat"
+    )
+    if near_over is not None:
+        caption += "; near: against the near-true hull (searched extremes; rx ry rz: orientation)"
     check = Table(
         title=f"Monte Carlo check ({mc.samples} samples per configuration, incl. corners)",
-        caption="overestimation = bound width / sample-hull width (an upper estimate); "
-        "- where the sample hull is flat",
+        caption=caption,
     )
     check.add_column(head)
     check.add_column("outside", justify="right")
     for c in ("x", "y", "z"):
         check.add_column(f"over. {c}", justify="right")
+    if near_over is not None:
+        for c in ("x", "y", "z", "rx", "ry", "rz"):
+            check.add_column(f"near {c}", justify="right")
     for i, row in enumerate(rows):
         ok = "0" if mc.outside[i] == 0 else f"[bold red]{int(mc.outside[i])}[/bold red]"
-        check.add_row(row, ok, *("-" if v is None else f"{v:.4f}" for v in over[i]))
+        cells = [*over[i], *(near_over[i] if near_over is not None else [])]
+        check.add_row(row, ok, *("-" if v is None else f"{v:.4f}" for v in cells))
     return check
 
 
