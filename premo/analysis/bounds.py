@@ -93,7 +93,7 @@ class Bounds:
 
 
 # ----------------------------------------------------------------------------- assembly
-def _rotation_vector(skew: Interval, trace: Interval) -> Interval:
+def rotation_vector(skew: Interval, trace: Interval) -> Interval:
     """Enclosure of the rotation vector from enclosures of ``sin(a) u`` and ``1 + 2 cos a``.
 
     Valid where ``trace > 1`` (angle below pi/2): then ``a = asin(|s|)`` and the rotation
@@ -127,7 +127,7 @@ def _assemble(outs: Outputs) -> tuple[Interval, Interval, Interval]:
     rows.append(iv.stack([zero, zero, zero, one], axis=-1))
     transform = iv.stack(rows, axis=-2)
     position = sets.intersection(iv.stack(p, axis=-1), iv.stack(t, axis=-1))
-    orient = _rotation_vector(iv.stack(skew, axis=-1), trace)
+    orient = rotation_vector(iv.stack(skew, axis=-1), trace)
     return transform, position, orient
 
 
@@ -234,7 +234,7 @@ def bounds(
     box = chain.parameter_box()
     boxes = subdivided_box(box, splits) if splits else box.reshape(1, -1)
     if method == "auto" and boxes.shape[0] == 1:
-        outs = refine.adaptive(
+        outs, pos, ori = refine.adaptive(
             chain,
             Q,
             box,
@@ -242,11 +242,13 @@ def bounds(
             target=refine.TARGET if target is None else float(target),
             time_budget=time_budget,
         )
-    elif method == "auto":
-        outs = _hull_axis(evaluate(chain, boxes, Q, "mean-value"), axis=1)
+        transform, position, orient = _assemble(outs)
+        # the hulls of the sub-boxes' own assemblies are as tight or tighter
+        position, orient = sets.intersection(position, pos), sets.intersection(orient, ori)
     else:
-        outs = _hull_axis(evaluate(chain, boxes, Q, method), axis=1)
-    transform, position, orient = _assemble(outs)
+        name = "mean-value" if method == "auto" else method  # auto on a subdivided box
+        outs = _hull_axis(evaluate(chain, boxes, Q, name), axis=1)
+        transform, position, orient = _assemble(outs)
     nominal = chain.forward(cfg_model)
     return Bounds(method, cfg_model, transform, position, orient, nominal, time.perf_counter() - t0)
 

@@ -49,6 +49,9 @@ from premo.kinematics.model import Configurations
 
 Float = npt.NDArray[np.float64]
 Index = npt.NDArray[np.intp]
+#: the refinement's result: the output entries' hulls (N,), and the position and the
+#: orientation error (N, 3) as the hulls of the sub-boxes' own
+Refined = tuple[Outputs, Interval, Interval]
 
 #: default work budget per configuration (box evaluations times their cost, see the module
 #: docstring)
@@ -359,9 +362,26 @@ def _replace(leaves: _Leaves, rows: Index, halves: _Leaves) -> _Leaves:
     return leaves.join(halves).take(src)
 
 
-def _result(leaves: _Leaves, n: int) -> Outputs:
+def _result(leaves: _Leaves, n: int) -> Refined:
+    """The hulls over each configuration's sub-boxes: of the output entries, and of the
+    position and orientation error assembled per sub-box (tighter than assembled from the
+    entries' hulls: a sub-box's rotation-vector factor spans its own narrow angle range)."""
+    from premo.analysis.bounds import rotation_vector  # bounds imports this module
+
     lo, hi = _hull(leaves, n)
-    return PoseOutputs.from_entries([Interval(lo[i], hi[i]) for i in range(N_ENTRIES)])
+    outs = PoseOutputs.from_entries([Interval(lo[i], hi[i]) for i in range(N_ENTRIES)])
+    plo, phi = _measured(leaves.elo, leaves.ehi)
+    skew = Interval(leaves.elo[_SKEW].T, leaves.ehi[_SKEW].T)
+    rv = rotation_vector(skew, Interval(leaves.elo[18], leaves.ehi[18]))
+    starts = np.flatnonzero(np.r_[True, leaves.own[1:] != leaves.own[:-1]])
+    conf = leaves.own[starts]
+    both = []
+    for a, b in ((plo[:, :3], phi[:, :3]), (rv.lo, rv.hi)):
+        out_lo, out_hi = np.full((n, 3), np.nan), np.full((n, 3), np.nan)
+        out_lo[conf] = np.fmin.reduceat(a, starts, axis=0)
+        out_hi[conf] = np.fmax.reduceat(b, starts, axis=0)
+        both.append(Interval(out_lo, out_hi))
+    return outs, both[0], both[1]
 
 
 def adaptive(
@@ -375,7 +395,7 @@ def adaptive(
     time_budget: float | None = None,
     trials: int = TRIALS,
     cap: int = CAP,
-) -> Outputs:
+) -> Refined:
     """Adaptive refinement for configurations Q (N, nj) (see the module docstring).
 
     Parameters
@@ -405,9 +425,11 @@ def adaptive(
 
     Returns
     -------
-    PoseOutputs of Interval, shape (N,)
+    outputs : PoseOutputs of Interval, shape (N,)
         The output enclosures; without ``time_budget`` each configuration's are the same
         bits in any batch.
+    position, orientation_error : Interval, shape (N, 3)
+        Their hulls over the sub-boxes, each assembled on its sub-box.
     """
     n = len(Q)
     deadline = None if time_budget is None else time.perf_counter() + time_budget * n
