@@ -34,6 +34,7 @@ from premo.interval import sets
 from premo.interval import taylor_kernels as tk
 from premo.interval.array import Interval, as_interval
 from premo.interval.ctx import Context, iv
+from premo.interval.taylor_unit import unit
 
 Float = NDArray[np.float64]
 
@@ -178,6 +179,11 @@ class Taylor:
         """``self**2`` (the square of the linear part lies in ``[0, s^2]``)."""
         return Taylor(tk.sqr(self.parts, _tight()), self.shape)
 
+    def widened(self, k: Interval) -> Taylor:
+        """The model with ``k`` (batch shape S) added to its remainder."""
+        rl, rh = tk.add_constant(self.parts[4], self.parts[5], *_flat(k, self.shape), _tight())
+        return Taylor((*self.parts[:4], rl, rh), self.shape)
+
 
 def univariate(x: Taylor, kind: int) -> Taylor:
     """``f(x)`` for a function ``kind`` of :mod:`premo.interval.taylor_kernels` (``SIN``,
@@ -291,16 +297,26 @@ class TaylorContext:
 
     @staticmethod
     def normalize(v: Any) -> Any:
-        """``w / |w|`` along the last axis: each component times ``(w . w)^(-1/2)`` (an
-        exact zero component stays one)."""
+        """``w / |w|`` along the last axis (length 3), by the second-order expansion of
+        :func:`premo.interval.taylor_unit.unit` at the centre (an exact zero component stays
+        one)."""
         if not isinstance(v, Stacked | Taylor):
             return iv.normalize(v)
         w = v.parts if isinstance(v, Stacked) else [v[..., i] for i in range(v.shape[-1])]
-        n2 = TaylorContext.sqr(w[0])
-        for wi in w[1:]:
-            n2 = n2 + TaylorContext.sqr(wi)
-        inv = univariate(n2, tk.RSQRT)
-        return Stacked([wi if _is_zero(wi) else wi * inv for wi in w])
+        shape = tuple(np.broadcast_shapes(*(_shape(x) for x in w)))
+        m = next(x.m for x in w if isinstance(x, Taylor))
+        a, b, c = (_own(_lift(x, shape, m).parts) for x in w)
+        outs = unit(a, b, c, _tight())
+        return Stacked(
+            [0.0 if _is_zero(x) else Taylor(o, shape) for x, o in zip(w, outs, strict=True)]
+        )
+
+
+def _own(parts: tk.Model) -> tk.Model:
+    """The parts as writable contiguous arrays (one array type for a compiled tuple)."""
+    return tuple(  # type: ignore[return-value]
+        p if p.flags.c_contiguous and p.flags.writeable else np.array(p) for p in parts
+    )
 
 
 def _is_zero(x: Any) -> bool:

@@ -10,7 +10,7 @@ from typing import Any
 import mpmath
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import premo.interval as piv
@@ -40,7 +40,7 @@ def _mp(x: float) -> mpmath.mpf:
 
 
 @pytest.mark.parametrize("mode", MODES)
-@settings(deadline=None, max_examples=60)
+@settings(deadline=None, max_examples=60, suppress_health_check=[HealthCheck.too_slow])
 @given(a=finite, w=radius)
 def test_square_minus_x_holds_the_exact_range_within_rad_squared(
     mode: str, a: float, w: float
@@ -64,7 +64,7 @@ def test_square_minus_x_holds_the_exact_range_within_rad_squared(
 
 
 @pytest.mark.parametrize("mode", MODES)
-@settings(deadline=None, max_examples=60)
+@settings(deadline=None, max_examples=60, suppress_health_check=[HealthCheck.too_slow])
 @given(a=st.floats(-10.0, 10.0), w=st.floats(0.0, 0.1))
 def test_sin_and_cos_of_a_small_box_hold_mpmath_iv(mode: str, a: float, w: float) -> None:
     """sin and cos on ``[a, a + w]``: mpmath's interval result lies inside the model's
@@ -89,7 +89,7 @@ def test_sin_and_cos_of_a_small_box_hold_mpmath_iv(mode: str, a: float, w: float
 
 
 @pytest.mark.parametrize("mode", MODES)
-@settings(deadline=None, max_examples=40)
+@settings(deadline=None, max_examples=40, suppress_health_check=[HealthCheck.too_slow])
 @given(
     centre=st.lists(st.floats(-3.0, 3.0), min_size=3, max_size=3),
     rads=st.lists(st.floats(0.0, 0.3), min_size=3, max_size=3),
