@@ -1,11 +1,13 @@
 """Throughput of premo's interval operations against plain numpy floats and Arb / mpmath.
 
 Prints one table: for batch sizes 1, 1e3 and 1e6, the throughput (operations per second:
-intervals, or matrix products, per second) of interval ``add mul sin cos sqr`` and batched
-3x3 / 4x4 ``matmul`` in both rounding modes, next to the plain float64 numpy operation of the
-same shape (the ratio is the interval overhead), and next to per-element reference libraries
-(python-flint ``arb``, mpmath ``iv``) as the scalar baseline. A second table compares
-``np.nextafter`` with the one-ulp steps of :mod:`premo.interval.rounding`.
+intervals, or matrix products, per second) of interval ``add sub mul sqr div sin cos exp``
+and batched 3x3 / 4x4 ``matmul`` in both rounding modes, next to the plain float64 numpy
+operation of the same shape (the ratio is the interval overhead) and the target of issue 13
+for that ratio (at 1e6 entries) or latency (one 0-d operation), and next to per-element
+reference libraries (python-flint ``arb``, mpmath ``iv``) as the scalar baseline. Every
+kernel runs on one thread. A second table compares ``np.nextafter`` with the one-ulp steps
+of :mod:`premo.interval.rounding`.
 
 Every time is the best of several repeats, measured in this process, baseline and candidate
 interleaved; run it on an otherwise idle machine. Usage::
@@ -62,13 +64,41 @@ def best_time(f: Callable[[], Any], budget: float = 0.25, repeats: int = 5) -> f
 
 
 def make_data(n: int, rng: np.random.Generator) -> dict[str, Any]:
-    """Random intervals; ``n = 1`` gives 0-d arrays (a single scalar interval)."""
+    """Random intervals; ``n = 1`` gives a single scalar interval of two floats (as
+    ``Interval(1.0, 2.0)`` makes it), and float operands of numpy's scalar type."""
     shape = () if n == 1 else (n,)
     lo = np.asarray(rng.uniform(-3, 3, shape))
     hi = lo + rng.uniform(0, 0.5, shape)
-    lo2 = np.asarray(rng.uniform(-3, 3, shape))
+    lo2 = np.asarray(rng.uniform(0.5, 3, shape))
     hi2 = lo2 + rng.uniform(0, 0.5, shape)
+    if n == 1:
+        x, y = Interval(float(lo), float(hi)), Interval(float(lo2), float(hi2))
+        return {"x": x, "y": y, "a": np.float64(lo), "b": np.float64(lo2)}
     return {"x": Interval(lo, hi), "y": Interval(lo2, hi2), "a": lo, "b": lo2}
+
+
+#: the targets of issue 13: (ratio to numpy at 1e6 entries, fast, tight; latency of one op)
+TARGETS: dict[str, tuple[str, str]] = {
+    "add": ("<= 3", "<= 10"),
+    "sub": ("<= 3", "<= 10"),
+    "mul": ("<= 3", "<= 10"),
+    "sqr": ("<= 3", "<= 10"),
+    "sin": ("<= 2", "<= 2"),
+    "cos": ("<= 2", "<= 2"),
+    "exp": ("<= 2", "<= 2"),
+    "matmul 3x3": ("<= 4", "<= 4"),
+    "matmul 4x4": ("<= 4", "<= 4"),
+}
+
+
+def target(name: str, n: int) -> str:
+    """The issue's target for the row: a ratio at 1e6 entries, a latency for one op."""
+    if n == 1:
+        return "<= 5 us" if name.startswith("matmul") else "<= 1 us"
+    if n < 1_000_000 or name not in TARGETS:
+        return ""
+    fast, tight = TARGETS[name]
+    return fast if fast == tight else f"{fast} / {tight}"
 
 
 Row = tuple[str, Callable[[], Any] | None, Callable[[], Any], int]
@@ -80,10 +110,13 @@ def ops(n: int, rng: np.random.Generator) -> list[Row]:
     x, y, a, b = d["x"], d["y"], d["a"], d["b"]
     rows: list[Row] = [
         ("add", lambda: x + y, lambda: a + b, n),
+        ("sub", lambda: x - y, lambda: a - b, n),
         ("mul", lambda: x * y, lambda: a * b, n),
+        ("sqr", lambda: iv.sqr(x), lambda: a * a, n),
+        ("div", lambda: x / y, lambda: a / b, n),
         ("sin", lambda: iv.sin(x), lambda: np.sin(a), n),
         ("cos", lambda: iv.cos(x), lambda: np.cos(a), n),
-        ("sqr", lambda: iv.sqr(x), lambda: a * a, n),
+        ("exp", lambda: iv.exp(x), lambda: np.exp(a), n),
     ]
     for k in (3, 4):
         shape = (k, k) if n == 1 else (n, k, k)
@@ -114,7 +147,9 @@ def reference_rates(rng: np.random.Generator, n: int = 300) -> dict[str, dict[st
             "mul": lambda: [p * q for p, q in zip(xs, ys, strict=True)],
             "sin": lambda: [p.sin() for p in xs],
             "cos": lambda: [p.cos() for p in xs],
+            "sub": lambda: [p - q for p, q in zip(xs, ys, strict=True)],
             "sqr": lambda: [p * p for p in xs],
+            "exp": lambda: [p.exp() for p in xs],
             "matmul 3x3": lambda: [m * m for m in mats[3]],
             "matmul 4x4": lambda: [m * m for m in mats[4]],
         }
@@ -137,7 +172,9 @@ def reference_rates(rng: np.random.Generator, n: int = 300) -> dict[str, dict[st
             "mul": lambda: [p * q for p, q in zip(xi, yi, strict=True)],
             "sin": lambda: [mpiv.sin(p) for p in xi],
             "cos": lambda: [mpiv.cos(p) for p in xi],
+            "sub": lambda: [p - q for p, q in zip(xi, yi, strict=True)],
             "sqr": lambda: [p**2 for p in xi],
+            "exp": lambda: [mpiv.exp(p) for p in xi],
             "matmul 3x3": lambda: [m * m for m in mm[3]],
             "matmul 4x4": lambda: [m * m for m in mm[4]],
         }
@@ -175,7 +212,9 @@ def main(argv: list[str] | None = None) -> int:
     ref_names = list(refs)
     head = (
         f"| {'op':<10} | {'n':>7} | {'numpy':>8} | {'fast':>8} | {'ratio':>6} | {'tight':>8} | "
-        f"{'ratio':>6} | {'1 op fast':>9} | " + " | ".join(f"{r:>9}" for r in ref_names) + " |"
+        f"{'ratio':>6} | {'target':>11} | {'1 op fast':>9} | "
+        + " | ".join(f"{r:>9}" for r in ref_names)
+        + " |"
     )
     emit(head)
     emit("|" + "|".join("-" * (len(c) + 0) for c in head.split("|")[1:-1]) + "|")
@@ -198,7 +237,7 @@ def main(argv: list[str] | None = None) -> int:
             def ratio(t: float | None, t_np: float = t_np) -> str:
                 return "n/a" if t is None else f"{t / t_np:.1f}"
 
-            lat = "" if n != 1 or cells["fast"] is None else f"{cells['fast'] * 1e6:.1f} us"
+            lat = "" if n != 1 or cells["fast"] is None else f"{cells['fast'] * 1e6:.2f} us"
             ref_cells = " | ".join(
                 f"{fmt_rate(refs[r].get(name)) if n == 1 else '':>9}" for r in ref_names
             )
@@ -206,7 +245,7 @@ def main(argv: list[str] | None = None) -> int:
             emit(
                 f"| {name:<10} | {n:>7} | {fmt_rate(rate_np):>8} | {rate(fast):>8} | "
                 f"{ratio(fast):>6} | {rate(tight):>8} | {ratio(tight):>6} | "
-                f"{lat:>9} | {ref_cells} |"
+                f"{target(name, n):>11} | {lat:>9} | {ref_cells} |"
             )
     # one-ulp steps on 1e6 floats
     c = rng.standard_normal(1_000_000)
@@ -214,8 +253,7 @@ def main(argv: list[str] | None = None) -> int:
         steps = {
             "np.nextafter(c, -inf)": lambda: np.nextafter(c, -np.inf),
             "Rump c - (phi|c| + eta)": lambda: c - (rnd._PHI * np.abs(c) + rnd.ETA),
-            "premo step_down (Rump, +inf guarded)": lambda: rnd.step_down(c),
-            "next_down (tight mode's exact step)": lambda: rnd.next_down(c),
+            "premo step_down (compiled, +inf guarded)": lambda: rnd.step_down(c),
         }
         base = best_time(steps["np.nextafter(c, -inf)"], budget)
         emit()

@@ -86,7 +86,9 @@ def _flat(*ivs: Interval) -> tuple[tuple[int, ...], list[Float]]:
 
 
 def _outputs(shape: tuple[int, ...]) -> tuple[Float, Float]:
-    return np.empty(shape), np.empty(shape)
+    # one allocation for both endpoint arrays (large ones cost page faults, not copies)
+    both = np.empty((2, *shape))
+    return both[0, ...], both[1, ...]  # views, also for shape () (both[0] is a copy there)
 
 
 def _binary(x: IntervalLike, y: IntervalLike, one: _Compiled, loop: Any) -> Interval:

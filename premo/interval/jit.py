@@ -97,7 +97,7 @@ _OPTIONS: dict[str, Any] = {
 }
 
 
-def kernel(fn: F | None = None, *, parallel: bool = False) -> Any:
+def kernel(fn: F | None = None, *, parallel: bool = False, inline: bool = False) -> Any:
     """Compile ``fn`` with premo's numba options (see the module docstring).
 
     Parameters
@@ -107,6 +107,10 @@ def kernel(fn: F | None = None, *, parallel: bool = False) -> Any:
     parallel : bool
         Compile ``numba.prange`` loops to run on all cores (for kernels over whole
         frontiers or batches, not for small elementwise steps).
+    inline : bool
+        Inline the function into the kernels that call it at numba's level (numba's
+        ``inline="always"``), for a loop body too large for LLVM's inliner: a call left in
+        a loop stops its vectorisation.
 
     Returns
     -------
@@ -115,7 +119,9 @@ def kernel(fn: F | None = None, *, parallel: bool = False) -> Any:
     """
 
     def wrap(f: F) -> Any:
-        dispatcher = numba.njit(parallel=parallel, **_OPTIONS)(f)
+        dispatcher = numba.njit(
+            parallel=parallel, inline="always" if inline else "never", **_OPTIONS
+        )(f)
         KERNELS[f"{f.__module__}.{f.__qualname__}"] = dispatcher
         return dispatcher
 

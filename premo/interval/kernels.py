@@ -108,4 +108,5 @@ def eft_ok_s(p: float, a: float, b: float) -> bool:
     """Whether the error-free product of ``a`` and ``b`` with rounded result ``p`` is exact
     (no partial product underflows or overflows)."""
     ap = abs(p)
-    return EFT_MIN <= ap <= EFT_MAX and abs(a) <= EFT_MAX and abs(b) <= EFT_MAX
+    # & instead of and: no branches, so that loops calling it vectorise
+    return (ap >= EFT_MIN) & (ap <= EFT_MAX) & (abs(a) <= EFT_MAX) & (abs(b) <= EFT_MAX)

@@ -347,9 +347,8 @@ def sum_step_up_scalar(s: float) -> float:
 def step_down_nonneg_scalar(c: float) -> float:
     """:func:`step_down_nonneg` of one float (clipped to [0, MAX]; NaN stays)."""
     v = c * _ONE_DOWN - ETA
-    if v != v:
-        return v
-    return min(max(v, 0.0), MAX)
+    v = 0.0 if v < 0.0 else v  # comparisons with NaN are false: NaN stays
+    return MAX if v > MAX else v
 
 
 @kernel

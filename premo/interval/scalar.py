@@ -78,18 +78,14 @@ def fmax_s(x: float, y: float) -> float:
 
 @kernel
 def _min_nan(x: float, y: float) -> float:
-    # np.minimum: NaN propagates
-    if x != x or y != y:
-        return _NAN
-    return x if x <= y else y
+    # np.minimum: NaN propagates (x when x is NaN, y when y is); a select, no branch
+    return x if (x <= y) | (x != x) else y
 
 
 @kernel
 def _max_nan(x: float, y: float) -> float:
     # np.maximum: NaN propagates
-    if x != x or y != y:
-        return _NAN
-    return x if x >= y else y
+    return x if (x >= y) | (x != x) else y
 
 
 # ---------------------------------------------------------------------------------------
@@ -185,7 +181,7 @@ def _mul_each(al: float, ah: float, bl: float, bh: float, tight: bool) -> tuple[
     return lo, hi
 
 
-@kernel
+@kernel(inline=True)
 def mul_fast_main(al: float, ah: float, bl: float, bh: float) -> tuple[float, float, bool]:
     """Fast-mode product of the regular entries, branch-free: ``(lo, hi, ok)``.
 
@@ -205,11 +201,11 @@ def mul_fast_main(al: float, ah: float, bl: float, bh: float) -> tuple[float, fl
     # p - p is NaN for a NaN or infinite product (an infinite one is a regular bound too,
     # but then the NaN test only sends a rare entry to the careful path)
     finite = (p1 - p1) + (p2 - p2) + (p3 - p3) + (p4 - p4) == 0
-    ok = abs(lo * hi) > 0 and finite
+    ok = (abs(lo * hi) > 0) & finite  # & and |, not and/or: branches stop vectorisation
     return r.step_down_scalar(lo), r.step_up_scalar(hi), ok
 
 
-@kernel
+@kernel(inline=True)
 def mul_tight_main(al: float, ah: float, bl: float, bh: float) -> tuple[float, float, bool]:
     """Tight-mode product of the regular entries, branch-free: ``(lo, hi, ok)``.
 
@@ -248,11 +244,11 @@ def mul_tight_main(al: float, ah: float, bl: float, bh: float) -> tuple[float, f
     finite = (p1 - p1) + (p2 - p2) + (p3 - p3) + (p4 - p4) + (e_lo - e_lo) + (e_hi - e_hi) == 0
     ok = (
         finite
-        and n_lo == 1
-        and n_hi == 1
-        and eft_ok_s(lo, la, lb)
-        and eft_ok_s(hi, ha, hb)
-        and abs(lo * hi) > 0
+        & (n_lo == 1)
+        & (n_hi == 1)
+        & eft_ok_s(lo, la, lb)
+        & eft_ok_s(hi, ha, hb)
+        & (abs(lo * hi) > 0)
     )
     return r.directed_scalar(lo, e_lo, True, False), r.directed_scalar(hi, e_hi, True, True), ok
 
@@ -357,7 +353,7 @@ def recip_i(xl: float, xh: float, tight: bool) -> tuple[float, float]:
     return div_ii(1.0, 1.0, xl, xh, tight)
 
 
-@kernel
+@kernel(inline=True)
 def sqr_tight_main(xl: float, xh: float) -> tuple[float, float, bool]:
     """Tight-mode square of the regular entries, branch-free: ``(lo, hi, ok)``.
 
@@ -371,8 +367,8 @@ def sqr_tight_main(xl: float, xh: float) -> tuple[float, float, bool]:
     e_lo = two_prod_err_s(m_lo, m_lo, p_lo)
     e_hi = two_prod_err_s(m_hi, m_hi, p_hi)
     lo = r.directed_scalar(p_lo, e_lo, True, False)
-    ok_lo = m_lo == 0 or (eft_ok_s(p_lo, m_lo, m_lo) and e_lo - e_lo == 0)
-    ok = ok_lo and eft_ok_s(p_hi, m_hi, m_hi) and e_hi - e_hi == 0
+    ok_lo = (m_lo == 0) | (eft_ok_s(p_lo, m_lo, m_lo) & (e_lo - e_lo == 0))
+    ok = ok_lo & eft_ok_s(p_hi, m_hi, m_hi) & (e_hi - e_hi == 0)
     return (lo if m_lo != 0 else 0.0), r.directed_scalar(p_hi, e_hi, True, True), ok
 
 
