@@ -168,3 +168,31 @@ def test_division_by_a_range_holding_zero_is_the_whole_line() -> None:
     (x,) = _variables([-1.0], [1.0])
     y = (1.0 / x).range()
     assert y.lo == -np.inf and y.hi == np.inf
+
+
+@pytest.mark.parametrize("mode", MODES)
+@settings(deadline=None, max_examples=60, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    centre=st.lists(st.floats(-2.0, 2.0), min_size=3, max_size=3),
+    rads=st.lists(st.floats(0.0, 1.0), min_size=3, max_size=3),
+    seed=st.integers(0, 2**31),
+)
+def test_unit_vectors_hold_sampled_directions(
+    mode: str, centre: list[float], rads: list[float], seed: int
+) -> None:
+    """``v / |v|`` over any box (near or around the zero vector too: then unbounded)
+    holds the directions of sampled points and corners."""
+    lo = [c - r for c, r in zip(centre, rads, strict=True)]
+    hi = [c + r for c, r in zip(centre, rads, strict=True)]
+    with piv.rounding_mode(mode):  # type: ignore[arg-type]
+        u = ctx.normalize(ctx.stack(_variables(lo, hi), axis=-1))
+        ranges = [tm.enclosure(u[..., i]) for i in range(3)]
+    rng = np.random.default_rng(seed)
+    pts = np.array(lo) + (np.array(hi) - np.array(lo)) * rng.random((300, 3))
+    corners = np.array([[(hi if (k >> i) & 1 else lo)[i] for i in range(3)] for k in range(8)])
+    pts = np.concatenate([pts, corners])
+    norms = np.linalg.norm(pts, axis=1)
+    pts, norms = pts[norms > 0], norms[norms > 0]
+    for i, rg in enumerate(ranges):
+        v = pts[:, i] / norms
+        assert np.all(v >= rg.lo - 1e-12) and np.all(v <= rg.hi + 1e-12)
