@@ -7,6 +7,12 @@ process, with the full bounds pipeline (:func:`premo.analysis.bounds.evaluate`, 
 the point propagation and the orientation outputs), and with the thesis's INTLAB figure of
 17.6 ms per interval evaluation (thesis section 5.3).
 
+The interval pose on plain interval boxes is the fused compiled kernel
+(:mod:`premo.kinematics.chain_kernel`); the point pose is the chain's generic numpy code.
+A second table checks the targets of issue 13 against ratios measured in this run: the
+3-joint chain's interval FK rate (>= 3M/s, and within 5x of the float FK on the same batch)
+and the Puma ``auto`` bound per configuration (<= 1 ms).
+
 Run: ``python benchmarks/forward.py [--sizes 1000,10000,100000] [--repeat 3] [--readme]``
 (``--readme`` rewrites the README's block ``forward``).
 """
@@ -82,6 +88,33 @@ def markdown(rows: list[tuple[str, int, float, float, float]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def auto_ms(repeat: int) -> float:
+    """Milliseconds per configuration of the Puma's ``auto`` bound on its own configurations."""
+    from premo.analysis.bounds import bounds
+
+    chain = premo.load_model(EXAMPLES / "puma560.yaml")
+    n = len(chain.configs_internal(None))
+    return 1e3 * best_of(partial(bounds, chain, None, method="auto"), repeat) / n
+
+
+def targets(rows: list[tuple[str, int, float, float, float]], ms: float) -> Any:
+    """The issue's targets against this run's figures (largest batch of the 3-joint chain)."""
+    from rich.table import Table
+
+    label, k, rate, point, _ = max((r for r in rows if r[0].startswith("XY")), key=lambda r: r[1])
+    table = Table(title=f"Targets (issue 13), {label.split(' (')[0]}, K = {k:,}")
+    for col in ("figure", "measured", "target", "met"):
+        table.add_column(col)
+    checks = [
+        ("interval FK / s", f"{rate:,.0f}", ">= 3,000,000", rate >= 3e6),
+        ("interval / float FK time", f"{point / rate:.2f}x", "<= 5x", point / rate <= 5),
+        ("Puma auto bound per configuration", f"{ms:.2f} ms", "<= 1 ms", ms <= 1.0),
+    ]
+    for name, got, want, ok in checks:
+        table.add_row(name, got, want, "yes" if ok else "no")
+    return table
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--sizes", default="1000,10000,100000")
@@ -124,7 +157,9 @@ def main() -> None:
                 f"{k / t_ev:,.0f}",
                 f"{INTLAB_MS * 1e-3 * rate:,.0f}x faster",
             )
-    Console(width=150).print(table)
+    console = Console(width=150)
+    console.print(table)
+    console.print(targets(rows, auto_ms(args.repeat)))
     if args.readme:
         import sys
 

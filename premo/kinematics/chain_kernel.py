@@ -69,6 +69,8 @@ THETA = 8
 WIDTH = 16
 #: batch elements per task of the parallel loop (scratch is allocated once per task)
 CHUNK = 256
+#: batches from this size on run on all cores
+PARALLEL_MIN = 2**14
 
 Float = npt.NDArray[np.float64]
 Int = npt.NDArray[np.int64]
@@ -158,6 +160,11 @@ def _ss(a: T3, b: T3, tight: bool) -> T3:
 
 
 @kernel
+def _sq(a: T3, tight: bool) -> T3:
+    return _ssqr(a[0], a[1], a[2], tight)
+
+
+@kernel
 def _neg(a: T3) -> T3:
     return -a[1], -a[0], a[2]
 
@@ -228,7 +235,7 @@ def _rodrigues(w: V3, thl: float, thh: float, tight: bool) -> tuple[M9, M9]:
     vl, vh = _vers(thl, thh, tight)
     s, v = (sl, sh, False), (vl, vh, False)
     wx, wy, wz = w
-    sx, sy, sz = _ssqr(*wx, tight), _ssqr(*wy, tight), _ssqr(*wz, tight)
+    sx, sy, sz = _sq(wx, tight), _sq(wy, tight), _sq(wz, tight)
     d0 = _unit_term(v, sy, sz, sx, tight)
     d1 = _unit_term(v, sx, sz, sy, tight)
     d2 = _unit_term(v, sx, sy, sz, tight)
@@ -401,8 +408,9 @@ def _evaluate(
             codes[12 + i] = p[i][2]
 
 
-@kernel(parallel=True)
-def _run(
+@kernel
+def _chunk(
+    c: int,
     prog: Int,
     ent: Int,
     consts: Float,
@@ -410,26 +418,51 @@ def _run(
     pidx: Int,
     qidx: Int,
     span: Int,
-    out_lo: Float,
-    out_hi: Float,
-    codes: Int,
+    out: tuple[Float, Float, Int],
     tight: bool,
 ) -> None:
-    """The batch: the pose over the elements ``span[0]:span[1]`` (the identity if empty)
-    into rows 0-11 of the outputs, and, if ``span[3] >= 0``, the point ``t`` of element
-    ``span[3]`` moved back through the elements ``span[2]:span[3]`` into rows 12-14."""
-    nb = pidx.shape[0]
+    """Batch elements ``c * CHUNK`` to ``(c + 1) * CHUNK`` (see :func:`run`)."""
     n_ent = ent.shape[0]
+    vl = np.empty(n_ent)
+    vh = np.empty(n_ent)
     vc = np.zeros(n_ent, dtype=np.int64)
     for e in range(n_ent):
         vc[e] = 1 if ent[e, 0] == CONST else 0
-    n_chunks = (nb + CHUNK - 1) // CHUNK
-    for c in numba_prange(n_chunks):
-        vl = np.empty(n_ent)
-        vh = np.empty(n_ent)
-        for b in range(c * CHUNK, min(nb, (c + 1) * CHUNK)):
-            _values(ent, consts, tabs, pidx[b], qidx[b], b, vl, vh)
-            _evaluate(prog, vl, vh, vc, span, out_lo, out_hi, codes, b, tight)
+    for b in range(c * CHUNK, min(pidx.shape[0], (c + 1) * CHUNK)):
+        _values(ent, consts, tabs, pidx[b], qidx[b], b, vl, vh)
+        _evaluate(prog, vl, vh, vc, span, out[0], out[1], out[2], b, tight)
+
+
+@kernel
+def _run_serial(
+    prog: Int,
+    ent: Int,
+    consts: Float,
+    tabs: tuple[Float, Float, Float, Float, Float, Float, Float, Float],
+    pidx: Int,
+    qidx: Int,
+    span: Int,
+    out: tuple[Float, Float, Int],
+    tight: bool,
+) -> None:
+    for c in range((pidx.shape[0] + CHUNK - 1) // CHUNK):
+        _chunk(c, prog, ent, consts, tabs, pidx, qidx, span, out, tight)
+
+
+@kernel(parallel=True)
+def _run_parallel(
+    prog: Int,
+    ent: Int,
+    consts: Float,
+    tabs: tuple[Float, Float, Float, Float, Float, Float, Float, Float],
+    pidx: Int,
+    qidx: Int,
+    span: Int,
+    out: tuple[Float, Float, Int],
+    tight: bool,
+) -> None:
+    for c in numba_prange((pidx.shape[0] + CHUNK - 1) // CHUNK):
+        _chunk(c, prog, ent, consts, tabs, pidx, qidx, span, out, tight)
 
 
 def run(
@@ -455,6 +488,8 @@ def run(
     out_hi = np.empty((15, nb))
     codes = np.zeros(15, dtype=np.int64)
     spans = np.array(span, dtype=np.int64)
-    _run(prog, ent, consts, tabs, pidx, qidx, spans, out_lo, out_hi, codes,
+    # the threads pay off on large batches only (and a loaded machine makes them wait)
+    loop = _run_parallel if nb >= PARALLEL_MIN else _run_serial
+    loop(prog, ent, consts, tabs, pidx, qidx, spans, (out_lo, out_hi, codes),
          r.get_rounding() == "tight")  # fmt: skip
     return out_lo, out_hi, codes
