@@ -10,9 +10,10 @@ value lies in that sum for some reals of the intervals. The linear part keeps th
 correlation between the quantities that share a parameter (an axis in every entry of its
 rotation, a joint value in a sine and a cosine), which interval arithmetic forgets at each
 operation; products of two linear parts, the Lagrange remainders of ``sin``, ``cos``,
-``sqrt`` and ``1/x``, and all rounding go into ``r``. Every operation is interval arithmetic
-on the parts (:mod:`premo.interval.arithmetic`, rounded outward there), plus one compiled
-sum of magnitudes (rounded up by :mod:`premo.interval.rounding`'s steps).
+``vers``, ``sqrt`` and ``1/x`` and of a unit axis ``v / |v|`` (its second-order expansion,
+:mod:`premo.interval.taylor_unit`), and all rounding go into ``r``. Each operation is one
+compiled loop over the batch (:mod:`premo.interval.taylor_kernels`) that rounds only through
+:mod:`premo.interval.scalar`'s endpoint operations.
 
 The enclosure of a Taylor model (:meth:`Taylor.range`) is ``c + [-s, s] + r`` with
 ``s = sum_j |g_j|``. :data:`taylor_ctx` is the :class:`~premo.interval.ctx.Context`;
