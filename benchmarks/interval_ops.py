@@ -10,7 +10,9 @@ kernel runs on one thread. A second table compares ``np.nextafter`` with the one
 of :mod:`premo.interval.rounding`.
 
 Every time is the best of several repeats, measured in this process, baseline and candidate
-interleaved; run it on an otherwise idle machine. Usage::
+interleaved, as CPU time of the process with numba's threads set to one: single-thread
+figures, which other processes on a shared machine inflate far less than wall time
+(``--wall`` measures wall time and leaves numba's thread count alone). Usage::
 
     python benchmarks/interval_ops.py [--quick] [--readme]
 
@@ -47,19 +49,24 @@ except ImportError:  # written in parallel; the rows say n/a until it lands
     imatmul = None  # type: ignore[assignment]
 
 
+#: the clock of :func:`best_time` (``--wall`` switches it to wall time)
+CLOCK: dict[str, Callable[[], float]] = {"now": time.process_time}
+
+
 def best_time(f: Callable[[], Any], budget: float = 0.25, repeats: int = 5) -> float:
     """Best time of one call of ``f`` (seconds), over ``repeats`` batches of calls."""
+    now = CLOCK["now"]
     f()
-    t0 = time.perf_counter()
+    t0 = now()
     f()
-    one = max(time.perf_counter() - t0, 1e-7)
+    one = max(now() - t0, 1e-7)
     number = max(1, int(budget / repeats / one))
     best = float("inf")
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = now()
         for _ in range(number):
             f()
-        best = min(best, (time.perf_counter() - t0) / number)
+        best = min(best, (now() - t0) / number)
     return best
 
 
@@ -197,11 +204,19 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="shorter timing budget")
     parser.add_argument("--readme", action="store_true", help="rewrite the README's tables")
+    parser.add_argument("--wall", action="store_true", help="wall time, numba's threads")
     args = parser.parse_args(argv)
+    if args.wall:
+        CLOCK["now"] = time.perf_counter
+    else:
+        import numba
+
+        numba.set_num_threads(1)
     budget = 0.05 if args.quick else 0.25
     rng = np.random.default_rng(0)
     print(f"# premo.interval throughput, {platform.machine()} {platform.processor() or ''}")
     print(f"# numpy {np.__version__}, python {platform.python_version()}")
+    print(f"# {'wall time' if args.wall else 'CPU time, one thread'}")
     lines: list[str] = []
 
     def emit(line: str = "") -> None:

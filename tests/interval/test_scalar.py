@@ -1,11 +1,15 @@
-"""The compiled endpoint-pair operations of :mod:`premo.interval.scalar` against the array
-operations of :mod:`premo.interval` (both modes): the same endpoints, value for value.
+"""The compiled endpoint-pair operations of :mod:`premo.interval.scalar`, both modes.
 
-The operands are every pair of intervals built from a list of hard endpoints (zeros of both
-signs, subnormals, the underflow and overflow thresholds of products, huge and infinite
-values, empties) plus random intervals of random magnitudes. Signed zeros are compared as
-equal: ``[-0, x]`` and ``[0, x]`` are the same set, and numpy's own ``fmin`` does not fix the
-sign of a zero result.
+- Against exact rational arithmetic: in tight mode the endpoints are the tightest binary64
+  enclosure of the exact hull (operands in the range where the error-free transformations
+  are exact), in fast mode they enclose it within two ulps; IEEE 1788's special cases
+  (empties, zeros times infinities, division by intervals containing 0) by their values.
+- Batch against scalar: the array operations (compiled loops with a vectorised main pass and
+  a careful second pass) give every entry the scalar operation's endpoints. The operands
+  are every pair of intervals built from hard endpoints (zeros of both signs, subnormals,
+  the underflow and overflow thresholds of products, huge and infinite values, empties)
+  plus random intervals of random magnitudes. Signed zeros compare equal (``[-0, x]`` and
+  ``[0, x]`` are the same set).
 """
 
 from __future__ import annotations
@@ -13,6 +17,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Callable, Sequence
+from fractions import Fraction
 from typing import Any
 
 import numpy as np
@@ -179,3 +184,125 @@ def test_random_products_and_quotients_equal_the_array_ops(
         for fn, one in ((iv.mul, sc.mul_ii), (iv.div, sc.div_ii), (iv.add, sc.add_ii)):
             arr = fn(_ivs([x]), _ivs([y]))
             _check(fn.__name__, [(*x, *y, tight)], arr, one)
+
+
+# ------------------------------------------------------------------ exact references
+def _tightest(q: Fraction, up: bool) -> float:
+    """The float nearest ``q`` in one direction, by Python's correctly rounded division."""
+    f = float(q)
+    if up and Fraction(f) < q:
+        f = math.nextafter(f, INF)
+    if not up and Fraction(f) > q:
+        f = math.nextafter(f, -INF)
+    return f
+
+
+def _exact_hull(op: str, x: tuple[float, float], y: tuple[float, float]) -> tuple[float, float]:
+    if op == "div":
+        vals = [Fraction(a) / Fraction(b) for a in x for b in y]
+    else:
+        f = {"add": lambda a, b: a + b, "sub": lambda a, b: a - b, "mul": lambda a, b: a * b}[op]
+        pairs = [(x[0], y[0]), (x[1], y[1])] if op == "add" else [(a, b) for a in x for b in y]
+        vals = [f(Fraction(a), Fraction(b)) for a, b in pairs]
+    return _tightest(min(vals), False), _tightest(max(vals), True)
+
+
+_moderate = st.floats(2.0**-400, 2.0**400).flatmap(
+    lambda m: st.sampled_from([m, -m]) if m else st.just(m)
+)
+
+
+@settings(max_examples=400, deadline=None)
+@given(_moderate, _moderate, _moderate, _moderate, st.sampled_from(["add", "sub", "mul", "div"]))
+def test_tight_mode_is_the_tightest_hull_and_fast_mode_two_ulps_around_it(
+    a: float, b: float, c: float, d: float, op: str
+) -> None:
+    x, y = (min(a, b), max(a, b)), (min(c, d), max(c, d))
+    if op == "div" and y[0] < 0 < y[1]:
+        y = (abs(y[0]), abs(y[1])) if abs(y[0]) <= abs(y[1]) else (abs(y[1]), abs(y[0]))
+    lo, hi = _exact_hull(op, x, y)
+    fn = {"add": sc.add_ii, "sub": sc.sub_ii, "mul": sc.mul_ii, "div": sc.div_ii}[op]
+    assert fn(*x, *y, True) == (lo, hi)
+    f_lo, f_hi = fn(*x, *y, False)
+    assert f_lo <= lo and hi <= f_hi
+    assert math.nextafter(math.nextafter(f_lo, INF), INF) >= lo
+    assert math.nextafter(math.nextafter(f_hi, -INF), -INF) <= hi
+
+
+@settings(max_examples=300, deadline=None)
+@given(_moderate, _moderate)
+def test_sqr_and_sqrt_against_exact_squares(a: float, b: float) -> None:
+    lo, hi = min(a, b), max(a, b)
+    m_lo = 0.0 if lo <= 0 <= hi else min(abs(lo), abs(hi))
+    m_hi = max(abs(lo), abs(hi))
+    exact = (_tightest(Fraction(m_lo) ** 2, False), _tightest(Fraction(m_hi) ** 2, True))
+    assert sc.sqr_i(lo, hi, True) == exact
+    f_lo, f_hi = sc.sqr_i(lo, hi, False)
+    assert f_lo <= exact[0] and exact[1] <= f_hi
+    s_lo, s_hi = sc.sqrt_i(abs(lo), abs(lo) + abs(hi), True)
+    for v, up in ((abs(lo), False), (abs(lo) + abs(hi), True)):
+        r_ = s_hi if up else s_lo
+        # the tightest float bound of sqrt(v): r^2 on the right side of v, its neighbour not
+        nxt = math.nextafter(r_, -INF if up else INF)
+        if up:
+            assert Fraction(r_) ** 2 >= Fraction(v) and Fraction(nxt) ** 2 < Fraction(v)
+        else:
+            assert Fraction(r_) ** 2 <= Fraction(v) and Fraction(nxt) ** 2 > Fraction(v)
+
+
+_SPECIAL_CASES = [
+    (sc.mul_ii, (0.0, 0.0, -INF, INF), (0.0, 0.0)),
+    (sc.mul_ii, (NAN, NAN, 1.0, 2.0), (NAN, NAN)),
+    (sc.mul_ii, (NAN, NAN, 0.0, 0.0), (NAN, NAN)),
+    (sc.mul_ii, (0.0, 1.0, -INF, INF), (-INF, INF)),
+    (sc.mul_ii, (1.0, 2.0, 3.0, INF), (3.0, INF)),
+    (sc.div_ii, (1.0, 2.0, 0.0, 0.0), (NAN, NAN)),
+    (sc.div_ii, (1.0, 2.0, 0.0, 4.0), (0.25, INF)),
+    (sc.div_ii, (-2.0, -1.0, 0.0, 4.0), (-INF, -0.25)),
+    (sc.div_ii, (-1.0, 2.0, -1.0, 1.0), (-INF, INF)),
+    (sc.div_ii, (0.0, 0.0, -1.0, 1.0), (0.0, 0.0)),
+    (sc.div_ii, (1.0, 2.0, -INF, -4.0), (-0.5, 0.0)),
+    (sc.add_ii, (-INF, 1.0, 2.0, INF), (-INF, INF)),
+    (sc.add_ii, (NAN, NAN, 2.0, INF), (NAN, NAN)),
+    (sc.sub_ii, (1.0, 2.0, 1.0, 2.0), (-1.0, 1.0)),
+]
+
+
+def _near(got: tuple[float, float], want: tuple[float, float], tight: bool) -> bool:
+    """``got`` is ``want`` (tight), or encloses it within two ulps a side (fast)."""
+    if math.isnan(want[0]):
+        return math.isnan(got[0]) and math.isnan(got[1])
+    if tight:
+        return got == want
+    lo2 = math.nextafter(math.nextafter(got[0], INF), INF)
+    hi2 = math.nextafter(math.nextafter(got[1], -INF), -INF)
+    return got[0] <= want[0] <= lo2 and hi2 <= want[1] <= got[1]
+
+
+@pytest.mark.parametrize("tight", [False, True])
+@pytest.mark.parametrize(("fn", "args", "want"), _SPECIAL_CASES)
+def test_special_cases(
+    fn: Any, args: tuple[float, ...], want: tuple[float, float], tight: bool
+) -> None:
+    got = fn(*args, tight)
+    assert _near(got, want, tight), (args, got)
+
+
+@pytest.mark.parametrize("tight", [False, True])
+def test_unary_special_cases(tight: bool) -> None:
+    for got, want in [
+        (sc.sqr_i(-1.0, 2.0, tight), (0.0, 4.0)),
+        (sc.sqr_i(-INF, 2.0, tight), (0.0, INF)),
+        (sc.sqrt_i(-1.0, 4.0, tight), (0.0, 2.0)),
+        (sc.sqrt_i(-2.0, -1.0, tight), (NAN, NAN)),
+        (sc.pown_i(0.0, 0.0, -1, tight), (NAN, NAN)),
+        (sc.pown_i(-2.0, 3.0, 0, tight), (1.0, 1.0)),
+        (sc.pown_i(-2.0, 1.0, 2, tight), (0.0, 4.0)),
+        (sc.recip_i(-1.0, 2.0, tight), (-INF, INF)),
+    ]:
+        assert _near(got, want, tight), (got, want)
+    lo, hi = sc.pown_i(-2.0, 1.0, 3, tight)  # fast mode steps every product
+    assert lo <= -8.0 and hi >= 1.0 and (not tight or (lo, hi) == (-8.0, 1.0))
+    assert np.isnan(sc.intersect_i(0.0, 1.0, 2.0, 3.0)).all()
+    assert sc.hull_i(NAN, NAN, 1.0, 2.0) == (1.0, 2.0)
+    assert sc.abs_i(-3.0, 2.0) == (0.0, 3.0) and sc.mig_i(-3.0, -2.0) == 2.0
