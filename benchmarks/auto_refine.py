@@ -87,6 +87,8 @@ def main() -> None:
     for i, (chain, configs) in enumerate(random_chains.chains(args.count, args.seed)):
         table[i] = rated(chain, configs, methods, args.repeat)
         joints[i] = chain.n_joints
+        cells = "".join(f"{p:14.4f}{o:8.4f}{1e3 * t:8.1f}" for p, o, t in table[i])
+        print(f"{f'#{i} ({chain.n_joints} joints)':28s}{cells}", flush=True)
     print(f"\n{args.count} random chains (seed {args.seed}), worst ratio per chain:")
     print(
         f"{'method':12s}{'median':>9s}{'p90':>9s}{'worst':>9s}{'ori med':>9s}"

@@ -1,33 +1,35 @@
-"""Adaptive refinement that finds the culprit: branch and bound on the bound's own extremes.
+"""Adaptive refinement that finds the culprit: branch and bound on the bound's own ends.
 
 A configuration's bound is the hull, over its sub-boxes, of each output's enclosure on the
-sub-box (the natural extension, the mean-value form and, after the first round, the
-first-order Taylor model, intersected). Only the sub-boxes that attain the hull's ends
-matter: splitting any other one cannot move the bound. So every round, per configuration:
+sub-box (the natural extension, the mean-value form and the first-order Taylor model,
+intersected). Only the sub-boxes that attain the hull's ends matter: splitting any other
+one cannot move the bound. So every round, per configuration:
 
 1. each of the twelve *objectives* (the lower and upper end of the position's x, y, z and of
-   the orientation's skew components) whose gap to the near-true hull (the value a reached
-   point attains, :mod:`premo.analysis.truehull`, improved by every sub-box centre's value)
-   is above its tolerance picks the sub-box attaining its end of the bound;
+   the orientation's skew components) whose gap to the near-true hull (values reached
+   points attain, :mod:`premo.analysis.truehull`, improved by every sub-box centre's value)
+   is above its tolerance picks the sub-boxes whose end lies beyond it (at most ``CAP``,
+   the furthest first);
 2. each picked sub-box ranks its parameters by the second-order information of the
    mean-value form: ``w_k * wid(J_k)``, the width of parameter ``k`` times the spread of the
    output's interval derivative along it over the sub-box, summed over the objectives that
-   picked it (by the symmetry of the Hessian this is parameter ``k``'s share of the
-   second-order overestimation; a parameter that enters linearly, however strongly, has no
-   spread and is not split);
-3. the top ``TRIALS`` candidates are trial-split in two and evaluated; the split that lowers
-   the picked objectives' ends most is kept (its halves replace the sub-box: the trial's
-   evaluations are the new sub-boxes', nothing is recomputed), the others are dropped.
+   picked it, each over its tolerance (by the symmetry of the Hessian this is parameter
+   ``k``'s share of the second-order overestimation; a parameter that enters linearly,
+   however strongly, has no spread and is not split);
+3. the sub-box is halved along the first, and the halves again along the second where its
+   share is at least :data:`SECOND` of the first's (a product of two tolerances, as the
+   two tilt components of one axis).
 
 A configuration stops when every objective's gap is within its tolerance (``target``: the
 bound's width over the near-true hull's, per coordinate; coordinates whose hull is below
-1e-3 of the largest of their group, a second-order effect, get that floor as their width),
-when the next round would exceed the deterministic work budget (box evaluations times their
-cost, ``m + 2`` for the mean-value form and ``m + 1`` more for the Taylor model, ``m`` free
-parameters), when ``PATIENCE`` rounds in a row gain less than 0.5 % of the gaps, or (only if
-asked for) when a wall-clock budget is spent. Without a time budget every decision is taken
-from the configuration's own numbers, so its bound is the same bits alone and in any batch,
-on an idle machine or a loaded one; a time budget makes the result depend on machine load.
+:data:`FLOOR` of the largest of their group, a second-order effect, get that floor as their
+width), when the next round would exceed the deterministic work budget (box evaluations
+times their cost, ``2 m + 3`` for the mean-value form and the Taylor model, ``m`` free
+parameters; the first round, the mean-value form on the whole box, is free), when
+``PATIENCE`` rounds in a row gain less than 0.5 % of the gaps, or (only if asked for) when a
+wall-clock budget is spent. Without a time budget every decision is taken from the
+configuration's own numbers, so its bound is the same bits alone and in any batch, on an
+idle machine or a loaded one; a time budget makes the result depend on machine load.
 """
 
 from __future__ import annotations
@@ -55,22 +57,25 @@ Refined = tuple[Outputs, Interval, Interval]
 
 #: default work budget per configuration (box evaluations times their cost, see the module
 #: docstring)
-WORK = 60_000
+WORK = 20_000
 #: default tolerance: a configuration stops once every coordinate's bound is within this
 #: factor of the near-true hull's width
-TARGET = 1.002
+TARGET = 1.005
 #: rounds in a row with less than 0.5 % gain before a configuration stops
 PATIENCE = 4
-#: candidates trial-split per picked sub-box (1: split the top score's, no trial)
-TRIALS = 1
+#: a picked sub-box is split along its second parameter too where that one's score is at
+#: least this fraction of the first's
+SECOND = 0.25
 #: sub-boxes split per configuration and round, at most
 CAP = 16
-#: parts per split (kept for callers of the former refinement; the trial splits halve)
-FAN = 2
 #: entries of the outputs that the objectives read: position (12-14), skew (15-17)
 _POSITION, _SKEW = slice(12, 15), slice(15, 18)
 #: a coordinate's hull below this fraction of its group's largest counts at that fraction
 FLOOR = 1e-3
+#: the near-true hull's compass search stops at steps below this fraction of the widths
+#: (coarser than :func:`premo.analysis.truehull.near_hull`'s: the sub-boxes' centres
+#: refine it as the refinement goes)
+SEARCH_STEP = 1.0 / 32
 
 
 @dataclass
@@ -241,18 +246,37 @@ def _tolerance(inner: Float, target: float) -> Float:
     return np.where(allow > 0, allow, np.inf)
 
 
-def _halves(leaves: _Leaves, rows: Index, cand: Index, free: Sequence[int]) -> tuple[Float, Float]:
-    """Boxes (2 R T, n): each picked row's box halved along each of its candidates (R, T),
-    row-major: row, candidate, half."""
-    k = np.asarray(free)[cand].reshape(-1)  # (R T,)
-    lo = np.repeat(leaves.lo[rows], cand.shape[1], axis=0)
-    hi = np.repeat(leaves.hi[rows], cand.shape[1], axis=0)
+def _bisect(lo: Float, hi: Float, k: Index) -> tuple[Float, Float]:
+    """Each box (R, n) halved along its parameter ``k`` (R,): (2R, n), halves in order.
+    The cut is shared by both halves and lies inside the box."""
     i = np.arange(k.size)
-    cut = 0.5 * lo[i, k] + 0.5 * hi[i, k]  # inside [lo, hi], shared by both halves
+    cut = 0.5 * lo[i, k] + 0.5 * hi[i, k]
     lo2, hi2 = np.repeat(lo, 2, axis=0), np.repeat(hi, 2, axis=0)
     hi2[2 * i, k] = cut
     lo2[2 * i + 1, k] = cut
     return lo2, hi2
+
+
+def _children(
+    leaves: _Leaves, rows: Index, cand: Index, free: Sequence[int]
+) -> tuple[Float, Float, Index]:
+    """The picked rows' boxes halved along their first candidate, and those halves again
+    along the second where it has one (``cand[:, 1] >= 0``): the boxes (sum counts, n),
+    contiguous per row, and the counts (2 or 4) per row."""
+    par = np.asarray(free)
+    lo, hi = _bisect(leaves.lo[rows], leaves.hi[rows], par[cand[:, 0]])
+    if cand.shape[1] < 2:
+        return lo, hi, np.full(rows.size, 2)
+    again = np.repeat(cand[:, 1] >= 0, 2)
+    k2 = np.repeat(cand[:, 1], 2)[again]
+    lo4, hi4 = _bisect(lo[again], hi[again], par[k2])
+    counts = np.where(again, 2, 1)
+    src = np.repeat(np.arange(lo.shape[0]), counts)
+    out_lo, out_hi = lo[src], hi[src]
+    # rows split twice: their entries replaced by the quarters, in order
+    pos = np.flatnonzero(np.repeat(again, counts))
+    out_lo[pos], out_hi[pos] = lo4, hi4
+    return out_lo, out_hi, np.where(cand[:, 1] >= 0, 4, 2)
 
 
 class _State:
@@ -291,13 +315,13 @@ def _pick(
     is_open: npt.NDArray[np.bool_],
     inner: Float,
     allow: Float,
-    trials: int,
     cap: int,
 ) -> tuple[Index, npt.NDArray[np.bool_], Index]:
     """The sub-boxes to split (R,): those whose end of an open objective lies more than
     its tolerance beyond the near-true hull, at most ``cap`` per configuration (the
     furthest beyond, in tolerances); which objectives each one violates (R, 12); and its
-    top ``trials`` split candidates (R, T) by its second-order scores."""
+    two split parameters (R, 2), indices into the free ones, by its second-order scores
+    (the second -1 where its score is below :data:`SECOND` of the first's)."""
     own = leaves.own
     over = (leaves.ends - inner[own]) / allow[own]  # (M, 12), in tolerances
     viol = (over > 1.0) & is_open[own]
@@ -318,26 +342,12 @@ def _pick(
         np.max(smear, axis=1, keepdims=True), 1e-300
     )
     order = np.argsort(-key, axis=1, kind="stable")
-    return rows, mask, order[:, : min(trials, order.shape[1])]
-
-
-def _choose(
-    leaves: _Leaves,
-    kids: _Leaves,
-    rows: Index,
-    mask: npt.NDArray[np.bool_],
-    state: _State,
-    trials: int,
-) -> Index:
-    """Per picked row, the index into ``kids`` of the first of the two halves of the trial
-    split that lowers its objectives' ends most (the first on ties)."""
-    r = rows.size
-    ends = kids.ends.reshape(r, trials, 2, 12).max(axis=2)  # (R, T, 12)
-    own = leaves.own[rows]
-    over = np.maximum(ends - state.inner[own][:, None], 0.0) / state.allow[own][:, None]
-    cost = np.sum(np.where(mask[:, None], over, 0.0), axis=-1)  # (R, T)
-    best = np.argmin(cost, axis=1)
-    return 2 * (np.arange(r) * trials + best)
+    if order.shape[1] < 2:
+        return rows, mask, order[:, :1]
+    # the second too, where its share is comparable (a product of two tolerances)
+    ranked = np.take_along_axis(score, order[:, :2], axis=1)
+    second = np.where(ranked[:, 1] >= SECOND * ranked[:, 0], order[:, 1], -1)
+    return rows, mask, np.stack([order[:, 0], second], axis=1)
 
 
 def _narrow(kids: _Leaves, parent: _Leaves) -> _Leaves:
@@ -348,18 +358,20 @@ def _narrow(kids: _Leaves, parent: _Leaves) -> _Leaves:
     return _Leaves(kids.lo, kids.hi, kids.own, elo, ehi, ends, kids.score, kids.smear)
 
 
-def _replace(leaves: _Leaves, rows: Index, halves: _Leaves) -> _Leaves:
-    """The leaves with each picked row replaced by its two halves (rows ``2j``, ``2j + 1``
-    of ``halves`` for the ``j``-th picked row), in place: the order stays grouped by
-    configuration."""
+def _replace(leaves: _Leaves, rows: Index, kids: _Leaves, counts: Index) -> _Leaves:
+    """The leaves with each picked row replaced by its children (``counts`` of them, in
+    order in ``kids``), in place: the order stays grouped by configuration."""
     m = leaves.own.size
-    counts = np.ones(m, dtype=np.intp)
-    counts[rows] = 2
-    src = np.repeat(np.arange(m), counts)
-    starts = np.cumsum(counts) - counts
-    src[starts[rows]] = m + 2 * np.arange(rows.size)
-    src[starts[rows] + 1] = m + 2 * np.arange(rows.size) + 1
-    return leaves.join(halves).take(src)
+    per = np.ones(m, dtype=np.intp)
+    per[rows] = counts
+    src = np.repeat(np.arange(m), per)
+    starts = np.cumsum(per) - per
+    offset = np.arange(src.size) - np.repeat(starts, per)  # position among the children
+    picked = np.repeat(np.isin(np.arange(m), rows), per)
+    first_kid = np.zeros(m, dtype=np.intp)
+    first_kid[rows] = np.cumsum(counts) - counts
+    src = np.where(picked, m + np.repeat(first_kid, per) + offset, src)
+    return leaves.join(kids).take(src)
 
 
 def _result(leaves: _Leaves, n: int) -> Refined:
@@ -393,7 +405,6 @@ def adaptive(
     *,
     target: float = TARGET,
     time_budget: float | None = None,
-    trials: int = TRIALS,
     cap: int = CAP,
 ) -> Refined:
     """Adaptive refinement for configurations Q (N, nj) (see the module docstring).
@@ -418,8 +429,6 @@ def adaptive(
     time_budget : float, optional
         Seconds per configuration (all of the batch's together): refinement stops when
         they are spent. The result then depends on machine load.
-    trials : int
-        Split candidates evaluated per picked sub-box (1: the top score's, no trial).
     cap : int
         Sub-boxes split per configuration and round, at most.
 
@@ -437,17 +446,16 @@ def adaptive(
     free = chain.free_columns(box.reshape(1, -1))
     lo, hi = np.repeat(box.lo[None], n, axis=0), np.repeat(box.hi[None], n, axis=0)
     own = np.arange(n)
-    leaves, reached = _leaves(chain, lo, hi, own, qb, rnom, free, False)
     unit = 2 * len(free) + 3  # a box's mean-value form and Taylor model
+    # below one unit of work: the mean-value form on the whole box alone
+    leaves, reached = _leaves(chain, lo, hi, own, qb, rnom, free, bool(free) and work >= unit)
     if not free or work < unit:
         return _result(leaves, n)
-    root, reached_t = _leaves(chain, lo, hi, own, qb, rnom, free, True)
-    leaves = _narrow(root, leaves)
     internal = Q.internal if isinstance(Q, Configurations) else np.asarray(Q, dtype=np.float64)
-    inner, _, _ = extremes(chain, internal, samples=64, starts=2, skew=True)
+    inner, _, _ = extremes(chain, internal, samples=64, starts=2, skew=True, min_step=SEARCH_STEP)
     state = _State(inner, target)
     state.spent[:] = unit
-    state.reach(own, np.maximum(reached, reached_t))
+    state.reach(own, reached)
     while True:
         upper, _ = _segment_max(leaves.ends, leaves.own, n)
         is_open = state.open(upper)
@@ -455,21 +463,20 @@ def adaptive(
         is_open &= state.active[:, None]
         if not is_open.any() or (deadline is not None and time.perf_counter() > deadline):
             break
-        rows, mask, cand = _pick(leaves, is_open, state.inner, state.allow, trials, cap)
-        t = cand.shape[1]
-        cost = np.bincount(leaves.own[rows], minlength=n) * 2 * t * unit
+        rows, _, cand = _pick(leaves, is_open, state.inner, state.allow, cap)
+        counts = np.where(cand[:, -1] >= 0, 2 * cand.shape[1], 2)
+        cost = np.bincount(leaves.own[rows], weights=counts * unit, minlength=n)
         afford = state.spent + cost <= work
         state.active &= afford
         keep = afford[leaves.own[rows]]
         if not keep.any():
             break
-        rows, mask, cand = rows[keep], mask[keep], cand[keep]
+        rows, cand, counts = rows[keep], cand[keep], counts[keep]
         state.spent += np.where(afford, cost, 0)
-        lo2, hi2 = _halves(leaves, rows, cand, free)
-        own2 = np.repeat(leaves.own[rows], 2 * t)
+        lo2, hi2, counts = _children(leaves, rows, cand, free)
+        own2 = np.repeat(leaves.own[rows], counts)
         kids, reached = _leaves(chain, lo2, hi2, own2, qb, rnom, free, True)
         state.reach(own2, reached)
-        kids = _narrow(kids, leaves.take(np.repeat(rows, 2 * t)))
-        first = _choose(leaves, kids, rows, mask, state, t)
-        leaves = _replace(leaves, rows, kids.take(np.stack([first, first + 1], 1).reshape(-1)))
+        kids = _narrow(kids, leaves.take(np.repeat(rows, counts)))
+        leaves = _replace(leaves, rows, kids, counts)
     return _result(leaves, n)

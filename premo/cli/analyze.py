@@ -90,7 +90,7 @@ def register(subparsers: Any) -> None:
         default=None,
         metavar="X",
         help="with --method auto: refine until each coordinate's bound is within X (> 1) "
-        "times the near-true hull's width (default 1.002)",
+        "times the near-true hull's width (default 1.005)",
     )
     parser.add_argument(
         "--budget",
