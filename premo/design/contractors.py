@@ -30,7 +30,7 @@ from numpy.typing import NDArray
 
 from premo import interval
 from premo.design.graph import Function
-from premo.design.tape import Tape, TapeArrays, forward, tape_of
+from premo.design.tape import Tape, TapeArrays, activate, forward, tape_of
 from premo.design.tape_box import centered_box, contract_box, hull_into, load, scratch, store
 from premo.interval import Interval
 from premo.interval import rounding as r
@@ -72,6 +72,7 @@ def _contract_rows(
             if mode == 0:
                 alive = contract_box(tp, x, cl, ch, w, passes, False, centered, unused, tight)
             else:
+                activate(tp, cl, ch, w[9])
                 alive = centered_box(tp, x, cl, ch, w, unused, tight)
         store(cols, lo, hi, b, x, alive, olo, ohi)
 
@@ -193,7 +194,7 @@ def _separate_rows(
     for b in range(start, stop):
         store(cols, lo, hi, b, x, False, out[2], out[3])
         alive = load(cols, lo, hi, fixed, b, x0)
-        alive = alive and forward(tp, x0[0], x0[1], v_[0], v_[1], w[8], False, tight)
+        alive = alive and forward(tp, x0[0], x0[1], v_[0], v_[1], w[8], w[10], False, tight)
         inside, outside = alive, not alive
         for j in range(m):
             nat[0, j], nat[1, j] = v_[0, tp[6][j]], v_[1, tp[6][j]]

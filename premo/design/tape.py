@@ -26,6 +26,7 @@ vectorised natural extension and reverse operations compute on the same node val
 
 from __future__ import annotations
 
+import math
 import weakref
 from dataclasses import dataclass
 
@@ -49,10 +50,19 @@ G_ZERO, G_ONE, G_ANY = 0, 1, 2
 
 Mark = NDArray[np.uint8]
 #: the arrays of a tape as the kernels take them: op, arg0, arg1, var, const lo, const hi,
-#: outputs, gradient kinds (N, kv), twins
-TapeArrays = tuple[Int, Int, Int, Int, Float, Float, Int, NDArray[np.int8], Int]
+#: outputs, gradient kinds (N, kv), twins, output subgraphs (m, N)
+TapeArrays = tuple[Int, Int, Int, Int, Float, Float, Int, NDArray[np.int8], Int, NDArray[np.uint8]]
 
-__all__ = ["Tape", "backward", "dense", "forward", "gradients", "hc4", "tape_of"]
+__all__ = [
+    "Tape",
+    "activate",
+    "backward",
+    "dense",
+    "forward",
+    "gradients",
+    "hc4",
+    "tape_of",
+]
 
 
 @dataclass(frozen=True)
@@ -65,7 +75,8 @@ class Tape:
         ``(op, arg0, arg1, var, const_lo, const_hi, out, grad, twin)``: op codes (N,),
         argument slots (N,) (-1: none), tape variable of each ``var`` node (N,) (-1:
         none), constant endpoints (N,), output slots (m,), gradient kinds (N, kv), the
-        cosine of a sine's argument and the sine of a cosine's (N,) (-1: none).
+        cosine of a sine's argument and the sine of a cosine's (N,) (-1: none), the
+        nodes each output depends on (m, N).
     columns : ndarray of int, shape (kv,)
         The function's variable behind each tape variable, in increasing order.
     k : int
@@ -121,8 +132,22 @@ def _build(function: Function) -> Tape:
     out = np.array(function.out, dtype=np.int64)
     grad = _gradient_kinds(op, args, var, len(used))
     twin = _twins(op, args[0])
-    arrays = (op, args[0].copy(), args[1].copy(), var, clo, chi, out, grad, twin)
+    sub = _subgraphs(args, out)
+    arrays = (op, args[0].copy(), args[1].copy(), var, clo, chi, out, grad, twin, sub)
     return Tape(arrays, np.array(used, dtype=np.int64), function.k)
+
+
+def _subgraphs(args: Int, out: Int) -> NDArray[np.uint8]:
+    """Which nodes (columns) each output (row) depends on, itself included."""
+    sub = np.zeros((out.shape[0], args.shape[1]), dtype=np.uint8)
+    for j, o in enumerate(out):
+        sub[j, o] = 1
+        for i in range(o, -1, -1):  # arguments come before their node
+            if sub[j, i]:
+                for a in args[:, i]:
+                    if a >= 0:
+                        sub[j, a] = 1
+    return sub
 
 
 def _twins(op: Int, arg: Int) -> Int:
@@ -191,6 +216,7 @@ def forward(
     vl: Float,
     vh: Float,
     mk: Mark,
+    act: Mark,
     known: bool,
     tight: bool,
 ) -> bool:
@@ -199,11 +225,15 @@ def forward(
     With ``known``, each new value is intersected with the one ``vl, vh`` held before (the
     forward sweep of a contractor), and ``mk`` (N,) marks the nodes that this narrowed
     (the others are the image of their arguments; without ``known`` none is marked).
+    Only the nodes ``act`` (N,) marks are computed (a set closed under arguments).
     Returns False as soon as a value is empty (the box then holds no solution), leaving
     the later nodes unset.
     """
     op, a0, a1, var, clo, chi = tp[0], tp[1], tp[2], tp[3], tp[4], tp[5]
     for i in range(op.shape[0]):
+        mk[i] = 0
+        if not act[i]:
+            continue
         o = op[i]
         if o == VAR:
             lo, hi = xl[var[i]], xh[var[i]]
@@ -214,7 +244,6 @@ def forward(
             bl = vl[q] if q >= 0 else 0.0
             bh = vh[q] if q >= 0 else 0.0
             lo, hi = _apply(o, vl[p], vh[p], bl, bh, tight)
-        mk[i] = 0
         if known:
             nl, nh = intersect_i(lo, hi, vl[i], vh[i])
             if nl != lo or nh != hi:
@@ -294,6 +323,22 @@ def backward(tp: TapeArrays, vl: Float, vh: Float, mk: Mark, tight: bool) -> boo
 
 
 @kernel
+def activate(tp: TapeArrays, cl: Float, ch: Float, act: Mark) -> None:
+    """Mark in ``act`` (N,) the nodes of the outputs constrained by ``[cl, ch]`` (m,).
+
+    An output left free (``[-inf, inf]``) is never narrowed, and a node that no
+    constrained output depends on narrows nothing: the sweeps skip them, with the same
+    result (their values are images of nonempty boxes, never empty).
+    """
+    sub = tp[9]
+    act[:] = 0
+    for j in range(cl.shape[0]):
+        if cl[j] > -math.inf or ch[j] < math.inf:
+            for i in range(act.shape[0]):
+                act[i] |= sub[j, i]
+
+
+@kernel
 def hc4(
     tp: TapeArrays,
     xl: Float,
@@ -303,6 +348,7 @@ def hc4(
     vl: Float,
     vh: Float,
     mk: Mark,
+    act: Mark,
     passes: int,
     primed: bool,
     tight: bool,
@@ -313,18 +359,21 @@ def hc4(
     previous pass left), the outputs cut by their constraints, the backward sweep, and the
     variables intersected with their nodes. A pass that narrows nothing ends the passes
     (every later one would repeat it). ``primed``: ``vl, vh`` already hold the first
-    forward sweep (the natural extension on the box), which is then not redone. The box
-    is narrowed in place; returns False when it is proven to hold no solution (its
-    contents are then meaningless).
+    forward sweep (the natural extension on the box), which is then not redone. Only the
+    nodes ``act`` marks (see :func:`activate`) are swept. The box is narrowed in place;
+    returns False when it is proven to hold no solution (its contents are then
+    meaningless).
     """
     op, var, out = tp[0], tp[3], tp[6]
     for p in range(passes):
         if p == 0 and primed:
             mk[:] = 0
-        elif not forward(tp, xl, xh, vl, vh, mk, p > 0, tight):
+        elif not forward(tp, xl, xh, vl, vh, mk, act, p > 0, tight):
             return False
         for j in range(out.shape[0]):
             s = out[j]
+            if not act[s]:
+                continue
             lo, hi = intersect_i(vl[s], vh[s], cl[j], ch[j])
             if lo != lo:
                 return False
@@ -336,7 +385,7 @@ def hc4(
         if not backward(tp, vl, vh, mk, tight):
             return False
         for i in range(op.shape[0]):
-            if op[i] == VAR:
+            if op[i] == VAR and act[i]:
                 v = var[i]
                 xl[v], xh[v] = intersect_i(xl[v], xh[v], vl[i], vh[i])
                 if xl[v] != xl[v]:
@@ -415,14 +464,17 @@ def _derivative(o: int, xl: float, xh: float, tight: bool) -> tuple[float, float
 
 
 @kernel
-def gradients(tp: TapeArrays, vl: Float, vh: Float, gl: Float, gh: Float, tight: bool) -> None:
+def gradients(
+    tp: TapeArrays, vl: Float, vh: Float, gl: Float, gh: Float, act: Mark, tight: bool
+) -> None:
     """Interval gradients (N, kv) into ``gl, gh`` for the node values ``vl, vh`` (N,) of a
-    forward sweep; only the entries of kind :data:`G_ANY` are written."""
+    forward sweep; only the entries of kind :data:`G_ANY` of the nodes ``act`` marks are
+    written."""
     op, a0, a1, g, twin = tp[0], tp[1], tp[2], tp[7], tp[8]
     kv = g.shape[1]
     for i in range(op.shape[0]):
         o = op[i]
-        if o == VAR or o == CONST:
+        if o == VAR or o == CONST or not act[i]:
             continue
         p, q = a0[i], a1[i]
         if o == ADD or o == SUB or o == MUL:
@@ -440,7 +492,7 @@ def gradients(tp: TapeArrays, vl: Float, vh: Float, gl: Float, gh: Float, tight:
                     )
             continue
         t = twin[i]
-        if t >= 0:
+        if t >= 0 and act[t]:
             # the twin's value: cos(x) for a sine, sin(x) (negated) for a cosine
             dl, dh = (vl[t], vh[t]) if o == SIN else (-vh[t], -vl[t])
         else:

@@ -15,7 +15,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from premo.design.tape import Mark, TapeArrays, dense, forward, gradients, hc4
+from premo.design.tape import Mark, TapeArrays, activate, dense, forward, gradients, hc4
 from premo.interval import rounding as r
 from premo.interval.jit import kernel
 from premo.interval.scalar import add_ii, fmax_s, fmin_s, intersect_i, mul_ii, sub_ii
@@ -37,8 +37,8 @@ __all__ = [
 
 #: per-box work arrays: node values (2, N), values at the centre (2, N), gradients (2, N,
 #: kv), variables (2, kv), a spare box (2, kv), the centre (kv), deltas (2, kv), terms (2, kv),
-#: node marks (N,)
-Scratch = tuple[Float, Float, Float, Float, Float, Float, Float, Float, Mark]
+#: node marks (N,), the nodes swept (N,), all nodes (N,)
+Scratch = tuple[Float, Float, Float, Float, Float, Float, Float, Float, Mark, Mark, Mark]
 
 
 @kernel
@@ -53,6 +53,8 @@ def scratch(size: int, kv: int) -> Scratch:
         np.empty((2, kv)),
         np.empty((2, kv)),
         np.zeros(size, dtype=np.uint8),
+        np.zeros(size, dtype=np.uint8),
+        np.ones(size, dtype=np.uint8),
     )
 
 
@@ -114,20 +116,26 @@ def centered_box(
     tp: TapeArrays, x: Float, cl: Float, ch: Float, w: Scratch, unused: bool, tight: bool
 ) -> bool:
     """The mean-value Gauss-Seidel step of :func:`contract_centered` on the box ``x``
-    (2, kv), in place; False where the box is proven to hold no solution."""
-    v_, fc, gr, c, d = w[0], w[1], w[2], w[5], w[6]
+    (2, kv), in place; False where the box is proven to hold no solution.
+
+    Sweeps the nodes ``w[9]`` marks (:func:`~premo.design.tape.activate`); a free output
+    (``[-inf, inf]``) is skipped: its Gauss-Seidel updates are the deltas themselves.
+    """
+    v_, fc, gr, c, d, act = w[0], w[1], w[2], w[5], w[6], w[9]
     pt = w[4]
     kv = x.shape[1]
-    forward(tp, x[0], x[1], v_[0], v_[1], w[8], False, tight)
-    gradients(tp, v_[0], v_[1], gr[0], gr[1], tight)
+    forward(tp, x[0], x[1], v_[0], v_[1], w[8], act, False, tight)
+    gradients(tp, v_[0], v_[1], gr[0], gr[1], act, tight)
     for v in range(kv):
         c[v] = mid(x[0, v], x[1, v])
         pt[0, v] = c[v]
         pt[1, v] = c[v]
         d[0, v], d[1, v] = sub_ii(x[0, v], x[1, v], c[v], c[v], tight)
-    forward(tp, pt[0], pt[1], fc[0], fc[1], w[8], False, tight)
+    forward(tp, pt[0], pt[1], fc[0], fc[1], w[8], act, False, tight)
     out = tp[6]
     for i in range(out.shape[0]):
+        if cl[i] == -math.inf and ch[i] == math.inf:
+            continue
         if not gauss_seidel(tp, out[i], i, cl, ch, w, unused, tight):
             return False
     for v in range(kv):
@@ -155,13 +163,14 @@ def contract_box(
 
     ``primed``: ``w[0]`` already holds the natural extension on ``x`` (see
     :func:`~premo.design.tape.hc4`)."""
-    v_ = w[0]
-    if not hc4(tp, x[0], x[1], cl, ch, v_[0], v_[1], w[8], passes, primed, tight):
+    v_, mk, act = w[0], w[8], w[9]
+    activate(tp, cl, ch, act)
+    if not hc4(tp, x[0], x[1], cl, ch, v_[0], v_[1], mk, act, passes, primed, tight):
         return False
     if centered:
         if not centered_box(tp, x, cl, ch, w, unused, tight):
             return False
-        return hc4(tp, x[0], x[1], cl, ch, v_[0], v_[1], w[8], 1, False, tight)
+        return hc4(tp, x[0], x[1], cl, ch, v_[0], v_[1], mk, act, 1, False, tight)
     return True
 
 
