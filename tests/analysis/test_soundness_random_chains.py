@@ -54,7 +54,8 @@ def test_no_point_escapes(seed: int, joints: int, method: str) -> None:
 
 def test_auto_is_tighter_than_the_mean_value_form_and_near_the_hull() -> None:
     """On the issue's chain the refinement takes the bound to within a few per cent of the
-    near-true hull, where the mean-value form is tens of per cent above it."""
+    near-true hull (about 1.03 with the default budget), where the mean-value form is 30 to
+    50 % above it."""
     from random_chains import issue_chain
 
     chain, configs = issue_chain()
@@ -63,5 +64,5 @@ def test_auto_is_tighter_than_the_mean_value_form_and_near_the_hull() -> None:
     auto = h.overestimation(chain.bounds(configs, method="auto"))
     mv = h.overestimation(chain.bounds(configs, method="mean-value"))
     assert np.nanmax(mv[:, :3]) > 1.2
-    assert np.nanmax(auto[:, :3]) < np.nanmax(mv[:, :3])
+    assert np.nanmax(auto) < 1.05
     assert np.all(auto[np.isfinite(auto)] >= 1.0 - 1e-9)
