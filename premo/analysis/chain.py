@@ -28,9 +28,21 @@ class AnalysedChain(Chain):
         subdivide: Mapping[str, int] | None = None,
         budget: float | None = None,
         work: int | None = None,
+        *,
+        target: float | None = None,
+        time_budget: float | None = None,
     ) -> Bounds:
         """Guaranteed pose bounds: see :func:`premo.analysis.bounds.bounds`."""
-        return bounds(self, configs, method=method, subdivide=subdivide, budget=budget, work=work)
+        return bounds(
+            self,
+            configs,
+            method=method,
+            subdivide=subdivide,
+            budget=budget,
+            work=work,
+            target=target,
+            time_budget=time_budget,
+        )
 
     def monte_carlo(
         self,
