@@ -372,13 +372,8 @@ class Chain:
         return homogeneous(fp, rot, t)
 
 
-def _constants(ctx: Context, box: Any) -> list[Any]:
-    """The entries of a fixed model box (flattened) as constants of ``ctx``: the nominal
-    floats for float evaluation, the enclosures for interval evaluation."""
-    lo, hi, mid = (
-        np.asarray(a, dtype=np.float64).reshape(-1) for a in (box.lo, box.hi, box.nominal)
-    )
-    return [ctx.constant(float(m), float(a), float(b)) for m, a, b in zip(mid, lo, hi, strict=True)]
+#: the entries of a fixed model box as constants of a context (:func:`joints.constants`)
+_constants = J.constants
 
 
 def _fused(ctx: Context, P: Any, Q: Any, method: str = "rodrigues") -> bool:

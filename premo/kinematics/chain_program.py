@@ -27,8 +27,10 @@ from premo.kinematics import chain_kernel as K
 from premo.kinematics import joints as J
 
 if TYPE_CHECKING:
-    from premo.kinematics.chain import Chain
     from premo.kinematics.layout import Field
+
+#: a :class:`premo.kinematics.chain.Chain` (which imports this module)
+Chain = Any
 
 __all__ = ["Program", "fused", "unit_axes"]
 
@@ -216,18 +218,16 @@ def fused(chain: Chain, P: Interval, Q: Interval, span: tuple[int, int, int, int
     back through elements ``span[2]:span[3]`` (``span[3] = -1``: no point). Returns the 15
     outputs of :meth:`Program.run`.
     """
-    from premo.kinematics.chain import _constants
-
     prog = Program(P, Q)
     for kind, item in chain._elements():
         if kind == "fixture":
-            c = _constants(iv, item["spec"].center_box)
+            c = J.constants(iv, item["spec"].center_box)
             rot, t = J.fixture(iv, P[..., item["dx"]], P[..., item["dy"]], P[..., item["phi"]], c)
             prog.add_row(K.FIXED, [prog.entry(x) for x in (*rot[0], *rot[1], *rot[2], *t)])
         else:
             _joint(prog, chain, P, Q, *item)
     box = chain.model.tool.rotation_box
-    rot_ids = [prog.entry(x) for x in _constants(iv, box)]
+    rot_ids = [prog.entry(x) for x in J.constants(iv, box)]
     prog.add_row(K.FIXED, [*rot_ids, *_ids(prog, _vec(chain, P, chain._tool))])
     return prog.run(span)
 

@@ -18,6 +18,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from premo.interval.ctx import Context
 
 Entry = Any  # an ndarray or an Interval of the batch shape, or an exact Python float
@@ -146,6 +148,15 @@ def _unit_complement(ctx: Context, sj: Entry, sk: Entry, si: Entry) -> Entry:
     is uncertain (the sum forgets that the components lie on the sphere).
     """
     return ctx.meet(add(sj, sk), lambda: sub(1.0, si))
+
+
+def constants(ctx: Context, box: Any) -> list[Entry]:
+    """The entries of a fixed model box (flattened) as constants of ``ctx``: the nominal
+    floats for float evaluation, the enclosures for interval evaluation."""
+    lo, hi, mid = (
+        np.asarray(a, dtype=np.float64).reshape(-1) for a in (box.lo, box.hi, box.nominal)
+    )
+    return [ctx.constant(float(m), float(a), float(b)) for m, a, b in zip(mid, lo, hi, strict=True)]
 
 
 def matvec(m: Mat, x: Vec) -> Vec:
