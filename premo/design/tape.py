@@ -19,9 +19,8 @@ vectorised natural extension and reverse operations compute on the same node val
 :func:`backward`
     the backward sweep through the reverse operations;
 :func:`hc4`
-    forward-backward (HC4-revise) passes on one box under output constraints;
-:func:`gradients`
-    the interval gradient of every node by forward-mode differentiation.
+    forward-backward (HC4-revise) passes on one box under output constraints (the
+    gradients of the centered step are :func:`premo.design.tape_box.gradients`).
 """
 
 from __future__ import annotations
@@ -53,16 +52,7 @@ Mark = NDArray[np.uint8]
 #: outputs, gradient kinds (N, kv), twins, output subgraphs (m, N)
 TapeArrays = tuple[Int, Int, Int, Int, Float, Float, Int, NDArray[np.int8], Int, NDArray[np.uint8]]
 
-__all__ = [
-    "Tape",
-    "activate",
-    "backward",
-    "dense",
-    "forward",
-    "gradients",
-    "hc4",
-    "tape_of",
-]
+__all__ = ["Tape", "activate", "backward", "forward", "hc4", "tape_of"]
 
 
 @dataclass(frozen=True)
@@ -391,117 +381,3 @@ def hc4(
                 if xl[v] != xl[v]:
                     return False
     return True
-
-
-# ---------------------------------------------------------------------- derivatives
-@kernel
-def _scaled(
-    kind: int, el: float, eh: float, fl: float, fh: float, tight: bool
-) -> tuple[float, float]:
-    """A gradient entry times ``f`` (an exact 1 gives ``f`` itself, as the sparse duals)."""
-    if kind == G_ONE:
-        return fl, fh
-    return mul_ii(el, eh, fl, fh, tight)
-
-
-@kernel
-def dense(kind: int, el: float, eh: float) -> tuple[float, float]:
-    """A gradient entry as an interval (0 and 1 made explicit)."""
-    if kind == G_ZERO:
-        return 0.0, 0.0
-    if kind == G_ONE:
-        return 1.0, 1.0
-    return el, eh
-
-
-@kernel
-def _binary_entry(
-    o: int,
-    kp: int,
-    kq: int,
-    gp: tuple[float, float],
-    gq: tuple[float, float],
-    p: tuple[float, float],
-    q: tuple[float, float],
-    tight: bool,
-) -> tuple[float, float]:
-    """Partial derivative of a sum, difference or product with arguments ``p, q`` whose
-    entries ``gp, gq`` are of kinds ``kp, kq`` (not both zero), as the sparse duals form it."""
-    if o == MUL:
-        if kp:
-            al, ah = _scaled(kp, gp[0], gp[1], q[0], q[1], tight)
-            if not kq:
-                return al, ah
-        bl, bh = _scaled(kq, gq[0], gq[1], p[0], p[1], tight)
-        if not kp:
-            return bl, bh
-        return add_ii(al, ah, bl, bh, tight)
-    if kp and kq:
-        al, ah = dense(kp, gp[0], gp[1])
-        bl, bh = dense(kq, gq[0], gq[1])
-        if o == ADD:
-            return add_ii(al, ah, bl, bh, tight)
-        return sub_ii(al, ah, bl, bh, tight)
-    if kp:
-        return gp
-    if o == ADD:
-        return gq
-    bl, bh = dense(kq, gq[0], gq[1])
-    return -bh, -bl
-
-
-@kernel
-def _derivative(o: int, xl: float, xh: float, tight: bool) -> tuple[float, float]:
-    """The derivative of the unary ``o`` over the argument value ``x``."""
-    if o == SIN:
-        return cos_i(xl, xh)
-    if o == COS:
-        sl, sh = sin_i(xl, xh)
-        return -sh, -sl
-    if o == NEG:
-        return -1.0, -1.0
-    return mul_ii(2.0, 2.0, xl, xh, tight)
-
-
-@kernel
-def gradients(
-    tp: TapeArrays, vl: Float, vh: Float, gl: Float, gh: Float, act: Mark, tight: bool
-) -> None:
-    """Interval gradients (N, kv) into ``gl, gh`` for the node values ``vl, vh`` (N,) of a
-    forward sweep; only the entries of kind :data:`G_ANY` of the nodes ``act`` marks are
-    written."""
-    op, a0, a1, g, twin = tp[0], tp[1], tp[2], tp[7], tp[8]
-    kv = g.shape[1]
-    for i in range(op.shape[0]):
-        o = op[i]
-        if o == VAR or o == CONST or not act[i]:
-            continue
-        p, q = a0[i], a1[i]
-        if o == ADD or o == SUB or o == MUL:
-            for v in range(kv):
-                if g[i, v] == G_ANY:
-                    gl[i, v], gh[i, v] = _binary_entry(
-                        o,
-                        g[p, v],
-                        g[q, v],
-                        (gl[p, v], gh[p, v]),
-                        (gl[q, v], gh[q, v]),
-                        (vl[p], vh[p]),
-                        (vl[q], vh[q]),
-                        tight,
-                    )
-            continue
-        t = twin[i]
-        if t >= 0 and act[t]:
-            # the twin's value: cos(x) for a sine, sin(x) (negated) for a cosine
-            dl, dh = (vl[t], vh[t]) if o == SIN else (-vh[t], -vl[t])
-        else:
-            dl, dh = _derivative(o, vl[p], vh[p], tight)
-        for v in range(kv):
-            if g[i, v] == G_ANY:
-                if o == NEG:
-                    # -dense(entry): exact, as the sparse duals' negation
-                    el, eh = dense(g[p, v], gl[p, v], gh[p, v])
-                    gl[i, v], gh[i, v] = -eh, -el
-                else:
-                    gl[i, v], gh[i, v] = _scaled(g[p, v], gl[p, v], gh[p, v], dl, dh, tight)
