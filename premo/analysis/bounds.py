@@ -118,6 +118,10 @@ def rotation_vector(skew: Interval, trace: Interval) -> Interval:
     return Interval(lo, hi)
 
 
+#: the former private name (premo.design.taskpose imports it)
+_rotation_vector = rotation_vector
+
+
 def _assemble(outs: Outputs) -> tuple[Interval, Interval, Interval]:
     rot, t, p, skew, trace = outs.rotation, outs.translation, outs.position, outs.skew, outs.trace
     shape = trace.shape
