@@ -2,16 +2,10 @@
 
 - the compiled error-free transformations (TwoSum, Veltkamp's split, Dekker's product) give
   the exact error of a rounded sum or product; :mod:`premo.interval.rounding` uses its sign
-  to choose the directed result, so the rounding decision stays there;
-- :func:`any_true` / :func:`all_true` test masks without numpy's 0-d overhead, and
-  :func:`blockwise` runs numpy code on cache-sized blocks of large arrays (for the numpy
-  code outside the interval core).
+  to choose the directed result, so the rounding decision stays there.
 """
 
 from __future__ import annotations
-
-from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -24,60 +18,18 @@ __all__ = [
     "BLOCK",
     "EFT_MAX",
     "EFT_MIN",
-    "all_true",
-    "any_true",
-    "blockwise",
     "eft_ok_s",
     "two_prod_err_s",
     "two_sum_err_s",
 ]
 
-#: elements per block (measured best: its temporaries stay in L1/L2 and in malloc's heap)
+#: the block size of the numpy kernels this module once ran blockwise; the compiled loops
+#: need none (kept as a name: a batch-independence test sets it)
 BLOCK = 8192
 # error-free products are exact when no partial product underflows or overflows
 EFT_MIN = 2.0**-900
 EFT_MAX = 2.0**990
 _SPLIT = 134217729.0  # 2**27 + 1, Veltkamp's splitter for binary64
-
-
-def blockwise(kernel: Callable[..., tuple[Any, ...]], *arrays: Any) -> tuple[Any, ...]:
-    """Run an elementwise ``kernel`` on large same-shape arrays block by block.
-
-    An interval operation is a dozen elementwise passes over its operands; on arrays much
-    larger than the cache each pass streams through main memory and allocates a full-size
-    temporary. Run on blocks of :data:`BLOCK` elements, the passes stay in cache and the
-    temporaries are small. Small or broadcast operands are passed to ``kernel`` whole.
-    ``kernel`` must be elementwise (entry ``i`` of each result depends on entry ``i`` of
-    the operands only), so both ways give the same bits.
-    """
-    a0 = arrays[0]
-    size = a0.size
-    if size < 4 * BLOCK or any(a.shape != a0.shape for a in arrays):
-        return kernel(*arrays)
-    flats = [np.ravel(a) for a in arrays]
-    first = kernel(*(f[:BLOCK] for f in flats))
-    outs = [np.empty(size, dtype=np.asarray(r).dtype) for r in first]
-    for o, r in zip(outs, first, strict=True):
-        o[:BLOCK] = r
-    for i in range(BLOCK, size, BLOCK):
-        res = kernel(*(f[i : i + BLOCK] for f in flats))
-        for o, r in zip(outs, res, strict=True):
-            o[i : i + BLOCK] = r
-    return tuple(o.reshape(a0.shape) for o in outs)
-
-
-def any_true(m: NDArray[np.bool_] | np.bool_) -> bool:
-    """``m.any()``, without the cost numpy's method has on 0-d values."""
-    if isinstance(m, np.ndarray) and m.ndim:
-        return bool(m.any())
-    return bool(m)
-
-
-def all_true(m: NDArray[np.bool_] | np.bool_) -> bool:
-    """``m.all()``, without the cost numpy's method has on 0-d values."""
-    if isinstance(m, np.ndarray) and m.ndim:
-        return bool(m.all())
-    return bool(m)
 
 
 # ---------------------------------------------------------------------------------------

@@ -63,11 +63,6 @@ from numpy.typing import NDArray
 from premo.interval.jit import kernel
 from premo.interval.kernels import EFT_MAX, EFT_MIN, eft_ok_s, two_prod_err_s, two_sum_err_s
 
-# re-exported for the modules that test masks and run numpy code on blocks through here
-from premo.interval.kernels import all_true as all_true
-from premo.interval.kernels import any_true as any_true
-from premo.interval.kernels import blockwise as blockwise
-
 Float = NDArray[np.float64]
 Mode = Literal["fast", "tight"]
 
