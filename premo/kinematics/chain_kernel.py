@@ -81,9 +81,11 @@ M9 = tuple[T3, T3, T3, T3, T3, T3, T3, T3, T3]
 
 
 # ----------------------------------------------------------------------------- structure
+# The small helpers are inlined at numba's level: a call between kernels is not inlined by
+# LLVM (each kernel is its own library), and these run a hundred times per element.
 # (lo, hi, exact): ``exact`` marks a Python float of the generic code (lo == hi); the
 # helpers follow joints.mul / add / sub / sqr and ctx.meet exactly.
-@kernel
+@kernel(inline=True)
 def _smul(
     al: float, ah: float, ac: bool, bl: float, bh: float, bc: bool, tight: bool
 ) -> tuple[float, float, bool]:
@@ -104,7 +106,7 @@ def _smul(
     return lo, hi, False
 
 
-@kernel
+@kernel(inline=True)
 def _sadd(
     al: float, ah: float, ac: bool, bl: float, bh: float, bc: bool, tight: bool
 ) -> tuple[float, float, bool]:
@@ -119,7 +121,7 @@ def _sadd(
     return lo, hi, False
 
 
-@kernel
+@kernel(inline=True)
 def _ssub(
     al: float, ah: float, ac: bool, bl: float, bh: float, bc: bool, tight: bool
 ) -> tuple[float, float, bool]:
@@ -134,7 +136,7 @@ def _ssub(
     return lo, hi, False
 
 
-@kernel
+@kernel(inline=True)
 def _ssqr(xl: float, xh: float, xc: bool, tight: bool) -> tuple[float, float, bool]:
     if xc and (xl == 0.0 or xl == 1.0):
         return xl, xh, True
@@ -144,27 +146,27 @@ def _ssqr(xl: float, xh: float, xc: bool, tight: bool) -> tuple[float, float, bo
     return lo, hi, False
 
 
-@kernel
+@kernel(inline=True)
 def _sm(a: T3, b: T3, tight: bool) -> T3:
     return _smul(a[0], a[1], a[2], b[0], b[1], b[2], tight)
 
 
-@kernel
+@kernel(inline=True)
 def _sa(a: T3, b: T3, tight: bool) -> T3:
     return _sadd(a[0], a[1], a[2], b[0], b[1], b[2], tight)
 
 
-@kernel
+@kernel(inline=True)
 def _ss(a: T3, b: T3, tight: bool) -> T3:
     return _ssub(a[0], a[1], a[2], b[0], b[1], b[2], tight)
 
 
-@kernel
+@kernel(inline=True)
 def _sq(a: T3, tight: bool) -> T3:
     return _ssqr(a[0], a[1], a[2], tight)
 
 
-@kernel
+@kernel(inline=True)
 def _neg(a: T3) -> T3:
     return -a[1], -a[0], a[2]
 
@@ -258,7 +260,7 @@ def _rodrigues(w: V3, thl: float, thh: float, tight: bool) -> tuple[M9, M9]:
 
 
 # ----------------------------------------------------------------------------- elements
-@kernel
+@kernel(inline=True)
 def _val(vl: Float, vh: Float, vc: Int, k: int) -> T3:
     return vl[k], vh[k], vc[k] != 0
 

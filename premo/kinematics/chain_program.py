@@ -32,7 +32,7 @@ if TYPE_CHECKING:
 #: a :class:`premo.kinematics.chain.Chain` (which imports this module)
 Chain = Any
 
-__all__ = ["Program", "fused", "unit_axes"]
+__all__ = ["Program", "compile_inline_helpers", "fused", "unit_axes"]
 
 Float = npt.NDArray[np.float64]
 Entry = Any  # a Python float (exact) or an Interval
@@ -275,3 +275,12 @@ def unit_axes(lo: Float, hi: Float) -> tuple[Float, Float]:
     out_lo, out_hi = np.empty_like(lo), np.empty_like(hi)
     _unit_axes(lo, hi, out_lo, out_hi, r.get_rounding() == "tight")
     return out_lo, out_hi
+
+
+def compile_inline_helpers(tight: bool) -> None:
+    """Call the helpers numba inlines into the kernels once each, so that they also exist
+    as kernels of their own (the assembly test reads every registered kernel's code)."""
+    a = (0.5, 1.0, False)
+    K._smul(*a, *a, tight), K._sadd(*a, *a, tight), K._ssub(*a, *a, tight), K._ssqr(*a, tight)
+    K._sm(a, a, tight), K._sa(a, a, tight), K._ss(a, a, tight), K._sq(a, tight), K._neg(a)
+    K._val(np.ones(1), np.ones(1), np.zeros(1, dtype=np.int64), 0)

@@ -44,6 +44,7 @@ def _interval_core(n: int) -> None:
     from premo.interval import rounding as r
     from premo.interval import scalar as sc
     from premo.interval import scalar_elem as se
+    from premo.kinematics import chain_program
 
     rng = np.random.default_rng(n)
     lo = rng.uniform(-2, 2, n)
@@ -74,6 +75,7 @@ def _interval_core(n: int) -> None:
             sc.intersect_i(1.0, 2.0, 1.5, 4.0), sc.fmin_s(1.0, 2.0), sc.fmax_s(1.0, 2.0)
             sc.pown_i(1.0, 2.0, 3, tight)
             se.sin_i(0.5, 1.0), se.cos_rev_i(0.2, 0.3, 0.0, 3.0, tight)
+            chain_program.compile_inline_helpers(tight)  # the chain kernel's inline helpers
             (
                 se.sqr_rev_i(1.0, 4.0, -3.0, 3.0, tight),
                 se.mul_rev_i(1.0, 2.0, 1.0, 2.0, 0.0, 3.0, tight),
