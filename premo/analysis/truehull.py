@@ -139,8 +139,14 @@ class _Search:
     ``sign[r] * f[coord[r]]`` at configuration ``Q[r]`` (internal units) over the free
     parameters ``free``, the others at their nominal values."""
 
-    def __init__(self, chain: Chain, free: npt.NDArray[np.intp], skew: bool = False) -> None:
-        self.chain, self.free, self.skew = chain, free, skew
+    def __init__(
+        self,
+        chain: Chain,
+        free: npt.NDArray[np.intp],
+        skew: bool = False,
+        min_step: float = MIN_STEP,
+    ) -> None:
+        self.chain, self.free, self.skew, self.min_step = chain, free, skew, min_step
         self.lo, self.hi = chain.lo[free], chain.hi[free]
         self.base = chain.nominal_parameters
         self.evaluations = 0
@@ -186,7 +192,7 @@ class _Search:
         val = score(self.f(cur[:, None], Q, rnom), rows)[:, 0]
         frac = np.full(X.shape[0], 0.25)
         for _ in range(ROUNDS):
-            act = np.flatnonzero(frac >= MIN_STEP)
+            act = np.flatnonzero(frac >= self.min_step)
             if act.size == 0:
                 break
             m = cur.shape[1]
@@ -233,6 +239,7 @@ def extremes(
     starts: int = STARTS,
     seed: int = 0,
     skew: bool = False,
+    min_step: float = MIN_STEP,
 ) -> tuple[Float, Float, int]:
     """The search of :func:`near_hull` at configurations Q (N, n_joints), internal units.
 
@@ -245,11 +252,14 @@ def extremes(
         The parameter vectors reaching them.
     evaluations : int
         Float pose evaluations spent.
+
+    ``min_step``: the compass search stops once its steps are below this fraction of the
+    parameters' widths.
     """
     n = len(Q)
     rnom = nominal_rotations(chain, Q)
     free = np.flatnonzero(chain.toleranced)
-    search = _Search(chain, free, skew)
+    search = _Search(chain, free, skew, min_step)
     P = sample_parameters(chain, samples, seed)  # (S, n_parameters)
     Y = outputs(chain, np.broadcast_to(P, (n, *P.shape)), Q, rnom, skew)  # (N, S, 6)
     search.evaluations += Y.shape[0] * Y.shape[1]
