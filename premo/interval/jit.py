@@ -23,17 +23,25 @@ Compiled machine code is cached in :data:`CACHE_DIR`: ``$NUMBA_CACHE_DIR`` when 
 first run on a machine compiles what it uses; later runs load it from there. Where that
 folder cannot be written (an unwritable home), ``premo-numba-<uid>`` in the temporary
 directory is used. Deleting the folder is always safe.
+
+numba checks a cached kernel against its own source file only, not against the files of
+the kernels it calls or inlines: after an edit of :mod:`premo.interval.scalar`, say, a kernel
+of another module would load stale machine code (looser, or unsound). So the code is kept in
+a subfolder of :data:`CACHE_DIR` named by a digest of every premo module's path, size and
+modification time (:data:`KERNEL_CACHE`): any change to premo's sources, an upgrade included,
+starts a fresh one. Older subfolders can be deleted.
 """
 
 from __future__ import annotations
 
+import hashlib
 import os
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
 
-__all__ = ["CACHE_DIR", "KERNELS", "kernel", "ufunc"]
+__all__ = ["CACHE_DIR", "KERNELS", "KERNEL_CACHE", "kernel", "ufunc"]
 
 
 def _writable(path: Path) -> bool:
@@ -46,10 +54,11 @@ def _writable(path: Path) -> bool:
     return True
 
 
-def _cache_dir() -> str:
+def _cache_dir(key: str) -> str:
     given = os.environ.get("NUMBA_CACHE_DIR")
     if given:
-        return given
+        # a process started by premo inherits the keyed subfolder itself
+        return str(Path(given).parent) if Path(given).name == key else given
     try:
         base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
     except RuntimeError:  # no HOME and no password entry
@@ -72,17 +81,34 @@ def _cache_dir() -> str:
     return tempfile.mkdtemp(prefix="premo-numba-")
 
 
-#: where numba keeps premo's compiled kernels (see the module docstring)
-CACHE_DIR = _cache_dir()
+def sources_key(root: Path | None = None) -> str:
+    """A digest of the path, size and modification time of every module below ``root``
+    (premo's package folder by default)."""
+    root = Path(__file__).resolve().parents[1] if root is None else root
+    digest = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        st = path.stat()
+        digest.update(f"{path.relative_to(root)}:{st.st_size}:{st.st_mtime_ns};".encode())
+    return digest.hexdigest()[:16]
+
+
+_KEY = f"sources-{sources_key()}"
+#: the folder of premo's kernel caches (see the module docstring)
+CACHE_DIR = _cache_dir(_KEY)
+#: where numba keeps the compiled kernels of premo's current sources: a subfolder of
+#: :data:`CACHE_DIR` named by their digest
+KERNEL_CACHE = str(Path(CACHE_DIR) / _KEY)
 # numba reads both at import, so they are set before it is first imported
-os.environ.setdefault("NUMBA_CACHE_DIR", CACHE_DIR)
+# (numba re-reads its configuration from the environment now and then: the keyed folder
+# must be there too, and so also reaches the worker processes premo starts)
+os.environ["NUMBA_CACHE_DIR"] = KERNEL_CACHE
 os.environ.setdefault("NUMBA_DISABLE_INTEL_SVML", "1")
 
 import numba  # noqa: E402  (after its environment)
 
-# numba imported before premo read no NUMBA_CACHE_DIR: it would cache beside the sources
-if not numba.config.CACHE_DIR:  # type: ignore[attr-defined]
-    numba.config.CACHE_DIR = CACHE_DIR  # type: ignore[attr-defined]
+# read by numba when a kernel is declared (so before any is): also where numba was imported
+# before premo, and read no NUMBA_CACHE_DIR (it would cache beside the sources)
+numba.config.CACHE_DIR = KERNEL_CACHE  # type: ignore[attr-defined]
 
 F = TypeVar("F", bound=Callable[..., Any])
 

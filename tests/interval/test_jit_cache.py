@@ -22,13 +22,14 @@ PACKAGE = Path(premo.__file__).resolve().parent
 
 _PROBE = """
 import json, sys
+from pathlib import Path
 {first}
 import numba
 from premo.interval import jit
 if {compile}:
     from premo.interval import rounding
     rounding.step_up_scalar(1.0)
-print(json.dumps([jit.CACHE_DIR, numba.config.CACHE_DIR]))
+print(json.dumps([jit.CACHE_DIR, str(Path(numba.config.CACHE_DIR).parent)]))
 """
 
 
@@ -103,3 +104,37 @@ def test_a_folder_someone_else_owns_is_not_used(tmp_path: Path) -> None:
 def test_numba_imported_first_still_caches_with_premo(tmp_path: Path) -> None:
     ours, numbas = _cache(tmp_path, numba_first=True)
     assert ours == numbas == tmp_path / "home" / ".cache" / "premo" / "numba"
+
+
+def test_numba_caches_below_a_folder_named_by_the_sources(tmp_path: Path) -> None:
+    ours, numbas = _cache(tmp_path)
+    assert numbas == ours
+    from premo.interval import jit
+
+    assert Path(jit.KERNEL_CACHE).name == f"sources-{jit.sources_key()}"
+
+
+def test_any_edit_of_a_module_names_a_new_kernel_cache(tmp_path: Path) -> None:
+    from premo.interval import jit
+
+    (tmp_path / "interval").mkdir()
+    caller = tmp_path / "kinematics.py"
+    callee = tmp_path / "interval" / "scalar.py"
+    caller.write_text("x = 1\n")
+    callee.write_text("y = 2\n")
+    before = jit.sources_key(tmp_path)
+    assert jit.sources_key(tmp_path) == before
+    # an inlined callee edited in another file: numba's own check would miss it
+    callee.write_text("y = 3\n")
+    os.utime(callee, ns=(callee.stat().st_atime_ns, callee.stat().st_mtime_ns + 1_000_000))
+    assert jit.sources_key(tmp_path) != before
+
+
+def test_a_process_started_by_premo_shares_its_kernel_cache(tmp_path: Path) -> None:
+    from premo.interval import jit
+
+    # the child inherits NUMBA_CACHE_DIR = the keyed folder, and must not nest another one
+    ours, numbas = _cache(
+        tmp_path, NUMBA_CACHE_DIR=str(tmp_path / "given" / Path(jit.KERNEL_CACHE).name)
+    )
+    assert ours == numbas == tmp_path / "given"
