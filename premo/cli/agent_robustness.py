@@ -46,6 +46,7 @@ def register_robustness(sub: Any) -> None:
 def _dask_runner(workers: int) -> Callable[[Callable[[Any], Any], Sequence[Any]], list[Any]]:
     """Chunks on Dask's process scheduler, over one pool of ``workers`` processes for every
     call of the run (the readings and the sensitivity ranking)."""
+    import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
     pool: list[ProcessPoolExecutor] = []
@@ -54,7 +55,10 @@ def _dask_runner(workers: int) -> Callable[[Callable[[Any], Any], Sequence[Any]]
         import dask
 
         if not pool:
-            pool.append(ProcessPoolExecutor(workers))
+            # spawned, not forked: numba's OpenMP thread pool is not fork-safe (a forked child
+            # of a process that ran a parallel kernel can hang in its first one)
+            spawn = multiprocessing.get_context("spawn")
+            pool.append(ProcessPoolExecutor(workers, mp_context=spawn))
         tasks = [dask.delayed(func)(c) for c in chunks]
         return list(dask.compute(*tasks, scheduler="processes", pool=pool[0]))
 
