@@ -42,11 +42,9 @@ import numpy.typing as npt
 
 from premo.analysis import refine
 from premo.analysis.forms import DEPRECATED_METHODS, METHODS, Outputs, evaluate, method_name
-from premo.analysis.pose import config_enclosure
+from premo.analysis.pose import config_enclosure, rotation_vector
 from premo.errors import PremoError
 from premo.interval import Interval, sets
-from premo.interval import arithmetic as ar
-from premo.interval import elementary as el
 from premo.interval.ctx import iv
 from premo.kinematics.chain import Chain
 
@@ -93,31 +91,6 @@ class Bounds:
 
 
 # ----------------------------------------------------------------------------- assembly
-def rotation_vector(skew: Interval, trace: Interval) -> Interval:
-    """Enclosure of the rotation vector from enclosures of ``sin(a) u`` and ``1 + 2 cos a``.
-
-    Valid where ``trace > 1`` (angle below pi/2): then ``a = asin(|s|)`` and the rotation
-    vector is ``s * asin(|s|)/|s|``; the factor ``asin(n)/n`` increases with ``n``, so it
-    lies in ``[asin(m)/m, asin(n)/n]`` for ``m <= |s| <= n`` (1 at ``m = 0``).
-    Elsewhere the safe enclosure ``[-pi, pi]`` is returned.
-    """
-    norm = ar.sqrt(ar.sum(ar.sqr(skew), axis=-1))
-    n_lo, n_up = norm.lo, norm.hi
-    ok = (trace.lo > 1.0) & (n_up < 1.0)
-
-    def factor(n: npt.NDArray[np.float64], up: bool) -> npt.NDArray[np.float64]:
-        use = ok & (n > 0)
-        safe = Interval(np.where(use, n, 0.5), np.where(use, n, 0.5))
-        f = ar.div(el.asin(safe), safe)
-        return np.where(use, f.hi if up else np.maximum(f.lo, 1.0), 1.0)
-
-    f_lo, f_hi = factor(n_lo, False), factor(n_up, True)
-    rv = ar.mul(skew, Interval(f_lo[..., None], f_hi[..., None]))
-    lo = np.where(ok[..., None], rv.lo, -np.pi * 1.0000001)
-    hi = np.where(ok[..., None], rv.hi, np.pi * 1.0000001)
-    return Interval(lo, hi)
-
-
 #: the former private name (premo.design.taskpose imports it)
 _rotation_vector = rotation_vector
 

@@ -42,7 +42,7 @@ import numpy as np
 import numpy.typing as npt
 
 from premo.analysis.forms import Jacobian, Outputs, intersect, mean_value, natural_and_centre
-from premo.analysis.pose import N_ENTRIES, Configs, PoseOutputs, config_inputs
+from premo.analysis.pose import N_ENTRIES, Configs, PoseOutputs, config_inputs, rotation_vector
 from premo.analysis.truehull import extremes
 from premo.interval import Interval, sets
 from premo.interval import arithmetic as ar
@@ -378,7 +378,6 @@ def _result(leaves: _Leaves, n: int) -> Refined:
     """The hulls over each configuration's sub-boxes: of the output entries, and of the
     position and orientation error assembled per sub-box (tighter than assembled from the
     entries' hulls: a sub-box's rotation-vector factor spans its own narrow angle range)."""
-    from premo.analysis.bounds import rotation_vector  # bounds imports this module
 
     lo, hi = _hull(leaves, n)
     outs = PoseOutputs.from_entries([Interval(lo[i], hi[i]) for i in range(N_ENTRIES)])

@@ -28,7 +28,7 @@ way the sample hull's does.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
@@ -40,8 +40,14 @@ from premo.interval import Interval
 from premo.interval.ctx import fp
 from premo.kinematics.chain import Chain
 
-if TYPE_CHECKING:
-    from premo.analysis.bounds import Bounds
+
+class _Bounded(Protocol):
+    """What :meth:`NearHull.overestimation` reads of a
+    :class:`~premo.analysis.bounds.Bounds` (which imports this module through ``auto``)."""
+
+    position: Interval
+    orientation_error: Interval
+
 
 Float = npt.NDArray[np.float64]
 
@@ -84,7 +90,7 @@ class NearHull:
     arg_hi: Float
     evaluations: int
 
-    def overestimation(self, bounds: Bounds) -> Float:
+    def overestimation(self, bounds: _Bounded) -> Float:
         """``bound width / near-hull width`` for ``bounds`` (a
         :class:`~premo.analysis.bounds.Bounds` of the same configurations), shape (N, 6):
         position x, y, z, then orientation; NaN where the hull is flat (see
