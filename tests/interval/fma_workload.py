@@ -172,14 +172,17 @@ def run() -> None:
         _cli([*inverse, "--eps", "1 deg", "--mode", mode, "--json"])
 
 
-def listings() -> dict[str, list[str]]:
-    """Assembly of every registered kernel, one listing per compiled signature."""
+def listings() -> dict[str, Any]:
+    """Assembly of every registered kernel, one listing per compiled signature, and whether
+    it is inlined at numba's level (``kernel(inline=True)``: its code is then in its
+    callers' assembly, and it need not be compiled on its own)."""
     from premo.interval.jit import KERNELS
 
-    out: dict[str, list[str]] = {}
+    out: dict[str, Any] = {}
     for name, dispatcher in KERNELS.items():
         d: Any = getattr(dispatcher, "_dispatcher", dispatcher)  # a DUFunc's dispatcher
-        out[name] = [str(asm) for asm in d.inspect_asm().values()]
+        inline = getattr(d, "targetoptions", {}).get("inline") == "always"
+        out[name] = {"inline": inline, "asm": [str(asm) for asm in d.inspect_asm().values()]}
     return out
 
 

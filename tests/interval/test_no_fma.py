@@ -7,7 +7,8 @@ test checks the generated machine code itself. ``fma_workload.py`` runs in a fre
 with an empty numba cache (numba keeps no assembly for code loaded from its cache), compiles
 every kernel of :data:`premo.interval.jit.KERNELS` by exercising the package, and returns the
 assembly of every compiled signature. The test fails on a fused multiply-add mnemonic in
-any of them and on a kernel the workload never compiled (name it in the workload).
+any of them and on a kernel the workload never compiled (name it in the workload), except
+kernels inlined at numba's level (``kernel(inline=True)``), whose code is in their callers'.
 """
 
 from __future__ import annotations
@@ -86,8 +87,10 @@ def test_no_kernel_contains_a_fused_multiply_add(tmp_path: Path) -> None:
         check=False,
     )
     assert proc.returncode == 0, proc.stderr[-4000:]
-    listings: dict[str, list[str]] = json.loads(out.read_text())
-    never = sorted(name for name, asms in listings.items() if not asms)
+    kernels: dict[str, dict] = json.loads(out.read_text())
+    listings = {name: k["asm"] for name, k in kernels.items()}
+    # a kernel inlined at numba's level is checked in its callers' assembly
+    never = sorted(name for name, k in kernels.items() if not k["asm"] and not k["inline"])
     assert not never, "kernels the workload never compiles (extend fma_workload.run): " + ", ".join(
         never
     )
