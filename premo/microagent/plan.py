@@ -110,10 +110,15 @@ def _csc(start: Pose, goal: Pose, s1: int, r1: float, s2: int, r2: float) -> lis
     # the tangent of heading phi leaves circle 1 and meets circle 2 when
     # d sin(theta_D - phi) = s2 r2 - s1 r1, with a straight of length d cos(theta_D - phi) >= 0
     k = s2 * r2 - s1 * r1
-    if d < abs(k) or d == 0.0:
+    if d == 0.0 and k == 0.0:
+        # one circle, turned the same way: the goal is on the start's circle, reached by
+        # the first arc alone (a zero straight leaving in the goal's heading)
+        phi, straight = psi1, 0.0
+    elif d < abs(k) or d == 0.0:
         return None
-    phi = math.atan2(dy, dx) - math.asin(k / d)
-    straight = d * math.cos(math.asin(k / d))
+    else:
+        phi = math.atan2(dy, dx) - math.asin(k / d)
+        straight = d * math.cos(math.asin(k / d))
     a1 = (s1 * (phi - psi0)) % TWO_PI
     a2 = (s2 * (psi1 - phi)) % TWO_PI
     first = Piece(start, s1, r1, r1 * a1)

@@ -36,7 +36,10 @@ def test_every_word_ends_at_the_goal_pose(
         assert math.hypot(x - x1, y - y1) < 1e-9
         assert abs(math.remainder(psi - p1, 2 * math.pi)) < 1e-9
         # the sampled path is continuous: no step longer than the sampling step
-        samples = np.concatenate([p.sample(1e-5) for p in word if p.length > 0])
+        moving = [p.sample(1e-5) for p in word if p.length > 0]
+        if not moving:  # the goal is the start: nothing to travel
+            continue
+        samples = np.concatenate(moving)
         steps = np.hypot(*np.diff(samples[:, :2], axis=0).T)
         assert steps.max(initial=0.0) <= 1e-5 * (1 + 1e-9)
 
@@ -120,3 +123,17 @@ def test_bad_course_files_name_the_field(
     with pytest.raises(ModelError) as err:
         course_from_dict(_course(**changes), "c.yaml")
     assert err.value.field == field and words in str(err.value)
+
+
+def test_a_goal_at_the_start_pose_is_reached_by_every_same_turn_word() -> None:
+    pose = (1e-3, -2e-3, 0.7)
+    words = csc_words(pose, pose, {1: 5e-4, -1: 8e-4})
+    turns = sorted((w[0].turn, w[2].turn) for w in words)
+    # left-straight-left and right-straight-right share one circle: nothing to travel
+    assert (-1, -1) in turns and (1, 1) in turns
+    for word in words:
+        x, y, psi = word[-1].end()
+        assert math.hypot(x - pose[0], y - pose[1]) < 1e-12
+        assert abs(math.remainder(psi - pose[2], 2 * math.pi)) < 1e-12
+        if word[0].turn == word[2].turn:
+            assert sum(p.length for p in word) == 0.0
