@@ -100,12 +100,16 @@ def itf1788(full: bool = False) -> str:
         "every operation, in both modes; inclusion isotonicity; batches equal the scalars bit "
         "for bit; `bisect`/`subdivide` tile their boxes."
     )
+    tan_bad = [v for k, v in libm.items() if k.startswith("tan(") and "*" in k]
+    tan_text = f" and `tan` {rb.timing(f'{tan_bad[0]:.2f}')}" if tan_bad else ""
     accuracy = (
-        "- *libm accuracy, re-measured on the machine that runs the tests.* numpy's `sin cos "
-        "tan exp log arcsin arccos arctan arctan2` against Arb on random arguments and on the "
-        f"floats nearest `k pi/2` (k up to 667 000): here at most {ulps}, against the 4-ulp "
-        "margin. At the worst known reduction case `6381956970095103 * 2**797` numpy's `cos` "
-        f"is {rb.timing(f'{cos_bad:.2f}')} ulp off, so premo returns `[-1, 1]` there."
+        "- *libm accuracy, re-measured on the machine that runs the tests.* The `sin cos tan "
+        "exp log asin acos atan atan2` that the compiled kernels call "
+        "(`premo.interval.scalar_elem.libm`, the C library's) against Arb on random arguments "
+        f"and on the floats nearest `k pi/2` (k up to 667 000): here at most {ulps}, against "
+        "the 4-ulp margin. At the worst known reduction case `6381956970095103 * 2**797` `cos` "
+        f"is {rb.timing(f'{cos_bad:.2f}')} ulp off{tan_text}, so premo returns the safe "
+        "enclosure there."
     )
     return "".join(rb.wrap(p, 92, "  ") for p in (conformance, reference, accuracy))
 
