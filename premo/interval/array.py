@@ -16,10 +16,13 @@ number itself: write ``interval("0.1")``-style decimal input through
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Sequence
+from fractions import Fraction
 from typing import Any, SupportsIndex, Union
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from premo.interval import rounding as r
 
 Float = NDArray[np.float64]
 IntervalLike = Union["Interval", ArrayLike]
@@ -35,6 +38,39 @@ def _operand(other: object) -> bool:
 
 #: number types kept as floats by a 0-d interval (their float() is numpy's conversion)
 _SCALARS = frozenset({float, int, np.float64})
+#: every integer of at most this magnitude is a float
+_EXACT_INT = 2**53
+
+
+def _int_bound(v: int, up: bool) -> float:
+    """The integer ``v`` as an endpoint: itself where a float holds it, else the float
+    next to it on the side of ``up`` (rounding to nearest would lose the guarantee)."""
+    if -_EXACT_INT <= v <= _EXACT_INT:
+        return float(v)
+    return r.fraction_up(Fraction(v)) if up else r.fraction_down(Fraction(v))
+
+
+def _has_big_int(x: object) -> bool:
+    if isinstance(x, (list, tuple)):
+        return any(_has_big_int(v) for v in x)
+    return isinstance(x, (int, np.integer)) and not -_EXACT_INT <= int(x) <= _EXACT_INT
+
+
+def endpoints(x: ArrayLike, up: bool) -> NDArray[np.float64]:
+    """``x`` as float64 endpoints, integers enclosed outward (see :func:`_int_bound`)."""
+    if type(x) is np.ndarray and x.dtype == np.float64:
+        return x
+    if isinstance(x, (list, tuple)) and not _has_big_int(x):
+        return np.asarray(x, dtype=np.float64)
+    a = np.asarray(x, dtype=object) if isinstance(x, (list, tuple)) else np.asarray(x)
+    if a.dtype.kind in "iu" and not ((a > _EXACT_INT) | (a < -_EXACT_INT)).any():
+        return a.astype(np.float64)
+    if a.dtype.kind not in "iuO":
+        return np.asarray(a, dtype=np.float64)
+    flat = [
+        _int_bound(int(v), up) if isinstance(v, (int, np.integer)) else float(v) for v in a.ravel()
+    ]
+    return np.array(flat, dtype=np.float64).reshape(a.shape)
 
 
 class Interval:
@@ -65,11 +101,11 @@ class Interval:
 
     def __init__(self, lo: ArrayLike, hi: ArrayLike) -> None:
         if type(lo) in _SCALARS and type(hi) in _SCALARS:
-            self._lo = float(lo)  # type: ignore[arg-type]
-            self._hi = float(hi)  # type: ignore[arg-type]
+            self._lo = _int_bound(lo, False) if type(lo) is int else float(lo)  # type: ignore[arg-type]
+            self._hi = _int_bound(hi, True) if type(hi) is int else float(hi)  # type: ignore[arg-type]
             return
-        lo_a = np.asarray(lo, dtype=np.float64)
-        hi_a = np.asarray(hi, dtype=np.float64)
+        lo_a = endpoints(lo, False)
+        hi_a = endpoints(hi, True)
         if lo_a.shape != hi_a.shape:
             lo_a, hi_a = np.broadcast_arrays(lo_a, hi_a)
             lo_a, hi_a = lo_a.copy(), hi_a.copy()
@@ -362,8 +398,10 @@ def float_pair(x: object) -> tuple[float, float] | None:
         if lo.ndim == 0:  # type: ignore[union-attr]
             return float(lo), float(hi)
         return None
-    if type(x) is float or type(x) is int:
-        v = float(x)
+    if type(x) is int:
+        return _int_bound(x, False), _int_bound(x, True)
+    if type(x) is float:
+        v = x
         if v != v:
             raise ValueError("cannot make a point interval of NaN")
         return v, v
@@ -380,10 +418,10 @@ def as_interval(x: IntervalLike) -> Interval:
     """
     if isinstance(x, Interval):
         return x
-    a = np.asarray(x, dtype=np.float64)
-    if np.isnan(a).any():
+    lo, hi = endpoints(x, False), endpoints(x, True)
+    if np.isnan(lo).any():
         raise ValueError("cannot make a point interval of NaN")
-    return Interval(a, a)
+    return Interval(lo, hi)
 
 
 def stack(arrays: Sequence[IntervalLike], axis: int = 0) -> Interval:

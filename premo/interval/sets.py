@@ -12,7 +12,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from premo.interval import rounding as r
-from premo.interval.array import Interval, IntervalLike, as_interval, install_operators
+from premo.interval.array import (
+    Interval,
+    IntervalLike,
+    as_interval,
+    endpoints,
+    install_operators,
+)
 
 Float = NDArray[np.float64]
 Bool = NDArray[np.bool_]
@@ -39,8 +45,9 @@ def interval(lo: ArrayLike, hi: ArrayLike | None = None) -> Interval:
         Naming the offending entries, if an endpoint is NaN, ``lo > hi``, ``lo = +inf`` or
         ``hi = -inf``.
     """
-    lo_a = np.asarray(lo, dtype=np.float64)
-    hi_a = lo_a if hi is None else np.asarray(hi, dtype=np.float64)
+    # integers a float cannot hold are enclosed outward, not rounded to nearest
+    lo_a = endpoints(lo, False)
+    hi_a = endpoints(lo if hi is None else hi, True)
     lo_a, hi_a = np.broadcast_arrays(lo_a, hi_a)
     nan = np.isnan(lo_a) | np.isnan(hi_a)
     if nan.any():

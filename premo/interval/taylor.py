@@ -115,8 +115,14 @@ class Taylor:
         return self._ranges()[2].reshape(self.shape)
 
     def range(self) -> Interval:
-        """Enclosure of the model over the box: ``c + [-s, s] + r``, shape S."""
+        """Enclosure of the model over the box: ``c + [-s, s] + r``, shape S.
+
+        An unbounded box gives ``inf - inf`` in the coefficients: that entry's enclosure is
+        the whole line (a NaN would read as the empty set)."""
         lo, hi, _ = self._ranges()
+        lost = np.isnan(lo) | np.isnan(hi)
+        if lost.any():
+            lo, hi = np.where(lost, -np.inf, lo), np.where(lost, np.inf, hi)
         return Interval(lo.reshape(self.shape), hi.reshape(self.shape))
 
     def broadcast_to(self, shape: tuple[int, ...]) -> Taylor:

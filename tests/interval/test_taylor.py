@@ -196,3 +196,13 @@ def test_unit_vectors_hold_sampled_directions(
     for i, rg in enumerate(ranges):
         v = pts[:, i] / norms
         assert np.all(v >= rg.lo - 1e-12) and np.all(v <= rg.hi + 1e-12)
+
+
+@pytest.mark.parametrize(
+    "lo, hi", [(-np.inf, np.inf), (0.0, np.inf), (1.0, np.inf), (-np.inf, 0.0)]
+)
+def test_an_unbounded_box_gives_a_containing_range_not_an_empty_one(lo: float, hi: float) -> None:
+    box = Interval(np.array([lo, 0.0]), np.array([hi, 1.0]))
+    x = tm.seed(box, [0, 1])[..., 0]
+    rng = (x - x).range()
+    assert not bool(np.isnan(rng.lo).any()) and rng.lo <= 0.0 <= rng.hi
