@@ -131,10 +131,15 @@ def test_any_edit_of_a_module_names_a_new_kernel_cache(tmp_path: Path) -> None:
 
 
 def test_a_process_started_by_premo_shares_its_kernel_cache(tmp_path: Path) -> None:
-    from premo.interval import jit
-
-    # the child inherits NUMBA_CACHE_DIR = the keyed folder, and must not nest another one
-    ours, numbas = _cache(
-        tmp_path, NUMBA_CACHE_DIR=str(tmp_path / "given" / Path(jit.KERNEL_CACHE).name)
+    # the folder a first process caches in, as its children inherit it in NUMBA_CACHE_DIR
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    env["NUMBA_CACHE_DIR"] = str(tmp_path / "given")
+    code = "from premo.interval import jit; print(jit.KERNEL_CACHE)"
+    first = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env
     )
+    keyed = first.stdout.strip().splitlines()[-1]
+    assert Path(keyed).parent == tmp_path / "given"
+    # a child must not nest another keyed folder inside it
+    ours, numbas = _cache(tmp_path, NUMBA_CACHE_DIR=keyed)
     assert ours == numbas == tmp_path / "given"
