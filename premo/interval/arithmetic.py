@@ -266,3 +266,5 @@ def sum(x: IntervalLike, axis: int = -1) -> Interval:
 
 
 install_operators(add=add, sub=sub, mul=mul, div=div, pown=pown, abs=abs)
+# integers beyond 2**53 become endpoints through rounding's directed conversions
+install_operators(fraction_down=r.fraction_down, fraction_up=r.fraction_up)

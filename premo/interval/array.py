@@ -22,8 +22,6 @@ from typing import Any, SupportsIndex, Union
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from premo.interval import rounding as r
-
 Float = NDArray[np.float64]
 IntervalLike = Union["Interval", ArrayLike]
 
@@ -47,7 +45,9 @@ def _int_bound(v: int, up: bool) -> float:
     next to it on the side of ``up`` (rounding to nearest would lose the guarantee)."""
     if -_EXACT_INT <= v <= _EXACT_INT:
         return float(v)
-    return r.fraction_up(Fraction(v)) if up else r.fraction_down(Fraction(v))
+    # the directed conversions are rounding's, installed like the operators
+    q = Fraction(v)
+    return OPERATORS.fraction_up(q) if up else OPERATORS.fraction_down(q)
 
 
 def _has_big_int(x: object) -> bool:
@@ -342,6 +342,8 @@ class Operators:
     rad: Callable[[IntervalLike], Float]
     wid: Callable[[IntervalLike], Float]
     html: Callable[[Interval], str]
+    fraction_down: Callable[[Fraction], float]
+    fraction_up: Callable[[Fraction], float]
 
 
 #: the installed operations (one instance: a plain attribute read per operator call)
