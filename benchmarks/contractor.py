@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
-import json
 import resource
 import subprocess
 import sys
@@ -40,6 +39,7 @@ from premo.interval import Interval
 from premo.kinematics.chain import load_model
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
 sys.path.insert(0, str(ROOT / "examples"))
 from two_link_arm import planar_two_link  # noqa: E402  (an example, not part of premo)
 
@@ -47,35 +47,6 @@ X0 = Interval(np.array([0.0, -np.pi / 2]), np.array([np.pi / 2, np.pi / 2]))
 TARGET = Interval(np.array([1.39, 1.19]), np.array([1.41, 1.21]))
 LINK = Interval(0.999, 1.001)
 SIVIA = ROOT / "examples" / "two_link_sivia.yaml"
-
-CODAC_SCRIPT = r"""
-import json, math, sys, time
-from codac import *  # noqa: F403  (optional extra, in its own process)
-
-def nodes(paving):
-    # every node of the bisection tree: the root, and both children of each non-leaf
-    count, stack = 0, [paving.tree()]
-    while stack:
-        n = stack.pop()
-        count += 1
-        if not n.is_leaf():
-            stack += [n.left(), n.right()]
-    return count
-
-l = Interval(0.999, 1.001)
-x = VectorVar(2)
-f = AnalyticFunction([x], vec(l * cos(x[0]) + l * cos(x[0] + x[1]),
-                              l * sin(x[0]) + l * sin(x[0] + x[1])))
-X0 = IntervalVector([[0, math.pi / 2], [-math.pi / 2, math.pi / 2]])
-Y = IntervalVector([[1.39, 1.41], [1.19, 1.21]])
-eps = math.pi / float(sys.argv[1])
-t, c = time.perf_counter(), time.process_time()
-p = pave(X0, SepInverse(f, Y), eps)
-wall, cpu = time.perf_counter() - t, time.process_time() - c
-inner = p.boxes(PavingInOut.inner)
-print(json.dumps({"nodes": nodes(p), "wall": wall, "cpu": cpu,
-                  "inner_area": sum(b.volume() for b in inner)}))
-"""
 
 
 def timed(fn: Callable[[], Any], repeat: int) -> tuple[float, float, Any]:
@@ -136,18 +107,22 @@ def per_box_table(n: int, repeat: int) -> list[str]:
 
 
 def codac(eps_div: int) -> dict[str, float] | None:
-    """codac's SepInverse paving in a subprocess, or None without codac."""
+    """codac's SepInverse paving run live (benchmarks/design.py's subprocess), or None
+    without codac or where only recorded figures (no CPU time) came back."""
     if importlib.util.find_spec("codac") is None:
         return None
-    done = subprocess.run(
-        [sys.executable, "-c", CODAC_SCRIPT, str(eps_div)],
-        capture_output=True,
-        text=True,
-        timeout=900,
-        check=True,
-    )
-    rec: dict[str, float] = json.loads(done.stdout.strip().splitlines()[-1])
-    return rec
+    from design import run_codac  # the sibling benchmark: one codac script
+
+    rec, _ = run_codac([f"pi/{eps_div}"], live=True)
+    entry = rec.get(f"pi/{eps_div} SepInverse")
+    if not isinstance(entry, dict) or "cpu" not in entry:
+        return None
+    return {
+        "nodes": entry["nodes"],
+        "wall": entry["seconds"],
+        "cpu": entry["cpu"],
+        "inner_area": entry["inner_area"],
+    }
 
 
 def paving_table(eps_div: int, with_codac: bool) -> list[str]:

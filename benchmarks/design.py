@@ -79,12 +79,13 @@ Y = IntervalVector([[1.39, 1.41], [1.19, 1.21]])
 for name in sys.argv[1:]:
     eps = math.pi / float(name.split("/")[1])
     for algo in ("sivia", "SepInverse"):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         p = sivia(X0, f, Y, eps) if algo == "sivia" else pave(X0, SepInverse(f, Y), eps)
-        dt = time.perf_counter() - t
+        dt, cpu = time.perf_counter() - t, time.process_time() - c
         inner = p.boxes(PavingInOut.inner)
         out[name + " " + algo] = {
             "seconds": dt,
+            "cpu": cpu,
             "nodes": nodes(p),
             "inner": len(inner),
             "inner_area": sum(b.volume() for b in inner),
