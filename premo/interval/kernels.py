@@ -15,7 +15,6 @@ from premo.interval.jit import kernel
 Float = NDArray[np.float64]
 
 __all__ = [
-    "BLOCK",
     "EFT_MAX",
     "EFT_MIN",
     "eft_ok_s",
@@ -23,9 +22,6 @@ __all__ = [
     "two_sum_err_s",
 ]
 
-#: the block size of the numpy kernels this module once ran blockwise; the compiled loops
-#: need none (kept as a name: a batch-independence test sets it)
-BLOCK = 8192
 # error-free products are exact when no partial product underflows or overflows
 EFT_MIN = 2.0**-900
 EFT_MAX = 2.0**990

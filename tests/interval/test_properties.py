@@ -25,7 +25,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import premo.interval as iv
-from premo.interval import Interval, kernels
+from premo.interval import Interval, elementary
 from premo.interval import rounding as rnd
 
 flint = pytest.importorskip("flint")
@@ -389,9 +389,10 @@ def _mixed_batch(rng: np.random.Generator, shape: tuple[int, ...]) -> Interval:
 
 @pytest.mark.parametrize("mode", MODES)
 def test_blockwise_equals_whole_array(mode: str, monkeypatch: pytest.MonkeyPatch) -> None:
-    """Large arrays run block by block; the blocks must assemble to the whole-array result."""
+    """Large arrays run on all cores (the compiled loops split them over threads); the
+    pieces must assemble to the one-thread result."""
     rng = np.random.default_rng(7)
-    shape = (150, 300)  # 45000 entries: above the blockwise threshold, not a block multiple
+    shape = (150, 300)  # 45000 entries: above the parallel threshold
     x, y = _mixed_batch(rng, shape), _mixed_batch(rng, shape)
     cases: list[tuple[str, Callable[[], Interval]]] = [
         ("add", lambda: x + y),
@@ -404,7 +405,7 @@ def test_blockwise_equals_whole_array(mode: str, monkeypatch: pytest.MonkeyPatch
     ]
     with iv.rounding_mode(mode):  # type: ignore[arg-type]
         blocked = {name: f() for name, f in cases}
-        monkeypatch.setattr(kernels, "BLOCK", 10**9)  # everything in one piece
+        monkeypatch.setattr(elementary, "PARALLEL_MIN", 10**9)  # everything on one thread
         for name, f in cases:
             whole = f()
             assert blocked[name].shape == shape
