@@ -33,9 +33,10 @@ one. Two modes are offered (:func:`set_rounding`, :func:`rounding_mode`):
     binary64 enclosure) wherever the transformation is exact: no overflow, and operands
     away from the subnormal range. Outside that range it falls back to the one-ulp step.
 
-*Elementary functions* (``exp log sin cos ...``). numpy calls a vectorized libm whose error
-is not specified. premo widens its results by :data:`LIBM_ULPS` ulps of the result plus
-:data:`LIBM_ABS` absolutely, on arguments where the test suite has measured the error to be
+*Elementary functions* (``exp log sin cos ...``). The compiled kernels call the C
+library's libm (:func:`premo.interval.scalar_elem.libm`), whose error is not specified.
+premo widens its results by :data:`LIBM_ULPS` ulps of the result plus :data:`LIBM_ABS`
+absolutely, on arguments where the test suite has measured the error to be
 well below that (``tests/interval/test_libm_accuracy.py`` re-measures it against Arb on
 the machine it runs on, including hard argument-reduction cases). Trigonometric functions
 of arguments larger than :data:`TRIG_MAX_ARG` in magnitude fall back to the safe enclosure
